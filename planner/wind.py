@@ -1,0 +1,73 @@
+"""The wind-field interface the planner flies through (implemented by ``weather.WindField``).
+
+The planner does not know where winds come from: anything with these two vectorised methods
+will do (a decoded GRIB forecast, a steady wind, an altitude profile). Conventions:
+
+- ``lat``, ``lon`` [deg WGS-84], ``altitude`` [m, geometric/pressure altitude as the provider
+  documents], ``time`` [POSIX s, UTC]; all broadcastable to one shape.
+- ``wind`` returns ``(u, v)`` [m/s], u towards east, v towards north.
+- ``temperature`` returns static air temperature [K].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@runtime_checkable
+class WindProvider(Protocol):
+    """Anything that answers wind and temperature at (lat, lon, altitude, time)."""
+
+    def wind(
+        self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """Wind components (u east, v north) [m/s] at the given points."""
+        ...
+
+    def temperature(
+        self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
+    ) -> FloatArray:
+        """Static air temperature [K] at the given points."""
+        ...
+
+
+def _isa_temperature(altitude: FloatArray) -> FloatArray:
+    # ISA troposphere/tropopause; kept here (tiny) so the planner's protocol module has no
+    # dependency on openap for the trivial calm/steady providers.
+    return np.where(altitude < 11000.0, 288.15 - 0.0065 * altitude, 216.65)
+
+
+@dataclass(frozen=True)
+class SteadyWind:
+    """A uniform, steady wind with ISA temperature. ``u``, ``v`` [m/s]."""
+
+    u: float = 0.0
+    v: float = 0.0
+
+    def wind(
+        self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """Return the constant wind broadcast to the points' shape."""
+        shape = np.broadcast(
+            np.asarray(lat), np.asarray(lon), np.asarray(altitude), np.asarray(time)
+        ).shape
+        return np.full(shape, self.u), np.full(shape, self.v)
+
+    def temperature(
+        self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
+    ) -> FloatArray:
+        """ISA temperature [K] at the points' altitude."""
+        alt = np.broadcast_to(
+            np.asarray(altitude, dtype=np.float64),
+            np.broadcast(np.asarray(lat), np.asarray(lon), np.asarray(altitude), np.asarray(time)).shape,
+        )
+        return _isa_temperature(alt)
+
+
+CALM = SteadyWind()

@@ -1,0 +1,1 @@
+"""Radar analysis: learn approach paths from historical radar/ADS-B tracks (DTW + Ward)."""
