@@ -1,0 +1,1 @@
+"""AMAN web service: the HTTP layer that wires the planner, weather and radar-analysis libraries."""

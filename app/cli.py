@@ -1,0 +1,88 @@
+"""The ``aman`` command: ``aman serve``, ``aman openapi`` and the areas' subcommands.
+
+Each module in ``app/commands/`` defines ``register(subparsers)`` that adds its subcommand(s);
+a subcommand's parser sets ``func`` to a callable taking the parsed namespace and returning an
+exit code.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import pkgutil
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import app.commands
+
+
+def _serve(args: argparse.Namespace) -> int:
+    import uvicorn
+
+    # The embedded default: demo data on an empty database unless the operator says otherwise.
+    os.environ.setdefault("AMAN_LOAD_DEMO", "true" if not args.no_demo else "false")
+    if args.no_demo:
+        os.environ["AMAN_LOAD_DEMO"] = "false"
+    uvicorn.run(
+        "app.main:app",
+        host=args.host,
+        port=args.port,
+        workers=args.workers,
+        log_level=args.log_level,
+        access_log=False,  # our own JSON access log (app.middleware) replaces uvicorn's
+        proxy_headers=True,
+    )
+    return 0
+
+
+def openapi_yaml() -> str:
+    """The OpenAPI document the app serves, as YAML (the committed ``openapi.yaml``)."""
+    import yaml
+
+    from app.main import create_app
+
+    return yaml.safe_dump(create_app().openapi(), sort_keys=False, allow_unicode=True)
+
+
+def _openapi(args: argparse.Namespace) -> int:
+    text = openapi_yaml()
+    if args.output == "-":
+        sys.stdout.write(text)
+    else:
+        Path(args.output).write_text(text, encoding="utf-8")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = argparse.ArgumentParser(prog="aman", description="Arrival Manager service and tools")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    serve = sub.add_parser("serve", help="run the HTTP service (uvicorn)")
+    serve.add_argument("--host", default=os.environ.get("AMAN_HOST", "127.0.0.1"))
+    serve.add_argument("--port", type=int, default=int(os.environ.get("AMAN_PORT", "8000")))
+    serve.add_argument("--workers", type=int, default=int(os.environ.get("AMAN_WORKERS", "1")))
+    serve.add_argument("--log-level", default="info")
+    serve.add_argument("--no-demo", action="store_true", help="do not load the demo bundle")
+    serve.set_defaults(func=_serve)
+
+    oa = sub.add_parser("openapi", help="write the OpenAPI document as YAML")
+    oa.add_argument("-o", "--output", default="openapi.yaml", help="file, or - for stdout")
+    oa.set_defaults(func=_openapi)
+
+    for info in sorted(pkgutil.iter_modules(app.commands.__path__), key=lambda m: m.name):
+        mod = importlib.import_module(f"app.commands.{info.name}")
+        mod.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``aman`` console script."""
+    args = build_parser().parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""``aman`` subcommands, one module per area (see ``app.cli``)."""

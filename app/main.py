@@ -1,0 +1,110 @@
+"""The ASGI application: ``app.main:app``, built by :func:`create_app`."""
+
+from __future__ import annotations
+
+import importlib
+import logging
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from pathlib import Path
+from typing import Any
+
+from fastapi import FastAPI
+from fastapi.routing import APIRoute
+
+from app import demo, errors
+from app.deps import AppState
+from app.jobs import JobRunner, recover_interrupted
+from app.middleware import RequestLogMiddleware, UploadLimitMiddleware
+from app.routes import ROUTER_MODULES
+from app.settings import Settings, get_settings
+from app.store.db import make_engine, make_sessionmaker, upgrade
+
+log = logging.getLogger("aman")
+
+DESCRIPTION = """
+Ground-based **Arrival Manager**: learns an airport's real approach paths from radar tracks,
+reads GRIB wind forecasts, predicts and plans 4-D trajectories that meet scheduled times, and
+assigns conflict-free gate and touchdown times.
+
+Units are in every field name (`altitude_ft`, `cas_kt`, `distance_nm`, `*_s`); instants are
+ISO-8601 UTC. Errors are RFC 9457 `application/problem+json`. Calls other than GET need
+`Authorization: Bearer <key>` (roles `viewer` < `planner` < `admin`).
+"""
+
+TAGS = [
+    {"name": "health", "description": "Liveness and readiness."},
+    {"name": "jobs", "description": "Long-running work executed outside the request."},
+    {"name": "weather", "description": "GRIB forecasts and 4-D wind/temperature queries."},
+    {"name": "radar analysis", "description": "Tracks, learnt path libraries, flow matching."},
+    {"name": "trajectories", "description": "Erzberger 4-D trajectory synthesis."},
+    {"name": "planning", "description": "4-D plans meeting an STA; CAS–Mach–CAS descents."},
+    {"name": "scheduling", "description": "Airports, flights, live schedule, solver."},
+    {"name": "fly-around", "description": "Routes around no-go areas."},
+]
+
+
+def _operation_id(route: APIRoute) -> str:
+    # Stable ids: the handler's name, which is unique across the app (checked in tests).
+    return route.name
+
+
+def _router_modules() -> list[str]:
+    here = Path(__file__).resolve().parent / "routes"
+    # TODO(lead): make strict once every area has landed its module.
+    return [m for m in ROUTER_MODULES if (here / f"{m}.py").exists()]
+
+
+def build_state(settings: Settings) -> AppState:
+    """Engine, migrations, interrupted-job recovery and the job runner."""
+    settings.data_dir.mkdir(parents=True, exist_ok=True)
+    url = settings.effective_database_url
+    engine = make_engine(url)
+    upgrade(engine)
+    sessions = make_sessionmaker(engine)
+    recover_interrupted(sessions, settings.job_stale_s)
+    runner = JobRunner(url, sessions, settings.job_workers)
+    return AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """Build the application. Settings are read when the app starts, not at import."""
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        s = settings or get_settings()
+        logging.basicConfig(level=s.log_level.upper(), format="%(message)s")
+        state = build_state(s)
+        app.state.aman = state
+        if s.load_demo:
+            demo.load(state.sessions, _router_modules())
+        log.info('{"event": "startup", "database": "%s"}', state.engine.dialect.name)
+        try:
+            yield
+        finally:
+            state.jobs.shutdown()
+            state.engine.dispose()
+
+    app = FastAPI(
+        title="AMAN — Arrival Manager",
+        version="0.1.0",
+        description=DESCRIPTION,
+        openapi_tags=TAGS,
+        lifespan=lifespan,
+        generate_unique_id_function=_operation_id,
+        responses=errors.responses(500),
+    )
+    errors.install(app)
+    for name in _router_modules():
+        module: Any = importlib.import_module(f"app.routes.{name}")
+        app.include_router(module.router)
+
+    def max_bytes() -> int:
+        return int((settings or get_settings()).max_upload_mb * 1024 * 1024)
+
+    app.add_middleware(UploadLimitMiddleware, max_bytes=max_bytes)
+    app.add_middleware(RequestLogMiddleware)
+    return app
+
+
+app = create_app()

@@ -1,0 +1,58 @@
+"""Job status."""
+
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Any, Literal
+
+from fastapi import APIRouter
+from pydantic import BaseModel, Field
+
+from app.auth import ReaderDep
+from app.deps import SessionDep
+from app.errors import NotFound, responses
+from app.store.models import Job
+
+router = APIRouter(prefix="/v1/jobs", tags=["jobs"])
+
+
+class JobOut(BaseModel):
+    """A job's state."""
+
+    id: str
+    kind: str
+    status: Literal["queued", "running", "succeeded", "failed"]
+    progress: float = Field(ge=0, le=1, description="Fraction done [0..1]")
+    result: dict[str, Any] | None = Field(
+        default=None, description="What the job made, e.g. {'path_library_id': ...}"
+    )
+    error: str | None = None
+    created_at: datetime
+    started_at: datetime | None = None
+    finished_at: datetime | None = None
+
+
+def job_out(job: Job) -> JobOut:
+    """Serialise a job row."""
+    return JobOut(
+        id=job.id,
+        kind=job.kind,
+        status=job.status,  # type: ignore[arg-type]
+        progress=job.progress,
+        result=job.result,
+        error=job.error,
+        created_at=job.created_at,
+        started_at=job.started_at,
+        finished_at=job.finished_at,
+    )
+
+
+@router.get(
+    "/{job_id}", operation_id="get_job", summary="A job's status", responses=responses(401, 404)
+)
+def get_job(job_id: str, session: SessionDep, _: ReaderDep) -> JobOut:
+    """Status, progress and result (or error) of a job."""
+    job = session.get(Job, job_id)
+    if job is None:
+        raise NotFound(f"no job {job_id}", loc=("path", "job_id"))
+    return job_out(job)

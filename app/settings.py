@@ -1,0 +1,74 @@
+"""Service settings, from the environment with the ``AMAN_`` prefix (DESIGN.md §4).
+
+Read through :func:`get_settings` (cached), never at import time, so tests and the CLI can set
+the environment first.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import Field, field_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Role(StrEnum):
+    """Roles of API keys, in increasing privilege."""
+
+    viewer = "viewer"
+    planner = "planner"
+    admin = "admin"
+
+
+ROLE_RANK = {Role.viewer: 0, Role.planner: 1, Role.admin: 2}
+
+
+class Settings(BaseSettings):
+    """All service settings. Every field maps to an ``AMAN_<NAME>`` environment variable."""
+
+    model_config = SettingsConfigDict(env_prefix="AMAN_", extra="ignore")
+
+    database_url: str = Field(
+        default="",
+        description="SQLAlchemy URL; empty means a SQLite file under data_dir (aman.db).",
+    )
+    data_dir: Path = Field(default=Path("./var"), description="Working directory for files.")
+    api_keys: dict[str, Role] = Field(
+        default_factory=dict,
+        description='JSON object mapping each bearer key to its role, e.g. {"k1": "planner"}.',
+    )
+    max_upload_mb: float = Field(default=100.0, gt=0, description="Largest accepted body [MB].")
+    load_demo: bool = Field(default=False, description="Load app/demo/ when the DB is empty.")
+    read_requires_key: bool = Field(default=False, description="GETs under /v1 need a key too.")
+    job_workers: int = Field(default=1, ge=0, description="Processes for jobs (0 = in-thread).")
+    job_stale_s: float = Field(
+        default=120.0, gt=0, description="A running job without heartbeat this long is dead [s]."
+    )
+    log_level: str = Field(default="INFO")
+    weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
+
+    @field_validator("api_keys", mode="before")
+    @classmethod
+    def _no_empty_keys(cls, v: object) -> object:
+        if isinstance(v, dict) and any(not str(k).strip() for k in v):
+            raise ValueError("AMAN_API_KEYS contains an empty key")
+        return v
+
+    @property
+    def effective_database_url(self) -> str:
+        """The database URL, defaulting to a SQLite file in ``data_dir``."""
+        if self.database_url:
+            return self.database_url
+        return f"sqlite:///{(self.data_dir / 'aman.db').resolve()}"
+
+    def keys(self) -> dict[str, Role]:
+        """Bearer keys and their roles."""
+        return dict(self.api_keys)
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The process settings (cached; ``get_settings.cache_clear()`` re-reads the environment)."""
+    return Settings()

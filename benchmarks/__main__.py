@@ -1,0 +1,37 @@
+"""Runner: ``python -m benchmarks NAME [NAME ...]`` or ``all``."""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import sys
+import time
+from pathlib import Path
+
+
+def available() -> list[str]:
+    """Names of the benchmark scripts."""
+    here = Path(__file__).resolve().parent
+    return sorted(m.name for m in pkgutil.iter_modules([str(here)]) if not m.name.startswith("_"))
+
+
+def main(argv: list[str]) -> int:
+    names = available()
+    if not argv:
+        print("benchmarks:", " ".join(names))
+        print("usage: python -m benchmarks NAME [NAME ...] | all")
+        return 0
+    chosen = names if argv == ["all"] else argv
+    for name in chosen:
+        if name not in names:
+            print(f"unknown benchmark {name!r}; available: {' '.join(names)}", file=sys.stderr)
+            return 2
+        print(f"# {name}")
+        t0 = time.perf_counter()
+        importlib.import_module(f"benchmarks.{name}").main()
+        print(f"{name}.wall: {time.perf_counter() - t0:.2f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))
