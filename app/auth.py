@@ -66,6 +66,11 @@ def authenticate(
     return Principal(role=role, key_id=key_id)
 
 
+def _settings(request: Request) -> Settings:
+    state = getattr(request.app.state, "aman", None)
+    return state.settings if state is not None else get_settings()
+
+
 def require_role(role: Role) -> Callable[..., Principal]:
     """A dependency that admits keys of ``role`` or above (401/403 otherwise)."""
 
@@ -73,7 +78,7 @@ def require_role(role: Role) -> Callable[..., Principal]:
         request: Request,
         credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
     ) -> Principal:
-        settings = get_settings()
+        settings = _settings(request)
         principal = authenticate(credentials, settings)
         if ROLE_RANK[principal.role] < ROLE_RANK[role]:
             raise Forbidden(f"this operation needs the '{role.value}' role")
@@ -89,7 +94,7 @@ def optional_read_key(
     credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
 ) -> Principal | None:
     """For GETs: open unless ``AMAN_READ_REQUIRES_KEY`` is set, then any valid key."""
-    settings = get_settings()
+    settings = _settings(request)
     if not settings.read_requires_key:
         return None
     return authenticate(credentials, settings)

@@ -1,0 +1,27 @@
+"""Liveness and readiness."""
+
+from __future__ import annotations
+
+from fastapi.testclient import TestClient
+
+
+def test_healthz(client: TestClient) -> None:
+    assert client.get("/healthz").json() == {"status": "ok"}
+
+
+def test_readyz_reports_database_and_migration(client: TestClient) -> None:
+    r = client.get("/readyz")
+    assert r.status_code == 200
+    body = r.json()
+    assert body["status"] == "ready" and body["database"] == "ok"
+    assert body["migration"] == body["migration_head"] and body["migration"] is not None
+
+
+def test_readyz_not_ready_when_database_gone(client: TestClient) -> None:
+    state = client.app.state.aman  # type: ignore[attr-defined]
+    state.engine.dispose()
+    from sqlalchemy import create_engine
+
+    state.engine = create_engine("postgresql+psycopg://nobody@127.0.0.1:1/none")
+    r = client.get("/readyz")
+    assert r.status_code == 503 and r.json()["status"] == "not ready"

@@ -1,0 +1,106 @@
+"""Job framework: execution outside the request, atomic output, recovery after a restart."""
+
+from __future__ import annotations
+
+import time
+from datetime import timedelta
+from pathlib import Path
+
+from fastapi.testclient import TestClient
+from sqlalchemy import select
+
+from app.main import create_app
+from app.store.models import Airport, Job, utcnow
+from tests.app import jobs_fixture  # noqa: F401  (registers the test job kinds)
+from tests.conftest import make_settings
+
+
+def _wait(client: TestClient, job_id: str, timeout: float = 60.0) -> dict[str, object]:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        body = client.get(f"/v1/jobs/{job_id}").json()
+        if body["status"] in ("succeeded", "failed"):
+            return body  # type: ignore[no-any-return]
+        time.sleep(0.05)
+    raise AssertionError(f"job {job_id} did not finish: {body}")
+
+
+def test_job_succeeds_and_commits_output_with_status(tmp_path: Path) -> None:
+    with TestClient(create_app(make_settings(tmp_path))) as client:
+        state = client.app.state.aman  # type: ignore[attr-defined]
+        job_id = state.jobs.submit("test_write", {"icao": "ESGG"})
+        body = _wait(client, job_id)
+        assert body["status"] == "succeeded", body
+        assert body["progress"] == 1.0
+        assert body["result"] == {"airport": "ESGG"}
+        with state.sessions() as s:
+            assert s.get(Airport, "ESGG").config == {"made_by": job_id}
+
+
+def test_failed_job_leaves_no_partial_output(tmp_path: Path) -> None:
+    with TestClient(create_app(make_settings(tmp_path))) as client:
+        state = client.app.state.aman  # type: ignore[attr-defined]
+        job_id = state.jobs.submit("test_fail", {"icao": "EIDW"})
+        body = _wait(client, job_id)
+        assert body["status"] == "failed"
+        assert "deliberate failure" in str(body["error"])
+        with state.sessions() as s:
+            assert s.get(Airport, "EIDW") is None
+
+
+def test_job_runs_in_a_worker_process(tmp_path: Path) -> None:
+    settings = make_settings(tmp_path, job_workers=1)
+    with TestClient(create_app(settings)) as client:
+        state = client.app.state.aman  # type: ignore[attr-defined]
+        job_id = state.jobs.submit("test_write", {"icao": "LSZH"})
+        body = _wait(client, job_id, timeout=120)
+        assert body["status"] == "succeeded", body
+        with state.sessions() as s:
+            job = s.get(Job, job_id)
+            # The worker records its own pid, not the server's.
+            assert job is not None and job.owner is not None
+
+
+def test_job_interrupted_by_restart_is_not_left_running(tmp_path: Path) -> None:
+    settings = make_settings(tmp_path)
+    with TestClient(create_app(settings)) as client:
+        state = client.app.state.aman  # type: ignore[attr-defined]
+        with state.sessions() as s:
+            # A job a previous server process was running when it was killed: its pid is gone.
+            s.add(
+                Job(
+                    id="cut-off",
+                    kind="test_sleep",
+                    status="running",
+                    owner=f"{__import__('socket').gethostname()}:999999",
+                    started_at=utcnow(),
+                    heartbeat_at=utcnow(),
+                )
+            )
+            # One from another replica whose heartbeat stopped long ago.
+            s.add(
+                Job(
+                    id="stale",
+                    kind="test_sleep",
+                    status="queued",
+                    owner="elsewhere:1",
+                    heartbeat_at=utcnow() - timedelta(hours=1),
+                )
+            )
+            s.commit()
+    with TestClient(create_app(settings)) as client:  # the restart
+        for job_id in ("cut-off", "stale"):
+            body = client.get(f"/v1/jobs/{job_id}").json()
+            assert body["status"] == "failed", body
+            assert "interrupted" in body["error"]
+        state = client.app.state.aman  # type: ignore[attr-defined]
+        with state.sessions() as s:
+            left = s.scalars(select(Job).where(Job.status == "running")).all()
+            assert left == []
+
+
+def test_unknown_job_is_problem_404(client: TestClient) -> None:
+    r = client.get("/v1/jobs/does-not-exist")
+    assert r.status_code == 404
+    assert r.headers["content-type"].startswith("application/problem+json")
+    assert r.json()["errors"][0]["loc"] == ["path", "job_id"]
