@@ -1,0 +1,82 @@
+"""Airspeed conversions (CAS, Mach, TAS) at a pressure altitude with a forecast temperature.
+
+Pressure comes from the ISA at the pressure altitude (openap.aero), temperature from the
+forecast (or the ISA where there is none). We do not pass openap's ``dT`` because openap shifts
+the whole column with it (pressure changes too, as for a geometric height) and clips it to
+[-25, 15] K; our altitudes are pressure altitudes (barometric ADS-B, GRIB pressure levels), so
+only the temperature - hence density and speed of sound - may depart from the ISA. The
+compressible (Saint-Venant) formulas are the same as openap's ``cas2tas``/``tas2cas``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from openap import aero
+
+FloatArray = NDArray[np.float64]
+
+R_AIR = 287.05287  # specific gas constant of dry air [J/(kg K)] (ISA)
+GAMMA = 1.4  # ratio of specific heats [-]
+P0 = 101325.0  # ISA sea-level pressure [Pa]
+RHO0 = 1.225  # ISA sea-level density [kg/m^3]
+
+
+def isa_pressure(altitude: ArrayLike) -> FloatArray:
+    """ISA static pressure [Pa] at pressure altitude ``altitude`` [m] (openap.aero)."""
+    return np.asarray(aero.pressure(np.asarray(altitude, dtype=np.float64)), dtype=np.float64)
+
+
+def isa_temperature(altitude: ArrayLike) -> FloatArray:
+    """ISA static temperature [K] at pressure altitude ``altitude`` [m] (openap.aero)."""
+    return np.asarray(aero.temperature(np.asarray(altitude, dtype=np.float64)), dtype=np.float64)
+
+
+def _temperature(altitude: ArrayLike, temperature: ArrayLike | None) -> FloatArray:
+    if temperature is None:
+        return isa_temperature(altitude)
+    return np.asarray(temperature, dtype=np.float64)
+
+
+def speed_of_sound(temperature: ArrayLike) -> FloatArray:
+    """Speed of sound [m/s] at static temperature ``temperature`` [K]."""
+    return np.sqrt(GAMMA * R_AIR * np.asarray(temperature, dtype=np.float64))
+
+
+def cas_to_tas(
+    cas: ArrayLike, altitude: ArrayLike, temperature: ArrayLike | None = None
+) -> FloatArray:
+    """True airspeed [m/s] from ``cas`` [m/s] at ``altitude`` [m, pressure altitude].
+
+    ``temperature`` [K] is the static air temperature (ISA when None).
+    """
+    p = isa_pressure(altitude)
+    rho = p / (R_AIR * _temperature(altitude, temperature))
+    cas = np.asarray(cas, dtype=np.float64)
+    qc = P0 * ((1.0 + RHO0 * cas * cas / (7.0 * P0)) ** 3.5 - 1.0)
+    return np.asarray(np.sqrt(7.0 * p / rho * ((1.0 + qc / p) ** (2.0 / 7.0) - 1.0)))
+
+
+def tas_to_cas(
+    tas: ArrayLike, altitude: ArrayLike, temperature: ArrayLike | None = None
+) -> FloatArray:
+    """Calibrated airspeed [m/s] from ``tas`` [m/s] at ``altitude`` [m]; ``temperature`` [K]."""
+    p = isa_pressure(altitude)
+    rho = p / (R_AIR * _temperature(altitude, temperature))
+    tas = np.asarray(tas, dtype=np.float64)
+    qc = p * ((1.0 + rho * tas * tas / (7.0 * p)) ** 3.5 - 1.0)
+    return np.asarray(np.sqrt(7.0 * P0 / RHO0 * ((qc / P0 + 1.0) ** (2.0 / 7.0) - 1.0)))
+
+
+def mach_to_tas(
+    mach: ArrayLike, altitude: ArrayLike, temperature: ArrayLike | None = None
+) -> FloatArray:
+    """True airspeed [m/s] from Mach [-] at ``altitude`` [m]; ``temperature`` [K] (ISA if None)."""
+    return np.asarray(mach, dtype=np.float64) * speed_of_sound(_temperature(altitude, temperature))
+
+
+def tas_to_mach(
+    tas: ArrayLike, altitude: ArrayLike, temperature: ArrayLike | None = None
+) -> FloatArray:
+    """Mach [-] from ``tas`` [m/s] at ``altitude`` [m]; ``temperature`` [K] (ISA if None)."""
+    return np.asarray(tas, dtype=np.float64) / speed_of_sound(_temperature(altitude, temperature))

@@ -1,0 +1,448 @@
+"""4-D plans that meet a scheduled time: ETA windows, path selection, SAP iteration (Ma §2-§4).
+
+For one arrival entering a path library's paths at their first waypoint:
+
+1. :func:`prepare_path` turns a path into a flyable speed schedule: the nominal profile is the
+   per-waypoint median ground speed and altitude (Ma §4.2), read as the still-air speed (the
+   median over many days averages the winds out) and converted to CAS in the ISA; the SAP bounds
+   come from the waypoints' ground-speed ranges (Ma eq. 6) intersected with the aircraft
+   envelope (openap WRAP minimum approach CAS, VMO, MMO). A path that ends above the runway is
+   extended by a straight 3° final approach along its last course, flown at WRAP approach
+   speeds and not scaled by the SAP: the path's last waypoint is the gate, the end of the final
+   the runway threshold.
+2. :func:`eta_window` flies the nominal, fastest (SAP_max) and slowest (SAP_min) schedules
+   through the wind field: earliest, nominal and latest times at the gate and at the runway.
+3. :func:`select_path` (Ma §4.3): among the paths whose window contains the STA, the one whose
+   nominal time is closest to it.
+4. :func:`plan_flight`: the SAP iteration (:func:`planner.sap.solve_sap`) on the chosen path
+   until the ETA meets the STA; the 4-D trajectory and the fuel burnt (openap fuel flow).
+
+Scalars in and out are timezone-aware UTC datetimes; the trajectory's times are POSIX seconds.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from datetime import datetime
+from functools import lru_cache
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pyproj import Geod
+
+from planner.atmosphere import mach_to_tas, tas_to_cas
+from planner.errors import InfeasibleTimeError, PlannerError
+from planner.kinematics import SampledPath, Trajectory, fly, sample_path
+from planner.paths import ApproachPath, PathLibrary
+from planner.performance import AircraftPerformance, performance
+from planner.sap import SapResult, solve_sap
+from planner.units import FT, from_posix, to_posix
+from planner.wind import WindProvider
+
+FloatArray = NDArray[np.float64]
+Target = Literal["runway", "gate"]
+
+GLIDE_SLOPE = math.radians(3.0)  # final-approach path angle [rad]
+THRESHOLD_CROSSING_HEIGHT = 50.0 * FT  # height over the threshold at the end of the final [m]
+MIN_FINAL_HEIGHT = 1000.0 * FT  # a path ending lower than this above the field reaches the runway
+_GEOD = Geod(ellps="WGS84")
+
+
+@dataclass(frozen=True)
+class PreparedPath:
+    """A path sampled for flight, with its per-sample altitude [m] and CAS schedule [m/s].
+
+    ``cas_nominal``, ``cas_min``, ``cas_max`` per sample; ``scaled`` marks the samples whose
+    speed the SAP scales (entry to gate); ``gate`` and ``runway`` are sample indices;
+    ``sap_min`` <= 0 <= ``sap_max`` [-] the SAP bounds (Ma eq. 6) beyond which no sample's
+    speed changes any more.
+    """
+
+    path_id: str
+    sampled: SampledPath
+    altitude: FloatArray
+    cas_nominal: FloatArray
+    cas_min: FloatArray
+    cas_max: FloatArray
+    scaled: NDArray[np.bool_]
+    gate: int
+    runway: int
+    sap_min: float
+    sap_max: float
+    path_length: float
+
+    def cas(self, sap: float) -> FloatArray:
+        """CAS schedule [m/s] for ``sap`` [-]: Ma eq. 5 on the scaled samples, clipped to bounds."""
+        if sap >= 1.0:
+            raise ValueError("SAP must be < 1")
+        c = np.where(self.scaled, self.cas_nominal / (1.0 - sap), self.cas_nominal)
+        return np.clip(c, self.cas_min, self.cas_max)
+
+    def active(self, sap: float) -> NDArray[np.bool_]:
+        """Samples whose speed still responds to the SAP (scaled and not at a bound)."""
+        c = self.cas_nominal / (1.0 - sap)
+        return self.scaled & (c > self.cas_min) & (c < self.cas_max)
+
+
+@lru_cache(maxsize=256)
+def field_elevation(airport_icao: str) -> float:
+    """Airport elevation [m] from openap's airport table; 0 when unknown."""
+    from openap import nav  # imported lazily: the airport table is read on first use
+
+    try:
+        ap = nav.airport(airport_icao)
+    except Exception:  # openap raises bare exceptions for unknown codes
+        return 0.0
+    return float(ap["alt"]) * FT if ap and "alt" in ap else 0.0
+
+
+def _cas_limit(perf: AircraftPerformance, altitude: FloatArray) -> FloatArray:
+    # the lower of VMO and the CAS of MMO at this altitude (ISA)
+    mmo_cas = tas_to_cas(mach_to_tas(perf.envelope.mmo, altitude), altitude)
+    return np.minimum(perf.envelope.vmo, mmo_cas)
+
+
+def prepare_path(
+    path: ApproachPath,
+    perf: AircraftPerformance,
+    *,
+    elevation: float = 0.0,
+    spacing: float = 1000.0,
+) -> PreparedPath:
+    """Sample ``path`` every ``spacing`` [m] and build its speed schedule for ``perf``.
+
+    ``elevation`` [m] is the runway threshold's elevation (for the final-approach extension).
+    Nominal and bounding speeds per waypoint follow the module docstring (Ma §4.2, eq. 6);
+    between waypoints altitude and CAS are linear in distance.
+    """
+    wps = path.waypoints
+    if len(wps) < 2:
+        raise PlannerError(f"path {path.id!r} has fewer than two waypoints", loc=("path_id",))
+    lat = np.array([w.lat for w in wps])
+    lon = np.array([w.lon for w in wps])
+    alt_wp = np.array([w.altitude.median for w in wps])
+    gs = np.array([[w.groundspeed.min, w.groundspeed.median, w.groundspeed.max] for w in wps])
+    cas_wp = tas_to_cas(gs, alt_wp[:, None])
+    limit = _cas_limit(perf, alt_wp)
+    floor = perf.envelope.cas_min
+    cas_max_wp = np.clip(cas_wp[:, 2], floor, limit)
+    cas_min_wp = np.clip(cas_wp[:, 0], floor, cas_max_wp)
+    cas_nom_wp = np.clip(cas_wp[:, 1], cas_min_wp, cas_max_wp)
+
+    threshold = elevation + THRESHOLD_CROSSING_HEIGHT
+    has_final = alt_wp[-1] - elevation > MIN_FINAL_HEIGHT
+    if has_final:
+        final_len = (alt_wp[-1] - threshold) / math.tan(GLIDE_SLOPE)
+        course = _GEOD.inv(lon[-2], lat[-2], lon[-1], lat[-1])[1]
+        lon_t, lat_t, _ = _GEOD.fwd(lon[-1], lat[-1], course, final_len)
+        lat = np.append(lat, lat_t)
+        lon = np.append(lon, lon_t)
+    sampled = sample_path(lat, lon, spacing)
+    s = sampled.distance
+    gate = int(sampled.waypoint_index[len(wps) - 1])
+    s_wp = s[sampled.waypoint_index[: len(wps)]]
+    on_path = np.arange(s.size) <= gate
+    s_path = np.minimum(s, s_wp[-1])
+    altitude = np.interp(s_path, s_wp, alt_wp)
+    cas_nom = np.interp(s_path, s_wp, cas_nom_wp)
+    cas_min = np.interp(s_path, s_wp, cas_min_wp)
+    cas_max = np.interp(s_path, s_wp, cas_max_wp)
+    if has_final:
+        # Final approach: glide slope down to the threshold; CAS from the gate's nominal speed
+        # (but not above the WRAP final-approach maximum) to the WRAP landing speed.
+        frac = np.clip((s - s_wp[-1]) / (s[-1] - s_wp[-1]), 0.0, 1.0)
+        final = ~on_path
+        altitude = np.where(final, alt_wp[-1] + frac * (threshold - alt_wp[-1]), altitude)
+        v0 = min(cas_nom_wp[-1], perf.envelope.final_approach_cas.max)
+        v1 = perf.envelope.landing_cas.default
+        v_final = v0 + frac * (v1 - v0)
+        cas_nom = np.where(final, v_final, cas_nom)
+        cas_min = np.where(final, v_final, cas_min)
+        cas_max = np.where(final, v_final, cas_max)
+    with np.errstate(divide="ignore"):
+        sap_lo = 1.0 - cas_nom[on_path] / cas_min[on_path]
+        sap_hi = 1.0 - cas_nom[on_path] / cas_max[on_path]
+    return PreparedPath(
+        path_id=path.id,
+        sampled=sampled,
+        altitude=altitude,
+        cas_nominal=cas_nom,
+        cas_min=cas_min,
+        cas_max=cas_max,
+        scaled=on_path,
+        gate=gate,
+        runway=int(s.size - 1),
+        sap_min=float(np.min(sap_lo)),
+        sap_max=float(np.max(sap_hi)),
+        path_length=float(s_wp[-1]),
+    )
+
+
+@dataclass(frozen=True)
+class EtaWindow:
+    """Earliest, nominal and latest achievable times at the gate and at the runway.
+
+    Earliest = every speed at its upper bound (SAP_max), latest = at its lower bound (SAP_min),
+    nominal = SAP 0 (Ma Table 2's nominal time, in the forecast wind). UTC datetimes.
+    """
+
+    path_id: str
+    entry_time: datetime
+    gate_earliest: datetime
+    gate_nominal: datetime
+    gate_latest: datetime
+    runway_earliest: datetime
+    runway_nominal: datetime
+    runway_latest: datetime
+    sap_min: float
+    sap_max: float
+
+    def at(self, target: Target) -> tuple[datetime, datetime, datetime]:
+        """(earliest, nominal, latest) at ``target``."""
+        if target == "gate":
+            return self.gate_earliest, self.gate_nominal, self.gate_latest
+        return self.runway_earliest, self.runway_nominal, self.runway_latest
+
+    def contains(self, t: datetime, target: Target = "runway", tolerance: float = 0.0) -> bool:
+        """Whether ``t`` is achievable at ``target`` (within ``tolerance`` [s])."""
+        e, _, lt = self.at(target)
+        return to_posix(e) - tolerance <= to_posix(t) <= to_posix(lt) + tolerance
+
+
+def _window(prepared: PreparedPath, entry: float, wind: WindProvider) -> tuple[EtaWindow, Any]:
+    cas = np.stack(
+        [prepared.cas(0.0), prepared.cas(prepared.sap_max), prepared.cas(prepared.sap_min)]
+    )
+    traj = fly(prepared.sampled, prepared.altitude, cas, entry, wind)
+    g, r = prepared.gate, prepared.runway
+    t = traj.time
+    win = EtaWindow(
+        path_id=prepared.path_id,
+        entry_time=from_posix(entry),
+        gate_earliest=from_posix(t[1, g]),
+        gate_nominal=from_posix(t[0, g]),
+        gate_latest=from_posix(t[2, g]),
+        runway_earliest=from_posix(t[1, r]),
+        runway_nominal=from_posix(t[0, r]),
+        runway_latest=from_posix(t[2, r]),
+        sap_min=prepared.sap_min,
+        sap_max=prepared.sap_max,
+    )
+    return win, t
+
+
+def eta_window(
+    path: ApproachPath,
+    aircraft_type: str,
+    entry_time: datetime,
+    wind: WindProvider,
+    *,
+    elevation: float = 0.0,
+) -> EtaWindow:
+    """ETA window at gate and runway for ``aircraft_type`` entering ``path`` at ``entry_time``.
+
+    ``wind`` any :class:`~planner.wind.WindProvider`; ``elevation`` [m] of the runway threshold
+    (see :func:`field_elevation`). The scheduler's entry point: one call per flight.
+    """
+    prepared = prepare_path(path, performance(aircraft_type), elevation=elevation)
+    return _window(prepared, to_posix(entry_time), wind)[0]
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A path considered by the selection: window, nominal time error [s] (nominal - STA)."""
+
+    path_id: str
+    window: EtaWindow
+    feasible: bool
+    nominal_time_error: float
+
+
+def select_path(
+    windows: Sequence[EtaWindow], sta: datetime, target: Target = "runway", tolerance: float = 0.0
+) -> tuple[int | None, tuple[Candidate, ...]]:
+    """Ma §4.3: index of the feasible window whose nominal time is closest to ``sta``.
+
+    A window is feasible when it contains ``sta`` at ``target`` (within ``tolerance`` [s]).
+    Returns (index or None when no window contains the STA, the candidates).
+    """
+    t = to_posix(sta)
+    cands = tuple(
+        Candidate(
+            path_id=w.path_id,
+            window=w,
+            feasible=w.contains(sta, target, tolerance),
+            nominal_time_error=to_posix(w.at(target)[1]) - t,
+        )
+        for w in windows
+    )
+    feasible = [i for i, c in enumerate(cands) if c.feasible]
+    if not feasible:
+        return None, cands
+    return min(feasible, key=lambda i: abs(cands[i].nominal_time_error)), cands
+
+
+@dataclass(frozen=True)
+class FlightPlan:
+    """A 4-D plan meeting an STA.
+
+    ``target`` says where the STA applies; ``sap`` the iteration's result (its ``eta``/
+    ``time_error`` in POSIX s / s at the target); ``trajectory`` the flown 4-D trajectory
+    (1-D arrays) from entry to the runway; ``eta_gate``/``eta_runway`` its times there;
+    ``window`` the chosen path's ETA window; ``candidates`` the selection; ``fuel`` [kg] burnt
+    from entry to the runway; ``mass`` [kg] the mass assumed; ``gate_index`` the trajectory
+    sample at the gate; ``path_length`` [m] the path's ground length from entry to gate.
+    """
+
+    path_id: str
+    target: Target
+    sta: datetime
+    sap: SapResult
+    trajectory: Trajectory
+    eta_gate: datetime
+    eta_runway: datetime
+    window: EtaWindow
+    candidates: tuple[Candidate, ...]
+    fuel: float
+    mass: float
+    gate_index: int
+    path_length: float
+
+
+def _window_extra(windows: Sequence[EtaWindow], target: Target) -> dict[str, Any]:
+    early = min(w.at(target)[0] for w in windows)
+    late = max(w.at(target)[2] for w in windows)
+    return {
+        "eta_window": {
+            "earliest": early.isoformat().replace("+00:00", "Z"),
+            "latest": late.isoformat().replace("+00:00", "Z"),
+            "target": target,
+        },
+        "candidates": [
+            {
+                "path_id": w.path_id,
+                "earliest": w.at(target)[0].isoformat().replace("+00:00", "Z"),
+                "latest": w.at(target)[2].isoformat().replace("+00:00", "Z"),
+            }
+            for w in windows
+        ],
+    }
+
+
+def fuel_burnt(traj: Trajectory, perf: AircraftPerformance, mass: float) -> float:
+    """Fuel [kg] burnt along ``traj`` at constant ``mass`` [kg] (openap enroute fuel flow)."""
+    t = traj.time
+    dt = np.diff(t)
+    vs = np.diff(traj.altitude) / np.maximum(dt, 1e-9)
+    tas = 0.5 * (traj.tas[1:] + traj.tas[:-1])
+    alt = 0.5 * (traj.altitude[1:] + traj.altitude[:-1])
+    ff = perf.fuel_flow(mass, tas, alt, vs)
+    return float(np.sum(ff * dt))
+
+
+def plan_flight(
+    library: PathLibrary,
+    aircraft_type: str,
+    entry_time: datetime,
+    wind: WindProvider,
+    *,
+    sta: datetime | None = None,
+    sta_gate: datetime | None = None,
+    path_id: str | None = None,
+    paths: Sequence[ApproachPath] | None = None,
+    tolerance: float = 1.0,
+    max_iter: int = 20,
+    mass: float | None = None,
+    elevation: float | None = None,
+) -> FlightPlan:
+    """Plan a 4-D trajectory meeting ``sta`` at the runway or ``sta_gate`` at the gate.
+
+    ``library`` the airport's paths (or ``paths`` to consider other ones, e.g. a fly-around
+    splice); ``path_id`` forces a path, else Ma §4.3 selects one; ``wind`` any WindProvider;
+    ``tolerance`` [s] on |ETA - STA| (Ma used 3 s); ``mass`` [kg] for the fuel (default: the
+    type's typical landing mass); ``elevation`` [m] of the threshold (default: openap's airport
+    table). Raises :class:`InfeasibleTimeError` (``extra["eta_window"]``) when no considered
+    path can meet the STA, ``KeyError`` for an unknown ``path_id``.
+    """
+    if (sta is None) == (sta_gate is None):
+        raise PlannerError("give exactly one of sta and sta_gate", loc=("sta",))
+    target: Target = "runway" if sta is not None else "gate"
+    goal = sta if sta is not None else sta_gate
+    assert goal is not None
+    loc_name = "sta" if target == "runway" else "sta_gate"
+    perf = performance(aircraft_type)
+    elev = field_elevation(library.airport_icao) if elevation is None else elevation
+    pool = tuple(paths) if paths is not None else library.paths
+    if path_id is not None:
+        pool = tuple(p for p in pool if p.id == path_id)
+        if not pool:
+            raise KeyError(path_id)
+    entry = to_posix(entry_time)
+    prepared = [prepare_path(p, perf, elevation=elev) for p in pool]
+    flown = [_window(pp, entry, wind) for pp in prepared]
+    windows = [w for w, _ in flown]
+    idx, cands = select_path(windows, goal, target, tolerance)
+    if idx is None:
+        raise InfeasibleTimeError(
+            f"{loc_name} {goal.isoformat()} is outside every candidate path's ETA window",
+            loc=(loc_name,),
+            extra=_window_extra(windows, target),
+        )
+    chosen = prepared[idx]
+    times0 = flown[idx][1]
+    k = chosen.gate if target == "gate" else chosen.runway
+    state: dict[str, Trajectory] = {}
+    guess = {"time": times0[0]}
+
+    def eta_of(sap: float) -> tuple[float, float]:
+        traj = fly(
+            chosen.sampled,
+            chosen.altitude,
+            chosen.cas(sap),
+            entry,
+            wind,
+            speed_scaled=chosen.active(sap),
+            time_guess=guess["time"],
+            passes=1,
+        )
+        state["traj"] = traj
+        guess["time"] = traj.time
+        return float(traj.time[k]), float(traj.d_time_d_speed_scale[k]) / (1.0 - sap)
+
+    t_goal = to_posix(goal)
+    late, early = times0[2, k], times0[1, k]
+    res = solve_sap(
+        eta_of,
+        t_goal,
+        chosen.sap_min,
+        chosen.sap_max,
+        tolerance=tolerance,
+        max_iter=max_iter,
+        eta_at_bounds=(float(late), float(early)),
+    )
+    if not res.success and "achievable" in res.message:
+        raise InfeasibleTimeError(
+            f"{loc_name} {goal.isoformat()}: {res.message}",
+            loc=(loc_name,),
+            extra=_window_extra([windows[idx]], target),
+        )
+    traj = state["traj"]
+    m = perf.masses.typical_landing if mass is None else mass
+    return FlightPlan(
+        path_id=chosen.path_id,
+        target=target,
+        sta=goal,
+        sap=res,
+        trajectory=traj,
+        eta_gate=from_posix(traj.time[chosen.gate]),
+        eta_runway=from_posix(traj.time[chosen.runway]),
+        window=windows[idx],
+        candidates=cands,
+        fuel=fuel_burnt(traj, perf, m),
+        mass=m,
+        gate_index=chosen.gate,
+        path_length=chosen.path_length,
+    )
