@@ -1,0 +1,226 @@
+"""The fly-around pipeline: validate, generate (§5.2), rectify (§5.3), measure, choose."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from planner.errors import FlyAroundError
+from planner.flyaround.areas import Area, GeoArea, project_areas, validate_area
+from planner.flyaround.choose import Criterion, choose
+from planner.flyaround.clearance import AreaSet, leg_distances
+from planner.flyaround.frame import LocalFrame
+from planner.flyaround.params import FlyAroundParams
+from planner.flyaround.rectify import rectify
+from planner.flyaround.routes import generate_routes, turn_angle
+from planner.flyaround.timing import CalmTimer, LegTimer, WindTimer
+from planner.wind import WindProvider
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class LocalRoute:
+    """A fly-around route in the local plane.
+
+    ``points`` (n, 2) [m] from the origin to the destination, ``times`` (n,) [s] at each;
+    ``length`` [m], ``time`` [s]; ``min_clearance`` [m]: least exact distance to any area over
+    the whole route (inf without areas); ``n_turns`` intermediate waypoints, ``max_turn`` [rad].
+    """
+
+    points: FloatArray
+    times: FloatArray
+    length: float
+    time: float
+    min_clearance: float
+    n_turns: int
+    max_turn: float
+
+
+@dataclass(frozen=True)
+class LocalPlan:
+    """Result in the local plane: ``routes`` (the direct one first when clear),
+    ``chosen_index`` (None when no route was found), the map ``bounds`` (xmin, ymin, xmax,
+    ymax) [m] as finally extended, ``notes`` on repaired input, ``success`` and ``message``."""
+
+    routes: tuple[LocalRoute, ...]
+    chosen_index: int | None
+    criterion: Criterion
+    bounds: tuple[float, float, float, float]
+    notes: tuple[str, ...]
+    success: bool
+    message: str
+    expansions: int
+
+
+def _measure(points: FloatArray, times: FloatArray, areas: AreaSet) -> LocalRoute:
+    legs = np.hypot(*np.diff(points, axis=0).T)
+    clearance = math.inf
+    max_turn = 0.0
+    for k in range(len(points) - 1):
+        d = leg_distances(areas, points[k], float(times[k]), points[k + 1], float(times[k + 1]))
+        if d.size:
+            clearance = min(clearance, float(d.min()))
+        if k > 0:
+            turn = turn_angle(points[k] - points[k - 1], points[k], points[k + 1])
+            max_turn = max(max_turn, turn)
+    return LocalRoute(
+        points, times, float(legs.sum()), float(times[-1]), clearance, len(points) - 2, max_turn
+    )
+
+
+def _check_endpoint(name: str, p: FloatArray, areas: Sequence[Area], safety: float) -> None:
+    pt = shapely.Point(p[0], p[1])
+    for k, a in enumerate(areas):
+        if name == "destination" and a.moving:
+            continue  # where a moving area is at arrival depends on the route
+        d = float(a.geometry.distance(pt))
+        label = f"area {k}" + (f" ({a.name})" if a.name else "")
+        if d == 0.0:
+            raise FlyAroundError(
+                f"the {name} lies inside no-go {label}", loc=(name,), extra={"area_index": k}
+            )
+        if d < safety:
+            raise FlyAroundError(
+                f"the {name} lies {d:.0f} m from no-go {label}, inside the safety distance "
+                f"of {safety:.0f} m",
+                loc=(name,),
+                extra={"area_index": k},
+            )
+
+
+def plan_local(
+    origin: FloatArray,
+    destination: FloatArray,
+    areas: Sequence[Area],
+    params: FlyAroundParams,
+    criterion: Criterion | str = Criterion.SHORTEST,
+    timer: LegTimer | None = None,
+    initial_heading: FloatArray | None = None,
+) -> LocalPlan:
+    """Every fly-around route from ``origin`` to ``destination`` [m] around ``areas``, each
+    keeping ``params.safety_distance`` [m] exactly (Grevtsov §5.2-§5.4).
+
+    ``timer`` gives leg times (default: constant ``params.speed``); ``initial_heading`` (a
+    direction vector) constrains the first turn. Raises :class:`FlyAroundError` for an empty
+    area, or an origin/destination inside (or within the safety distance of) an area.
+    """
+    origin = np.asarray(origin, dtype=np.float64)
+    destination = np.asarray(destination, dtype=np.float64)
+    checked: list[Area] = []
+    notes: list[str] = []
+    for k, a in enumerate(areas):
+        fixed, note = validate_area(a, k)
+        checked.append(fixed)
+        if note:
+            notes.append(note)
+    _check_endpoint("origin", origin, checked, params.safety_distance)
+    _check_endpoint("destination", destination, checked, params.safety_distance)
+    aset = AreaSet.build(checked, params.safety_distance)
+    timer = timer or CalmTimer(params.speed)
+    cands = generate_routes(origin, destination, aset, params, timer, initial_heading)
+    routes: list[LocalRoute] = []
+    for pts, times in cands.routes:
+        rp, rt = rectify(pts, times, aset, timer, params.max_turn, params.merge, initial_heading)
+        if any(
+            len(r.points) == len(rp) and np.allclose(r.points, rp, atol=0.5 * params.grid_step)
+            for r in routes
+        ):
+            continue
+        routes.append(_measure(rp, rt, aset))
+    crit = Criterion(criterion)
+    idx = choose(routes, crit)
+    msg = f"{len(routes)} route(s)" if routes else "no feasible fly-around route found"
+    return LocalPlan(
+        tuple(routes),
+        idx,
+        crit,
+        cands.grid.bounds,
+        tuple(notes),
+        bool(routes),
+        msg,
+        cands.expansions,
+    )
+
+
+@dataclass(frozen=True)
+class GeoRoute:
+    """A fly-around route in WGS-84: ``lat``, ``lon`` [deg] of the waypoints, ``length`` [m],
+    ``time`` [s], ``min_clearance`` [m] (inf without areas), ``n_turns``, ``max_turn`` [rad]."""
+
+    lat: FloatArray
+    lon: FloatArray
+    length: float
+    time: float
+    min_clearance: float
+    n_turns: int
+    max_turn: float
+
+
+@dataclass(frozen=True)
+class RerouteResult:
+    """Fly-around routes (the direct one first when clear) and the chosen one's index
+    (None when there is none); ``frame`` is the local plane the map was built in, ``local``
+    the same result in that plane."""
+
+    routes: tuple[GeoRoute, ...]
+    chosen_index: int | None
+    criterion: Criterion
+    notes: tuple[str, ...]
+    success: bool
+    message: str
+    frame: LocalFrame
+    local: LocalPlan
+
+
+def plan_reroutes(
+    origin: tuple[float, float],
+    destination: tuple[float, float],
+    areas: Sequence[GeoArea],
+    params: FlyAroundParams,
+    criterion: Criterion | str = Criterion.SHORTEST,
+    wind: WindProvider | None = None,
+    initial_track: float | None = None,
+) -> RerouteResult:
+    """Fly-around routes between ``origin`` and ``destination`` (lat, lon) [deg] around
+    WGS-84 ``areas`` (Grevtsov §5). The safety map lies in the plane tangent at the origin
+    (§5.1). With ``wind``, ``params.speed`` is the true airspeed and times follow the wind
+    triangle; ``initial_track`` [rad, clockwise from north] constrains the first turn."""
+    frame = LocalFrame(origin[0], origin[1])
+    local_areas = project_areas(frame, areas)
+    ox, oy = frame.to_xy(origin[0], origin[1])
+    dx, dy = frame.to_xy(destination[0], destination[1])
+    timer: LegTimer | None = None
+    if wind is not None:
+        timer = WindTimer(params.speed, wind, frame, params.altitude, params.start_time)
+    heading = None
+    if initial_track is not None:
+        heading = np.array([math.sin(initial_track), math.cos(initial_track)])
+    plan = plan_local(
+        np.array([float(ox), float(oy)]),
+        np.array([float(dx), float(dy)]),
+        local_areas,
+        params,
+        criterion,
+        timer,
+        heading,
+    )
+    geo = []
+    for r in plan.routes:
+        lat, lon = frame.to_latlon(r.points[:, 0], r.points[:, 1])
+        geo.append(GeoRoute(lat, lon, r.length, r.time, r.min_clearance, r.n_turns, r.max_turn))
+    return RerouteResult(
+        tuple(geo),
+        plan.chosen_index,
+        plan.criterion,
+        plan.notes,
+        plan.success,
+        plan.message,
+        frame,
+        plan,
+    )
