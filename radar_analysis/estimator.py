@@ -1,0 +1,116 @@
+"""A scikit-learn-style estimator: ``fit`` tracks → path library; ``match`` a partial track.
+
+Parameters are stored in ``__init__`` only; what is learnt lives in attributes with a trailing
+underscore (``distance_matrix_``, ``clustering_``, ``labels_``, ``medoids_``, ``library_``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, Self
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial.distance import squareform
+
+from planner.paths import ApproachPath, PathLibrary
+from radar_analysis.cluster import Clustering, cluster_tracks, medoid
+from radar_analysis.dtw import ProgressCallback, distance_matrix
+from radar_analysis.extract import ExtractionParams, extract_path
+from radar_analysis.fixes import FixTable
+from radar_analysis.match import MatchResult, match_track
+from radar_analysis.prepare import PreparedTracks
+from radar_analysis.segment import Track
+
+FloatArray = NDArray[np.float64]
+
+
+class PathLearner:
+    """Learn approach paths with DTW + Ward (Ma §4.1) and match live tracks to them.
+
+    ``n_clusters``: number of Ward clusters, or None to choose it by silhouette in ``k_range``;
+    ``min_cluster_size``: smaller clusters are outliers; ``dtw_window_fraction``: Sakoe–Chiba
+    half-width as a fraction of the resampled length (None: no window); ``fixes``: named points
+    to snap waypoints to (None: no snapping).
+    """
+
+    def __init__(
+        self,
+        airport_icao: str,
+        n_clusters: int | None = None,
+        k_range: tuple[int, int] = (2, 12),
+        min_cluster_size: int = 3,
+        min_cluster_silhouette: float = 0.5,
+        dtw_window_fraction: float | None = 0.1,
+        extraction: ExtractionParams | None = None,
+        fixes: FixTable | None = None,
+        runway: str | None = None,
+    ) -> None:
+        self.airport_icao = airport_icao
+        self.n_clusters = n_clusters
+        self.k_range = k_range
+        self.min_cluster_size = min_cluster_size
+        self.min_cluster_silhouette = min_cluster_silhouette
+        self.dtw_window_fraction = dtw_window_fraction
+        self.extraction = extraction
+        self.fixes = fixes
+        self.runway = runway
+
+    def fit(self, tracks: PreparedTracks, progress: ProgressCallback | None = None) -> Self:
+        """Cluster the prepared tracks and extract one path per cluster.
+
+        ``progress`` is called with the fraction of DTW pairs done.
+        """
+        d = distance_matrix(tracks.features, self.dtw_window_fraction, progress)
+        clus = cluster_tracks(
+            d, self.n_clusters, self.k_range, self.min_cluster_size, self.min_cluster_silhouette
+        )
+        square = squareform(d, checks=False)
+        params = self.extraction or ExtractionParams()
+        paths: list[ApproachPath] = []
+        medoids: list[int] = []
+        for c in range(clus.n_clusters):
+            members = np.flatnonzero(clus.labels == c).astype(np.intp)
+            med = medoid(square, members, tracks.length)
+            medoids.append(med)
+            paths.append(extract_path(f"P{c + 1}", tracks, members, med, self.fixes, params))
+        self.distance_matrix_ = d
+        self.clustering_: Clustering = clus
+        self.labels_ = clus.labels
+        self.medoids_ = tuple(medoids)
+        self.center_ = (tracks.projection.lat0, tracks.projection.lon0)
+        self.n_points_ = tracks.features.shape[1]
+        self.library_ = PathLibrary(
+            airport_icao=self.airport_icao,
+            paths=tuple(paths),
+            runway=self.runway,
+            clustering=self._clustering_summary(tracks, clus),
+        )
+        return self
+
+    def _clustering_summary(self, tracks: PreparedTracks, clus: Clustering) -> dict[str, Any]:
+        outliers = [tracks.ids[i] for i in np.flatnonzero(clus.labels < 0)]
+        return {
+            "method": "dtw-ward",
+            "n_clusters": clus.n_clusters,
+            "silhouette": clus.silhouette,
+            "k_selection": "given" if self.n_clusters is not None else "per-cluster silhouette",
+            "min_cluster_silhouette": self.min_cluster_silhouette,
+            "silhouettes": {str(k): v for k, v in clus.silhouettes.items()},
+            "dtw_window_fraction": self.dtw_window_fraction,
+            "resample_points": int(tracks.features.shape[1]),
+            "min_cluster_size": self.min_cluster_size,
+            "n_tracks": len(tracks),
+            "n_outliers": len(outliers),
+            "outlier_ids": outliers,
+        }
+
+    def match(self, track: Track) -> MatchResult:
+        """Match a partial track (the flight so far) to the learnt paths (open-end DTW)."""
+        return match_track(
+            self.library_, track.lat, track.lon, track.altitude, self.center_, self.n_points_
+        )
+
+    def predict(self, tracks: Sequence[Track]) -> list[str]:
+        """The id of the best-matching path for each partial track."""
+        return [self.match(t).path_id for t in tracks]

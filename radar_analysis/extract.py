@@ -1,0 +1,157 @@
+"""Path extraction per cluster (Ma §4.1–4.3): representative track, waypoints, ranges, profile.
+
+The representative of a cluster is its DTW medoid (a real flown track, so always flyable; a DTW
+barycenter can cut corners). It is simplified to waypoints with Ramer–Douglas–Peucker in the
+local plane (shapely's ``simplify`` without topology preservation is exactly RDP) and each
+inner waypoint is snapped to the nearest named fix within a tolerance. Per waypoint, the
+altitude and ground-speed ranges are robust percentiles over the members (Ma §4.2: "the
+altitude and velocity range of each waypoint"); the nominal speed profile is the members' median
+ground speed against distance to go, whose integral gives the nominal time of Ma Table 2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from shapely import LineString
+
+from planner.paths import ApproachPath, PathWaypoint, Range, SpeedProfile
+from radar_analysis.fixes import FixTable
+from radar_analysis.prepare import PreparedTracks, arc_length
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class ExtractionParams:
+    """``rdp_tolerance`` and ``snap_tolerance`` [m]; ``percentiles`` [%] of the ranges;
+    ``search_fraction`` of the path around a waypoint where a member's nearest point is sought."""
+
+    rdp_tolerance: float = 0.5 * 1852.0
+    snap_tolerance: float = 1.0 * 1852.0
+    percentiles: tuple[float, float] = (2.5, 97.5)
+    search_fraction: float = 0.25
+
+
+def rdp_indices(x: FloatArray, y: FloatArray, tolerance: float) -> IntArray:
+    """Indices of the vertices RDP keeps from the polyline x, y [m] at ``tolerance`` [m]."""
+    simple = LineString(np.column_stack([x, y])).simplify(tolerance, preserve_topology=False)
+    kept = np.asarray(simple.coords)
+    # The kept vertices are copies of original ones: find each, in order.
+    d = np.hypot(x[None, :] - kept[:, :1], y[None, :] - kept[:, 1:2])
+    idx = np.unique(np.argmin(d, axis=1))
+    return np.unique(np.concatenate(([0], idx, [x.size - 1]))).astype(np.intp)
+
+
+def _member_samples(
+    tracks: PreparedTracks,
+    members: IntArray,
+    wx: FloatArray,
+    wy: FloatArray,
+    frac: FloatArray,
+    search_fraction: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Altitude [m] and ground speed [m/s] (W, M) of each member at its point nearest each
+    waypoint, searched within ``search_fraction`` of the path around the waypoint's fraction."""
+    f = tracks.features[members]  # (M, L, 3)
+    n_points = f.shape[1]
+    own = np.linspace(0.0, 1.0, n_points)
+    d = np.hypot(f[None, :, :, 0] - wx[:, None, None], f[None, :, :, 1] - wy[:, None, None])
+    far = np.abs(own[None, None, :] - frac[:, None, None]) > search_fraction
+    d = np.where(far, np.inf, d)
+    j = np.argmin(d, axis=2)  # (W, M)
+    m = np.arange(members.size)[None, :]
+    return f[m, j, 2], tracks.groundspeed[members][m, j]
+
+
+def _range(values: FloatArray, percentiles: tuple[float, float]) -> Range:
+    lo, med, hi = np.percentile(values, [percentiles[0], 50.0, percentiles[1]])
+    return Range(float(lo), float(med), float(hi))
+
+
+def speed_profile(
+    tracks: PreparedTracks, members: IntArray, distance: float, n_points: int
+) -> SpeedProfile:
+    """Median ground speed [m/s] of the members against distance to go [m] and its integral.
+
+    Each member's ground speed is taken at the same distance to go along its own path; beyond a
+    member's length it does not vote. ``time_to_go`` = ∫ ds / v from the end (trapezoids).
+    """
+    dtg = np.linspace(distance, 0.0, n_points)
+    length = tracks.length[members][:, None]
+    own = length * np.linspace(1.0, 0.0, tracks.features.shape[1])[None, :]  # (M, L) decreasing
+    gs = tracks.groundspeed[members]
+    per = np.array([np.interp(dtg, o[::-1], g[::-1]) for o, g in zip(own, gs, strict=True)])
+    per = np.where(dtg[None, :] > length + 1e-6, np.nan, per)
+    # The medoid is a member and spans the whole path, so every column has a vote; nanmedian
+    # sees no all-NaN slice unless the path is longer than every member.
+    med = np.nanmedian(np.where(np.isnan(per).all(axis=0)[None, :], gs.mean(), per), axis=0)
+    med = np.maximum(med, 1.0)  # a zero speed would make the time integral blow up
+    inv = 1.0 / med
+    step = -np.diff(dtg)
+    ttg_rev = np.concatenate(([0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1])[::-1] * step[::-1])))
+    return SpeedProfile(distance_to_go=dtg, groundspeed=med, time_to_go=ttg_rev[::-1].copy())
+
+
+def extract_path(
+    path_id: str,
+    tracks: PreparedTracks,
+    members: IntArray,
+    medoid_index: int,
+    fixes: FixTable | None,
+    params: ExtractionParams,
+) -> ApproachPath:
+    """The approach path of one cluster (members: indices into ``tracks``)."""
+    proj = tracks.projection
+    rep = tracks.features[medoid_index]
+    idx = rdp_indices(rep[:, 0], rep[:, 1], params.rdp_tolerance)
+    wx, wy = rep[idx, 0].copy(), rep[idx, 1].copy()
+    names: list[str | None] = [None] * idx.size
+    if fixes is not None and fixes.names:
+        lat_c, lon_c = proj.lat0, proj.lon0
+        for k, hit in enumerate(
+            fixes.near(lat_c, lon_c).nearest(proj, wx, wy, params.snap_tolerance)
+        ):
+            # The ends stay where the tracks really begin and end (the radius crossing, the
+            # last surveillance point): snapping them would change the path's length.
+            if hit is not None and 0 < k < idx.size - 1:
+                names[k] = hit[0]
+                fx, fy = proj.to_xy(np.array([hit[1]]), np.array([hit[2]]))
+                wx[k], wy[k] = fx[0], fy[0]
+    # Two neighbours snapped to one fix would make a zero-length leg: keep the first.
+    keep = np.ones(idx.size, dtype=bool)
+    for k in range(1, idx.size):
+        if names[k] is not None and names[k] == names[k - 1]:
+            keep[k] = False
+    wx, wy, idx = wx[keep], wy[keep], idx[keep]
+    names = [n for n, k in zip(names, keep, strict=True) if k]
+    s = arc_length(wx, wy)
+    distance = float(s[-1])
+    dtg = distance - s
+    frac = idx / (rep.shape[0] - 1)
+    alt, gs = _member_samples(tracks, members, wx, wy, frac, params.search_fraction)
+    lat, lon = proj.to_latlon(wx, wy)
+    waypoints = tuple(
+        PathWaypoint(
+            lat=float(lat[k]),
+            lon=float(lon[k]),
+            altitude=_range(alt[k], params.percentiles),
+            groundspeed=_range(gs[k], params.percentiles),
+            distance_to_go=float(dtg[k]),
+            name=names[k],
+        )
+        for k in range(wx.size)
+    )
+    profile = speed_profile(tracks, members, distance, rep.shape[0])
+    return ApproachPath(
+        id=path_id,
+        waypoints=waypoints,
+        distance=distance,
+        nominal_time=float(profile.time_to_go[0]),
+        n_tracks=int(members.size),
+        speed_profile=profile,
+        member_ids=tuple(tracks.ids[i] for i in members),
+    )

@@ -1,0 +1,211 @@
+"""Segmentation of a track table into flights and selection of an airport's arrivals.
+
+A flight is one ``flight_id`` (icao24 + callsign, or a preset's flight key) split wherever the
+time between two points exceeds a gap. An arrival into an airport ends near it (within
+``end_distance`` of the aerodrome reference point), low (below ``end_max_height`` above the
+aerodrome) and after descending (by at least ``min_descent``): this accepts files that stop on
+final approach (ESGG ends at 3,400-4,400 ft about 11 NM out), not only at touchdown; departures
+(which end high and far) and overflights (which never get low) are dropped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+from openap import nav
+from pyproj import Geod
+
+from planner.units import FT, NM
+from radar_analysis.errors import UnknownAirportError
+from radar_analysis.io import TrackTable
+
+FloatArray = NDArray[np.float64]
+_GEOD = Geod(ellps="WGS84")
+
+
+@dataclass(frozen=True)
+class Airport:
+    """An aerodrome reference point: ``lat``/``lon`` [deg], ``elevation`` [m]."""
+
+    icao: str
+    lat: float
+    lon: float
+    elevation: float
+
+
+@lru_cache(maxsize=64)
+def airport_position(icao: str) -> Airport:
+    """The aerodrome reference point of ``icao`` from openap's airport database."""
+    try:
+        rec = nav.airport(icao.upper())
+    except Exception as exc:  # openap raises bare errors for unknown codes
+        raise UnknownAirportError(f"unknown airport {icao!r}", loc=("airport_icao",)) from exc
+    if not rec:
+        raise UnknownAirportError(f"unknown airport {icao!r}", loc=("airport_icao",))
+    return Airport(
+        icao=str(rec["icao"]),
+        lat=float(rec["lat"]),
+        lon=float(rec["lon"]),
+        elevation=float(rec["alt"]) * FT,
+    )
+
+
+@dataclass(frozen=True)
+class Track:
+    """One flight segment: ``time`` [POSIX s], ``lat``/``lon`` [deg], ``altitude`` [m],
+    ``groundspeed`` [m/s] (derived from positions when the source had none)."""
+
+    id: str
+    time: FloatArray
+    lat: FloatArray
+    lon: FloatArray
+    altitude: FloatArray
+    groundspeed: FloatArray
+
+    def __len__(self) -> int:
+        """Number of points."""
+        return int(self.time.size)
+
+
+@dataclass(frozen=True)
+class ArrivalCriteria:
+    """When a track counts as an arrival: ``end_distance`` [m] from the airport at its last
+    point, ``end_max_height`` [m] above the airport there, ``min_descent`` [m] from its
+    highest point to its last."""
+
+    end_distance: float = 15.0 * NM
+    end_max_height: float = 6000.0 * FT
+    min_descent: float = 1500.0 * FT
+
+
+def derived_groundspeed(time: FloatArray, lat: FloatArray, lon: FloatArray) -> FloatArray:
+    """Ground speed [m/s] from positions [deg] and times [s]: geodesic central differences."""
+    if time.size < 2:
+        return np.full(time.size, np.nan)
+    _, _, step = _GEOD.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
+    cum = np.concatenate(([0.0], np.cumsum(step)))
+    # np.gradient uses second-order central differences on the non-uniform times.
+    return np.asarray(np.abs(np.gradient(cum, time)), dtype=np.float64)
+
+
+def segment_flights(table: TrackTable, max_gap: float = 300.0, min_points: int = 10) -> list[Track]:
+    """Split the table into flight segments at time gaps longer than ``max_gap`` [s].
+
+    Segments with fewer than ``min_points`` points are dropped. A flight split in several
+    segments names them ``<flight_id>#<k>`` (k from 1) after the first.
+    """
+    df = table.frame
+    out: list[Track] = []
+    if df.empty:
+        return out
+    ids = df["flight_id"].to_numpy()
+    time = df["time"].to_numpy(np.float64)
+    new_flight = np.concatenate(([True], ids[1:] != ids[:-1]))
+    gap = np.concatenate(([True], np.diff(time) > max_gap))
+    starts = np.flatnonzero(new_flight | gap)
+    stops = np.append(starts[1:], len(df))
+    lat = df["lat"].to_numpy(np.float64)
+    lon = df["lon"].to_numpy(np.float64)
+    alt = df["altitude"].to_numpy(np.float64)
+    gs = df["groundspeed"].to_numpy(np.float64)
+    seen: dict[str, int] = {}
+    for a, b in zip(starts, stops, strict=True):
+        fid = str(ids[a])
+        k = seen.get(fid, 0)
+        seen[fid] = k + 1
+        if b - a < min_points:
+            continue
+        sl = slice(a, b)
+        g = gs[sl]
+        if np.isnan(g).any():
+            derived = derived_groundspeed(time[sl], lat[sl], lon[sl])
+            g = np.where(np.isnan(g), derived, g)
+        out.append(
+            Track(
+                id=fid if k == 0 else f"{fid}#{k}",
+                time=time[sl].copy(),
+                lat=lat[sl].copy(),
+                lon=lon[sl].copy(),
+                altitude=alt[sl].copy(),
+                groundspeed=g.copy(),
+            )
+        )
+    return out
+
+
+def distance_from(airport: Airport, lat: FloatArray, lon: FloatArray) -> FloatArray:
+    """Geodesic distance [m] of points [deg] from the airport."""
+    n = lat.size
+    _, _, d = _GEOD.inv(np.full(n, airport.lon), np.full(n, airport.lat), lon, lat)
+    return np.asarray(d, dtype=np.float64)
+
+
+def is_arrival(track: Track, airport: Airport, criteria: ArrivalCriteria) -> bool:
+    """Whether the track ends near the airport, low, after descending (see the module doc)."""
+    if len(track) < 2:
+        return False
+    end = distance_from(airport, track.lat[-1:], track.lon[-1:])[0]
+    height = track.altitude[-1] - airport.elevation
+    descent = float(np.max(track.altitude) - track.altitude[-1])
+    return bool(
+        end <= criteria.end_distance
+        and height <= criteria.end_max_height
+        and descent >= criteria.min_descent
+    )
+
+
+def crop_to_radius(track: Track, airport: Airport, radius: float) -> Track | None:
+    """The part of the track inside ``radius`` [m] of the airport down to its last point.
+
+    That is the points after the last one outside the radius; ``None`` if fewer than two remain.
+    """
+    r = distance_from(airport, track.lat, track.lon)
+    outside = np.flatnonzero(r > radius)
+    first = int(outside[-1]) + 1 if outside.size else 0
+    if track.time.size - first < 2:
+        return None
+    sl = slice(first, None)
+    return replace(
+        track,
+        time=track.time[sl],
+        lat=track.lat[sl],
+        lon=track.lon[sl],
+        altitude=track.altitude[sl],
+        groundspeed=track.groundspeed[sl],
+    )
+
+
+@dataclass(frozen=True)
+class ArrivalSelection:
+    """The arrivals kept, cropped to the radius, with the counts of segments dropped."""
+
+    arrivals: tuple[Track, ...]
+    n_segments: int
+    n_not_arrivals: int
+    n_too_short: int
+
+
+def select_arrivals(
+    tracks: list[Track],
+    airport: Airport,
+    radius: float,
+    criteria: ArrivalCriteria | None = None,
+    min_points: int = 10,
+) -> ArrivalSelection:
+    """Keep the arrivals into ``airport`` and crop each to ``radius`` [m] (see module doc)."""
+    crit = criteria or ArrivalCriteria()
+    kept: list[Track] = []
+    not_arr = short = 0
+    for t in tracks:
+        if not is_arrival(t, airport, crit):
+            not_arr += 1
+            continue
+        c = crop_to_radius(t, airport, radius)
+        if c is None or len(c) < min_points:
+            short += 1
+            continue
+        kept.append(c)
+    return ArrivalSelection(tuple(kept), len(tracks), not_arr, short)
