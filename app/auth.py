@@ -52,9 +52,7 @@ def _lookup(presented: str, keys: dict[str, Role]) -> Role | None:
     return found
 
 
-def authenticate(
-    credentials: HTTPAuthorizationCredentials | None, settings: Settings
-) -> Principal:
+def authenticate(credentials: HTTPAuthorizationCredentials | None, settings: Settings) -> Principal:
     """Resolve the bearer credentials to a principal, or raise 401."""
     if credentials is None or credentials.scheme.lower() != "bearer" or not credentials.credentials:
         raise Unauthorized("missing bearer key: send 'Authorization: Bearer <key>'")

@@ -173,13 +173,17 @@ def install(app: FastAPI) -> None:
             detail = f"no route for {request.method} {request.url.path}"
         if exc.status_code == 405:
             detail = f"{request.method} is not allowed on {request.url.path}"
-        return problem_response(request, exc.status_code, detail, headers=exc.headers)
+        headers = dict(exc.headers) if exc.headers else None
+        return problem_response(request, exc.status_code, detail, headers=headers)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
         errs = [
-            {"loc": [p for p in e.get("loc", ()) if p != "body" or len(e.get("loc", ())) == 1]
-             or ["body"], "msg": e.get("msg", "invalid")}
+            {
+                "loc": [p for p in e.get("loc", ()) if p != "body" or len(e.get("loc", ())) == 1]
+                or ["body"],
+                "msg": e.get("msg", "invalid"),
+            }
             for e in exc.errors()
         ]
         first = errs[0] if errs else {"loc": ["body"], "msg": "invalid"}

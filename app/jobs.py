@@ -18,6 +18,7 @@ Job kinds are registered with :func:`register_job_kind` by the module that owns 
 
 from __future__ import annotations
 
+import functools
 import importlib
 import logging
 import multiprocessing
@@ -168,7 +169,7 @@ class JobRunner:
         fut = self._executor.submit(run_job, self.database_url, job_id, _KINDS[kind], self.owner)
         with self._lock:
             self.futures[job_id] = fut
-        fut.add_done_callback(lambda f, j=job_id: self._done(j, f))
+        fut.add_done_callback(functools.partial(self._done, job_id))
         return job_id
 
     def _done(self, job_id: str, fut: Future[str]) -> None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from datetime import UTC, datetime
-from typing import TypeVar
+from typing import Any, TypeVar, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -81,7 +81,13 @@ def from_posix(s: float) -> datetime:
     return datetime.fromtimestamp(float(s), tz=UTC)
 
 
-def wind_from_uv(u: T, v: T) -> tuple[T, T]:
+@overload
+def wind_from_uv(u: float, v: float) -> tuple[float, float]: ...
+@overload
+def wind_from_uv(
+    u: NDArray[np.float64], v: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def wind_from_uv(u: Any, v: Any) -> tuple[Any, Any]:
     """Wind speed and meteorological direction (deg, the direction the wind blows FROM).
 
     ``u`` towards east and ``v`` towards north, any consistent unit. A wind blowing towards the
@@ -89,16 +95,22 @@ def wind_from_uv(u: T, v: T) -> tuple[T, T]:
     """
     speed = np.hypot(u, v)
     direction = np.mod(np.degrees(np.arctan2(-u, -v)), 360.0)
-    if isinstance(u, float) and isinstance(v, float):
-        return float(speed), float(direction)  # type: ignore[return-value]
-    return speed, direction  # type: ignore[return-value]
+    if isinstance(u, np.ndarray) or isinstance(v, np.ndarray):
+        return speed, direction
+    return float(speed), float(direction)
 
 
-def uv_from_wind(speed: T, direction_from_deg: T) -> tuple[T, T]:
+@overload
+def uv_from_wind(speed: float, direction_from_deg: float) -> tuple[float, float]: ...
+@overload
+def uv_from_wind(
+    speed: NDArray[np.float64], direction_from_deg: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def uv_from_wind(speed: Any, direction_from_deg: Any) -> tuple[Any, Any]:
     """Components (u towards east, v towards north) of a wind given as speed and FROM-direction."""
     d = np.radians(direction_from_deg)
     u = -speed * np.sin(d)
     v = -speed * np.cos(d)
-    if isinstance(speed, float) and isinstance(direction_from_deg, float):
-        return float(u), float(v)  # type: ignore[return-value]
-    return u, v  # type: ignore[return-value]
+    if isinstance(speed, np.ndarray) or isinstance(direction_from_deg, np.ndarray):
+        return u, v
+    return float(u), float(v)

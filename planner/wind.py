@@ -65,7 +65,9 @@ class SteadyWind:
         """ISA temperature [K] at the points' altitude."""
         alt = np.broadcast_to(
             np.asarray(altitude, dtype=np.float64),
-            np.broadcast(np.asarray(lat), np.asarray(lon), np.asarray(altitude), np.asarray(time)).shape,
+            np.broadcast(
+                np.asarray(lat), np.asarray(lon), np.asarray(altitude), np.asarray(time)
+            ).shape,
         )
         return _isa_temperature(alt)
 

@@ -1,0 +1,36 @@
+# syntax=docker/dockerfile:1
+# AMAN service image: build wheels in one stage, run as a non-root user in a slim one.
+# Build from the repository root:  docker build -f docker/Dockerfile -t aman .
+
+FROM python:3.11.11-slim-bookworm AS build
+ENV PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1
+WORKDIR /src
+COPY pyproject.toml README.md ./
+COPY app ./app
+COPY planner ./planner
+COPY weather ./weather
+COPY radar_analysis ./radar_analysis
+COPY benchmarks ./benchmarks
+RUN pip wheel --wheel-dir /wheels .
+
+FROM python:3.11.11-slim-bookworm AS runtime
+ENV PYTHONDONTWRITEBYTECODE=1 \
+    PYTHONUNBUFFERED=1 \
+    PIP_NO_CACHE_DIR=1 \
+    PIP_DISABLE_PIP_VERSION_CHECK=1 \
+    AMAN_DATA_DIR=/var/lib/aman \
+    AMAN_HOST=0.0.0.0 \
+    AMAN_PORT=8000 \
+    AMAN_WORKERS=2 \
+    AMAN_LOAD_DEMO=false
+COPY --from=build /wheels /wheels
+RUN pip install /wheels/*.whl && rm -rf /wheels \
+    && groupadd --system --gid 10001 aman \
+    && useradd --system --uid 10001 --gid aman --home-dir /var/lib/aman --create-home aman
+USER 10001:10001
+WORKDIR /var/lib/aman
+EXPOSE 8000
+HEALTHCHECK --interval=15s --timeout=3s --start-period=30s --retries=3 \
+    CMD ["python", "-c", "import urllib.request,sys; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=2).status == 200 else 1)"]
+# Migrations run at start-up (under an advisory lock on PostgreSQL); workers from AMAN_WORKERS.
+CMD ["aman", "serve"]
