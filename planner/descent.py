@@ -1,8 +1,8 @@
 """CAS - Mach M* - CAS idle descent within a specified time (Grevtsov & Dymchenko §4).
 
 The descent from cruise (altitude ``h_cr``, Mach ``M_cr``) to an end altitude is flown at idle
-thrust on the speed law "constant CAS - constant M* - constant CAS" (Grevtsov Fig. 2). High up, where M* would be
-slower than the lower CAS bound of Grevtsov's eq. 6, that bound CAS1 is held (we take the
+thrust on the speed law "constant CAS - constant M* - constant CAS" (Grevtsov Fig. 2). High
+up, where M* would be slower than the lower CAS bound of Grevtsov's eq. 6, that bound CAS1 is held (we take the
 minimum-drag speed of openap's polar, below which the speed is unstable); then M* while the
 CAS rises; then the end CAS2 down to the end altitude. The top of descent starts with the level
 change from the cruise Mach to the law's speed. In true airspeed, at each altitude::
