@@ -2,10 +2,11 @@
 
 The descent from cruise (altitude ``h_cr``, Mach ``M_cr``) to an end altitude is flown at idle
 thrust on the speed law "constant CAS - constant M* - constant CAS" (Grevtsov Fig. 2). High
-up, where M* would be slower than the lower CAS bound of Grevtsov's eq. 6, that bound CAS1 is held (we take the
-minimum-drag speed of openap's polar, below which the speed is unstable); then M* while the
-CAS rises; then the end CAS2 down to the end altitude. The top of descent starts with the level
-change from the cruise Mach to the law's speed. In true airspeed, at each altitude::
+up, where M* would be slower than the lower CAS bound of Grevtsov's eq. 6, that bound CAS1
+is held (we take the minimum-drag speed of openap's polar, below which the speed is
+unstable); then M* while the CAS rises; then the end CAS2 down to the end altitude. The top of
+descent starts with the level change from the cruise Mach to the law's speed. In true
+airspeed, at each altitude::
 
     V(h) = min(max(V_CAS1(h), V_M*(h)), V_CAS2(h))
 
@@ -80,9 +81,11 @@ class DescentConditions:
 
 @dataclass(frozen=True)
 class DescentProfile:
-    """One idle descent on the CAS - M* - CAS law: ``time`` [s] and ``distance`` [m] of the
-    descent (T_des, R_des), ``fuel`` [kg], and the altitude [m], TAS [m/s], CAS [m/s] and
-    Mach [-] samples from the top of descent (first) to the end (last).
+    """One idle descent on the CAS - M* - CAS law.
+
+    ``time`` [s] and ``distance`` [m] of the descent (T_des, R_des), ``fuel`` [kg], and the
+    altitude [m], TAS [m/s], CAS [m/s] and Mach [-] samples from the top of descent (first) to
+    the end (last).
     """
 
     mach: float
@@ -184,8 +187,11 @@ class DescentSolution:
 
 
 def default_mach_bounds(c: DescentConditions) -> tuple[float, float]:
-    """Default [M_min, M_max]: from the Mach of the end CAS at the end altitude (below it the
-    law has no final CAS part) to the cruise Mach capped by MMO."""
+    """Default Mach bounds [M_min, M_max] [-] of the law.
+
+    From the Mach of the end CAS at the end altitude (a lower M* would end the descent slower
+    than the end CAS) to the cruise Mach capped by MMO.
+    """
     lo = float(tas_to_mach(cas_to_tas(c.cas, c.end_altitude), c.end_altitude))
     hi = min(c.cruise_mach, c.perf.envelope.mmo)
     return lo, hi
