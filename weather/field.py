@@ -1,0 +1,298 @@
+"""``WindField``: a decoded forecast answering wind and temperature at 4-D points.
+
+Interpolation (vectorised over N points, no per-point Python):
+
+- horizontal: bilinear in (lat, lon) [deg] on lat/lon and Gaussian grids, in (x, y) [m] on
+  projected grids;
+- time: linear between valid times [POSIX s];
+- vertical: linear in geopotential height z/g0 [m] when the forecast holds z (the column of
+  level heights is first interpolated to the point, then the two levels that bracket the
+  point's altitude are found by bisection), else linear in the ISA pressure altitude of the
+  levels [m] (openap ``aero.h_isa``), which makes the whole scheme 4-D multilinear.
+
+Below the lowest isobaric level (1000 hPa is about 110 m ISA) the lowest level's values are
+held: isobaric forecasts stop there and an arrival's last few hundred feet still need a wind.
+Above the top level, outside the grid or the time range, a point is out of bounds:
+``bounds="raise"`` (default) raises ``OutsideGridError`` naming the first such point,
+``bounds="nan"`` returns NaN there.
+
+Hand-written rather than ``scipy.interpolate.RegularGridInterpolator``/``xarray.interp``:
+one set of corner indices and weights serves u, v and T at once, the geopotential vertical
+coordinate varies in space and time (not a rectilinear axis), and the bounds policy needs the
+first offending point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from openap import aero
+
+from weather.errors import OutsideGridError
+from weather.grid import Bracket, FloatArray, HorizontalGrid, IntArray, LatLonGrid, bracket
+from weather.metadata import FieldMetadata
+
+Bounds = Literal["raise", "nan"]
+
+
+@dataclass(frozen=True)
+class WindSample:
+    """Wind and temperature at query points: ``u`` east, ``v`` north [m/s], ``temperature`` [K]."""
+
+    u: FloatArray
+    v: FloatArray
+    temperature: FloatArray
+
+
+@dataclass(frozen=True)
+class _Stencil:
+    """The 8 (time, y, x) corners of every point: flat offsets into one level block + weights."""
+
+    idx: IntArray  # (8, N)
+    w: FloatArray  # (8, N)
+    inside: NDArray[np.bool_]  # (N,) horizontally and in time
+    brackets: tuple[Bracket, Bracket, Bracket]  # time, y, x
+
+
+@dataclass(frozen=True, eq=False)
+class WindField:
+    """A 4-D wind (and temperature) field, validated on construction.
+
+    ``values`` (level, time, y, x, var) [SI] holds u, v [m/s] and, when ``has_temperature``,
+    T [K]; ``height`` (level, time, y, x) the geopotential height [m] of each level node or
+    None; ``times`` the valid times [POSIX s]; ``level_altitude`` the ISA pressure altitude [m]
+    of each level, increasing (levels are ordered bottom-up); ``time_tolerance`` [s] how far
+    from a single valid time queries are accepted (0 when the field has several times).
+    """
+
+    grid: HorizontalGrid
+    times: FloatArray
+    level_altitude: FloatArray
+    values: FloatArray
+    height: FloatArray | None
+    has_temperature: bool
+    time_tolerance: float
+    metadata: FieldMetadata
+
+    def __post_init__(self) -> None:
+        """Check dims, axis order, dtypes and the vertical coordinate."""
+        ny, nx = self.grid.shape
+        nl, nt = self.level_altitude.shape[0], self.times.shape[0]
+        nv = 3 if self.has_temperature else 2
+        if self.values.shape != (nl, nt, ny, nx, nv):
+            raise ValueError(f"values shape {self.values.shape} != {(nl, nt, ny, nx, nv)}")
+        for name, a in (
+            ("values", self.values),
+            ("times", self.times),
+            ("level_altitude", self.level_altitude),
+        ):
+            if a.dtype != np.float64:
+                raise ValueError(f"{name} must be float64, not {a.dtype}")
+        if nl < 2:
+            raise ValueError("a wind field needs at least two levels")
+        axes: list[tuple[str, FloatArray]] = [
+            ("times", self.times),
+            ("level_altitude", self.level_altitude),
+        ]
+        if isinstance(self.grid, LatLonGrid):
+            axes += [("lat", self.grid.lat), ("lon", self.grid.lon)]
+        else:
+            axes += [("y", self.grid.y), ("x", self.grid.x)]
+        for name, axis in axes:
+            if axis.size > 1 and not np.all(np.diff(axis) > 0):
+                raise ValueError(f"axis {name} is not strictly increasing")
+        if self.height is not None:
+            if self.height.shape != self.values.shape[:4] or self.height.dtype != np.float64:
+                raise ValueError("height must be float64 (level, time, y, x)")
+            dz = np.diff(self.height, axis=0)
+            if np.any(dz[np.isfinite(dz)] <= 0):
+                raise ValueError("geopotential height does not increase upwards")
+
+    @property
+    def vertical(self) -> str:
+        """``"geopotential"`` or ``"pressure"``: what query altitudes are interpolated on."""
+        return "geopotential" if self.height is not None else "pressure"
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the field's arrays [bytes] (for a size-bounded cache)."""
+        n = self.values.nbytes + self.times.nbytes + self.level_altitude.nbytes
+        if self.height is not None:
+            n += self.height.nbytes
+        if isinstance(self.grid, LatLonGrid):
+            return n + self.grid.lat.nbytes + self.grid.lon.nbytes
+        return n + self.grid.x.nbytes + self.grid.y.nbytes + 2 * self.grid.lat2d.nbytes
+
+    # ---- public queries ------------------------------------------------------------------
+
+    def wind(
+        self,
+        lat: ArrayLike,
+        lon: ArrayLike,
+        altitude: ArrayLike,
+        time: ArrayLike,
+        *,
+        bounds: Bounds = "raise",
+    ) -> tuple[FloatArray, FloatArray]:
+        """Wind components u (east), v (north) [m/s].
+
+        ``lat``, ``lon`` [deg], ``altitude`` [m] (geopotential height or ISA pressure
+        altitude, see ``vertical``), ``time`` [POSIX s UTC], broadcast to one shape.
+        """
+        s = self.sample(lat, lon, altitude, time, bounds=bounds)
+        return s.u, s.v
+
+    def temperature(
+        self,
+        lat: ArrayLike,
+        lon: ArrayLike,
+        altitude: ArrayLike,
+        time: ArrayLike,
+        *,
+        bounds: Bounds = "raise",
+    ) -> FloatArray:
+        """Static air temperature [K] (ISA at ``altitude`` when the file holds no t)."""
+        return self.sample(lat, lon, altitude, time, bounds=bounds).temperature
+
+    def sample(
+        self,
+        lat: ArrayLike,
+        lon: ArrayLike,
+        altitude: ArrayLike,
+        time: ArrayLike,
+        *,
+        bounds: Bounds = "raise",
+    ) -> WindSample:
+        """Wind [m/s] and temperature [K] in one pass (arguments as in ``wind``)."""
+        arrays = np.broadcast_arrays(
+            *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
+        )
+        shape = arrays[0].shape
+        la, lo, al, ti = (np.ascontiguousarray(a).ravel() for a in arrays)
+        st = self._stencil(la, lo, ti)
+        if bounds == "raise" and not np.all(st.inside):
+            self._raise_outside(la, lo, ti, st)
+        res, inside_z, top = self._vertical(st, al)
+        if bounds == "raise" and not np.all(inside_z):
+            i = int(np.flatnonzero(~inside_z)[0])
+            raise OutsideGridError(
+                f"point {i}: altitude {al[i]:.1f} m is above the top level ({top[i]:.1f} m)",
+                loc=("points", i, "altitude"),
+                extra={
+                    "index": i,
+                    "coordinate": "altitude",
+                    "value": float(al[i]),
+                    "valid_range": [None, float(top[i])],
+                },
+            )
+        inside = st.inside & inside_z
+        if not np.all(inside):
+            res[~inside] = np.nan
+        temp = res[:, 2] if self.has_temperature else np.asarray(aero.temperature(al), float)
+        if not self.has_temperature and not np.all(inside):
+            temp = np.where(inside, temp, np.nan)
+        return WindSample(
+            u=res[:, 0].reshape(shape),
+            v=res[:, 1].reshape(shape),
+            temperature=np.asarray(temp, dtype=np.float64).reshape(shape),
+        )
+
+    # ---- internals -----------------------------------------------------------------------
+
+    def _stencil(self, lat: FloatArray, lon: FloatArray, time: FloatArray) -> _Stencil:
+        by, bx = self.grid.locate(lat, lon)
+        bt = bracket(self.times, time, tolerance=self.time_tolerance)
+        _, nt, ny, nx, _ = self.values.shape
+        base = (bt.i0 * ny + by.i0) * nx + bx.i0
+        # A one-node axis has no second corner: step 0 keeps the gather in range.
+        steps = (ny * nx if nt > 1 else 0, nx if ny > 1 else 0, 1 if nx > 1 else 0)
+        idx = np.empty((8, base.size), dtype=np.intp)
+        w = np.empty((8, base.size))
+        c = 0
+        for kt in (0, 1):
+            wt = bt.frac if kt else 1.0 - bt.frac
+            for ky in (0, 1):
+                wy = wt * (by.frac if ky else 1.0 - by.frac)
+                for kx in (0, 1):
+                    idx[c] = base + (kt * steps[0] + ky * steps[1] + kx * steps[2])
+                    w[c] = wy * (bx.frac if kx else 1.0 - bx.frac)
+                    c += 1
+        return _Stencil(idx, w, bt.inside & by.inside & bx.inside, (bt, by, bx))
+
+    def _level_block(self) -> int:
+        _, nt, ny, nx, _ = self.values.shape
+        return int(nt * ny * nx)
+
+    def _values_at(self, level: IntArray, st: _Stencil) -> FloatArray:
+        """Horizontally and temporally interpolated (N, var) values on level index ``level``."""
+        flat = self.values.reshape(-1, self.values.shape[-1])
+        rows = flat[level * self._level_block() + st.idx]  # (8, N, var)
+        out: FloatArray = np.einsum("cn,cnv->nv", st.w, rows)
+        return out
+
+    def _height_at(self, level: IntArray, st: _Stencil) -> FloatArray:
+        assert self.height is not None
+        flat = self.height.reshape(-1)
+        out: FloatArray = np.einsum("cn,cn->n", st.w, flat[level * self._level_block() + st.idx])
+        return out
+
+    def _vertical(
+        self, st: _Stencil, alt: FloatArray
+    ) -> tuple[FloatArray, NDArray[np.bool_], FloatArray]:
+        """Interpolated (N, var) values, whether each point is below the top, the top [m]."""
+        nl = self.level_altitude.shape[0]
+        if self.height is None:
+            bz = bracket(self.level_altitude, alt)
+            lo, frac = bz.i0, bz.frac
+            top = np.full(alt.shape, self.level_altitude[-1])
+            bottom = np.full(alt.shape, self.level_altitude[0])
+        else:
+            lo = np.zeros(alt.shape, dtype=np.intp)
+            hi = np.full(alt.shape, nl - 1, dtype=np.intp)
+            h_lo, h_hi = self._height_at(lo, st), self._height_at(hi, st)
+            bottom, top = h_lo, h_hi
+            # Bisection over the point's interpolated column of level heights.
+            active = hi - lo > 1
+            while np.any(active):
+                mid = (lo + hi) // 2
+                h_mid = self._height_at(mid, st)
+                up = active & (h_mid <= alt)
+                down = active & ~(h_mid <= alt)
+                lo, h_lo = np.where(up, mid, lo), np.where(up, h_mid, h_lo)
+                hi, h_hi = np.where(down, mid, hi), np.where(down, h_mid, h_hi)
+                active = hi - lo > 1
+            frac = (alt - h_lo) / (h_hi - h_lo)
+        frac = np.where(alt < bottom, 0.0, frac)  # hold the lowest level below it
+        v0 = self._values_at(lo, st)
+        v1 = self._values_at(lo + 1, st)
+        f = frac[:, None]
+        # (1 - f) a + f b (not a + f (b - a)) so that f = 0 and f = 1 return the nodes exactly.
+        res: FloatArray = (1.0 - f) * v0 + f * v1
+        return res, alt <= top, top
+
+    def _raise_outside(
+        self, lat: FloatArray, lon: FloatArray, time: FloatArray, st: _Stencil
+    ) -> None:
+        i = int(np.flatnonzero(~st.inside)[0])
+        bt, by, _ = st.brackets
+        md = self.metadata
+        if not bt.inside[i]:
+            coord, value, rng = "time", float(time[i]), list(md.time_range)
+            msg = f"point {i}: time {value:.0f} s is outside the forecast's time range"
+        elif isinstance(self.grid, LatLonGrid) and not by.inside[i]:
+            coord, value, rng = "lat", float(lat[i]), [md.bbox.lat_min, md.bbox.lat_max]
+            msg = f"point {i}: latitude {value} deg is outside the grid"
+        elif isinstance(self.grid, LatLonGrid):
+            coord, value, rng = "lon", float(lon[i]), [md.bbox.lon_min, md.bbox.lon_max]
+            msg = f"point {i}: longitude {value} deg is outside the grid"
+        else:
+            coord, value, rng = "lat", float(lat[i]), [md.bbox.lat_min, md.bbox.lat_max]
+            msg = f"point {i}: ({lat[i]}, {lon[i]}) deg is outside the projected grid"
+        raise OutsideGridError(
+            msg,
+            loc=("points", i, coord),
+            extra={"index": i, "coordinate": coord, "value": value, "valid_range": rng},
+        )

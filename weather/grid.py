@@ -1,0 +1,122 @@
+"""Horizontal grids and the 1-D bracketing that every interpolation axis shares.
+
+A grid turns query positions (lat, lon) [deg] into fractional indices on its two axes (y, x):
+``LatLonGrid`` for regular lat/lon and Gaussian grids (1-D latitude and longitude axes, the
+latitude spacing may be irregular: ``searchsorted`` handles it), ``ProjectedGrid`` for grids
+defined in a map projection (Lambert conformal), where the bilinear interpolation is done in the
+projected x/y plane [m] as the model computed the field there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from pyproj import CRS, Transformer
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+LON_EPS = 1e-9  # [deg] longitudes this close to the grid's west edge are on it, not 360 deg east
+
+
+@dataclass(frozen=True)
+class Bracket:
+    """Position of query values on a sorted axis: ``axis[i0] + frac * (axis[i0+1] - axis[i0])``.
+
+    ``i0`` is clipped to a valid cell (so indices are always safe to gather), ``frac`` in [0, 1]
+    for inside points, ``inside`` says whether the value lies within the axis range.
+    """
+
+    i0: IntArray
+    frac: FloatArray
+    inside: NDArray[np.bool_]
+
+
+def bracket(axis: FloatArray, q: FloatArray, *, tolerance: float = 0.0) -> Bracket:
+    """Bracket the values ``q`` on the strictly increasing ``axis`` (same unit as ``axis``).
+
+    For a one-point axis every value maps to that point (``frac`` = 0) and counts as inside
+    when it is within ``tolerance`` of it.
+    """
+    n = axis.shape[0]
+    if n == 1:
+        zeros = np.zeros(q.shape, dtype=np.intp)
+        inside = np.abs(q - axis[0]) <= tolerance
+        return Bracket(zeros, np.zeros(q.shape), inside)
+    i0 = np.clip(np.searchsorted(axis, q, side="right") - 1, 0, n - 2)
+    lo = axis[i0]
+    frac = (q - lo) / (axis[i0 + 1] - lo)
+    inside = (q >= axis[0]) & (q <= axis[-1])
+    return Bracket(i0, frac, inside)
+
+
+@dataclass(frozen=True)
+class LatLonGrid:
+    """A grid with 1-D latitude and longitude axes [deg], both strictly increasing.
+
+    ``lon`` starts at the grid's west edge and may exceed 180 (a grid crossing the antimeridian
+    is stored as e.g. 170..190); when ``periodic`` the grid is global in longitude and its
+    last column repeats the first at ``lon[0] + 360`` so that interpolation wraps.
+    """
+
+    lat: FloatArray
+    lon: FloatArray
+    periodic: bool
+    grid_type: str = "regular_ll"
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Number of (y, x) nodes, including the wrap column of a periodic grid."""
+        return (self.lat.shape[0], self.lon.shape[0])
+
+    def locate(self, lat: FloatArray, lon: FloatArray) -> tuple[Bracket, Bracket]:
+        """Bracket the points' latitude [deg] and longitude [deg, any 360 convention]."""
+        lon0 = self.lon[0]
+        # Map any longitude convention (-180..180, 0..360, unwrapped) onto [lon0, lon0 + 360).
+        q = lon0 + np.mod(lon - lon0, 360.0)
+        q = np.where(q > lon0 + 360.0 - LON_EPS, q - 360.0, q)
+        return bracket(self.lat, lat), bracket(self.lon, q)
+
+
+@dataclass(frozen=True)
+class ProjectedGrid:
+    """A grid regular in a map projection: 1-D ``x``, ``y`` axes [m], strictly increasing.
+
+    ``crs`` is the projection (a PROJ string), ``lat2d``/``lon2d`` the nodes' geographic
+    coordinates [deg] (for the bounding box and for reporting).
+    """
+
+    x: FloatArray
+    y: FloatArray
+    crs: str
+    lat2d: FloatArray
+    lon2d: FloatArray
+    grid_type: str = "lambert"
+    _transformer: Any = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        """Build the (thread-safe, reusable) geographic -> projected transformer once."""
+        if self._transformer is None:
+            t = Transformer.from_crs(CRS.from_epsg(4326), CRS.from_proj4(self.crs), always_xy=True)
+            object.__setattr__(self, "_transformer", t)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Number of (y, x) nodes."""
+        return (self.y.shape[0], self.x.shape[0])
+
+    def project(self, lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Projected coordinates (x, y) [m] of points given in lat/lon [deg]."""
+        x, y = self._transformer.transform(lon, lat)
+        return np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+
+    def locate(self, lat: FloatArray, lon: FloatArray) -> tuple[Bracket, Bracket]:
+        """Bracket the points on the projected y and x axes."""
+        x, y = self.project(lat, lon)
+        return bracket(self.y, y), bracket(self.x, x)
+
+
+HorizontalGrid = LatLonGrid | ProjectedGrid
