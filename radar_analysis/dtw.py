@@ -60,7 +60,9 @@ def distance_matrix(
     if n < 2:
         raise ClusteringError("need at least two tracks for a distance matrix")
     series = np.ascontiguousarray(features, dtype=np.float64)
-    window = window_points(window_fraction, length)
+    half = window_points(window_fraction, length)
+    # dtaidistance's ``window=w`` allows |i - j| < w: pass half-width + 1 for |i - j| <= half.
+    window = None if half is None else half + 1
     if progress is None:
         out = dtw_ndim.distance_matrix_fast(series, window=window, compact=True, parallel=True)
         return np.asarray(out, dtype=np.float64)
@@ -90,19 +92,16 @@ class OpenEndMatch:
     end_index: int
 
 
-def open_end_distance(
-    query: FloatArray, reference: FloatArray, window: int | None = None
-) -> OpenEndMatch:
+def open_end_distance(query: FloatArray, reference: FloatArray) -> OpenEndMatch:
     """Open-end DTW: the query (n, d) matched to the best prefix of the reference (m, d).
 
-    Uses dtaidistance's psi-relaxation with the relaxation only at the reference's end
-    (``psi=(0, 0, 0, m)``): the warping path must start at both series' first points and end at
-    the query's last point, anywhere along the reference.
+    The warping path starts at both series' first points and ends at the query's last point,
+    anywhere along the reference: the minimum over the last row of the cumulative-cost matrix,
+    which dtaidistance's C ``warping_paths`` returns whole (square-rooted per cell).
     """
-    m = reference.shape[0]
     q = np.ascontiguousarray(query, dtype=np.float64)
     r = np.ascontiguousarray(reference, dtype=np.float64)
-    _, paths = dtw_ndim.warping_paths(q, r, window=window, psi=(0, 0, 0, m))
+    _, paths = dtw_ndim.warping_paths(q, r, use_c=True)
     last = np.asarray(paths[-1, 1:], dtype=np.float64)
     j = int(np.argmin(last))
     return OpenEndMatch(distance=float(last[j]), end_index=j)

@@ -46,7 +46,7 @@ def rdp_indices(x: FloatArray, y: FloatArray, tolerance: float) -> IntArray:
     return np.unique(np.concatenate(([0], idx, [x.size - 1]))).astype(np.intp)
 
 
-def _member_samples(
+def member_samples(
     tracks: PreparedTracks,
     members: IntArray,
     wx: FloatArray,
@@ -68,8 +68,11 @@ def _member_samples(
 
 
 def _range(values: FloatArray, percentiles: tuple[float, float]) -> Range:
-    lo, med, hi = np.percentile(values, [percentiles[0], 50.0, percentiles[1]])
-    return Range(float(lo), float(med), float(hi))
+    """Robust range: the lower/higher order statistics at the percentiles (not interpolated,
+    so that with few members the extremes stay inside and the coverage is at least the span)."""
+    lo = np.percentile(values, percentiles[0], method="lower")
+    hi = np.percentile(values, percentiles[1], method="higher")
+    return Range(float(lo), float(np.median(values)), float(hi))
 
 
 def speed_profile(
@@ -132,7 +135,7 @@ def extract_path(
     distance = float(s[-1])
     dtg = distance - s
     frac = idx / (rep.shape[0] - 1)
-    alt, gs = _member_samples(tracks, members, wx, wy, frac, params.search_fraction)
+    alt, gs = member_samples(tracks, members, wx, wy, frac, params.search_fraction)
     lat, lon = proj.to_latlon(wx, wy)
     waypoints = tuple(
         PathWaypoint(

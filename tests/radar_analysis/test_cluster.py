@@ -1,0 +1,45 @@
+"""Ward clustering of DTW distances on synthetic flows (acceptance 4)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from sklearn.metrics import adjusted_rand_score
+
+from radar_analysis.cluster import cluster_tracks
+from radar_analysis.dtw import distance_matrix
+from radar_analysis.estimator import PathLearner
+from radar_analysis.prepare import prepare_tracks
+from tests.radar_analysis.synthetic import AIRPORT, make_tracks
+
+
+@pytest.mark.parametrize(("n_routes", "seed"), [(4, 1), (5, 2), (6, 3)])
+def test_synthetic_flows_recovered(n_routes: int, seed: int) -> None:
+    tracks, truth = make_tracks(n_routes, per_route=25, seed=seed)
+    prepared = prepare_tracks(tracks, AIRPORT, 100)
+    learner = PathLearner("ESGG").fit(prepared)  # number of clusters chosen automatically
+    # Acceptance 4 of issue 4: adjusted Rand index >= 0.95 against the generating routes.
+    assert adjusted_rand_score(truth, learner.labels_) >= 0.95
+    assert learner.clustering_.n_clusters == n_routes
+    assert len(learner.library_.paths) == n_routes
+
+
+def test_small_clusters_are_outliers() -> None:
+    tracks, _ = make_tracks(3, per_route=10, seed=5)
+    stray, _ = make_tracks(7, per_route=1, seed=9)  # one track on a route no one else flies
+    prepared = prepare_tracks([*tracks, stray[5]], AIRPORT, 60)
+    d = distance_matrix(prepared.features)
+    clus = cluster_tracks(d, n_clusters=4, min_cluster_size=3)
+    assert clus.n_clusters == 3
+    assert clus.labels[-1] == -1
+    assert (clus.labels[:-1] >= 0).all()
+
+
+def test_given_number_of_clusters_is_kept() -> None:
+    tracks, _ = make_tracks(4, per_route=8, seed=11)
+    prepared = prepare_tracks(tracks, AIRPORT, 50)
+    d = distance_matrix(prepared.features)
+    clus = cluster_tracks(d, n_clusters=2, min_cluster_size=1)
+    assert clus.n_clusters == 2
+    assert clus.silhouettes == {}
+    assert set(np.unique(clus.labels)) == {0, 1}

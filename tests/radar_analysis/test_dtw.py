@@ -1,0 +1,83 @@
+"""DTW correctness (acceptance 3): dtaidistance's C results equal a plain reference DTW."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial.distance import squareform
+
+from radar_analysis.dtw import distance_matrix, open_end_distance, window_points
+
+
+def reference_dtw(a: np.ndarray, b: np.ndarray, half: int | None = None) -> np.ndarray:
+    """Plain O(nm) DTW: cumulative squared-Euclidean cost, band |i - j| <= half (textbook)."""
+    n, m = len(a), len(b)
+    cost = np.full((n + 1, m + 1), np.inf)
+    cost[0, 0] = 0.0
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            if half is not None and abs(i - j) > half:
+                continue
+            d = float(((a[i - 1] - b[j - 1]) ** 2).sum())
+            cost[i, j] = d + min(cost[i - 1, j], cost[i, j - 1], cost[i - 1, j - 1])
+    return cost
+
+
+@pytest.mark.parametrize("fraction", [None, 0.1, 0.25])
+def test_matrix_equals_reference(fraction: float | None) -> None:
+    rng = np.random.default_rng(42)
+    x = rng.normal(size=(6, 20, 3))
+    got = distance_matrix(x, window_fraction=fraction)
+    half = window_points(fraction, 20)
+    want = [
+        np.sqrt(reference_dtw(x[i], x[j], half)[-1, -1]) for i in range(6) for j in range(i + 1, 6)
+    ]
+    # Expected values from the reference above; 1e-9 relative covers float summation order.
+    np.testing.assert_allclose(got, want, rtol=1e-9)
+
+
+def test_window_changes_the_result() -> None:
+    # Steps at index 10 and 20: unconstrained DTW realigns them (distance 0), a band of
+    # half-width 1 (0.04 x 30) cannot reach 10 samples away.
+    a = np.zeros((30, 3))
+    b = np.zeros((30, 3))
+    a[10:] = 1.0
+    b[20:] = 1.0
+    x = np.stack([a, b])
+    assert distance_matrix(x, window_fraction=None)[0] == pytest.approx(0.0, abs=1e-12)
+    assert distance_matrix(x, window_fraction=0.04)[0] > 1.0
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(min_value=2, max_value=9), st.integers(min_value=5, max_value=15))
+def test_progress_blocks_equal_one_call(n: int, length: int) -> None:
+    rng = np.random.default_rng(n * 100 + length)
+    x = rng.normal(size=(n, length, 3))
+    seen: list[float] = []
+    blocked = distance_matrix(x, 0.2, progress=seen.append, n_blocks=4)
+    np.testing.assert_allclose(blocked, distance_matrix(x, 0.2), rtol=1e-12)
+    assert seen[0] == 0.0 and seen[-1] == pytest.approx(1.0)
+    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))
+    assert squareform(blocked).shape == (n, n)
+
+
+def test_open_end_equals_reference() -> None:
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        q = rng.normal(size=(6, 3))
+        r = rng.normal(size=(18, 3))
+        cost = reference_dtw(q, r)
+        got = open_end_distance(q, r)
+        # Open end: the best cumulative cost over the last query row (reference above).
+        assert got.distance == pytest.approx(np.sqrt(cost[-1, 1:].min()), rel=1e-9)
+        assert got.end_index == int(np.argmin(cost[-1, 1:]))
+
+
+def test_open_end_finds_prefix() -> None:
+    # The query is the first 10 points of the reference: it ends at index 9, distance 0.
+    r = np.cumsum(np.ones((40, 3)), axis=0)
+    got = open_end_distance(r[:10], r)
+    assert got.end_index == 9
+    assert got.distance == pytest.approx(0.0, abs=1e-12)
