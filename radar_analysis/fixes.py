@@ -51,7 +51,7 @@ class FixTable:
 
 @lru_cache(maxsize=1)
 def openap_fixes() -> FixTable:
-    """openap's worldwide fix database (X-Plane ``fix.dat``, data cycle 2013.10)."""
+    """The worldwide fix database of openap (X-Plane ``fix.dat``, data cycle 2013.10)."""
     df = nav._read_fix()  # openap keeps the reader private but documents the file
     return FixTable(
         tuple(str(n) for n in df["fix"]),

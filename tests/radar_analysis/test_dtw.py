@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -59,7 +61,7 @@ def test_progress_blocks_equal_one_call(n: int, length: int) -> None:
     blocked = distance_matrix(x, 0.2, progress=seen.append, n_blocks=4)
     np.testing.assert_allclose(blocked, distance_matrix(x, 0.2), rtol=1e-12)
     assert seen[0] == 0.0 and seen[-1] == pytest.approx(1.0)
-    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))
+    assert all(b >= a for a, b in itertools.pairwise(seen))
     assert squareform(blocked).shape == (n, n)
 
 
