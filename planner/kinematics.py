@@ -86,7 +86,7 @@ class SampledPath:
 
 
 def sample_path(lat: FloatArray, lon: FloatArray, spacing: float = 1000.0) -> SampledPath:
-    """Resample the polyline of vertices ``lat``, ``lon`` [deg] every ``spacing`` [m] or less.
+    """Resample the polyline of vertices ``lat``, ``lon`` [deg] about every ``spacing`` [m].
 
     Each leg is divided into equal parts, linearly in lat/lon: over the few tens of kilometres of
     a terminal-area leg this departs from the geodesic by centimetres. Raises
