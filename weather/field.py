@@ -61,11 +61,13 @@ class _Stencil:
 class WindField:
     """A 4-D wind (and temperature) field, validated on construction.
 
-    ``values`` (level, time, y, x, var) [SI] holds u, v [m/s] and, when ``has_temperature``,
-    T [K]; ``height`` (level, time, y, x) the geopotential height [m] of each level node or
-    None; ``times`` the valid times [POSIX s]; ``level_altitude`` the ISA pressure altitude [m]
-    of each level, increasing (levels are ordered bottom-up); ``time_tolerance`` [s] how far
-    from a single valid time queries are accepted (0 when the field has several times).
+    ``values`` (var, level, time, y, x) [SI] holds u, v [m/s] and, when ``has_temperature``,
+    T [K]: one contiguous block per variable, as gathering from 1-D arrays is ~10x faster than
+    gathering rows of a (..., var) array. ``height`` (level, time, y, x) is the geopotential
+    height [m] of each level node, or None. ``times`` are the valid times [POSIX s];
+    ``level_altitude`` the ISA pressure altitude [m] of each level, increasing (levels are
+    ordered bottom-up); ``time_tolerance`` [s] how far from a single valid time queries are
+    accepted (0 when the field has several times).
     """
 
     grid: HorizontalGrid
@@ -82,8 +84,10 @@ class WindField:
         ny, nx = self.grid.shape
         nl, nt = self.level_altitude.shape[0], self.times.shape[0]
         nv = 3 if self.has_temperature else 2
-        if self.values.shape != (nl, nt, ny, nx, nv):
-            raise ValueError(f"values shape {self.values.shape} != {(nl, nt, ny, nx, nv)}")
+        if self.values.shape != (nv, nl, nt, ny, nx):
+            raise ValueError(f"values shape {self.values.shape} != {(nv, nl, nt, ny, nx)}")
+        if not self.values.flags.c_contiguous:
+            raise ValueError("values must be C-contiguous")
         for name, a in (
             ("values", self.values),
             ("times", self.times),
@@ -105,7 +109,7 @@ class WindField:
             if axis.size > 1 and not np.all(np.diff(axis) > 0):
                 raise ValueError(f"axis {name} is not strictly increasing")
         if self.height is not None:
-            if self.height.shape != self.values.shape[:4] or self.height.dtype != np.float64:
+            if self.height.shape != self.values.shape[1:] or self.height.dtype != np.float64:
                 raise ValueError("height must be float64 (level, time, y, x)")
             dz = np.diff(self.height, axis=0)
             if np.any(dz[np.isfinite(dz)] <= 0):
@@ -142,8 +146,8 @@ class WindField:
         ``lat``, ``lon`` [deg], ``altitude`` [m] (geopotential height or ISA pressure
         altitude, see ``vertical``), ``time`` [POSIX s UTC], broadcast to one shape.
         """
-        s = self.sample(lat, lon, altitude, time, bounds=bounds)
-        return s.u, s.v
+        out, _, _ = self._evaluate(lat, lon, altitude, time, (0, 1), bounds)
+        return out[0], out[1]
 
     def temperature(
         self,
@@ -155,7 +159,10 @@ class WindField:
         bounds: Bounds = "raise",
     ) -> FloatArray:
         """Static air temperature [K] (ISA at ``altitude`` when the file holds no t)."""
-        return self.sample(lat, lon, altitude, time, bounds=bounds).temperature
+        if self.has_temperature:
+            return self._evaluate(lat, lon, altitude, time, (2,), bounds)[0][0]
+        _, alt, inside = self._evaluate(lat, lon, altitude, time, (), bounds)
+        return _isa_temperature(alt, inside)
 
     def sample(
         self,
@@ -167,6 +174,23 @@ class WindField:
         bounds: Bounds = "raise",
     ) -> WindSample:
         """Wind [m/s] and temperature [K] in one pass (arguments as in ``wind``)."""
+        variables = (0, 1, 2) if self.has_temperature else (0, 1)
+        out, alt, inside = self._evaluate(lat, lon, altitude, time, variables, bounds)
+        temp = out[2] if self.has_temperature else _isa_temperature(alt, inside)
+        return WindSample(u=out[0], v=out[1], temperature=temp)
+
+    # ---- internals -----------------------------------------------------------------------
+
+    def _evaluate(
+        self,
+        lat: ArrayLike,
+        lon: ArrayLike,
+        altitude: ArrayLike,
+        time: ArrayLike,
+        variables: tuple[int, ...],
+        bounds: Bounds,
+    ) -> tuple[list[FloatArray], FloatArray, NDArray[np.bool_]]:
+        """Interpolated ``variables`` (broadcast shape), the altitudes and the inside mask."""
         arrays = np.broadcast_arrays(
             *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
         )
@@ -175,7 +199,7 @@ class WindField:
         st = self._stencil(la, lo, ti)
         if bounds == "raise" and not np.all(st.inside):
             self._raise_outside(la, lo, ti, st)
-        res, inside_z, top = self._vertical(st, al)
+        res, inside_z, top = self._vertical(st, al, variables)
         if bounds == "raise" and not np.all(inside_z):
             i = int(np.flatnonzero(~inside_z)[0])
             raise OutsideGridError(
@@ -190,87 +214,92 @@ class WindField:
             )
         inside = st.inside & inside_z
         if not np.all(inside):
-            res[~inside] = np.nan
-        temp = res[:, 2] if self.has_temperature else np.asarray(aero.temperature(al), float)
-        if not self.has_temperature and not np.all(inside):
-            temp = np.where(inside, temp, np.nan)
-        return WindSample(
-            u=res[:, 0].reshape(shape),
-            v=res[:, 1].reshape(shape),
-            temperature=np.asarray(temp, dtype=np.float64).reshape(shape),
-        )
-
-    # ---- internals -----------------------------------------------------------------------
+            for r in res:
+                r[~inside] = np.nan
+        return [r.reshape(shape) for r in res], al.reshape(shape), inside.reshape(shape)
 
     def _stencil(self, lat: FloatArray, lon: FloatArray, time: FloatArray) -> _Stencil:
         by, bx = self.grid.locate(lat, lon)
         bt = bracket(self.times, time, tolerance=self.time_tolerance)
-        _, nt, ny, nx, _ = self.values.shape
+        _, _, nt, ny, nx = self.values.shape
         base = (bt.i0 * ny + by.i0) * nx + bx.i0
-        # A one-node axis has no second corner: step 0 keeps the gather in range.
-        steps = (ny * nx if nt > 1 else 0, nx if ny > 1 else 0, 1 if nx > 1 else 0)
-        idx = np.empty((8, base.size), dtype=np.intp)
-        w = np.empty((8, base.size))
+        # A one-node axis has no second corner: a single-time field needs 4 corners, not 8.
+        t_corners = ((0, 1.0 - bt.frac), (ny * nx, bt.frac)) if nt > 1 else ((0, None),)
+        wy = ((0, 1.0 - by.frac), (nx, by.frac))
+        wx = ((0, 1.0 - bx.frac), (1, bx.frac))
+        n_corners = 4 * len(t_corners)
+        idx = np.empty((n_corners, base.size), dtype=np.intp)
+        w = np.empty((n_corners, base.size))
         c = 0
-        for kt in (0, 1):
-            wt = bt.frac if kt else 1.0 - bt.frac
-            for ky in (0, 1):
-                wy = wt * (by.frac if ky else 1.0 - by.frac)
-                for kx in (0, 1):
-                    idx[c] = base + (kt * steps[0] + ky * steps[1] + kx * steps[2])
-                    w[c] = wy * (bx.frac if kx else 1.0 - bx.frac)
+        for dt, ft in t_corners:
+            for dy, fy in wy:
+                wty = fy if ft is None else ft * fy
+                for dx, fx in wx:
+                    np.add(base, dt + dy + dx, out=idx[c])
+                    np.multiply(wty, fx, out=w[c])
                     c += 1
         return _Stencil(idx, w, bt.inside & by.inside & bx.inside, (bt, by, bx))
 
     def _level_block(self) -> int:
-        _, nt, ny, nx, _ = self.values.shape
+        _, _, nt, ny, nx = self.values.shape
         return int(nt * ny * nx)
 
-    def _values_at(self, level: IntArray, st: _Stencil) -> FloatArray:
-        """Horizontally and temporally interpolated (N, var) values on level index ``level``."""
-        flat = self.values.reshape(-1, self.values.shape[-1])
-        rows = flat[level * self._level_block() + st.idx]  # (8, N, var)
-        out: FloatArray = np.einsum("cn,cnv->nv", st.w, rows)
+    def _gather(self, flat: FloatArray, ix: IntArray, w: FloatArray) -> FloatArray:
+        """Weighted sum over the stencil corners of ``flat`` at flat indices ``ix`` (c, N)."""
+        out: FloatArray = np.einsum("cn,cn->n", w, flat.take(ix))
         return out
 
     def _height_at(self, level: IntArray, st: _Stencil) -> FloatArray:
         assert self.height is not None
-        flat = self.height.reshape(-1)
-        out: FloatArray = np.einsum("cn,cn->n", st.w, flat[level * self._level_block() + st.idx])
-        return out
+        return self._gather(self.height.reshape(-1), st.idx + level * self._level_block(), st.w)
+
+    def _height_bracket(
+        self, st: _Stencil, alt: FloatArray
+    ) -> tuple[IntArray, FloatArray, FloatArray, FloatArray]:
+        """Level ``lo`` with h(lo) <= alt < h(lo + 1) on the point's interpolated column.
+
+        Returns ``lo``, the vertical fraction, and the column's bottom and top heights [m].
+        Starts from the ISA guess (geopotential and pressure altitude differ by a few hundred
+        metres at most, about one level), then walks the points that miss one level at a time.
+        """
+        nl = self.level_altitude.shape[0]
+        bottom = self._height_at(np.zeros(alt.shape, dtype=np.intp), st)
+        top = self._height_at(np.full(alt.shape, nl - 1, dtype=np.intp), st)
+        lo = bracket(self.level_altitude, alt).i0
+        h_lo, h_hi = self._height_at(lo, st), self._height_at(lo + 1, st)
+        for _ in range(nl):
+            down = (alt < h_lo) & (lo > 0)
+            up = (alt >= h_hi) & (lo < nl - 2)
+            move = np.flatnonzero(down | up)
+            if move.size == 0:
+                break
+            lo[move] += np.where(up[move], 1, -1)
+            sub = _Stencil(st.idx[:, move], st.w[:, move], st.inside[move], st.brackets)
+            h_lo[move] = self._height_at(lo[move], sub)
+            h_hi[move] = self._height_at(lo[move] + 1, sub)
+        frac = (alt - h_lo) / (h_hi - h_lo)
+        return lo, frac, bottom, top
 
     def _vertical(
-        self, st: _Stencil, alt: FloatArray
-    ) -> tuple[FloatArray, NDArray[np.bool_], FloatArray]:
-        """Interpolated (N, var) values, whether each point is below the top, the top [m]."""
-        nl = self.level_altitude.shape[0]
+        self, st: _Stencil, alt: FloatArray, variables: tuple[int, ...]
+    ) -> tuple[list[FloatArray], NDArray[np.bool_], FloatArray]:
+        """Interpolated values of ``variables``, whether each point is below the top, the top."""
         if self.height is None:
             bz = bracket(self.level_altitude, alt)
             lo, frac = bz.i0, bz.frac
             top = np.full(alt.shape, self.level_altitude[-1])
             bottom = np.full(alt.shape, self.level_altitude[0])
         else:
-            lo = np.zeros(alt.shape, dtype=np.intp)
-            hi = np.full(alt.shape, nl - 1, dtype=np.intp)
-            h_lo, h_hi = self._height_at(lo, st), self._height_at(hi, st)
-            bottom, top = h_lo, h_hi
-            # Bisection over the point's interpolated column of level heights.
-            active = hi - lo > 1
-            while np.any(active):
-                mid = (lo + hi) // 2
-                h_mid = self._height_at(mid, st)
-                up = active & (h_mid <= alt)
-                down = active & ~(h_mid <= alt)
-                lo, h_lo = np.where(up, mid, lo), np.where(up, h_mid, h_lo)
-                hi, h_hi = np.where(down, mid, hi), np.where(down, h_mid, h_hi)
-                active = hi - lo > 1
-            frac = (alt - h_lo) / (h_hi - h_lo)
+            lo, frac, bottom, top = self._height_bracket(st, alt)
         frac = np.where(alt < bottom, 0.0, frac)  # hold the lowest level below it
-        v0 = self._values_at(lo, st)
-        v1 = self._values_at(lo + 1, st)
-        f = frac[:, None]
-        # (1 - f) a + f b (not a + f (b - a)) so that f = 0 and f = 1 return the nodes exactly.
-        res: FloatArray = (1.0 - f) * v0 + f * v1
+        ix0 = st.idx + lo * self._level_block()
+        ix1 = ix0 + self._level_block()
+        res = []
+        for k in variables:
+            flat = self.values[k].reshape(-1)
+            v0, v1 = self._gather(flat, ix0, st.w), self._gather(flat, ix1, st.w)
+            # (1 - f) a + f b (not a + f (b - a)) so that f = 0 and f = 1 return the nodes.
+            res.append((1.0 - frac) * v0 + frac * v1)
         return res, alt <= top, top
 
     def _raise_outside(
@@ -296,3 +325,9 @@ class WindField:
             loc=("points", i, coord),
             extra={"index": i, "coordinate": coord, "value": value, "valid_range": rng},
         )
+
+
+def _isa_temperature(altitude: FloatArray, inside: NDArray[np.bool_]) -> FloatArray:
+    """ISA temperature [K] at ``altitude`` [m] (openap aero), NaN where not ``inside``."""
+    temp = np.asarray(aero.temperature(altitude), dtype=np.float64)
+    return np.where(inside, temp, np.nan)

@@ -46,7 +46,16 @@ def bracket(axis: FloatArray, q: FloatArray, *, tolerance: float = 0.0) -> Brack
         zeros = np.zeros(q.shape, dtype=np.intp)
         inside = np.abs(q - axis[0]) <= tolerance
         return Bracket(zeros, np.zeros(q.shape), inside)
-    i0 = np.clip(np.searchsorted(axis, q, side="right") - 1, 0, n - 2)
+    d = np.diff(axis)
+    if np.allclose(d, d[0], rtol=1e-9, atol=0.0):
+        # Regular axis: the cell index by arithmetic (a few times cheaper than a binary
+        # search over 100k points), then a one-cell correction for rounding at the nodes.
+        cell = np.nan_to_num(np.floor((q - axis[0]) / d[0]), nan=0.0, posinf=0.0, neginf=0.0)
+        i0 = np.clip(cell, 0, n - 2).astype(np.intp)
+        i0 += (q >= axis[np.minimum(i0 + 1, n - 1)]) & (i0 < n - 2)
+        i0 -= (q < axis[i0]) & (i0 > 0)
+    else:
+        i0 = np.clip(np.searchsorted(axis, q, side="right") - 1, 0, n - 2)
     lo = axis[i0]
     frac = (q - lo) / (axis[i0 + 1] - lo)
     inside = (q >= axis[0]) & (q <= axis[-1])

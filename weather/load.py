@@ -229,7 +229,7 @@ def _build(
     arrays = [np.transpose(a, (1, 0, 2, 3)) for a in variables]
     height = np.transpose(z.data, (1, 0, 2, 3)) if z is not None else None
     grid, wrapped = _wrap_grid(u.grid, arrays + ([height] if height is not None else []))
-    values = np.ascontiguousarray(np.stack(wrapped[: len(arrays)], axis=-1), dtype=np.float64)
+    values = np.ascontiguousarray(np.stack(wrapped[: len(arrays)], axis=0), dtype=np.float64)
     height = np.ascontiguousarray(wrapped[-1], dtype=np.float64) if height is not None else None
     posix = _posix(times)
     tolerance = validity_s if posix.size == 1 else 0.0
