@@ -1,0 +1,129 @@
+"""``POST /v1/plans``: a 4-D plan meeting an STA (Ma: path selection + SAP iteration)."""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from fastapi import APIRouter
+from sqlalchemy.orm import Session
+
+import weather
+from app.auth import ViewerDep
+from app.deps import AppState, SessionDep, StateDep
+from app.errors import NotFound, responses
+from app.schemas.plans import PlanIn, PlanOut
+from app.store.blobs import get_blob
+from app.store.models import GribFile, PathLibraryRow
+from planner.errors import PlannerError
+from planner.paths import PathLibrary
+from planner.performance import performance
+from planner.plan import plan_flight
+from planner.wind import CALM, WindProvider
+from radar_analysis.library_io import library_from_dict
+
+router = APIRouter(prefix="/v1/plans", tags=["planning"])
+
+
+def load_library(session: Session, state: AppState, library_id: str) -> PathLibrary:
+    """The stored path library ``library_id``, parsed once per version (per-process cache)."""
+    row = session.get(PathLibraryRow, library_id)
+    if row is None:
+        raise NotFound(f"no path library {library_id}", loc=("body", "path_library_id"))
+    key = f"path_library:{row.id}:{row.updated_at.isoformat()}"
+    lib = state.caches.get(key)
+    if lib is None:
+        lib = library_from_dict(row.document)
+        state.caches[key] = lib
+    assert isinstance(lib, PathLibrary)
+    return lib
+
+
+def load_wind(session: Session, state: AppState, grib_id: str | None) -> tuple[WindProvider, str]:
+    """The decoded forecast ``grib_id`` (cached by content hash), or still air and ISA."""
+    if grib_id is None:
+        return CALM, "still air, ISA (no grib_id)"
+    row = session.get(GribFile, grib_id)
+    if row is None:
+        raise NotFound(f"no GRIB file {grib_id}", loc=("body", "grib_id"))
+    key = f"wind:{row.sha256}"
+    field = state.caches.get(key)
+    if field is None:
+        data = get_blob(session, row.sha256)
+        if data is None:
+            raise NotFound(
+                f"the content of GRIB file {grib_id} is missing", loc=("body", "grib_id")
+            )
+        # weather.load reads files (cfgrib/h5netcdf need a path): decode from a temporary copy
+        suffix = Path(row.filename).suffix or ".grib"
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / f"forecast{suffix}"
+            path.write_bytes(data)
+            field = weather.load(path)
+        state.caches[key] = field
+    return field, f"grib:{grib_id}"
+
+
+def body_loc(exc: PlannerError) -> PlannerError:
+    """The domain error with its ``loc`` prefixed by ``body``."""
+    # domain errors name the library argument; at the HTTP edge the field sits in the body
+    if exc.loc and exc.loc[0] != "body":
+        exc.loc = ("body", *exc.loc)
+    return exc
+
+
+@router.post(
+    "",
+    summary="Plan a 4-D trajectory that meets an STA",
+    responses=responses(401, 403, 404, 422),
+)
+def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep) -> PlanOut:
+    """Select a path (Ma §4.3) and iterate the SAP (Ma eqs. 1-8) until the ETA meets the STA.
+
+    The flight enters the library's paths at their first waypoint at ``entry_time``; winds and
+    temperatures come from ``grib_id``. An STA outside every candidate's ETA window is a 422
+    whose body carries ``eta_window`` (and each candidate's window).
+    """
+    library = load_library(session, state, body.path_library_id)
+    wind, source = load_wind(session, state, body.grib_id)
+    paths: Any = None
+    applied = False
+    if body.no_go_areas is not None:
+        paths, applied = _fly_around(library, body)
+    try:
+        perf = performance(body.aircraft_type)
+        plan = plan_flight(
+            library,
+            body.aircraft_type,
+            body.entry_time,
+            wind,
+            sta=body.sta,
+            sta_gate=body.sta_gate,
+            path_id=body.path_id,
+            paths=paths,
+            tolerance=body.tolerance_s,
+            max_iter=body.max_iterations,
+            mass=body.mass_kg,
+        )
+    except KeyError as exc:
+        raise NotFound(f"no path {body.path_id} in library {body.path_library_id}",
+                       loc=("body", "path_id")) from exc  # fmt: skip
+    except PlannerError as exc:
+        raise body_loc(exc) from None
+    return PlanOut.from_domain(body, plan, perf, source, applied)
+
+
+def _fly_around(library: PathLibrary, body: PlanIn) -> tuple[Any, bool]:
+    """Paths with the no-go areas flown around, once planner.flyaround can splice them."""
+    from planner import flyaround
+
+    splice = getattr(flyaround, "splice_path", None)
+    if splice is None:
+        from app.errors import Unprocessable
+
+        raise Unprocessable(
+            "no_go_areas are not supported yet: planner.flyaround has no splice_path",
+            loc=("body", "no_go_areas"),
+        )
+    return tuple(splice(p, body.no_go_areas) for p in library.paths), True
