@@ -1,0 +1,159 @@
+"""HTTP tests of POST /v1/plans and POST /v1/descents/cas-mach-cas."""
+
+from __future__ import annotations
+
+import json
+from datetime import datetime
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from app.store.blobs import put_blob
+from app.store.models import GribFile, PathLibraryRow
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+@pytest.fixture
+def stored(client: TestClient) -> TestClient:
+    """The ESGG library and the ERA5 day stored as the teammates' routes store them."""
+    state = client.app.state.aman  # type: ignore[attr-defined]
+    doc = json.loads((DATA / "planner" / "esgg_path_library.json").read_text())
+    nc = (DATA / "weather" / "esgg_weather_190410.nc").read_bytes()
+    with state.sessions() as s:
+        s.add(PathLibraryRow(id="lib-esgg", airport_icao="ESGG", document=doc))
+        digest = put_blob(s, nc)
+        s.add(GribFile(id="era5", sha256=digest, filename="esgg_weather_190410.nc", meta={}))
+        s.commit()
+    return client
+
+
+def _plan(client: TestClient, headers: dict[str, str], **kw: object):
+    body = {
+        "callsign": "SAS123",
+        "aircraft_type": "A320",
+        "path_library_id": "lib-esgg",
+        "entry_time": "2019-04-10T13:00:00Z",
+        "grib_id": "era5",
+    }
+    body.update(kw)
+    return client.post("/v1/plans", json=body, headers=headers)
+
+
+def test_plan_meets_sta(stored: TestClient, viewer_headers: dict[str, str]) -> None:
+    # ask for P2's window first (a forced path with an impossible STA returns it in the 422)
+    r = _plan(stored, viewer_headers, path_id="P2", sta="2019-04-10T13:00:01Z")
+    assert r.status_code == 422
+    win = r.json()["eta_window"]
+    early, late = datetime.fromisoformat(win["earliest"]), datetime.fromisoformat(win["latest"])
+    sta = early + (late - early) / 3
+    r = _plan(stored, viewer_headers, path_id="P2", sta=sta.isoformat())
+    assert r.status_code == 200, r.text
+    out = r.json()
+    assert out["path_id"] == "P2" and out["converged"]
+    assert abs(out["time_error_s"]) <= 1.0
+    assert out["selection"]["method"] == "requested"
+    traj = out["trajectory"]
+    assert traj[0]["time"].startswith("2019-04-10T13:00:00")
+    assert abs((datetime.fromisoformat(traj[-1]["time"]) - sta).total_seconds()) <= 1.0
+    assert {"altitude_ft", "tas_kt", "cas_kt", "groundspeed_kt", "heading_deg"} <= traj[0].keys()
+    assert out["fuel_kg"] > 0
+    assert out["wind_source"] == "grib:era5"
+
+
+def test_plan_selects_and_reports_candidates(
+    stored: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    # 13 min after entry at the gate: inside the windows of the long paths P2 and P4 (their
+    # nominal gate times are 13.2 and 14.3 min, from the library)
+    r = _plan(stored, viewer_headers, sta_gate="2019-04-10T13:13:00Z", tolerance_s=3)
+    assert r.status_code == 200, r.text
+    out = r.json()
+    assert out["target"] == "gate"
+    cands = out["selection"]["candidates"]
+    assert len(cands) == 5
+    assert abs(out["time_error_s"]) <= 3.0
+    feasible = [c for c in cands if c["feasible"]]
+    best = min(feasible, key=lambda c: abs(c["nominal_time_error_s"]))
+    assert out["path_id"] == best["path_id"]
+    assert out["selection"]["method"] == "closest_nominal_time"
+
+
+def test_sta_outside_window_is_422_with_window(
+    stored: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    r = _plan(stored, viewer_headers, sta="2019-04-10T15:00:00Z")
+    assert r.status_code == 422
+    body = r.json()
+    assert body["errors"][0]["loc"] == ["body", "sta"]
+    assert set(body["eta_window"]) >= {"earliest", "latest"}
+    assert len(body["candidates"]) == 5
+
+
+def test_plan_errors(stored: TestClient, viewer_headers: dict[str, str]) -> None:
+    assert (
+        _plan(
+            stored, viewer_headers, path_library_id="nope", sta="2019-04-10T13:20:00Z"
+        ).status_code
+        == 404
+    )
+    assert (
+        _plan(stored, viewer_headers, grib_id="nope", sta="2019-04-10T13:20:00Z").status_code == 404
+    )
+    assert (
+        _plan(stored, viewer_headers, path_id="P9", sta="2019-04-10T13:20:00Z").status_code == 404
+    )
+    r = _plan(stored, viewer_headers, aircraft_type="ZZZZ", sta="2019-04-10T13:20:00Z")
+    assert r.status_code == 422 and "A320" in r.json()["supported_types"]
+    r = _plan(stored, viewer_headers)  # neither sta nor sta_gate
+    assert r.status_code == 422
+    assert stored.post("/v1/plans", json={}).status_code == 401
+
+
+def test_descent_window(client: TestClient, viewer_headers: dict[str, str]) -> None:
+    body = {"aircraft_type": "A320", "cruise_altitude_ft": 37000, "cruise_mach": 0.78,
+            "end_altitude_ft": 10000, "cas_kt": 250, "required_time_s": 1900,
+            "distance_to_go_nm": 200}  # fmt: skip
+    r = client.post("/v1/descents/cas-mach-cas", json=body, headers=viewer_headers)
+    assert r.status_code == 200, r.text
+    out = r.json()
+    assert out["success"]
+    assert out["window"]["min_s"] < out["descent_time_s"] < out["window"]["max_s"]
+    times = [row["time_s"] for row in out["table"]]
+    assert times == sorted(times, reverse=True)  # T_des falls with M*
+    assert out["mach_min"] < out["mach"] < out["mach_max"]
+    # a tail wind: same descent time at the same M*, longer top-of-descent distance
+    r2 = client.post(
+        "/v1/descents/cas-mach-cas",
+        json={
+            **body,
+            "required_time_s": None,
+            "wind": {"speed_kt": 40, "direction_from_deg": 180},
+            "track_deg": 0,
+        },
+        headers=viewer_headers,
+    )
+    r3 = client.post(
+        "/v1/descents/cas-mach-cas", json={**body, "required_time_s": None}, headers=viewer_headers
+    )
+    assert r2.json()["descent_time_s"] == pytest.approx(r3.json()["descent_time_s"], rel=1e-9)
+    assert r2.json()["top_of_descent_distance_nm"] > r3.json()["top_of_descent_distance_nm"]
+
+
+def test_descent_errors(client: TestClient, viewer_headers: dict[str, str]) -> None:
+    base = {"aircraft_type": "A320", "cruise_altitude_ft": 37000, "cruise_mach": 0.78,
+            "end_altitude_ft": 10000, "cas_kt": 250}  # fmt: skip
+    bad = {**base, "end_altitude_ft": 38000}
+    assert (
+        client.post("/v1/descents/cas-mach-cas", json=bad, headers=viewer_headers).status_code
+        == 422
+    )
+    r = client.post(
+        "/v1/descents/cas-mach-cas", json={**base, "aircraft_type": "ZZZZ"}, headers=viewer_headers
+    )
+    assert r.status_code == 422
+    hopeless = {**base, "required_time_s": 100, "distance_to_go_nm": 300}
+    r = client.post("/v1/descents/cas-mach-cas", json=hopeless, headers=viewer_headers)
+    assert r.status_code == 422 and "window" in r.json()
+    assert client.post("/v1/descents/cas-mach-cas", json=base).status_code == 401
