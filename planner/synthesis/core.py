@@ -10,7 +10,7 @@ from planner.errors import PlannerError
 from planner.synthesis.altitude import altitude_profile
 from planner.synthesis.commands import command_table
 from planner.synthesis.frames import RunwayFrame
-from planner.synthesis.geometry import G0, build_path, min_turn_radius, position
+from planner.synthesis.geometry import G0, TWO_PI, build_path, min_turn_radius, position
 from planner.synthesis.model import (
     Diagnostic,
     Piece,
@@ -23,7 +23,7 @@ from planner.synthesis.model import (
     Waypoint,
     WaypointKind,
 )
-from planner.synthesis.speed import Kin, arc_wind_angle, kinematics
+from planner.synthesis.speed import Kin, kinematics
 from planner.synthesis.timing import Profile, intervals, solve_level
 from planner.synthesis.winds import frame_winds
 from planner.wind import CALM, WindProvider
@@ -258,20 +258,26 @@ def _turns(
     params: SynthesisParams,
     path_turns: Sequence[tuple[int, float, float]],
 ) -> tuple[TurnInfo, ...]:
-    """Largest bank angle φ = atan(Vg²/(g R)) [rad] needed in each turn (9 points per piece)."""
+    """Largest bank angle φ = atan(Vg²/(g R)) [rad] needed in each turn.
+
+    Per piece we bound Vg by the larger end airspeed plus Vw times the largest cos ψw over the
+    piece's wind angles (exact at constant airspeed; a slight over-estimate while the speed
+    changes, which is the safe side for the bank check) — closed form, so no sampling.
+    """
     worst: dict[int, float] = {}
     for pc in pieces:
         k = kins[pc.segment]
         if not k.arc:
             continue
-        psiw0 = k.psiw0 + k.sign * pc.p0 / k.radius
+        pa = k.psiw0 + k.sign * pc.p0 / k.radius
+        pb = k.psiw0 + k.sign * pc.p1 / k.radius
+        lo, hi = min(pa, pb), max(pa, pb)
+        # cos reaches 1 inside [lo, hi] if a multiple of 2π lies there.
+        cmax = 1.0 if math.floor(hi / TWO_PI) * TWO_PI >= lo else max(math.cos(lo), math.cos(hi))
+        v1 = pc.v0 + pc.accel * (1.0 + k.w * math.cos(pb) / pc.v0) * (pc.t1 - pc.t0)
+        vg = max(pc.v0, v1) + k.w * cmax
         leg = segs[pc.segment].leg
-        for i in range(9):
-            tau = (pc.t1 - pc.t0) * i / 8.0
-            psiw = arc_wind_angle(pc.v0, k.w, psiw0, k.sign, k.radius, pc.accel, tau)
-            va = pc.v0 + pc.accel * (1.0 + k.w * math.cos(psiw) / pc.v0) * tau
-            vg = va + k.w * math.cos(psiw)
-            worst[leg] = max(worst.get(leg, 0.0), math.atan(vg * vg / (G0 * k.radius)))
+        worst[leg] = max(worst.get(leg, 0.0), math.atan(vg * vg / (G0 * k.radius)))
     return tuple(
         TurnInfo(i, r, "right" if turn > 0 else "left", turn, worst.get(i, 0.0))
         for i, turn, r in path_turns

@@ -113,6 +113,10 @@ def test_fpa_limit_reported():
     )
 
 
+# Joints match to 10 µm: pieces shorter than 1e-6 m (or turns below 1e-12 rad) are dropped.
+JOINT_TOL = 1e-5  # [m]
+
+
 # --- property tests -------------------------------------------------------------------------
 
 
@@ -157,14 +161,14 @@ def test_path_is_continuous_and_arcs_have_their_radius(route):
         return
     segs = path.segments
     x, y, h = position(segs[0], 0.0)
-    assert (x, y) == pytest.approx((wps[0].x, wps[0].y), abs=1e-6)
+    assert (x, y) == pytest.approx((wps[0].x, wps[0].y), abs=JOINT_TOL)
     assert math.cos(h - h0) == pytest.approx(1.0, abs=1e-9)
     for a, b in itertools.pairwise(segs):
         xa, ya, ha = position(a, a.length)
-        assert (xa, ya) == pytest.approx((b.x0, b.y0), abs=1e-6)
+        assert (xa, ya) == pytest.approx((b.x0, b.y0), abs=JOINT_TOL)
         assert math.sin(ha - b.heading0) == pytest.approx(0.0, abs=1e-9)
         assert math.cos(ha - b.heading0) == pytest.approx(1.0, abs=1e-9)
-        assert b.s0 == pytest.approx(a.s0 + a.length, abs=1e-6)
+        assert b.s0 == pytest.approx(a.s0 + a.length, abs=JOINT_TOL)
     for sg in segs:
         if sg.turn == 0.0:
             continue
@@ -177,11 +181,11 @@ def test_path_is_continuous_and_arcs_have_their_radius(route):
     # The path ends at the last waypoint with the final heading; final-heading waypoints
     # are passed at the end of their turn.
     xe, ye, he = position(segs[-1], segs[-1].length)
-    assert (xe, ye) == pytest.approx((wps[-1].x, wps[-1].y), abs=1e-6)
+    assert (xe, ye) == pytest.approx((wps[-1].x, wps[-1].y), abs=JOINT_TOL)
     assert math.cos(he - hf) == pytest.approx(1.0, abs=1e-9)
     for k, w in enumerate(wps):
         if k > 0 and w.kind is WaypointKind.FINAL_HEADING:
             s_end = path.leg_end_s[k]
             seg = next(sg for sg in segs if abs(sg.s0 + sg.length - s_end) < 1e-6)
             px, py, _ = position(seg, seg.length)
-            assert (px, py) == pytest.approx((w.x, w.y), abs=1e-6)
+            assert (px, py) == pytest.approx((w.x, w.y), abs=JOINT_TOL)

@@ -298,3 +298,26 @@ def test_random_routes_meet_times_and_refly(route):
     assert err <= 1.0 * FT
     last = res.commands[-1]
     assert math.hypot(y_end[0] - wps[-1].x, y_end[1] - wps[-1].y) / last.groundspeed <= 0.05
+
+
+def test_bank_angle_in_turns_and_limit():
+    # The WP3 turn (left from 47.3° to -166°) is flown at constant airspeed; its largest ground
+    # speed is at the end, Va + 25 cos 14° ft/s (wind towards 180°), so by hand
+    # φ = atan(Vg² / (g R)) with R = 4000 ft.
+    res = run()
+    va = next(c.airspeed for c in res.commands if c.turn == "left" and c.t > 70.0)
+    vg = va + 25.0 * FT * math.cos(14.0 * DEG)
+    turn = next(t for t in res.turns if t.waypoint_index == 2)
+    assert turn.max_bank == pytest.approx(math.atan(vg**2 / (9.80665 * 4000 * FT)), abs=0.2 * DEG)
+    limited = synthesize(
+        waypoints(),
+        initial_heading=0.0,
+        final_heading=0.0,
+        initial_airspeed=135 * FT,
+        params=SynthesisParams(accel=1.5 * FT, max_bank=20 * DEG),
+        wind=SteadyWind(*uv_from_wind(25 * FT, 0.0)),
+    )
+    assert not limited.feasible
+    assert any(
+        d.code == "bank_exceeds_limit" and d.waypoint_indices == (2,) for d in limited.diagnostics
+    )
