@@ -13,7 +13,7 @@ from typing import Any
 import eccodes
 import numpy as np
 from numpy.typing import NDArray
-from pyproj import CRS, Transformer
+from pyproj import CRS, Proj, Transformer
 
 from weather.errors import ProjectionError
 from weather.grid import FloatArray, ProjectedGrid
@@ -109,18 +109,11 @@ def grid_to_earth(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Rotate grid-relative wind components [m/s] (..., y, x) to east/north components.
 
-    The grid's x axis direction is measured at every node by projecting a 1 km step along x
-    back to lat/lon; the projection is conformal, so the y axis is that direction turned
-    90 deg to the left.
+    The angle at each node is pyproj's meridian convergence (the angle from true north to the
+    grid's +y axis; for a Lambert cone it is n (lon - LoV), n the cone constant):
+    u_e = cos(a) u + sin(a) v, v_e = -sin(a) u + cos(a) v.
     """
-    step = 1000.0  # [m] small against the 81 km grid, large against float rounding
-    xx, yy = np.meshgrid(grid.x, grid.y)
-    inv = grid._transformer
-    lon1, lat1 = inv.transform(xx, yy, direction="INVERSE")
-    lon2, lat2 = inv.transform(xx + step, yy, direction="INVERSE")
-    lat1, lon1, lat2, lon2 = (np.asarray(a) for a in (lat1, lon1, lat2, lon2))
-    d_east = ((lon2 - lon1 + 180.0) % 360.0 - 180.0) * np.cos(np.radians(lat1))
-    d_north = lat2 - lat1
-    norm = np.hypot(d_east, d_north)
-    cx, sx = d_east / norm, d_north / norm  # unit vector of +x in (east, north)
-    return u * cx - v * sx, u * sx + v * cx
+    factors = Proj(grid.crs).get_factors(grid.lon2d, grid.lat2d)
+    a = np.radians(np.asarray(factors.meridian_convergence, dtype=np.float64))
+    cos_a, sin_a = np.cos(a), np.sin(a)
+    return cos_a * u + sin_a * v, -sin_a * u + cos_a * v
