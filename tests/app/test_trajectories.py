@@ -153,3 +153,14 @@ def test_needs_a_key_and_validates(client, viewer_headers):
     r = client.post(URL, json=body, headers=viewer_headers)
     assert r.status_code == 422
     assert r.headers["content-type"].startswith("application/problem+json")
+
+
+def test_cli_prints_the_command_table(capsys):
+    from app.cli import main
+
+    code = main(["synthesize", "--example"])
+    out = capsys.readouterr().out
+    assert code == 0
+    rows = [ln for ln in out.splitlines() if ln[:3].strip().isdigit()]
+    assert len(rows) == 17  # as the paper's Table 2
+    assert "Tmin/Tmax to waypoint 5" in out and "feasible" in out

@@ -321,3 +321,17 @@ def test_bank_angle_in_turns_and_limit():
     assert any(
         d.code == "bank_exceeds_limit" and d.waypoint_indices == (2,) for d in limited.diagnostics
     )
+
+
+def test_reference_state_is_continuous_at_command_times():
+    # The analytic state just before each command time equals the row (eqs. 36, 38-40 in the
+    # previous interval reach the next row's state).
+    res = run()
+    for c in res.commands[1:]:
+        before = reference_state(res, c.t - 1e-7)
+        assert math.hypot(before.x - c.x, before.y - c.y) < 1e-3
+        assert before.airspeed == pytest.approx(c.airspeed, abs=1e-4)
+        assert before.altitude == pytest.approx(c.altitude, abs=1e-3)
+    states = sample(res, 10.0)
+    assert [s.t for s in states[:3]] == [0.0, 10.0, 20.0]
+    assert states[-1].t == pytest.approx(350.0, abs=0.01)
