@@ -90,6 +90,45 @@ def _merge(
     return np.array(pts)
 
 
+def _leg_clear(areas: AreaSet, p: FloatArray, t0: float, q: FloatArray, t1: float) -> bool:
+    d = leg_distances(areas, p, t0, q, t1)
+    return not d.size or float(d.min()) >= areas.clearance
+
+
+def _pull(points: FloatArray, areas: AreaSet, timer: LegTimer, sweeps: int = 3) -> FloatArray:
+    # Our addition to §5.3: pseudo-waypoints lie on the corridor's outer boundary, a corridor
+    # width beyond the safety line; pulling each one towards the chord of its neighbours
+    # (bisection on the fraction, keeping both legs clear) tightens the route onto the safety
+    # line, as a taut string around the areas.
+    pts = points.copy()
+    for _ in range(sweeps):
+        times = leg_times(pts, timer)
+        moved = False
+        for k in range(1, len(pts) - 1):
+            mid = 0.5 * (pts[k - 1] + pts[k + 1])
+            lo, hi = 0.0, 1.0
+            for _ in range(6):
+                lam = hi if lo == 0.0 and hi == 1.0 else 0.5 * (lo + hi)
+                trial = pts[k] + lam * (mid - pts[k])
+                t_k = timer(pts[k - 1], trial, float(times[k - 1]))
+                t_n = timer(trial, pts[k + 1], t_k)
+                if _leg_clear(areas, pts[k - 1], float(times[k - 1]), trial, t_k) and _leg_clear(
+                    areas, trial, t_k, pts[k + 1], t_n
+                ):
+                    lo = lam
+                    if lam == 1.0:
+                        break
+                else:
+                    hi = lam
+            if lo > 0.0:
+                pts[k] = pts[k] + lo * (mid - pts[k])
+                times[k] = timer(pts[k - 1], pts[k], float(times[k - 1]))
+                moved = True
+        if not moved:
+            break
+    return pts
+
+
 def rectify(
     points: FloatArray,
     times: FloatArray,
@@ -105,6 +144,7 @@ def rectify(
         out = points[[0, -1]]
         return out, leg_times(out, timer)
     out = _shortcut(points, areas, timer)
+    out = _shortcut(_pull(out, areas, timer), areas, timer)
     out = _merge(out, areas, timer, merge_distance)
     new_times = leg_times(out, timer)
     if route_ok(out, new_times, areas, max_turn, initial_heading):

@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
 from numpy.typing import NDArray
 
 from planner.flyaround.clearance import AreaSet, blocking_areas
@@ -134,45 +135,83 @@ class _Search:
 
     def pseudo_waypoints(self, i: int, p: FloatArray, t: float) -> list[FloatArray]:
         """Grevtsov §5.2: tangents from ``p`` to area ``i``'s safety line, normals at the
-        contacts, pseudo-waypoints where they meet the corridor's outer boundary."""
+        contacts, pseudo-waypoints where they meet the corridor's outer boundary. One (3, 2)
+        array per side: the pseudo-waypoint, then two fall-backs nearer the contact (3/4 and
+        1/2 of the way), tried when the leg to the first is blocked (narrow gaps)."""
         while True:
             wps, left_map = self._pseudo_waypoints_once(i, p, t)
             if not left_map or not self._extend():
                 return wps
 
+    def _all_distance(self, p: FloatArray, t: float, x: FloatArray, y: FloatArray) -> FloatArray:
+        # Distance [m] to the nearest of all areas along sample points (the corridor of §5.2
+        # is bounded by the level line of the whole map, so a gap between areas caps it).
+        d = np.full(np.shape(x), np.inf)
+        for k in range(len(self.areas)):
+            d = np.minimum(d, self._map(k, p, t).distance_at(x, y))
+        return d
+
+    def _contact_nodes(self, i: int, p: FloatArray, t: float, amap: SafetyMap) -> FloatArray:
+        # Nodes inside area i's safety line (levels <= k_s), relative to p. When p itself lies
+        # among them (it may be just outside the safety distance but within a grid step of the
+        # line) the grid cannot give tangents from p; the exact safety zone's vertices do.
+        region = amap.levels <= self.params.safety_level
+        if amap.level_at(p[0:1], p[1:2])[0] > self.params.safety_level:
+            xs, ys = self.grid.nodes()
+            return np.column_stack([xs[region], ys[region]]) - p
+        zone = self.areas.zones[i]
+        area = self.areas.areas[i]
+        if area.moving:
+            centre = np.asarray(zone.centroid.coords[0])
+            dt = float(np.hypot(*(centre - p))) / self.params.speed
+            zone = shapely.affinity.translate(
+                zone, area.velocity[0] * (t + dt), area.velocity[1] * (t + dt)
+            )
+        verts = shapely.get_coordinates(shapely.segmentize(zone, 0.5 * self.grid.step))
+        return np.asarray(verts, dtype=np.float64) - p
+
     def _pseudo_waypoints_once(
         self, i: int, p: FloatArray, t: float
     ) -> tuple[list[FloatArray], bool]:
         amap = self._map(i, p, t)
-        k_s, k_c = self.params.safety_level, self.params.corridor_level
-        region = amap.levels <= k_s
+        k_c = self.params.corridor_level
+        region = amap.levels <= self.params.safety_level
         if region[0, :].any() or region[-1, :].any() or region[:, 0].any() or region[:, -1].any():
             return [], True
-        if not region.any() or amap.level_at(p[0], p[1]) <= k_s:
-            # Area off the map, or p already inside its safety line: no tangent exists.
-            return [], False
-        xs, ys = self.grid.nodes()
-        nodes = np.column_stack([xs[region], ys[region]]) - p
+        if not region.any():
+            return [], False  # the area is not on the map
+        if float(shapely.distance(shapely.Point(p), self._zone_at(i, t))) <= 0.0:
+            return [], False  # p inside the safety zone: no tangent exists
+        nodes = self._contact_nodes(i, p, t, amap)
         ref = nodes.mean(axis=0)
         ang = np.arctan2(ref[0] * nodes[:, 1] - ref[1] * nodes[:, 0], nodes @ ref)
         step = self.grid.step
         s = np.arange(0.0, 4.0 * (k_c + 2) * step, 0.5 * step)
-        wps: list[FloatArray] = []
+        wps: list[FloatArray] = []  # one (3, 2) array per side
         for k, side in ((int(np.argmax(ang)), 1.0), (int(np.argmin(ang)), -1.0)):
             c = nodes[k] + p
             u = nodes[k] / np.hypot(*nodes[k])
             # Outward normal: to the left of a left tangent, to the right of a right one.
             n = side * np.array([-u[1], u[0]])
             px, py = c[0] + s * n[0], c[1] + s * n[1]
-            lev = amap.level_at(px, py)
-            hit = np.flatnonzero(lev >= k_c)
-            if hit.size == 0:
-                continue
-            q = np.array([px[hit[0]], py[hit[0]]])
+            hit = np.flatnonzero(amap.level_at(px, py) >= k_c)
+            end = int(hit[0]) if hit.size else len(s) - 1
+            # Stop at the corridor's outer boundary, or earlier at the ridge between this area
+            # and a neighbour when the gap is narrower than the corridor.
+            d_all = self._all_distance(p, t, px[: end + 1], py[: end + 1])
+            best = int(np.argmax(d_all)) if hit.size == 0 or d_all[-1] < d_all.max() else end
+            q = np.array([px[best], py[best]])
             if not self.grid.inside(q[0:1], q[1:2])[0]:
                 return [], True
-            wps.append(q)
+            wps.append(np.array([c + f * (q - c) for f in (1.0, 0.75, 0.5)]))
         return wps, False
+
+    def _zone_at(self, i: int, t: float) -> object:
+        area = self.areas.areas[i]
+        zone = self.areas.zones[i]
+        if not area.moving:
+            return zone
+        return shapely.affinity.translate(zone, area.velocity[0] * t, area.velocity[1] * t)
 
     def candidates(
         self,
@@ -186,19 +225,25 @@ class _Search:
         blocked by another area is replaced by the tangents around that one (§5.2, WP2/WP3)."""
         tried = tried | {i}
         out: list[tuple[FloatArray, float]] = []
-        for wp in self.pseudo_waypoints(i, p, t):
-            if np.hypot(*(wp - p)) < 0.5 * self.grid.step:
-                continue
-            if turn_angle(heading, p, wp) > self.params.max_turn + 1e-9:
-                continue
-            t_wp = self.timer(p, wp, t)
-            if not math.isfinite(t_wp):
-                continue
-            blocked = blocking_areas(self.areas, p, t, wp, t_wp)
-            if not blocked:
-                out.append((wp, t_wp))
-            elif blocked[0] != i and blocked[0] not in tried:
-                out.extend(self.candidates(p, t, heading, blocked[0], tried))
+        for options in self.pseudo_waypoints(i, p, t):
+            first_block: int | None = None
+            for wp in options:
+                if np.hypot(*(wp - p)) < 0.5 * self.grid.step:
+                    break
+                if turn_angle(heading, p, wp) > self.params.max_turn + 1e-9:
+                    break
+                t_wp = self.timer(p, wp, t)
+                if not math.isfinite(t_wp):
+                    break
+                blocked = blocking_areas(self.areas, p, t, wp, t_wp)
+                if not blocked:
+                    out.append((wp, t_wp))
+                    first_block = None
+                    break
+                if first_block is None:
+                    first_block = blocked[0]
+            if first_block is not None and first_block != i and first_block not in tried:
+                out.extend(self.candidates(p, t, heading, first_block, tried))
         return out
 
 
@@ -238,7 +283,14 @@ def generate_routes(
             continue
         if len(br.points) >= params.max_waypoints or blocked[0] < 0:
             continue
-        for wp, t_wp in search.candidates(p, t, heading, blocked[0], frozenset()):
+        # Tangents around each area blocking the way, not only the first one met: the
+        # shortest way round a cluster of areas often bends first around a farther one.
+        cands: dict[tuple[int, int], tuple[FloatArray, float]] = {}
+        for i in blocked:
+            for wp, t_wp in search.candidates(p, t, heading, i, frozenset()):
+                j, k = search.grid.nearest(wp[0:1], wp[1:2])
+                cands.setdefault((int(j[0]), int(k[0])), (wp, t_wp))
+        for wp, t_wp in cands.values():
             length = br.length + float(np.hypot(*(wp - p)))
             to_go = float(np.hypot(*(destination - wp)))
             if length + to_go > budget:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 from numpy.typing import NDArray
-from scipy.ndimage import distance_transform_edt
+from scipy.ndimage import distance_transform_edt, map_coordinates
 from shapely.geometry.base import BaseGeometry
 
 from planner.errors import FlyAroundError
@@ -107,6 +107,16 @@ class SafetyMap:
         """Level of the node nearest to each point ``x``, ``y`` [m]."""
         j, i = self.grid.nearest(x, y)
         return self.levels[j, i]
+
+    def distance_at(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        """Distance [m] at points ``x``, ``y`` [m], bilinear between nodes (clipped to the
+        map's edge outside it)."""
+        if not np.all(np.isfinite(self.distance)):
+            return np.full(np.shape(x), np.inf)
+        rows = (np.asarray(y) - self.grid.y0) / self.grid.step
+        cols = (np.asarray(x) - self.grid.x0) / self.grid.step
+        out = map_coordinates(self.distance, [rows, cols], order=1, mode="nearest")
+        return np.asarray(out, dtype=np.float64)
 
 
 def node_margin(step: float) -> float:

@@ -20,8 +20,9 @@ F = np.array([220 * KM, 0.0])
 # where area 1's left (northern) fly-around meets it. Our own layout: the paper gives no
 # coordinates for Fig. 5, only its settings.
 AREA1 = Area(
-    poly_km([(90, -25), (130, -25), (130, 25), (90, 25), (90, 10), (110, 10), (110, -10),
-             (90, -10)]),
+    poly_km(
+        [(90, -25), (130, -25), (130, 25), (90, 25), (90, 10), (110, 10), (110, -10), (90, -10)]
+    ),
     name="1",
 )
 AREA2 = Area(box_km(10, 40, 40, 30), name="2")
@@ -76,8 +77,7 @@ def test_branch_turning_more_than_120_deg_is_abandoned() -> None:
     # with a turn of more than 120°, so no route survives; without the initial heading the
     # same problem has routes, and none of them turns more than 120° at a waypoint.
     u = Area(
-        poly_km([(0, 50), (100, 50), (100, -50), (0, -50), (0, -30), (70, -30), (70, 30),
-                 (0, 30)])
+        poly_km([(0, 50), (100, 50), (100, -50), (0, -50), (0, -30), (70, -30), (70, 30), (0, 30)])
     )
     origin = np.array([20 * KM, 0.0])
     dest = np.array([160 * KM, 0.0])

@@ -35,8 +35,16 @@ def test_levels_are_integer_distance_in_grid_steps() -> None:
 def test_concave_polygon_pocket_is_not_inside() -> None:
     # A U shape: nodes in the notch are outside the area, so their level is > 0.
     u = shapely.Polygon(
-        [(0, 0), (40 * KM, 0), (40 * KM, 40 * KM), (30 * KM, 40 * KM), (30 * KM, 10 * KM),
-         (10 * KM, 10 * KM), (10 * KM, 40 * KM), (0, 40 * KM)]
+        [
+            (0, 0),
+            (40 * KM, 0),
+            (40 * KM, 40 * KM),
+            (30 * KM, 40 * KM),
+            (30 * KM, 10 * KM),
+            (10 * KM, 10 * KM),
+            (10 * KM, 40 * KM),
+            (0, 40 * KM),
+        ]
     )
     grid = make_grid((-20 * KM, -20 * KM, 60 * KM, 60 * KM), 2 * KM)
     smap = safety_map(grid, [u])
