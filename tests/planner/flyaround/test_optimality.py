@@ -10,9 +10,9 @@ import shapely
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from planner.flyaround import Area, FlyAroundParams, plan_local
+from planner.flyaround import Area, plan_local
 from tests.planner.flyaround.test_properties import DEST, ORIGIN, PARAMS
-from tests.planner.flyaround.test_routes import AREA1, AREA2, F, FIG5, S
+from tests.planner.flyaround.test_routes import AREA1, AREA2, FIG5, F, S
 
 
 def visibility_shortest(
