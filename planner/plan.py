@@ -36,7 +36,7 @@ from pyproj import Geod
 from planner.atmosphere import mach_to_tas, tas_to_cas
 from planner.errors import InfeasibleTimeError, PlannerError
 from planner.kinematics import SampledPath, Trajectory, fly, sample_path
-from planner.paths import ApproachPath, PathLibrary
+from planner.paths import ApproachPath, PathLibrary, PathWaypoint
 from planner.performance import AircraftPerformance, performance
 from planner.sap import SapResult, solve_sap
 from planner.units import FT, from_posix, to_posix
@@ -116,11 +116,22 @@ def prepare_path(
 
     ``elevation`` [m] is the runway threshold's elevation (for the final-approach extension).
     Nominal and bounding speeds per waypoint follow the module docstring (Ma §4.2, eq. 6);
-    between waypoints altitude and CAS are linear in distance.
+    between waypoints altitude and CAS are linear in distance. The result is cached (its
+    arrays are read-only): a live AMAN plans the same few paths for every arrival.
     """
-    wps = path.waypoints
-    if len(wps) < 2:
+    if len(path.waypoints) < 2:
         raise PlannerError(f"path {path.id!r} has fewer than two waypoints", loc=("path_id",))
+    return _prepare(path.id, path.waypoints, perf, elevation, spacing)
+
+
+@lru_cache(maxsize=1024)
+def _prepare(
+    path_id: str,
+    wps: tuple[PathWaypoint, ...],
+    perf: AircraftPerformance,
+    elevation: float,
+    spacing: float,
+) -> PreparedPath:
     lat = np.array([w.lat for w in wps])
     lon = np.array([w.lon for w in wps])
     alt_wp = np.array([w.altitude.median for w in wps])
@@ -165,8 +176,10 @@ def prepare_path(
     with np.errstate(divide="ignore"):
         sap_lo = 1.0 - cas_nom[on_path] / cas_min[on_path]
         sap_hi = 1.0 - cas_nom[on_path] / cas_max[on_path]
+    for arr in (altitude, cas_nom, cas_min, cas_max, on_path):
+        arr.flags.writeable = False
     return PreparedPath(
-        path_id=path.id,
+        path_id=path_id,
         sampled=sampled,
         altitude=altitude,
         cas_nominal=cas_nom,
@@ -212,11 +225,17 @@ class EtaWindow:
         return to_posix(e) - tolerance <= to_posix(t) <= to_posix(lt) + tolerance
 
 
-def _window(prepared: PreparedPath, entry: float, wind: WindProvider) -> tuple[EtaWindow, Any]:
+def _window(
+    prepared: PreparedPath, entry: float, wind: WindProvider, passes: int = 1
+) -> tuple[EtaWindow, Any]:
     cas = np.stack(
         [prepared.cas(0.0), prepared.cas(prepared.sap_max), prepared.cas(prepared.sap_min)]
     )
-    traj = fly(prepared.sampled, prepared.altitude, cas, entry, wind)
+    # One pass: the winds are read at the still-air times. Those are off by at most the wind's
+    # effect (a minute or two on a TMA path), over which a forecast's wind changes by a few
+    # cm/s: < 0.2 s on the window. The chosen path's SAP iteration re-reads the winds at its
+    # own times, so the plan's ETA carries no such error.
+    traj = fly(prepared.sampled, prepared.altitude, cas, entry, wind, passes=passes)
     g, r = prepared.gate, prepared.runway
     t = traj.time
     win = EtaWindow(
