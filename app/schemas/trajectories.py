@@ -8,6 +8,7 @@ north for the wind direction (the paper's convention: runway heading 0°).
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -115,6 +116,17 @@ class SynthesisIn(BaseModel):
             raise ValueError("waypoints in lat/lon need a runway")
         if self.wind is not None and self.wind_profile is not None:
             raise ValueError("give wind or wind_profile, not both")
+        # The library checks these too (PlannerError); here they become field-located 422s.
+        kinds = [w.kind for w in self.waypoints]
+        if kinds[0] != "initial" or "initial" in kinds[1:]:
+            raise ValueError("waypoint 0, and only waypoint 0, must be of kind initial")
+        if self.waypoints[0].time_s is not None:
+            raise ValueError("waypoint 0 is the initial position at time 0: no time_s")
+        times = [w.time_s for w in self.waypoints if w.time_s is not None]
+        if any(b <= a for a, b in itertools.pairwise(times)):
+            raise ValueError("assigned times must increase along the route")
+        if self.max_bank_deg is None and any(w.turn_radius_ft is None for w in self.waypoints[1:]):
+            raise ValueError("give turn_radius_ft for every waypoint, or max_bank_deg")
         return self
 
     def frame(self) -> RunwayFrame | None:

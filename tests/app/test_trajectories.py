@@ -164,3 +164,37 @@ def test_cli_prints_the_command_table(capsys):
     rows = [ln for ln in out.splitlines() if ln[:3].strip().isdigit()]
     assert len(rows) == 17  # as the paper's Table 2
     assert "Tmin/Tmax to waypoint 5" in out and "feasible" in out
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        lambda b: b["waypoints"][1].update(kind="initial"),
+        lambda b: b["waypoints"][6].update(time_s=250.0),  # before WP6's 300 s
+        lambda b: b["waypoints"][3].pop("turn_radius_ft"),  # no radius and no max_bank_deg
+        lambda b: b["waypoints"][2].update(lat_deg=57.0, lon_deg=12.0),  # both positions
+    ],
+)
+def test_malformed_inputs_are_422(client, viewer_headers, change):
+    body = copy.deepcopy(EXAMPLE)
+    change(body)
+    r = client.post(URL, json=body, headers=viewer_headers)
+    assert r.status_code == 422, r.text
+    assert r.json()["errors"]
+
+
+def test_max_bank_derives_radii(client, viewer_headers):
+    # Eq. 1: without radii the turns use R = (Va_max + |wind|)² / (g tan φ_max).
+    body = copy.deepcopy(EXAMPLE)
+    for w in body["waypoints"]:
+        w.pop("turn_radius_ft")
+    body["max_bank_deg"] = 45.0
+    body["waypoints"][5].pop("time_s")
+    body["waypoints"][6].pop("time_s")
+    out = _post(client, viewer_headers, body)
+    g_ft = 9.80665 / 0.3048
+    r2 = (304.0 + 25.0) ** 2 / (g_ft * math.tan(math.radians(45.0)))  # WP2: max 304 ft/s
+    turn2 = next(t for t in out["turns"] if t["waypoint_index"] == 1)
+    assert turn2["radius_ft"] == pytest.approx(r2, rel=1e-3)
+    # Every turn's bank then stays inside the limit (the radius is sized for the fastest case).
+    assert all(t["max_bank_deg"] <= 45.0 + 1e-6 for t in out["turns"])

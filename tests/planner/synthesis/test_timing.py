@@ -335,3 +335,47 @@ def test_reference_state_is_continuous_at_command_times():
     states = sample(res, 10.0)
     assert [s.t for s in states[:3]] == [0.0, 10.0, 20.0]
     assert states[-1].t == pytest.approx(350.0, abs=0.01)
+
+
+class _ShearByLatitude:
+    """A test wind field: westerly wind growing northwards (u = 2 m/s per 0.01° of latitude
+    north of 57.6°), to check that a WindProvider is read per segment through the frame."""
+
+    def wind(self, lat, lon, altitude, time):
+        lat = np.asarray(lat, dtype=float)
+        return np.maximum(lat - 57.6, 0.0) * 200.0, np.zeros_like(lat)
+
+    def temperature(self, lat, lon, altitude, time):
+        return np.full(np.shape(lat), 288.15)
+
+
+def test_wind_field_through_a_frame():
+    from planner.errors import PlannerError
+    from planner.synthesis import RunwayFrame
+
+    frame = RunwayFrame(57.66, 12.28, 0.0)  # x north, y east
+    res = synthesize(
+        waypoints(),
+        initial_heading=0.0,
+        final_heading=0.0,
+        initial_airspeed=135 * FT,
+        params=SynthesisParams(accel=1.5 * FT),
+        wind=_ShearByLatitude(),
+        frame=frame,
+        reference_time=1.8e9,
+    )
+    assert res.segments
+    # A westerly (towards east = +y here) wind, stronger on segments further north (+x).
+    north = max(res.segments, key=lambda s: s.x0)
+    south = min(res.segments, key=lambda s: s.x0)
+    assert north.wind_y > south.wind_y >= 0.0
+    assert all(abs(s.wind_x) < 1e-9 for s in res.segments)
+    with pytest.raises(PlannerError):
+        synthesize(
+            waypoints(),
+            initial_heading=0.0,
+            final_heading=0.0,
+            initial_airspeed=135 * FT,
+            params=SynthesisParams(accel=1.5 * FT),
+            wind=_ShearByLatitude(),
+        )
