@@ -20,7 +20,7 @@ inequality; a sorted scan with early exit keeps that cheap.
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -111,6 +111,11 @@ class BlockingSchedule:
 NDArrayBool = np.ndarray[tuple[int], np.dtype[np.bool_]]
 
 
+# [s] slack when comparing times; the scheduler works relative to the first feeder time so
+# POSIX-sized values (1.7e9 s, ulp 2e-7 s) do not eat it.
+_TOL = 1e-7
+
+
 class _Lane:
     """Scheduled flights on one runway, sorted by touchdown time (gate order is the same)."""
 
@@ -159,14 +164,14 @@ def _fit(
             return None
         hi = min(hi, gk - sg[j, k])
         q += 1
-    if lo > hi + 1e-9:
+    if lo > hi + _TOL:
         return None
     # The least delay absorbed before the gate (path stretch / holding) that lets the flight
     # reach the gate as late as ``lo``: speed control alone reaches at most ``gate_latest``.
     g_min, g_max = float(a.gate_earliest[j]), float(a.gate_latest[j])
     d = max(0.0, lo - g_max)
     lo, hi = max(lo, g_min + d), min(hi, g_max + d)
-    if lo > hi + 1e-9:
+    if lo > hi + _TOL:
         return None
     nominal = r - (float(a.eta_runway[j]) - float(a.eta_gate[j]))
     return min(max(nominal, lo), hi), d
@@ -188,8 +193,18 @@ def schedule_blocking(arrivals: Arrivals) -> BlockingSchedule:
     Returns:
         The schedule, arrays in input order.
     """
-    a = arrivals
-    n = a.n
+    n = arrivals.n
+    ref = float(np.min(arrivals.eta_feeder)) if n else 0.0
+    a = replace(
+        arrivals,
+        eta_feeder=arrivals.eta_feeder - ref,
+        eta_gate=arrivals.eta_gate - ref,
+        eta_runway=arrivals.eta_runway - ref,
+        gate_earliest=arrivals.gate_earliest - ref,
+        gate_latest=arrivals.gate_latest - ref,
+        frozen_gate=arrivals.frozen_gate - ref,
+        frozen_runway=arrivals.frozen_runway - ref,
+    )
     if a.runway_separation.shape != (n, n) or a.gate_separation.shape != (n, n):
         raise SchedulingError("separation matrices must be n x n", loc=("separation",))
     sr, sg = a.runway_separation, a.gate_separation
@@ -243,8 +258,8 @@ def schedule_blocking(arrivals: Arrivals) -> BlockingSchedule:
     for lane in lanes.values():
         position[np.asarray(lane.k, dtype=np.int64)] = np.arange(len(lane.k))
     return BlockingSchedule(
-        sta_gate=sta_g,
-        sta_runway=sta_r,
+        sta_gate=sta_g + ref,
+        sta_runway=sta_r + ref,
         delay=delay,
         speed=speed,
         path_stretch=stretch,
