@@ -57,10 +57,10 @@ def _segment_lengths(
     """
     h = np.asarray(altitude, dtype=np.float64)
     h_mid = 0.5 * (h[..., 1:] + h[..., :-1]) if h.ndim else h
-    lat_mid = 0.5 * (lat[1:] + lat[:-1])
+    lat_mid = 0.5 * (lat[..., 1:] + lat[..., :-1])
     r_m, r_t = radii_of_curvature(lat_mid)
-    dn = (r_m + h_mid) * np.radians(np.diff(lat))
-    de = (r_t + h_mid) * np.cos(np.radians(lat_mid)) * np.radians(np.diff(lon))
+    dn = (r_m + h_mid) * np.radians(np.diff(lat, axis=-1))
+    de = (r_t + h_mid) * np.cos(np.radians(lat_mid)) * np.radians(np.diff(lon, axis=-1))
     return np.hypot(dn, de), np.arctan2(de, dn)
 
 
@@ -114,6 +114,32 @@ def sample_path(lat: FloatArray, lon: FloatArray, spacing: float = 1000.0) -> Sa
         distance=np.concatenate(([0.0], np.cumsum(seg))),
         course=np.concatenate((course, course[-1:])),
         waypoint_index=np.concatenate(([0], np.cumsum(n))).astype(np.int64),
+    )
+
+
+def _cumulative(seg: FloatArray) -> FloatArray:
+    """Running sum along the last axis, starting at 0 (one more element than ``seg``)."""
+    zeros = np.zeros((*seg.shape[:-1], 1))
+    return np.concatenate((zeros, np.cumsum(seg, axis=-1)), axis=-1)
+
+
+def stack_paths(paths: list[SampledPath]) -> SampledPath:
+    """Several sampled paths as one with a leading path axis, for one vectorised ``fly``.
+
+    Shorter paths are padded by repeating their last sample (zero-length segments, which add
+    no time); ``waypoint_index`` is that of the first path only and means nothing here.
+    """
+    n = max(p.lat.size for p in paths)
+
+    def pad(a: FloatArray) -> FloatArray:
+        return np.concatenate((a, np.full(n - a.size, a[-1])))
+
+    return SampledPath(
+        lat=np.stack([pad(p.lat) for p in paths]),
+        lon=np.stack([pad(p.lon) for p in paths]),
+        distance=np.stack([pad(p.distance) for p in paths]),
+        course=np.stack([pad(p.course) for p in paths]),
+        waypoint_index=paths[0].waypoint_index,
     )
 
 
@@ -202,9 +228,11 @@ def fly(
     course = np.broadcast_to(path.course, shape)
     # Segment lengths at altitude (R + h in Ma eqs. 9-10), ground lengths from the sampling.
     seg_air, _ = _segment_lengths(path.lat, path.lon, alt)
-    seg_ground = np.diff(path.distance)
+    seg_ground = np.diff(path.distance, axis=-1)
     d_h = np.diff(alt, axis=-1)
-    cos_gamma = seg_air / np.hypot(seg_air, d_h)  # flight-path angle from the altitude profile
+    # flight-path angle from the altitude profile (zero-length padding segments: level)
+    hyp = np.hypot(seg_air, d_h)
+    cos_gamma = np.where(hyp > 0.0, seg_air / np.where(hyp > 0.0, hyp, 1.0), 1.0)
     cos_gamma = np.concatenate((cos_gamma, cos_gamma[..., -1:]), axis=-1)
 
     if time_guess is None:
@@ -248,7 +276,7 @@ def fly(
         lat=np.array(lat),
         lon=np.array(lon),
         altitude=np.array(alt),
-        distance=np.broadcast_to(np.concatenate(([0.0], np.cumsum(seg_ground))), shape).copy(),
+        distance=np.broadcast_to(_cumulative(seg_ground), shape).copy(),
         tas=tas,
         cas=np.array(cas),
         mach=tas_to_mach(tas, alt, temp),

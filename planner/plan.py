@@ -22,6 +22,7 @@ Scalars in and out are timezone-aware UTC datetimes; the trajectory's times are 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -35,7 +36,7 @@ from pyproj import Geod
 
 from planner.atmosphere import mach_to_tas, tas_to_cas
 from planner.errors import InfeasibleTimeError, PlannerError
-from planner.kinematics import SampledPath, Trajectory, fly, sample_path
+from planner.kinematics import SampledPath, Trajectory, fly, sample_path, stack_paths
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint
 from planner.performance import AircraftPerformance, performance
 from planner.sap import SapResult, solve_sap
@@ -236,9 +237,12 @@ def _window(
     # cm/s: < 0.2 s on the window. The chosen path's SAP iteration re-reads the winds at its
     # own times, so the plan's ETA carries no such error.
     traj = fly(prepared.sampled, prepared.altitude, cas, entry, wind, passes=passes)
+    return _window_from_times(prepared, entry, traj.time), traj.time
+
+
+def _window_from_times(prepared: PreparedPath, entry: float, t: FloatArray) -> EtaWindow:
     g, r = prepared.gate, prepared.runway
-    t = traj.time
-    win = EtaWindow(
+    return EtaWindow(
         path_id=prepared.path_id,
         entry_time=from_posix(entry),
         gate_earliest=from_posix(t[1, g]),
@@ -250,7 +254,37 @@ def _window(
         sap_min=prepared.sap_min,
         sap_max=prepared.sap_max,
     )
-    return win, t
+
+
+def _windows(
+    prepared: Sequence[PreparedPath], entry: float, wind: WindProvider
+) -> list[tuple[EtaWindow, Any]]:
+    """``_window`` of several paths in one vectorised flight (one wind query for all)."""
+    if len(prepared) == 1:
+        return [_window(prepared[0], entry, wind)]
+    n = max(pp.sampled.lat.size for pp in prepared)
+
+    def pad(a: FloatArray) -> FloatArray:
+        return np.concatenate((a, np.full((*a.shape[:-1], n - a.shape[-1]), a[..., -1:])), -1)
+
+    stacked = stack_paths([pp.sampled for pp in prepared])
+    stacked = dataclasses.replace(
+        stacked,
+        lat=stacked.lat[:, None, :],
+        lon=stacked.lon[:, None, :],
+        distance=stacked.distance[:, None, :],
+        course=stacked.course[:, None, :],
+    )
+    cas = np.stack(
+        [pad(np.stack([pp.cas(0.0), pp.cas(pp.sap_max), pp.cas(pp.sap_min)])) for pp in prepared]
+    )
+    alt = np.stack([pad(pp.altitude) for pp in prepared])[:, None, :]
+    traj = fly(stacked, alt, cas, entry, wind, passes=1)
+    out = []
+    for k, pp in enumerate(prepared):
+        t = traj.time[k, :, : pp.sampled.lat.size]
+        out.append((_window_from_times(pp, entry, t), t))
+    return out
 
 
 def eta_window(
@@ -401,7 +435,7 @@ def plan_flight(
             raise KeyError(path_id)
     entry = to_posix(entry_time)
     prepared = [prepare_path(p, perf, elevation=elev) for p in pool]
-    flown = [_window(pp, entry, wind) for pp in prepared]
+    flown = _windows(prepared, entry, wind)
     windows = [w for w, _ in flown]
     idx, cands = select_path(windows, goal, target, tolerance)
     if idx is None:

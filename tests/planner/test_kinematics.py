@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -9,7 +11,7 @@ from hypothesis import strategies as st
 from pyproj import Geod
 
 from planner.errors import PathGeometryError
-from planner.kinematics import fly, radii_of_curvature, sample_path
+from planner.kinematics import fly, radii_of_curvature, sample_path, stack_paths
 from planner.units import KT
 from planner.wind import CALM, SteadyWind
 
@@ -101,3 +103,27 @@ def test_sensitivity_is_eq7_in_still_air() -> None:
     cas = np.linspace(150.0, 120.0, sp.lat.size)
     tr = fly(sp, np.zeros_like(sp.lat), cas, 0.0, CALM, speed_scaled=np.ones(sp.lat.size, bool))
     assert tr.d_time_d_speed_scale[-1] == pytest.approx(-float(tr.duration), rel=1e-9)
+
+
+def test_stacked_paths_match_single_paths() -> None:
+    # stack_paths pads the shorter path with zero-length segments, which add no time
+    a = sample_path(np.array([57.0, 57.5]), np.array([12.0, 12.1]))
+    b = sample_path(np.array([57.0, 57.2, 57.3]), np.array([11.5, 11.8, 12.2]))
+    st_ = stack_paths([a, b])
+    st_ = dataclasses.replace(
+        st_,
+        lat=st_.lat[:, None],
+        lon=st_.lon[:, None],
+        distance=st_.distance[:, None],
+        course=st_.course[:, None],
+    )
+    n = st_.lat.shape[-1]
+    alt = np.full((2, 1, n), 2000.0)
+    cas = np.full((2, 2, n), 130.0)
+    cas[:, 1] = 150.0
+    wind = SteadyWind(7.0, -12.0)
+    both = fly(st_, alt, cas, 100.0, wind)
+    for k, p in enumerate((a, b)):
+        one = fly(p, np.full(p.lat.size, 2000.0), cas[k, :, : p.lat.size], 100.0, wind)
+        assert both.time[k, :, : p.lat.size] == pytest.approx(one.time, abs=1e-9)
+        assert both.time[k, :, -1] == pytest.approx(one.time[:, -1], abs=1e-9)
