@@ -18,6 +18,7 @@ enters through the envelope clipping of the library's speeds).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import statistics
@@ -30,12 +31,14 @@ import pandas as pd
 from pyproj import Geod
 
 import weather
+from planner.descent import DescentConditions, descent_profile, solve_descent
 from planner.errors import InfeasibleTimeError
 from planner.kinematics import fly
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range
 from planner.performance import performance
 from planner.plan import PreparedPath, eta_window, field_elevation, plan_flight, prepare_path
 from planner.sap import solve_sap
+from planner.units import FT, KT, NM
 from radar_analysis.library_io import library_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,9 +60,13 @@ def table2_library() -> PathLibrary:
             lon, lat, _ = GEOD.fwd(lon, lat, 20.0 if k % 2 else -20.0, length / n)
             pts.append((lat, lon))
         wps = tuple(
-            PathWaypoint(lat=a, lon=b, altitude=Range(3000.0, 3000.0, 3000.0),
-                         groundspeed=Range(0.85 * gs, gs, 1.15 * gs),
-                         distance_to_go=length * (1 - k / n))  # fmt: skip
+            PathWaypoint(
+                lat=a,
+                lon=b,
+                altitude=Range(3000.0, 3000.0, 3000.0),
+                groundspeed=Range(0.85 * gs, gs, 1.15 * gs),
+                distance_to_go=length * (1 - k / n),
+            )
             for k, (a, b) in enumerate(pts)
         )
         paths.append(ApproachPath(f"path{i + 1}", wps, length, secs, 10))
@@ -84,10 +91,8 @@ def _latency(lib: PathLibrary, wind: weather.WindField, entry: datetime, label: 
         cpu.append(time.process_time() - c0)
     t0, c0 = time.perf_counter(), time.process_time()
     for sta in stas:
-        try:
+        with contextlib.suppress(InfeasibleTimeError):
             plan_flight(lib, TYPE, entry, wind, sta=sta)
-        except InfeasibleTimeError:
-            pass
     total, total_cpu = time.perf_counter() - t0, time.process_time() - c0
     # wall time on a shared 2-core machine includes waiting for the CPU; process time is
     # what the plan costs
@@ -125,10 +130,27 @@ def _nearest(prepared: PreparedPath, lat: float, lon: float) -> tuple[int, float
 
 
 def _real_day(lib: PathLibrary, wind: weather.WindField) -> None:
-    cols = ["time_to_go", "timestamp", "flight", "dist_to_go", "mach", "tas", "cas", "alt_ft",
-            "vrate", "lat", "lon", "cl", "cd", "ff", "fuel", "thrust"]  # fmt: skip
-    df = pd.read_csv(DATA / "tracks" / "ESGG_190410_actual_trajectories_with_IDs.csv",
-                     header=None, names=cols)  # fmt: skip
+    cols = [
+        "time_to_go",
+        "timestamp",
+        "flight",
+        "dist_to_go",
+        "mach",
+        "tas",
+        "cas",
+        "alt_ft",
+        "vrate",
+        "lat",
+        "lon",
+        "cl",
+        "cd",
+        "ff",
+        "fuel",
+        "thrust",
+    ]
+    df = pd.read_csv(
+        DATA / "tracks" / "ESGG_190410_actual_trajectories_with_IDs.csv", header=None, names=cols
+    )
     perf = performance(TYPE)
     elev = field_elevation(lib.airport_icao)
     cluster = {m: p for p in lib.paths for m in p.member_ids}
@@ -140,8 +162,12 @@ def _real_day(lib: PathLibrary, wind: weather.WindField) -> None:
         g = g.sort_values("timestamp")
         prep = prepare_path(path, perf, elevation=elev)
         # entry: the flight's point nearest the path's first waypoint
-        _, _, d0 = GEOD.inv(g.lon.to_numpy(), g.lat.to_numpy(),
-                            np.full(len(g), prep.sampled.lon[0]), np.full(len(g), prep.sampled.lat[0]))  # fmt: skip
+        _, _, d0 = GEOD.inv(
+            g.lon.to_numpy(),
+            g.lat.to_numpy(),
+            np.full(len(g), prep.sampled.lon[0]),
+            np.full(len(g), prep.sampled.lat[0]),
+        )
         k0 = int(np.argmin(d0))
         i0, e0 = _nearest(prep, float(g.lat.iloc[k0]), float(g.lon.iloc[k0]))
         i1, e1 = _nearest(prep, float(g.lat.iloc[-1]), float(g.lon.iloc[-1]))
@@ -151,13 +177,25 @@ def _real_day(lib: PathLibrary, wind: weather.WindField) -> None:
         actual = float(g.timestamp.iloc[-1] - g.timestamp.iloc[k0])
         t_entry = float(g.timestamp.iloc[k0])
         # lift the speed bounds so that the needed SAP is not hidden by clipping
-        free = dataclasses.replace(prep, cas_min=np.full_like(prep.cas_min, 1.0),
-                                   cas_max=np.full_like(prep.cas_max, 1e3))  # fmt: skip
+        free = dataclasses.replace(
+            prep, cas_min=np.full_like(prep.cas_min, 1.0), cas_max=np.full_like(prep.cas_max, 1e3)
+        )
 
-        def leg_time(sap: float, free: PreparedPath = free, i0: int = i0, i1: int = i1,
-                     t_entry: float = t_entry) -> tuple[float, float]:  # fmt: skip
-            tr = fly(free.sampled, free.altitude, free.cas(sap), t_entry, wind,
-                     speed_scaled=free.active(sap))  # fmt: skip
+        def leg_time(
+            sap: float,
+            free: PreparedPath = free,
+            i0: int = i0,
+            i1: int = i1,
+            t_entry: float = t_entry,
+        ) -> tuple[float, float]:
+            tr = fly(
+                free.sampled,
+                free.altitude,
+                free.cas(sap),
+                t_entry,
+                wind,
+                speed_scaled=free.active(sap),
+            )
             t = tr.time - tr.time[i0] + t_entry  # enter sample i0 at the flight's entry time
             d = (tr.d_time_d_speed_scale[i1] - tr.d_time_d_speed_scale[i0]) / (1.0 - sap)
             return float(t[i1] - t_entry), float(d)
@@ -179,6 +217,31 @@ def _real_day(lib: PathLibrary, wind: weather.WindField) -> None:
     print(f"esgg_real_day_needed_sap_unsolved: {int(np.isnan(s).sum())} flights")
 
 
+def _descent() -> None:
+    # Acceptance 6: A320 from FL370 / M0.78, CAS - M* - CAS at idle; compare with Grevtsov
+    # Fig. 3 (M* 0.44 -> 0.77 gave 42.4 -> 22.2 min for their medium-range airliner)
+    perf = performance(TYPE)
+    for end_ft, cas_kt in ((10000, 250), (3000, 250), (3000, 220)):
+        c = DescentConditions(
+            perf, 37000 * FT, 0.78, end_ft * FT, cas_kt * KT, perf.masses.typical_landing
+        )
+        t = [descent_profile(c, m) for m in (0.44, 0.77)]
+        tag = f"a320_fl370_to_{end_ft}ft_{cas_kt}kt"
+        print(f"{tag}_tdes_m044: {t[0].time / 60:.1f} min")
+        print(f"{tag}_tdes_m077: {t[1].time / 60:.1f} min")
+        print(f"{tag}_rdes_m044: {t[0].distance / NM:.1f} NM")
+        print(f"{tag}_rdes_m077: {t[1].distance / NM:.1f} NM")
+        sol = solve_descent(c)
+        print(
+            f"{tag}_window_default_bounds: {sol.window[0] / 60:.1f}-{sol.window[1] / 60:.1f} min "
+            f"(M* {sol.mach_min:.3f}-{sol.mach_max:.3f})"
+        )
+    c = DescentConditions(perf, 37000 * FT, 0.78, 10000 * FT, 250 * KT, perf.masses.typical_landing)
+    t0 = time.perf_counter()
+    sol = solve_descent(c, required_time=1900.0, distance_to_go=200 * NM)
+    print(f"a320_eq24_solve: {(time.perf_counter() - t0) * 1e3:.1f} ms (M* {sol.mach:.3f})")
+
+
 def main() -> None:
     """Print the benchmark figures."""
     wind = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
@@ -189,7 +252,7 @@ def main() -> None:
     _latency(esgg, wind, entry, "esgg_5paths")
     _convergence(esgg, wind, entry)
     _real_day(esgg, wind)
-
+    _descent()
 
 
 if __name__ == "__main__":
