@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
-from typing import Any
 
 from fastapi import APIRouter
 from sqlalchemy.orm import Session
@@ -13,11 +12,12 @@ import weather
 from app.auth import ViewerDep
 from app.deps import AppState, SessionDep, StateDep
 from app.errors import NotFound, responses
-from app.schemas.plans import PlanIn, PlanOut
+from app.schemas.plans import FlyAroundIn, PlanIn, PlanOut, geo_areas
 from app.store.blobs import get_blob
 from app.store.models import GribFile, PathLibraryRow
-from planner.errors import PlannerError
-from planner.paths import PathLibrary
+from planner.errors import FlyAroundError, PlannerError
+from planner.flyaround.splice import splice_path
+from planner.paths import ApproachPath, PathLibrary
 from planner.performance import performance
 from planner.plan import plan_flight
 from planner.wind import CALM, WindProvider
@@ -87,7 +87,7 @@ def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep
     """
     library = load_library(session, state, body.path_library_id)
     wind, source = load_wind(session, state, body.grib_id)
-    paths: Any = None
+    paths: tuple[ApproachPath, ...] | None = None
     applied = False
     if body.no_go_areas is not None:
         paths, applied = _fly_around(library, body)
@@ -114,16 +114,27 @@ def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep
     return PlanOut.from_domain(body, plan, perf, source, applied)
 
 
-def _fly_around(library: PathLibrary, body: PlanIn) -> tuple[Any, bool]:
-    """Paths with the no-go areas flown around, once planner.flyaround can splice them."""
-    from planner import flyaround
+def _fly_around(library: PathLibrary, body: PlanIn) -> tuple[tuple[ApproachPath, ...], bool]:
+    """The library's paths with the no-go areas flown around (planner.flyaround.splice_path).
 
-    splice = getattr(flyaround, "splice_path", None)
-    if splice is None:
-        from app.errors import Unprocessable
-
-        raise Unprocessable(
-            "no_go_areas are not supported yet: planner.flyaround has no splice_path",
-            loc=("body", "no_go_areas"),
-        )
-    return tuple(splice(p, body.no_go_areas) for p in library.paths), True
+    A path for which no fly-around route exists is left out; if none is left, the first
+    path's FlyAroundError is the answer (a 422).
+    """
+    assert body.no_go_areas is not None
+    areas = geo_areas(body.no_go_areas)
+    params = body.fly_around or FlyAroundIn()
+    paths: list[ApproachPath] = []
+    first_error: FlyAroundError | None = None
+    changed = False
+    for p in library.paths:
+        try:
+            new = splice_path(p, areas, params.to_domain(p, body.entry_time))
+        except FlyAroundError as exc:
+            first_error = first_error or exc
+            continue
+        changed = changed or new is not p
+        paths.append(new)
+    if not paths:
+        assert first_error is not None
+        raise body_loc(first_error)
+    return tuple(paths), changed

@@ -11,13 +11,18 @@ from datetime import datetime
 from typing import Annotated, Any, Literal
 
 import numpy as np
+import shapely
+import shapely.errors
+import shapely.geometry
 from pydantic import AwareDatetime, BaseModel, Field, model_validator
 
 from planner.descent import DescentConditions, DescentSolution
+from planner.flyaround import FlyAroundParams, GeoArea
 from planner.kinematics import Trajectory
+from planner.paths import ApproachPath
 from planner.performance import AircraftPerformance
 from planner.plan import Candidate, EtaWindow, FlightPlan
-from planner.units import DEG, FT, KT, NM, from_posix, m_to_ft, m_to_nm, ms_to_kt
+from planner.units import DEG, FT, KT, NM, from_posix, m_to_ft, m_to_nm, ms_to_kt, to_posix
 
 AircraftType = Annotated[
     str,
@@ -30,6 +35,59 @@ Mach = Annotated[float, Field(gt=0.1, lt=1.0, description="Mach number [-]")]
 
 
 # --------------------------------------------------------------------------- plans
+
+
+class FlyAroundIn(BaseModel):
+    """How paths are rerouted around ``no_go_areas`` (planner.flyaround)."""
+
+    safety_distance_nm: float = Field(default=5.0, gt=0, le=50)
+    corridor_width_nm: float = Field(default=3.0, ge=0, le=50)
+    grid_step_nm: float = Field(default=1.0, gt=0.05, le=10)
+
+    def to_domain(self, path: ApproachPath, entry: datetime) -> FlyAroundParams:
+        """Parameters for splicing ``path``: its mean nominal speed and altitude."""
+        wps = path.waypoints
+        return FlyAroundParams(
+            safety_distance=self.safety_distance_nm * NM,
+            corridor_width=self.corridor_width_nm * NM,
+            grid_step=self.grid_step_nm * NM,
+            speed=max(1.0, float(np.mean([w.groundspeed.median for w in wps]))),
+            altitude=float(np.mean([w.altitude.median for w in wps])),
+            start_time=to_posix(entry),
+        )
+
+
+def geo_areas(collection: dict[str, Any]) -> list[GeoArea]:
+    """GeoJSON FeatureCollection of (Multi)Polygons -> planner GeoAreas.
+
+    A feature's ``properties.speed_kt`` and ``track_deg`` make it a moving area. Raises
+    ``Unprocessable`` naming the offending feature.
+    """
+    from app.errors import Unprocessable
+
+    loc: tuple[str | int, ...] = ("body", "no_go_areas")
+    if collection.get("type") != "FeatureCollection" or not isinstance(
+        collection.get("features"), list
+    ):
+        raise Unprocessable("no_go_areas must be a GeoJSON FeatureCollection", loc=loc)
+    out = []
+    for i, feat in enumerate(collection["features"]):
+        try:
+            geom = shapely.geometry.shape(feat["geometry"])
+        except (KeyError, TypeError, ValueError, AttributeError, shapely.errors.GEOSException):
+            raise Unprocessable(
+                f"feature {i}: not a GeoJSON geometry", loc=(*loc, "features", i)
+            ) from None
+        if geom.geom_type not in ("Polygon", "MultiPolygon") or geom.is_empty:
+            raise Unprocessable(
+                f"feature {i}: a Polygon or MultiPolygon is required, got {geom.geom_type}",
+                loc=(*loc, "features", i),
+            )
+        props = feat.get("properties") or {}
+        speed = float(props.get("speed_kt", 0.0) or 0.0) * KT
+        track = float(props.get("track_deg", 0.0) or 0.0) * DEG
+        out.append(GeoArea(geom, velocity=(speed * math.sin(track), speed * math.cos(track))))
+    return out
 
 
 class PlanIn(BaseModel):
@@ -52,7 +110,11 @@ class PlanIn(BaseModel):
     mass_kg: float | None = Field(default=None, gt=0, description="Mass for the fuel estimate")
     no_go_areas: dict[str, Any] | None = Field(
         default=None,
-        description="GeoJSON FeatureCollection of Polygons to fly around (planner.flyaround)",
+        description="GeoJSON FeatureCollection of Polygons to fly around (Grevtsov §5); "
+        "properties may carry speed_kt and track_deg for a moving area",
+    )
+    fly_around: FlyAroundIn | None = Field(
+        default=None, description="Fly-around parameters (defaults when no_go_areas is given)"
     )
 
     model_config = {

@@ -112,9 +112,15 @@ def test_plan_errors(stored: TestClient, viewer_headers: dict[str, str]) -> None
 
 
 def test_descent_window(client: TestClient, viewer_headers: dict[str, str]) -> None:
-    body = {"aircraft_type": "A320", "cruise_altitude_ft": 37000, "cruise_mach": 0.78,
-            "end_altitude_ft": 10000, "cas_kt": 250, "required_time_s": 1900,
-            "distance_to_go_nm": 200}  # fmt: skip
+    body = {
+        "aircraft_type": "A320",
+        "cruise_altitude_ft": 37000,
+        "cruise_mach": 0.78,
+        "end_altitude_ft": 10000,
+        "cas_kt": 250,
+        "required_time_s": 1900,
+        "distance_to_go_nm": 200,
+    }
     r = client.post("/v1/descents/cas-mach-cas", json=body, headers=viewer_headers)
     assert r.status_code == 200, r.text
     out = r.json()
@@ -142,8 +148,13 @@ def test_descent_window(client: TestClient, viewer_headers: dict[str, str]) -> N
 
 
 def test_descent_errors(client: TestClient, viewer_headers: dict[str, str]) -> None:
-    base = {"aircraft_type": "A320", "cruise_altitude_ft": 37000, "cruise_mach": 0.78,
-            "end_altitude_ft": 10000, "cas_kt": 250}  # fmt: skip
+    base = {
+        "aircraft_type": "A320",
+        "cruise_altitude_ft": 37000,
+        "cruise_mach": 0.78,
+        "end_altitude_ft": 10000,
+        "cas_kt": 250,
+    }
     bad = {**base, "end_altitude_ft": 38000}
     assert (
         client.post("/v1/descents/cas-mach-cas", json=bad, headers=viewer_headers).status_code
@@ -157,3 +168,57 @@ def test_descent_errors(client: TestClient, viewer_headers: dict[str, str]) -> N
     r = client.post("/v1/descents/cas-mach-cas", json=hopeless, headers=viewer_headers)
     assert r.status_code == 422 and "window" in r.json()
     assert client.post("/v1/descents/cas-mach-cas", json=base).status_code == 401
+
+
+NO_GO = {
+    "type": "FeatureCollection",
+    "features": [
+        {
+            "type": "Feature",
+            "properties": {},
+            # a ~3.5 km square on P2's first leg, 58.165 N 13.0 E (midpoint of the leg)
+            "geometry": {
+                "type": "Polygon",
+                "coordinates": [
+                    [[12.97, 58.15], [13.03, 58.15], [13.03, 58.18], [12.97, 58.18], [12.97, 58.15]]
+                ],
+            },
+        }
+    ],
+}
+
+
+def test_plan_flies_around_no_go_area(stored: TestClient, viewer_headers: dict[str, str]) -> None:
+    import shapely.geometry
+
+    plain = _plan(stored, viewer_headers, path_id="P2", sta="2019-04-10T13:00:01Z").json()
+    win = plain["eta_window"]
+    late = datetime.fromisoformat(win["latest"])
+    # a late STA: the detour makes the path longer, so aim near the end of the plain window
+    r = _plan(
+        stored,
+        viewer_headers,
+        path_id="P2",
+        sta=late.isoformat(),
+        no_go_areas=NO_GO,
+        fly_around={"safety_distance_nm": 2, "corridor_width_nm": 2, "grid_step_nm": 0.5},
+    )
+    assert r.status_code == 200, r.text
+    out = r.json()
+    assert out["no_go_areas_applied"]
+    area = shapely.geometry.shape(NO_GO["features"][0]["geometry"])
+    line = shapely.geometry.LineString([(p["lon_deg"], p["lat_deg"]) for p in out["trajectory"]])
+    assert not line.intersects(area)
+    # without the area the straight leg crosses it
+    line0 = shapely.geometry.LineString([(13.31, 58.317), (12.687, 58.012)])
+    assert line0.intersects(area)
+
+
+def test_bad_no_go_areas(stored: TestClient, viewer_headers: dict[str, str]) -> None:
+    bad = {
+        "type": "FeatureCollection",
+        "features": [{"type": "Feature", "geometry": {"type": "Point", "coordinates": [13, 58]}}],
+    }
+    r = _plan(stored, viewer_headers, sta="2019-04-10T13:20:00Z", no_go_areas=bad)
+    assert r.status_code == 422
+    assert r.json()["errors"][0]["loc"][:2] == ["body", "no_go_areas"]
