@@ -33,7 +33,7 @@ from openap import aero
 
 from weather.errors import OutsideGridError
 from weather.grid import Bracket, FloatArray, HorizontalGrid, IntArray, LatLonGrid, bracket
-from weather.metadata import FieldMetadata
+from weather.metadata import FieldMetadata, VerticalCoordinate
 
 Bounds = Literal["raise", "nan"]
 
@@ -116,7 +116,7 @@ class WindField:
                 raise ValueError("geopotential height does not increase upwards")
 
     @property
-    def vertical(self) -> str:
+    def vertical(self) -> VerticalCoordinate:
         """``"geopotential"`` or ``"pressure"``: what query altitudes are interpolated on."""
         return "geopotential" if self.height is not None else "pressure"
 

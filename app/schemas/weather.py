@@ -1,0 +1,194 @@
+"""Request/response models of the weather endpoints (``/v1/weather/...``).
+
+Aviation units at the boundary: ``altitude_ft``, ``*_kt``, ``*_deg``, ISO-8601 UTC instants.
+``to_domain``/``from_domain`` helpers convert with ``planner.units``; ``weather`` stays SI.
+"""
+
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import AwareDatetime, BaseModel, Field
+
+from planner.units import FT, from_posix, ms_to_kt, wind_from_uv
+from weather import FieldMetadata, WindSample
+from weather.metadata import VerticalCoordinate
+
+# Geopotential/pressure altitude of a query point. Wider than a flight level range: the global
+# forecasts reach 10 hPa (about 100,000 ft) and a point below the lowest level is still valid.
+AltitudeFt = Annotated[
+    float, Field(ge=-1500, le=150000, description="Altitude [ft] (see vertical_coordinate)")
+]
+LatDeg = Annotated[float, Field(ge=-90, le=90, description="Latitude [deg WGS-84]")]
+LonDeg = Annotated[
+    float, Field(ge=-360, le=360, description="Longitude [deg WGS-84], -180..180 or 0..360")
+]
+MAX_POINTS = 100_000
+
+
+class BBoxOut(BaseModel):
+    """Horizontal extent; ``lon_min_deg > lon_max_deg`` when the grid crosses 180 deg."""
+
+    lat_min_deg: float
+    lat_max_deg: float
+    lon_min_deg: float
+    lon_max_deg: float
+
+
+class GribOut(BaseModel):
+    """A stored forecast file and what it holds."""
+
+    id: str
+    sha256: str
+    filename: str
+    variables: list[str] = Field(description="CF short names held: u, v and maybe t, z")
+    pressure_levels_hpa: list[float] = Field(description="Isobaric levels used, bottom up [hPa]")
+    valid_times: list[AwareDatetime]
+    time_range: tuple[AwareDatetime, AwareDatetime] = Field(
+        description="Interval in which queries are accepted (a one-time file: ±3 h)"
+    )
+    bbox: BBoxOut
+    grid_type: str = Field(description="regular_ll, regular_gg or lambert")
+    grid_shape: tuple[int, int] = Field(description="(ny, nx) nodes")
+    vertical_coordinate: Literal["geopotential", "pressure"] = Field(
+        description="What altitude_ft is interpolated on: geopotential height (when the file "
+        "holds z or gh) or ISA pressure altitude"
+    )
+    notes: list[str] = Field(description="What was chosen while decoding, and why")
+    created_at: datetime
+
+
+class GribList(BaseModel):
+    """Stored forecast files, newest first."""
+
+    items: list[GribOut]
+
+
+class WindPoint(BaseModel):
+    """A 4-D query point."""
+
+    lat_deg: LatDeg
+    lon_deg: LonDeg
+    altitude_ft: AltitudeFt
+    time: AwareDatetime
+
+
+class WindQuery(BaseModel):
+    """Points to query; without ``grib_id`` the newest file covering them answers."""
+
+    grib_id: str | None = Field(
+        default=None,
+        description="Forecast to use; else the newest whose time range and area cover every point",
+    )
+    points: list[WindPoint] = Field(min_length=1, max_length=MAX_POINTS)
+
+    model_config = {
+        "json_schema_extra": {
+            "examples": [
+                {
+                    "grib_id": "demo-esgg-era5",
+                    "points": [
+                        {
+                            "lat_deg": 57.66,
+                            "lon_deg": 12.28,
+                            "altitude_ft": 10000,
+                            "time": "2019-04-10T08:30:00Z",
+                        },
+                        {
+                            "lat_deg": 58.2,
+                            "lon_deg": 11.5,
+                            "altitude_ft": 35000,
+                            "time": "2019-04-10T12:00:00Z",
+                        },
+                    ],
+                }
+            ]
+        }
+    }
+
+    def to_domain(self) -> tuple[NDArray[np.float64], ...]:
+        """Arrays lat [deg], lon [deg], altitude [m], time [POSIX s] of the points."""
+        n = len(self.points)
+        lat, lon, alt, t = (np.empty(n) for _ in range(4))
+        for i, p in enumerate(self.points):
+            lat[i], lon[i], alt[i], t[i] = p.lat_deg, p.lon_deg, p.altitude_ft, p.time.timestamp()
+        return lat, lon, alt * FT, t
+
+
+class WindValue(BaseModel):
+    """Wind and temperature at one point."""
+
+    u_kt: float = Field(description="Towards east [kt]")
+    v_kt: float = Field(description="Towards north [kt]")
+    speed_kt: float
+    direction_from_deg: float = Field(description="Meteorological: where the wind blows from")
+    temperature_k: float
+
+
+class WindOut(BaseModel):
+    """The answer, one value per query point, in order."""
+
+    grib_id: str
+    vertical_coordinate: Literal["geopotential", "pressure"]
+    points: list[WindValue]
+
+    @classmethod
+    def from_domain(cls, grib_id: str, vertical: VerticalCoordinate, s: WindSample) -> WindOut:
+        """Convert a ``WindSample`` (SI) to knots and the meteorological direction."""
+        u, v = ms_to_kt(s.u), ms_to_kt(s.v)
+        speed, direction = wind_from_uv(u, v)
+        rows = np.column_stack([u, v, speed, direction, s.temperature]).tolist()
+        # model_construct: the values are computed here, validating 100k floats again is waste
+        points = [
+            WindValue.model_construct(
+                u_kt=r[0], v_kt=r[1], speed_kt=r[2], direction_from_deg=r[3], temperature_k=r[4]
+            )
+            for r in rows
+        ]
+        return cls.model_construct(grib_id=grib_id, vertical_coordinate=vertical, points=points)
+
+
+def meta_to_json(m: FieldMetadata) -> dict[str, Any]:
+    """The metadata as stored in ``GribFile.meta`` (JSON)."""
+    return {
+        "variables": list(m.variables),
+        "pressure_levels_hpa": list(m.pressure_levels_hpa),
+        "valid_times": [t.isoformat() for t in m.valid_times],
+        "time_range_s": list(m.time_range),
+        "bbox": {
+            "lat_min_deg": m.bbox.lat_min,
+            "lat_max_deg": m.bbox.lat_max,
+            "lon_min_deg": m.bbox.lon_min,
+            "lon_max_deg": m.bbox.lon_max,
+        },
+        "grid_type": m.grid_type,
+        "grid_shape": list(m.grid_shape),
+        "vertical_coordinate": m.vertical,
+        "sources": list(m.sources),
+        "notes": list(m.notes),
+    }
+
+
+def grib_out(
+    *, id: str, sha256: str, filename: str, meta: dict[str, Any], created_at: datetime
+) -> GribOut:
+    """Serialise a stored file's row."""
+    lo, hi = meta["time_range_s"]
+    return GribOut(
+        id=id,
+        sha256=sha256,
+        filename=filename,
+        variables=meta["variables"],
+        pressure_levels_hpa=meta["pressure_levels_hpa"],
+        valid_times=meta["valid_times"],
+        time_range=(from_posix(lo), from_posix(hi)),
+        bbox=BBoxOut(**meta["bbox"]),
+        grid_type=meta["grid_type"],
+        grid_shape=tuple(meta["grid_shape"]),
+        vertical_coordinate=meta["vertical_coordinate"],
+        notes=meta["notes"],
+        created_at=created_at,
+    )
