@@ -131,6 +131,726 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /v1/tracks:
+    get:
+      tags:
+      - radar analysis
+      summary: List track sets
+      description: Every stored track set, newest first.
+      operationId: list_tracks
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/TrackSetList'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
+    post:
+      tags:
+      - radar analysis
+      summary: Upload a track file (CSV, Parquet, JSON records/lines; optionally gzipped)
+      description: 'Validate the tracks (required columns, timestamps, per-flight
+        order; duplicates and
+
+        impossible points dropped and counted) and store the file content-addressed.
+        The same
+
+        bytes with the same preset answer the existing track set (201, same id). Missing
+        columns
+
+        are a 422 listing them (`missing_columns`), an unparsable timestamp a 422
+        naming the first
+
+        bad 0-based data row (`row`), binary content that is not Parquet or gzip a
+        415.'
+      operationId: upload_tracks
+      requestBody:
+        content:
+          multipart/form-data:
+            schema:
+              $ref: '#/components/schemas/Body_upload_tracks'
+        required: true
+      responses:
+        '201':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/TrackSetOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Request Entity Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Unsupported Media Type
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
+  /v1/tracks/{track_set_id}:
+    get:
+      tags:
+      - radar analysis
+      summary: A track set
+      description: A track set's contents summary and ingestion report.
+      operationId: get_tracks
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: track_set_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Track Set Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/TrackSetOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+    delete:
+      tags:
+      - radar analysis
+      summary: Delete a track set
+      description: 'Delete the track set (and its bytes when no other track set uses
+        them). Path libraries
+
+        learnt from it are kept.'
+      operationId: delete_tracks
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: track_set_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Track Set Id
+      responses:
+        '204':
+          description: Successful Response
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/path-libraries:
+    post:
+      tags:
+      - radar analysis
+      summary: Learn a path library from a track set (a job)
+      description: 'Queue a job that selects the arrivals into the airport, clusters
+        them (DTW + Ward) and
+
+        extracts one path per flow. Poll `GET /v1/jobs/{job_id}`: its progress is
+        the fraction of
+
+        DTW pairs done, its result `{"path_library_id": ...}`. A track set without
+        an arrival
+
+        into the airport fails the job with that message and stores nothing.'
+      operationId: create_path_library
+      security:
+      - HTTPBearer: []
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/PathLibraryBuildIn'
+      responses:
+        '202':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobAccepted'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    get:
+      tags:
+      - radar analysis
+      summary: List path libraries
+      description: Stored libraries (optionally of one airport), newest first, without
+        their geometry.
+      operationId: list_path_libraries
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: airport_icao
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Airport Icao
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PathLibraryList'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/path-libraries/{library_id}:
+    get:
+      tags:
+      - radar analysis
+      summary: A path library
+      description: 'The library in aviation units: per path its waypoints with altitude
+        [ft] and ground
+
+        speed [kt] ranges, distance [NM], nominal time [s] and nominal speed profile.'
+      operationId: get_path_library
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: library_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Library Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PathLibraryOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+    put:
+      tags:
+      - radar analysis
+      summary: Create or replace a path library (hand-made or imported)
+      description: 'The same shape `GET` returns (its derived fields optional: `distance_to_go_nm`,
+
+        `distance_nm`, `nominal_time_s`). Waypoint ranges must be ordered (min ≤ median
+        ≤ max),
+
+        each path needs ≥ 2 waypoints, path ids are unique, the airport must be known.
+        201 when
+
+        the id is new, 200 when it replaced a library.'
+      operationId: put_path_library
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: library_id
+        in: path
+        required: true
+        schema:
+          type: string
+          minLength: 1
+          maxLength: 64
+          pattern: ^[A-Za-z0-9._-]+$
+          description: Library id (letters, digits, '.', '_', '-')
+          title: Library Id
+        description: Library id (letters, digits, '.', '_', '-')
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/PathLibraryIn'
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PathLibraryOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '201':
+          description: Created
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PathLibraryOut'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    delete:
+      tags:
+      - radar analysis
+      summary: Delete a path library
+      description: Delete the library; 409 while an airport's configuration names
+        it.
+      operationId: delete_path_library
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: library_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Library Id
+      responses:
+        '204':
+          description: Successful Response
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/path-libraries/{library_id}/paths.geojson:
+    get:
+      tags:
+      - radar analysis
+      summary: The library's paths as GeoJSON LineStrings
+      description: 'A FeatureCollection with one LineString per path (`[lon, lat]`
+        through its waypoints);
+
+        the properties carry distance [NM], nominal time [s], the waypoint names and
+        the median
+
+        altitudes [ft] and ground speeds [kt].'
+      operationId: get_path_library_geojson
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: library_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Library Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/PathFeatureCollection'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/path-libraries/{library_id}/match:
+    post:
+      tags:
+      - radar analysis
+      summary: Which flow a live flight is on, and its nominal time to go
+      description: 'Open-end DTW of the track so far against the beginning of each
+        path; the best path
+
+        gives the distance to go (the last point projected on it) and the nominal
+        time to go on
+
+        its speed profile. Compute-only: nothing is stored.'
+      operationId: match_path
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: library_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Library Id
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/MatchIn'
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/MatchOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/trajectories/synthesize:
     post:
       tags:
@@ -344,8 +1064,136 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - HTTPBearer: []
+  /v1/reroutes:
+    post:
+      tags:
+      - fly-around
+      summary: Fly-around routes around static and moving no-go areas (GeoJSON in
+        and out)
+      description: 'Every feasible fly-around route from ``origin`` to ``destination``
+        keeping
+
+        ``safety_distance_nm`` from every area (checked exactly on the polygons, moving
+        areas where
+
+        they will be), with its length, time and least clearance, and the one chosen
+        by
+
+        ``criterion``. Self-intersecting polygons are repaired with shapely ``make_valid``
+        (said in
+
+        ``notes``); an origin or destination inside (or within the safety distance
+        of) an area, or
+
+        a safety map over the memory bound, is a 422 naming the field. No route: 200
+        with
+
+        ``routes: []`` and ``chosen_index: null``. Compute-only: nothing is stored.'
+      operationId: create_reroutes
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/RerouteIn'
+        required: true
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/RerouteOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
 components:
   schemas:
+    AltitudeRangeFt:
+      properties:
+        min:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Min
+          description: Pressure altitude [ft]
+        median:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Median
+          description: Pressure altitude [ft]
+        max:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Max
+          description: Pressure altitude [ft]
+      type: object
+      required:
+      - min
+      - median
+      - max
+      title: AltitudeRangeFt
+      description: Altitude range over a flow's members at a waypoint [ft].
+    Body_upload_tracks:
+      properties:
+        file:
+          type: string
+          format: binary
+          contentMediaType: application/octet-stream
+          title: File
+          description: The track file
+        preset:
+          type: string
+          enum:
+          - opensky
+          - esgg
+          - eidw
+          title: Preset
+          description: 'Column layout: `opensky` (the contract''s columns: icao24,
+            callsign, timestamp, latitude, longitude, altitude [ft], groundspeed [kt],
+            track [deg], vertical_rate [ft/min]), or `esgg` / `eidw` for those real
+            files'
+          default: opensky
+      type: object
+      required:
+      - file
+      title: Body_upload_tracks
     CandidateOut:
       properties:
         path_id:
@@ -369,6 +1217,30 @@ components:
       - eta_window
       title: CandidateOut
       description: A path the selection considered.
+    Clustering:
+      properties:
+        method:
+          type: string
+          title: Method
+          default: manual
+        n_clusters:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: N Clusters
+        silhouette:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Silhouette
+      additionalProperties: true
+      type: object
+      title: Clustering
+      description: 'How the paths were learnt (``method`` "dtw-ward") or "manual"
+        for a hand-made library;
+
+        further keys (silhouettes per k, outlier ids, radius_nm, ...) are kept as
+        given.'
     CommandOut:
       properties:
         t_s:
@@ -683,6 +1555,99 @@ components:
       title: DiagnosticOut
       description: Why the synthesis is not feasible; waypoint indices are 0-based
         into the request.
+    Feature:
+      properties:
+        type:
+          type: string
+          const: Feature
+          title: Type
+        geometry:
+          additionalProperties: true
+          type: object
+          title: Geometry
+        properties:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Properties
+      type: object
+      required:
+      - type
+      - geometry
+      title: Feature
+      description: 'A GeoJSON Feature: Polygon/MultiPolygon, or Point with ``radius_nm``;
+        properties may
+
+        carry ``speed_kt`` and ``track_deg`` (a moving area) and ``name``.'
+    FeatureCollection:
+      properties:
+        type:
+          type: string
+          const: FeatureCollection
+          title: Type
+        features:
+          items:
+            $ref: '#/components/schemas/Feature'
+          type: array
+          maxItems: 200
+          title: Features
+      type: object
+      required:
+      - type
+      - features
+      title: FeatureCollection
+      description: A GeoJSON FeatureCollection of no-go areas.
+    FlyAroundIn:
+      properties:
+        safety_distance_nm:
+          type: number
+          maximum: 50.0
+          exclusiveMinimum: 0.0
+          title: Safety Distance Nm
+          default: 5.0
+        corridor_width_nm:
+          type: number
+          maximum: 50.0
+          minimum: 0.0
+          title: Corridor Width Nm
+          default: 3.0
+        grid_step_nm:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.05
+          title: Grid Step Nm
+          default: 1.0
+      type: object
+      title: FlyAroundIn
+      description: How paths are rerouted around ``no_go_areas`` (planner.flyaround).
+    GroundspeedRangeKt:
+      properties:
+        min:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Min
+          description: Ground speed [kt]
+        median:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Median
+          description: Ground speed [kt]
+        max:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Max
+          description: Ground speed [kt]
+      type: object
+      required:
+      - min
+      - median
+      - max
+      title: GroundspeedRangeKt
+      description: Ground-speed range over a flow's members at a waypoint [kt].
     HTTPValidationError:
       properties:
         detail:
@@ -702,6 +1667,38 @@ components:
       - status
       title: Health
       description: Liveness answer.
+    IngestionReport:
+      properties:
+        n_rows:
+          type: integer
+          title: N Rows
+          description: Rows read from the file
+        n_duplicates_dropped:
+          type: integer
+          title: N Duplicates Dropped
+          description: Rows with a flight and time already seen
+        n_impossible_dropped:
+          type: integer
+          title: N Impossible Dropped
+          description: Points outside the possible ranges (lat/lon, altitude -1,500..60,000
+            ft, ground speed 0..800 kt, missing position or time)
+      type: object
+      required:
+      - n_rows
+      - n_duplicates_dropped
+      - n_impossible_dropped
+      title: IngestionReport
+      description: What ingestion read and dropped.
+    JobAccepted:
+      properties:
+        job_id:
+          type: string
+          title: Job Id
+      type: object
+      required:
+      - job_id
+      title: JobAccepted
+      description: A job was queued; poll ``GET /v1/jobs/{job_id}``.
     JobOut:
       properties:
         id:
@@ -761,6 +1758,578 @@ components:
       - created_at
       title: JobOut
       description: A job's state.
+    LatLon:
+      properties:
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+          description: Latitude [deg]
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+          description: Longitude [deg]
+      type: object
+      required:
+      - lat_deg
+      - lon_deg
+      title: LatLon
+      description: A position [deg WGS-84].
+    LineString:
+      properties:
+        type:
+          type: string
+          const: LineString
+          title: Type
+          default: LineString
+        coordinates:
+          items:
+            prefixItems:
+            - type: number
+            - type: number
+            type: array
+            maxItems: 2
+            minItems: 2
+          type: array
+          title: Coordinates
+      type: object
+      required:
+      - coordinates
+      title: LineString
+      description: 'A GeoJSON LineString: ``[lon_deg, lat_deg]`` positions (RFC 7946
+        order).'
+    MatchCandidateOut:
+      properties:
+        path_id:
+          type: string
+          title: Path Id
+        distance_nm:
+          type: number
+          title: Distance Nm
+          description: DTW match distance, RMS per query point [NM]
+        distance_to_go_nm:
+          type: number
+          title: Distance To Go Nm
+          description: From the flight's last point to the path end
+        nominal_time_to_go_s:
+          type: number
+          title: Nominal Time To Go S
+          description: On the path's nominal speed profile [s]
+      type: object
+      required:
+      - path_id
+      - distance_nm
+      - distance_to_go_nm
+      - nominal_time_to_go_s
+      title: MatchCandidateOut
+      description: One path's match.
+    MatchIn:
+      properties:
+        points:
+          items:
+            $ref: '#/components/schemas/TrackPoint'
+          type: array
+          maxItems: 20000
+          minItems: 2
+          title: Points
+      type: object
+      required:
+      - points
+      title: MatchIn
+      description: A live flight's track so far, in time order (at least two points).
+      examples:
+      - points:
+        - altitude_ft: 25574
+          groundspeed_kt: 380
+          lat_deg: 58.52414
+          lon_deg: 13.30212
+          time: '2019-04-10T19:29:55Z'
+        - altitude_ft: 24947
+          groundspeed_kt: 382
+          lat_deg: 58.47735
+          lon_deg: 13.22522
+          time: '2019-04-10T19:30:30Z'
+        - altitude_ft: 24373
+          groundspeed_kt: 379
+          lat_deg: 58.42959
+          lon_deg: 13.15185
+          time: '2019-04-10T19:31:05Z'
+        - altitude_ft: 23773
+          groundspeed_kt: 368
+          lat_deg: 58.38236
+          lon_deg: 13.0799
+          time: '2019-04-10T19:31:40Z'
+        - altitude_ft: 23199
+          groundspeed_kt: 365
+          lat_deg: 58.336
+          lon_deg: 13.009
+          time: '2019-04-10T19:32:15Z'
+        - altitude_ft: 22624
+          groundspeed_kt: 361
+          lat_deg: 58.29009
+          lon_deg: 12.93922
+          time: '2019-04-10T19:32:50Z'
+        - altitude_ft: 22047
+          groundspeed_kt: 362
+          lat_deg: 58.24461
+          lon_deg: 12.86996
+          time: '2019-04-10T19:33:25Z'
+    MatchOut:
+      properties:
+        path_id:
+          type: string
+          title: Path Id
+        distance_nm:
+          type: number
+          title: Distance Nm
+          description: DTW match distance, RMS per query point [NM]
+        distance_to_go_nm:
+          type: number
+          title: Distance To Go Nm
+          description: From the flight's last point to the path end
+        nominal_time_to_go_s:
+          type: number
+          title: Nominal Time To Go S
+          description: On the path's nominal speed profile [s]
+        eta_path_end:
+          type: string
+          format: date-time
+          title: Eta Path End
+          description: 'Last point''s time plus the nominal time to go: arrival at
+            the path''s end'
+        candidates:
+          items:
+            $ref: '#/components/schemas/MatchCandidateOut'
+          type: array
+          title: Candidates
+      type: object
+      required:
+      - path_id
+      - distance_nm
+      - distance_to_go_nm
+      - nominal_time_to_go_s
+      - eta_path_end
+      - candidates
+      title: MatchOut
+      description: The flow the flight is on (best candidate) and every candidate,
+        best first.
+    PathFeature:
+      properties:
+        type:
+          type: string
+          const: Feature
+          title: Type
+          default: Feature
+        id:
+          type: string
+          title: Id
+        geometry:
+          $ref: '#/components/schemas/LineString'
+        properties:
+          additionalProperties: true
+          type: object
+          title: Properties
+      type: object
+      required:
+      - id
+      - geometry
+      - properties
+      title: PathFeature
+      description: One path as a GeoJSON Feature; its properties carry the aviation-unit
+        attributes.
+    PathFeatureCollection:
+      properties:
+        type:
+          type: string
+          const: FeatureCollection
+          title: Type
+          default: FeatureCollection
+        features:
+          items:
+            $ref: '#/components/schemas/PathFeature'
+          type: array
+          title: Features
+      type: object
+      required:
+      - features
+      title: PathFeatureCollection
+      description: The library's paths as GeoJSON (``application/geo+json``).
+    PathIn:
+      properties:
+        id:
+          type: string
+          maxLength: 64
+          minLength: 1
+          title: Id
+          description: Path id, e.g. 'P1'
+        n_tracks:
+          type: integer
+          minimum: 0.0
+          title: N Tracks
+          description: Tracks (flights) in the flow's cluster
+          default: 0
+        distance_nm:
+          anyOf:
+          - type: number
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Distance Nm
+          description: 'Along-path length [NM]; omitted: from the waypoints'
+        nominal_time_s:
+          anyOf:
+          - type: number
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Nominal Time S
+          description: 'Nominal time to fly the path [s]; omitted: from the speed
+            profile, else from the waypoints'' median ground speeds'
+        runway:
+          anyOf:
+          - type: string
+            maxLength: 8
+            minLength: 1
+            description: Runway, e.g. '21'
+          - type: 'null'
+          title: Runway
+        member_ids:
+          items:
+            type: string
+          type: array
+          title: Member Ids
+          description: Flights of the cluster
+        waypoints:
+          items:
+            $ref: '#/components/schemas/WaypointDoc'
+          type: array
+          minItems: 2
+          title: Waypoints
+        speed_profile:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/SpeedProfilePoint'
+            type: array
+            minItems: 2
+          - type: 'null'
+          title: Speed Profile
+          description: Nominal ground speed against distance to go (distance strictly
+            decreasing to 0, time to go decreasing to 0)
+      type: object
+      required:
+      - id
+      - waypoints
+      title: PathIn
+      description: One flow's path as given on PUT (derived fields optional).
+    PathLibraryBuildIn:
+      properties:
+        track_set_id:
+          type: string
+          title: Track Set Id
+          description: A track set from POST /v1/tracks
+        airport_icao:
+          type: string
+          pattern: ^[A-Za-z]{4}$
+          title: Airport Icao
+          description: ICAO airport code, e.g. ESGG
+        runway:
+          anyOf:
+          - type: string
+            maxLength: 8
+            minLength: 1
+            description: Runway, e.g. '21'
+          - type: 'null'
+          title: Runway
+          description: Recorded on the library and its paths
+        radius_nm:
+          type: number
+          maximum: 300.0
+          exclusiveMinimum: 0.0
+          title: Radius Nm
+          description: Crop each arrival to this distance from the airport [NM]
+          default: 60.0
+        n_clusters:
+          anyOf:
+          - type: integer
+            maximum: 50.0
+            minimum: 1.0
+          - type: 'null'
+          title: N Clusters
+          description: 'Number of flows; omitted: chosen by silhouette'
+        dtw_window_fraction:
+          anyOf:
+          - type: number
+            maximum: 1.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Dtw Window Fraction
+          description: Sakoe–Chiba window as a fraction of the resampled length
+          default: 0.1
+        resample_points:
+          type: integer
+          maximum: 1000.0
+          minimum: 10.0
+          title: Resample Points
+          description: Points per resampled track
+          default: 100
+        min_cluster_size:
+          type: integer
+          maximum: 1000.0
+          minimum: 1.0
+          title: Min Cluster Size
+          description: Smaller clusters are outliers, not paths
+          default: 3
+      type: object
+      required:
+      - track_set_id
+      - airport_icao
+      title: PathLibraryBuildIn
+      description: Learn an airport's approach paths from a stored track set (runs
+        as a job).
+      examples:
+      - airport_icao: ESGG
+        track_set_id: demo-esgg-tracks
+    PathLibraryIn:
+      properties:
+        id:
+          anyOf:
+          - type: string
+            maxLength: 64
+            minLength: 1
+            pattern: ^[A-Za-z0-9._-]+$
+            description: Path-library id (letters, digits, '.', '_', '-')
+          - type: 'null'
+          title: Id
+          description: If given, must equal the id in the path
+        airport_icao:
+          type: string
+          pattern: ^[A-Za-z]{4}$
+          title: Airport Icao
+          description: ICAO airport code, e.g. ESGG
+        runway:
+          anyOf:
+          - type: string
+            maxLength: 8
+            minLength: 1
+            description: Runway, e.g. '21'
+          - type: 'null'
+          title: Runway
+        clustering:
+          $ref: '#/components/schemas/Clustering'
+        paths:
+          items:
+            $ref: '#/components/schemas/PathIn'
+          type: array
+          minItems: 1
+          title: Paths
+      type: object
+      required:
+      - airport_icao
+      - paths
+      title: PathLibraryIn
+      description: A whole path library as PUT by hand or imported (the shape GET
+        returns).
+      examples:
+      - airport_icao: ESGG
+        clustering:
+          method: manual
+        paths:
+        - id: SW
+          n_tracks: 25
+          waypoints:
+          - altitude_ft:
+              max: 13297
+              median: 10049
+              min: 9275
+            groundspeed_kt:
+              max: 398
+              median: 291
+              min: 253
+            lat_deg: 57.1481
+            lon_deg: 11.6486
+          - altitude_ft:
+              max: 6798
+              median: 5777
+              min: 4407
+            groundspeed_kt:
+              max: 353
+              median: 250
+              min: 189
+            lat_deg: 57.3405
+            lon_deg: 11.9895
+            name: GG717
+          - altitude_ft:
+              max: 4323
+              median: 3586
+              min: 2697
+            groundspeed_kt:
+              max: 338
+              median: 240
+              min: 169
+            lat_deg: 57.4813
+            lon_deg: 12.1155
+    PathLibraryList:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/PathLibrarySummary'
+          type: array
+          title: Items
+      type: object
+      required:
+      - items
+      title: PathLibraryList
+      description: Stored path libraries, newest first.
+    PathLibraryOut:
+      properties:
+        id:
+          type: string
+          title: Id
+        airport_icao:
+          type: string
+          title: Airport Icao
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+        clustering:
+          $ref: '#/components/schemas/Clustering'
+        paths:
+          items:
+            $ref: '#/components/schemas/PathOut'
+          type: array
+          title: Paths
+        source_job_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Source Job Id
+          description: The job that learnt it, if any
+        created_at:
+          type: string
+          format: date-time
+          title: Created At
+        updated_at:
+          type: string
+          format: date-time
+          title: Updated At
+      type: object
+      required:
+      - id
+      - airport_icao
+      - clustering
+      - paths
+      - created_at
+      - updated_at
+      title: PathLibraryOut
+      description: A stored path library in aviation units.
+    PathLibrarySummary:
+      properties:
+        id:
+          type: string
+          title: Id
+        airport_icao:
+          type: string
+          title: Airport Icao
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+        method:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Method
+        n_paths:
+          type: integer
+          title: N Paths
+        path_ids:
+          items:
+            type: string
+          type: array
+          title: Path Ids
+        n_tracks:
+          type: integer
+          title: N Tracks
+          description: Tracks over all paths (outliers excluded)
+        source_job_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Source Job Id
+        created_at:
+          type: string
+          format: date-time
+          title: Created At
+        updated_at:
+          type: string
+          format: date-time
+          title: Updated At
+      type: object
+      required:
+      - id
+      - airport_icao
+      - n_paths
+      - path_ids
+      - n_tracks
+      - created_at
+      - updated_at
+      title: PathLibrarySummary
+      description: One library in the collection (without its paths' geometry).
+    PathOut:
+      properties:
+        id:
+          type: string
+          title: Id
+        n_tracks:
+          type: integer
+          title: N Tracks
+          description: Tracks (flights) in the flow's cluster
+        distance_nm:
+          type: number
+          title: Distance Nm
+          description: Along-path length from the first waypoint [NM]
+        nominal_time_s:
+          type: number
+          title: Nominal Time S
+          description: Time to fly the path on its speed profile [s]
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+        member_ids:
+          items:
+            type: string
+          type: array
+          title: Member Ids
+          description: Flights of the cluster
+        waypoints:
+          items:
+            $ref: '#/components/schemas/WaypointDoc'
+          type: array
+          title: Waypoints
+        speed_profile:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/SpeedProfilePoint'
+            type: array
+          - type: 'null'
+          title: Speed Profile
+      type: object
+      required:
+      - id
+      - n_tracks
+      - distance_nm
+      - nominal_time_s
+      - member_ids
+      - waypoints
+      title: PathOut
+      description: 'One flow''s representative path (Ma Table 2: distance and nominal
+        time).'
     PathWindowOut:
       properties:
         gate_earliest:
@@ -879,7 +2448,13 @@ components:
             type: object
           - type: 'null'
           title: No Go Areas
-          description: GeoJSON FeatureCollection of Polygons to fly around (planner.flyaround)
+          description: GeoJSON FeatureCollection of Polygons to fly around (Grevtsov
+            §5); properties may carry speed_kt and track_deg for a moving area
+        fly_around:
+          anyOf:
+          - $ref: '#/components/schemas/FlyAroundIn'
+          - type: 'null'
+          description: Fly-around parameters (defaults when no_go_areas is given)
       type: object
       required:
       - callsign
@@ -1088,6 +2663,183 @@ components:
       title: Ready
       description: 'Readiness answer: database reachable and schema at the code''s
         migration head.'
+    RerouteIn:
+      properties:
+        origin:
+          $ref: '#/components/schemas/LatLon'
+        destination:
+          $ref: '#/components/schemas/LatLon'
+        no_go_areas:
+          $ref: '#/components/schemas/FeatureCollection'
+        safety_distance_nm:
+          type: number
+          maximum: 500.0
+          exclusiveMinimum: 0.0
+          title: Safety Distance Nm
+          description: Least distance from every area [NM]
+        corridor_width_nm:
+          type: number
+          maximum: 500.0
+          minimum: 0.0
+          title: Corridor Width Nm
+          description: Corridor beyond the safety line for the waypoints [NM]
+        grid_step_nm:
+          type: number
+          maximum: 50.0
+          exclusiveMinimum: 0.0
+          title: Grid Step Nm
+          description: Safety-map grid step [NM]
+        groundspeed_kt:
+          type: number
+          maximum: 1000.0
+          exclusiveMinimum: 0.0
+          title: Groundspeed Kt
+          description: Ground speed [kt] (the true airspeed when a wind is given)
+        criterion:
+          type: string
+          enum:
+          - shortest
+          - fastest
+          - fewest_turns
+          title: Criterion
+          default: shortest
+        wind:
+          anyOf:
+          - $ref: '#/components/schemas/Wind'
+          - type: 'null'
+      type: object
+      required:
+      - origin
+      - destination
+      - no_go_areas
+      - safety_distance_nm
+      - corridor_width_nm
+      - grid_step_nm
+      - groundspeed_kt
+      title: RerouteIn
+      description: A fly-around request.
+      examples:
+      - corridor_width_nm: 3
+        criterion: shortest
+        destination:
+          lat_deg: 57.66
+          lon_deg: 12.29
+        grid_step_nm: 1
+        groundspeed_kt: 250
+        no_go_areas:
+          features:
+          - geometry:
+              coordinates:
+              - - - 11.7
+                  - 57.78
+                - - 11.86
+                  - 57.76
+                - - 11.92
+                  - 57.84
+                - - 11.84
+                  - 57.9
+                - - 11.76
+                  - 57.86
+                - - 11.72
+                  - 57.88
+                - - 11.66
+                  - 57.84
+                - - 11.7
+                  - 57.78
+              type: Polygon
+            properties:
+              name: CB cell
+            type: Feature
+          - geometry:
+              coordinates:
+              - 12.25
+              - 57.62
+              type: Point
+            properties:
+              name: traffic
+              radius_nm: 0
+              speed_kt: 250
+              track_deg: 300
+            type: Feature
+          type: FeatureCollection
+        origin:
+          lat_deg: 57.95
+          lon_deg: 11.35
+        safety_distance_nm: 5
+    RerouteOut:
+      properties:
+        routes:
+          items:
+            $ref: '#/components/schemas/RouteOut'
+          type: array
+          title: Routes
+        chosen_index:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Chosen Index
+        criterion:
+          type: string
+          title: Criterion
+        message:
+          type: string
+          title: Message
+        notes:
+          items:
+            type: string
+          type: array
+          title: Notes
+        geojson:
+          additionalProperties: true
+          type: object
+          title: Geojson
+          description: The routes as a GeoJSON FeatureCollection of LineStrings
+      type: object
+      required:
+      - routes
+      - chosen_index
+      - criterion
+      - message
+      - notes
+      - geojson
+      title: RerouteOut
+      description: Every route found (the direct one first when clear) and the chosen
+        one.
+    RouteOut:
+      properties:
+        waypoints:
+          items:
+            $ref: '#/components/schemas/WaypointOut'
+          type: array
+          title: Waypoints
+        length_nm:
+          type: number
+          title: Length Nm
+        time_s:
+          type: number
+          title: Time S
+        min_clearance_nm:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Min Clearance Nm
+          description: Least distance to any area [NM]; null without areas
+        n_turns:
+          type: integer
+          title: N Turns
+        max_turn_deg:
+          type: number
+          title: Max Turn Deg
+      type: object
+      required:
+      - waypoints
+      - length_nm
+      - time_s
+      - min_clearance_nm
+      - n_turns
+      - max_turn_deg
+      title: RouteOut
+      description: One fly-around route.
     RunwayIn:
       properties:
         threshold_lat_deg:
@@ -1185,6 +2937,31 @@ components:
       - candidates
       title: SelectionOut
       description: How the path was chosen.
+    SpeedProfilePoint:
+      properties:
+        distance_to_go_nm:
+          type: number
+          minimum: 0.0
+          title: Distance To Go Nm
+          description: Along the path to its end [NM]
+        groundspeed_kt:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Groundspeed Kt
+          description: Ground speed [kt]
+        time_to_go_s:
+          type: number
+          minimum: 0.0
+          title: Time To Go S
+          description: Nominal time to the path's end [s]
+      type: object
+      required:
+      - distance_to_go_nm
+      - groundspeed_kt
+      - time_to_go_s
+      title: SpeedProfilePoint
+      description: One sample of a path's nominal speed profile (median over its members).
     SynthesisIn:
       properties:
         waypoints:
@@ -1431,6 +3208,132 @@ components:
 
         Tmin/Tmax); ``*_given_previous_s``: given the times met before (the check
         applied).'
+    TrackPoint:
+      properties:
+        time:
+          type: string
+          format: date-time
+          title: Time
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+          description: Latitude [deg WGS-84]
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+          description: Longitude [deg WGS-84]
+        altitude_ft:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Altitude Ft
+          description: Pressure altitude [ft]
+        groundspeed_kt:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            minimum: 0.0
+            description: Ground speed [kt]
+          - type: 'null'
+          title: Groundspeed Kt
+          description: Accepted for completeness; the matcher uses position and altitude
+      type: object
+      required:
+      - time
+      - lat_deg
+      - lon_deg
+      - altitude_ft
+      title: TrackPoint
+      description: One surveillance point of the flight so far.
+    TrackSetList:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/TrackSetOut'
+          type: array
+          title: Items
+      type: object
+      required:
+      - items
+      title: TrackSetList
+      description: Every stored track set, newest first.
+    TrackSetOut:
+      properties:
+        id:
+          type: string
+          title: Id
+        sha256:
+          type: string
+          title: Sha256
+          description: Content hash of the uploaded bytes
+        filename:
+          type: string
+          title: Filename
+        preset:
+          type: string
+          enum:
+          - opensky
+          - esgg
+          - eidw
+          title: Preset
+          description: Column layout the file was read with
+        n_points:
+          type: integer
+          title: N Points
+          description: Valid points kept
+        n_flights:
+          type: integer
+          title: N Flights
+          description: Distinct flights (icao24 + callsign, or the preset's key)
+        start:
+          type: string
+          format: date-time
+          title: Start
+          description: First point's time (UTC)
+        end:
+          type: string
+          format: date-time
+          title: End
+          description: Last point's time (UTC)
+        report:
+          $ref: '#/components/schemas/IngestionReport'
+        created_at:
+          type: string
+          format: date-time
+          title: Created At
+      type: object
+      required:
+      - id
+      - sha256
+      - filename
+      - preset
+      - n_points
+      - n_flights
+      - start
+      - end
+      - report
+      - created_at
+      title: TrackSetOut
+      description: 'An accepted track file: what it holds (after validation) and its
+        ingestion report.'
+      examples:
+      - created_at: '2026-12-12T08:30:00Z'
+        end: '2019-04-10T21:34:51Z'
+        filename: ESGG_190410_actual_trajectories_with_IDs.csv.gz
+        id: demo-esgg-tracks
+        n_flights: 90
+        n_points: 9739
+        preset: esgg
+        report:
+          n_duplicates_dropped: 0
+          n_impossible_dropped: 0
+          n_rows: 9739
+        sha256: 25cd0d88ea2b1f36200ea2f1ed62ec8ce7c8c6be02ee2dffa3202e475435593e
+        start: '2019-04-10T03:24:06Z'
     TrajectoryPointOut:
       properties:
         time:
@@ -1546,6 +3449,48 @@ components:
       - msg
       - type
       title: ValidationError
+    WaypointDoc:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 32
+          - type: 'null'
+          title: Name
+          description: Named fix it was snapped to
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+          description: Latitude [deg WGS-84]
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+          description: Longitude [deg WGS-84]
+        distance_to_go_nm:
+          anyOf:
+          - type: number
+            minimum: 0.0
+          - type: 'null'
+          title: Distance To Go Nm
+          description: Along the path to its last waypoint [NM]; on PUT give it for
+            every waypoint or none (then computed along the great circles)
+        altitude_ft:
+          $ref: '#/components/schemas/AltitudeRangeFt'
+        groundspeed_kt:
+          $ref: '#/components/schemas/GroundspeedRangeKt'
+      type: object
+      required:
+      - lat_deg
+      - lon_deg
+      - altitude_ft
+      - groundspeed_kt
+      title: WaypointDoc
+      description: 'One waypoint: position, altitude and ground-speed ranges, distance
+        to the path''s end.'
     WaypointIn:
       properties:
         x_ft:
@@ -1624,6 +3569,40 @@ components:
       - speed_max_kt
       title: WaypointIn
       description: 'A waypoint: x/y in the runway frame, or lat/lon with a ``runway``.'
+    WaypointOut:
+      properties:
+        lat_deg:
+          type: number
+          title: Lat Deg
+        lon_deg:
+          type: number
+          title: Lon Deg
+      type: object
+      required:
+      - lat_deg
+      - lon_deg
+      title: WaypointOut
+      description: A route waypoint [deg WGS-84].
+    Wind:
+      properties:
+        speed_kt:
+          type: number
+          maximum: 300.0
+          minimum: 0.0
+          title: Speed Kt
+          description: Wind speed [kt]
+        direction_from_deg:
+          type: number
+          maximum: 360.0
+          minimum: 0.0
+          title: Direction From Deg
+          description: Direction it blows from [deg]
+      type: object
+      required:
+      - speed_kt
+      - direction_from_deg
+      title: Wind
+      description: A steady wind.
     WindIn:
       properties:
         speed_kt:

@@ -1,0 +1,389 @@
+"""Path libraries: learn (job), read, put, delete, GeoJSON, and match a live flight.
+
+Documents are stored in SI (``radar_analysis.library_io`` layout) and served in aviation units
+(``app.schemas.radar``). A parsed library is cached per process under
+``path_library:<id>:<updated_at>`` in ``state.caches`` (the key ``app.routes.plans`` uses too),
+so repeated matches and plans do not re-parse it; a PUT changes ``updated_at`` and so the key.
+"""
+
+from __future__ import annotations
+
+import json
+from datetime import datetime
+from pathlib import Path
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Response
+from fastapi import Path as PathParam
+from fastapi.responses import JSONResponse
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from app.auth import PlannerDep, ReaderDep, ViewerDep
+from app.deps import AppState, SessionDep, StateDep
+from app.errors import Conflict, NotFound, Unprocessable, responses
+from app.jobs import JobContext, register_job_kind
+from app.routes.tracks import preset_for
+from app.schemas.radar import (
+    JobAccepted,
+    MatchIn,
+    MatchOut,
+    PathFeatureCollection,
+    PathLibraryBuildIn,
+    PathLibraryIn,
+    PathLibraryList,
+    PathLibraryOut,
+    PathLibrarySummary,
+    json_safe,
+)
+from app.store.blobs import get_blob
+from app.store.models import Airport, PathLibraryRow, TrackSet, new_id, utcnow
+from planner.paths import PathLibrary
+from planner.units import NM
+from radar_analysis.build import BuildParams, build_path_library
+from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError, UnknownAirportError
+from radar_analysis.io import read_tracks
+from radar_analysis.library_io import library_from_dict, library_to_dict
+from radar_analysis.match import match_track
+from radar_analysis.segment import airport_position
+
+router = APIRouter(prefix="/v1/path-libraries", tags=["radar analysis"])
+
+NewLibraryId = Annotated[
+    str,
+    PathParam(
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9._-]+$",
+        description="Library id (letters, digits, '.', '_', '-')",
+    ),
+]
+
+JOB_KIND = "path_library"
+DEMO_LIBRARY_ID = "demo-esgg"
+DEMO_LIBRARY_FILE = "radar/esgg_path_library.json"
+GEOJSON = "application/geo+json"
+
+
+class GeoJSONResponse(JSONResponse):
+    """JSON with the GeoJSON media type (RFC 7946)."""
+
+    media_type = GEOJSON
+
+
+# --------------------------------------------------------------------------------------------
+# Storage and the per-process cache
+
+
+def _cache_key(library_id: str, updated_at: datetime) -> str:
+    return f"path_library:{library_id}:{updated_at.isoformat()}"
+
+
+def _forget(state: AppState, library_id: str) -> None:
+    prefix = f"path_library:{library_id}:"
+    for key in [k for k in state.caches if k.startswith(prefix)]:
+        state.caches.pop(key, None)
+
+
+def save_library(
+    session: Session,
+    library: PathLibrary,
+    *,
+    library_id: str | None = None,
+    source_job_id: str | None = None,
+    provenance: dict[str, Any] | None = None,
+) -> tuple[PathLibraryRow, bool]:
+    """Create or replace the row holding ``library`` (the caller commits).
+
+    Returns the row and whether it was created. ``provenance`` is merged into the document's
+    ``clustering`` (e.g. the track set it was learnt from).
+    """
+    document = library_to_dict(library)
+    if provenance:
+        document["clustering"] = {**document["clustering"], **provenance}
+    document = json_safe(document)
+    now = utcnow()
+    row = session.get(PathLibraryRow, library_id) if library_id else None
+    created = row is None
+    if row is None:
+        row = PathLibraryRow(id=library_id or new_id(), created_at=now)
+        session.add(row)
+    row.airport_icao = library.airport_icao
+    row.runway = library.runway
+    row.document = document
+    row.source_job_id = source_job_id
+    row.updated_at = now
+    session.flush()
+    return row, created
+
+
+def load_library(session: Session, state: AppState, library_id: str) -> PathLibrary:
+    """The stored library ``library_id``, parsed once per version (404 if there is none).
+
+    Only the id and version are read on a cache hit, not the document.
+    """
+    updated = session.scalar(
+        select(PathLibraryRow.updated_at).where(PathLibraryRow.id == library_id)
+    )
+    if updated is None:
+        raise NotFound(f"no path library {library_id}", loc=("path", "library_id"))
+    key = _cache_key(library_id, updated)
+    lib = state.caches.get(key)
+    if not isinstance(lib, PathLibrary):
+        row = session.get(PathLibraryRow, library_id)
+        if row is None:  # deleted in between
+            raise NotFound(f"no path library {library_id}", loc=("path", "library_id"))
+        lib = library_from_dict(row.document)
+        _forget(state, library_id)
+        state.caches[_cache_key(library_id, row.updated_at)] = lib
+    return lib
+
+
+def _row(session: Session, library_id: str) -> PathLibraryRow:
+    row = session.get(PathLibraryRow, library_id)
+    if row is None:
+        raise NotFound(f"no path library {library_id}", loc=("path", "library_id"))
+    return row
+
+
+def library_out(row: PathLibraryRow, lib: PathLibrary) -> PathLibraryOut:
+    """Serialise a stored library."""
+    return PathLibraryOut.from_domain(
+        lib,
+        id=row.id,
+        source_job_id=row.source_job_id,
+        created_at=row.created_at,
+        updated_at=row.updated_at,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# The learning job
+
+
+def run_path_library_job(ctx: JobContext) -> dict[str, Any]:
+    """Job ``path_library``: read the stored tracks, learn the library, add its row.
+
+    Progress is the fraction of DTW pairs done. A build that fails (no arrival into the
+    airport, too few tracks for the clusters asked) fails the job and writes nothing.
+    """
+    p = ctx.params
+    ts = ctx.session.get(TrackSet, p["track_set_id"])
+    if ts is None:
+        raise RadarAnalysisError(f"track set {p['track_set_id']} no longer exists")
+    data = get_blob(ctx.session, ts.sha256)
+    if data is None:
+        raise RadarAnalysisError(f"the content of track set {ts.id} is missing")
+    table = read_tracks(data, preset_for(ts.options_key or "opensky"))
+    params = BuildParams(
+        radius=float(p["radius_nm"]) * NM,
+        n_clusters=p.get("n_clusters"),
+        min_cluster_size=int(p["min_cluster_size"]),
+        dtw_window_fraction=p.get("dtw_window_fraction"),
+        resample_points=int(p["resample_points"]),
+    )
+    res = build_path_library(
+        table, p["airport_icao"], params, runway=p.get("runway"), progress=ctx.progress
+    )
+    row, _ = save_library(
+        ctx.session,
+        res.library,
+        source_job_id=ctx.job_id,
+        provenance={"track_set_id": ts.id},
+    )
+    return {"path_library_id": row.id}
+
+
+register_job_kind(JOB_KIND, run_path_library_job)
+
+
+# --------------------------------------------------------------------------------------------
+# Routes
+
+
+@router.post(
+    "",
+    status_code=202,
+    summary="Learn a path library from a track set (a job)",
+    responses=responses(401, 403, 404, 422),
+)
+def create_path_library(
+    body: PathLibraryBuildIn, session: SessionDep, state: StateDep, _: PlannerDep
+) -> JobAccepted:
+    """Queue a job that selects the arrivals into the airport, clusters them (DTW + Ward) and
+    extracts one path per flow. Poll `GET /v1/jobs/{job_id}`: its progress is the fraction of
+    DTW pairs done, its result `{"path_library_id": ...}`. A track set without an arrival
+    into the airport fails the job with that message and stores nothing."""
+    if session.get(TrackSet, body.track_set_id) is None:
+        raise NotFound(f"no track set {body.track_set_id}", loc=("body", "track_set_id"))
+    try:
+        airport_position(body.airport_icao)
+    except UnknownAirportError as exc:
+        raise Unprocessable(exc.message, loc=("body", "airport_icao")) from exc
+    job_id = state.jobs.submit(JOB_KIND, body.model_dump(mode="json"))
+    return JobAccepted(job_id=job_id)
+
+
+@router.get("", summary="List path libraries", responses=responses(401))
+def list_path_libraries(
+    session: SessionDep, _: ReaderDep, airport_icao: str | None = None
+) -> PathLibraryList:
+    """Stored libraries (optionally of one airport), newest first, without their geometry."""
+    q = select(PathLibraryRow).order_by(PathLibraryRow.created_at.desc())
+    if airport_icao:
+        q = q.where(PathLibraryRow.airport_icao == airport_icao.upper())
+    items = []
+    for row in session.scalars(q):
+        doc = row.document
+        paths = doc.get("paths") or []
+        items.append(
+            PathLibrarySummary(
+                id=row.id,
+                airport_icao=row.airport_icao,
+                runway=row.runway,
+                method=(doc.get("clustering") or {}).get("method"),
+                n_paths=len(paths),
+                path_ids=[str(p.get("id")) for p in paths],
+                n_tracks=sum(int(p.get("n_tracks") or 0) for p in paths),
+                source_job_id=row.source_job_id,
+                created_at=row.created_at,
+                updated_at=row.updated_at,
+            )
+        )
+    return PathLibraryList(items=items)
+
+
+@router.get("/{library_id}", summary="A path library", responses=responses(401, 404))
+def get_path_library(
+    library_id: str, session: SessionDep, state: StateDep, _: ReaderDep
+) -> PathLibraryOut:
+    """The library in aviation units: per path its waypoints with altitude [ft] and ground
+    speed [kt] ranges, distance [NM], nominal time [s] and nominal speed profile."""
+    lib = load_library(session, state, library_id)
+    return library_out(_row(session, library_id), lib)
+
+
+@router.put(
+    "/{library_id}",
+    summary="Create or replace a path library (hand-made or imported)",
+    responses={
+        201: {"model": PathLibraryOut, "description": "Created"},
+        **responses(401, 403, 422),
+    },
+)
+def put_path_library(
+    library_id: NewLibraryId,
+    body: PathLibraryIn,
+    response: Response,
+    session: SessionDep,
+    state: StateDep,
+    _: PlannerDep,
+) -> PathLibraryOut:
+    """The same shape `GET` returns (its derived fields optional: `distance_to_go_nm`,
+    `distance_nm`, `nominal_time_s`). Waypoint ranges must be ordered (min ≤ median ≤ max),
+    each path needs ≥ 2 waypoints, path ids are unique, the airport must be known. 201 when
+    the id is new, 200 when it replaced a library."""
+    if body.id is not None and body.id != library_id:
+        raise Unprocessable(
+            f"body id {body.id!r} differs from the path's {library_id!r}", loc=("body", "id")
+        )
+    try:
+        airport_position(body.airport_icao)
+    except UnknownAirportError as exc:
+        raise Unprocessable(exc.message, loc=("body", "airport_icao")) from exc
+    try:
+        lib = body.to_domain()
+    except ValueError as exc:
+        raise Unprocessable(str(exc), loc=("body", "paths")) from exc
+    row, created = save_library(session, lib, library_id=library_id)
+    session.commit()
+    _forget(state, library_id)
+    response.status_code = 201 if created else 200
+    return library_out(row, library_from_dict(row.document))
+
+
+@router.delete(
+    "/{library_id}",
+    status_code=204,
+    summary="Delete a path library",
+    responses=responses(401, 403, 404, 409),
+)
+def delete_path_library(
+    library_id: str, session: SessionDep, state: StateDep, _: PlannerDep
+) -> Response:
+    """Delete the library; 409 while an airport's configuration names it."""
+    row = _row(session, library_id)
+    users = [
+        a.icao
+        for a in session.scalars(select(Airport))
+        if isinstance(a.config, dict) and a.config.get("path_library_id") == library_id
+    ]
+    if users:
+        raise Conflict(
+            f"path library {library_id} is used by airport {', '.join(sorted(users))}",
+            extra={"airports": sorted(users)},
+        )
+    session.delete(row)
+    session.commit()
+    _forget(state, library_id)
+    return Response(status_code=204)
+
+
+@router.get(
+    "/{library_id}/paths.geojson",
+    response_class=GeoJSONResponse,
+    summary="The library's paths as GeoJSON LineStrings",
+    responses=responses(401, 404),
+)
+def get_path_library_geojson(
+    library_id: str, session: SessionDep, state: StateDep, _: ReaderDep
+) -> PathFeatureCollection:
+    """A FeatureCollection with one LineString per path (`[lon, lat]` through its waypoints);
+    the properties carry distance [NM], nominal time [s], the waypoint names and the median
+    altitudes [ft] and ground speeds [kt]."""
+    return PathFeatureCollection.from_domain(load_library(session, state, library_id), library_id)
+
+
+@router.post(
+    "/{library_id}/match",
+    summary="Which flow a live flight is on, and its nominal time to go",
+    responses=responses(401, 403, 404, 422),
+)
+def match_path(
+    library_id: str, body: MatchIn, session: SessionDep, state: StateDep, _: ViewerDep
+) -> MatchOut:
+    """Open-end DTW of the track so far against the beginning of each path; the best path
+    gives the distance to go (the last point projected on it) and the nominal time to go on
+    its speed profile. Compute-only: nothing is stored."""
+    lib = load_library(session, state, library_id)
+    center = _center(lib)
+    n_points = int(lib.clustering.get("resample_points") or 100)
+    lat, lon, alt = body.arrays()
+    try:
+        m = match_track(lib, lat, lon, alt, center, n_points)
+    except EmptyLibraryError as exc:
+        exc.loc = ("path", "library_id")
+        raise
+    except RadarAnalysisError as exc:
+        exc.loc = ("body", *(exc.loc or ()))
+        raise
+    return MatchOut.from_domain(m, body.points[-1].time)
+
+
+def _center(lib: PathLibrary) -> tuple[float, float]:
+    """The point the library's local plane is centred on (the airport)."""
+    c = lib.clustering
+    if c.get("airport_lat") is not None and c.get("airport_lon") is not None:
+        return float(c["airport_lat"]), float(c["airport_lon"])
+    ap = airport_position(lib.airport_icao)
+    return ap.lat, ap.lon
+
+
+def load_demo(session: Session, demo_dir: Path) -> None:
+    """The ESGG library learnt from the demo tracks, as ``demo-esgg``."""
+    doc = json.loads((demo_dir / DEMO_LIBRARY_FILE).read_text(encoding="utf-8"))
+    lib = library_from_dict(doc)
+    # Learnt from the demo track set (app/demo/PROVENANCE.md), which app.routes.tracks loads.
+    save_library(
+        session, lib, library_id=DEMO_LIBRARY_ID, provenance={"track_set_id": "demo-esgg-tracks"}
+    )

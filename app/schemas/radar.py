@@ -1,0 +1,755 @@
+"""Schemas of the radar-analysis routes: track sets, path libraries, flow matching.
+
+Aviation units at the boundary (ft, kt, NM, s; ISO-8601 UTC instants), converted here with
+``planner.units``; the libraries (``planner.paths``, ``radar_analysis``) are SI. A path library
+reads and writes with the same shape (``GET`` / ``PUT /v1/path-libraries/{id}``), so a library
+can be exported, edited by hand and put back.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from datetime import datetime
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import (
+    AwareDatetime,
+    BaseModel,
+    Field,
+    JsonValue,
+    field_validator,
+    model_validator,
+)
+from pyproj import Geod
+
+from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range, SpeedProfile
+from planner.units import FT, KT, NM, from_posix
+from radar_analysis.match import MatchCandidate, MatchResult
+
+_GEOD = Geod(ellps="WGS84")
+
+LatDeg = Annotated[float, Field(ge=-90, le=90, description="Latitude [deg WGS-84]")]
+LonDeg = Annotated[float, Field(ge=-180, le=180, description="Longitude [deg WGS-84]")]
+AltitudeFt = Annotated[float, Field(ge=-1500, le=60000, description="Pressure altitude [ft]")]
+GroundspeedKt = Annotated[float, Field(ge=0, le=1000, description="Ground speed [kt]")]
+LibraryId = Annotated[
+    str,
+    Field(
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9._-]+$",
+        description="Path-library id (letters, digits, '.', '_', '-')",
+    ),
+]
+PathId = Annotated[str, Field(min_length=1, max_length=64, description="Path id, e.g. 'P1'")]
+Icao = Annotated[str, Field(pattern=r"^[A-Za-z]{4}$", description="ICAO airport code, e.g. ESGG")]
+RunwayId = Annotated[str, Field(min_length=1, max_length=8, description="Runway, e.g. '21'")]
+PresetName = Literal["opensky", "esgg", "eidw"]
+
+# Clustering keys stored in SI in the library document and shown in aviation units here.
+_CLUSTERING_UNITS: dict[str, tuple[str, float]] = {
+    "radius_m": ("radius_nm", NM),
+    "airport_lat": ("airport_lat_deg", 1.0),
+    "airport_lon": ("airport_lon_deg", 1.0),
+}
+
+# ---------------------------------------------------------------------------------------------
+# Track sets
+
+
+class IngestionReport(BaseModel):
+    """What ingestion read and dropped."""
+
+    n_rows: int = Field(description="Rows read from the file")
+    n_duplicates_dropped: int = Field(description="Rows with a flight and time already seen")
+    n_impossible_dropped: int = Field(
+        description="Points outside the possible ranges (lat/lon, altitude -1,500..60,000 ft, "
+        "ground speed 0..800 kt, missing position or time)"
+    )
+
+
+class TrackSetOut(BaseModel):
+    """An accepted track file: what it holds (after validation) and its ingestion report."""
+
+    id: str
+    sha256: str = Field(description="Content hash of the uploaded bytes")
+    filename: str
+    preset: PresetName = Field(description="Column layout the file was read with")
+    n_points: int = Field(description="Valid points kept")
+    n_flights: int = Field(description="Distinct flights (icao24 + callsign, or the preset's key)")
+    start: datetime = Field(description="First point's time (UTC)")
+    end: datetime = Field(description="Last point's time (UTC)")
+    report: IngestionReport
+    created_at: datetime
+
+    model_config = {
+        "json_schema_extra": {
+            "examples": [
+                {
+                    "id": "demo-esgg-tracks",
+                    "sha256": "25cd0d88ea2b1f36200ea2f1ed62ec8ce7c8c6be02ee2dffa3202e475435593e",
+                    "filename": "ESGG_190410_actual_trajectories_with_IDs.csv.gz",
+                    "preset": "esgg",
+                    "n_points": 9739,
+                    "n_flights": 90,
+                    "start": "2019-04-10T03:24:06Z",
+                    "end": "2019-04-10T21:34:51Z",
+                    "report": {
+                        "n_rows": 9739,
+                        "n_duplicates_dropped": 0,
+                        "n_impossible_dropped": 0,
+                    },
+                    "created_at": "2026-12-12T08:30:00Z",
+                }
+            ]
+        }
+    }
+
+    @classmethod
+    def from_meta(
+        cls, *, id: str, sha256: str, filename: str, meta: dict[str, Any], created_at: datetime
+    ) -> TrackSetOut:
+        """Serialise a stored track set (``meta`` as written by :func:`track_meta`)."""
+        return cls(
+            id=id,
+            sha256=sha256,
+            filename=filename,
+            preset=meta["preset"],
+            n_points=meta["n_points"],
+            n_flights=meta["n_flights"],
+            start=from_posix(meta["start"]),
+            end=from_posix(meta["end"]),
+            report=IngestionReport(**meta["report"]),
+            created_at=created_at,
+        )
+
+
+class TrackSetList(BaseModel):
+    """Every stored track set, newest first."""
+
+    items: list[TrackSetOut]
+
+
+def track_meta(preset: str, report: Any) -> dict[str, Any]:
+    """The ``TrackSet.meta`` document of an ingestion report (POSIX seconds for instants)."""
+    return {
+        "preset": preset,
+        "n_points": report.n_points,
+        "n_flights": report.n_flights,
+        "start": report.start,
+        "end": report.end,
+        "report": {
+            "n_rows": report.n_rows,
+            "n_duplicates_dropped": report.n_duplicates_dropped,
+            "n_impossible_dropped": report.n_impossible_dropped,
+        },
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# Learning a library (job submission)
+
+
+class PathLibraryBuildIn(BaseModel):
+    """Learn an airport's approach paths from a stored track set (runs as a job)."""
+
+    track_set_id: str = Field(description="A track set from POST /v1/tracks")
+    airport_icao: Icao
+    runway: RunwayId | None = Field(None, description="Recorded on the library and its paths")
+    radius_nm: float = Field(
+        60.0, gt=0, le=300, description="Crop each arrival to this distance from the airport [NM]"
+    )
+    n_clusters: int | None = Field(
+        None, ge=1, le=50, description="Number of flows; omitted: chosen by silhouette"
+    )
+    dtw_window_fraction: float | None = Field(
+        0.1, gt=0, le=1, description="Sakoe–Chiba window as a fraction of the resampled length"
+    )
+    resample_points: int = Field(100, ge=10, le=1000, description="Points per resampled track")
+    min_cluster_size: int = Field(
+        3, ge=1, le=1000, description="Smaller clusters are outliers, not paths"
+    )
+
+    model_config = {
+        "json_schema_extra": {
+            "examples": [{"track_set_id": "demo-esgg-tracks", "airport_icao": "ESGG"}]
+        }
+    }
+
+    @field_validator("airport_icao")
+    @classmethod
+    def _upper(cls, v: str) -> str:
+        return v.upper()
+
+
+class JobAccepted(BaseModel):
+    """A job was queued; poll ``GET /v1/jobs/{job_id}``."""
+
+    job_id: str
+
+
+# ---------------------------------------------------------------------------------------------
+# Path libraries
+
+
+class _Range(BaseModel):
+    min: float
+    median: float
+    max: float
+
+    @model_validator(mode="after")
+    def _ordered(self) -> _Range:
+        if not (self.min <= self.median <= self.max):
+            raise ValueError(f"range not ordered: need min <= median <= max, got {self}")
+        return self
+
+
+class AltitudeRangeFt(_Range):
+    """Altitude range over a flow's members at a waypoint [ft]."""
+
+    min: AltitudeFt
+    median: AltitudeFt
+    max: AltitudeFt
+
+    def to_domain(self) -> Range:
+        """In metres."""
+        return Range(self.min * FT, self.median * FT, self.max * FT)
+
+    @classmethod
+    def from_domain(cls, r: Range) -> AltitudeRangeFt:
+        """From metres."""
+        return cls(min=r.min / FT, median=r.median / FT, max=r.max / FT)
+
+
+class GroundspeedRangeKt(_Range):
+    """Ground-speed range over a flow's members at a waypoint [kt]."""
+
+    min: GroundspeedKt
+    median: GroundspeedKt
+    max: GroundspeedKt
+
+    def to_domain(self) -> Range:
+        """In m/s."""
+        return Range(self.min * KT, self.median * KT, self.max * KT)
+
+    @classmethod
+    def from_domain(cls, r: Range) -> GroundspeedRangeKt:
+        """From m/s."""
+        return cls(min=r.min / KT, median=r.median / KT, max=r.max / KT)
+
+
+class WaypointDoc(BaseModel):
+    """One waypoint: position, altitude and ground-speed ranges, distance to the path's end."""
+
+    name: str | None = Field(None, max_length=32, description="Named fix it was snapped to")
+    lat_deg: LatDeg
+    lon_deg: LonDeg
+    distance_to_go_nm: float | None = Field(
+        None,
+        ge=0,
+        description="Along the path to its last waypoint [NM]; on PUT give it for every "
+        "waypoint or none (then computed along the great circles)",
+    )
+    altitude_ft: AltitudeRangeFt
+    groundspeed_kt: GroundspeedRangeKt
+
+
+class SpeedProfilePoint(BaseModel):
+    """One sample of a path's nominal speed profile (median over its members)."""
+
+    distance_to_go_nm: float = Field(ge=0, description="Along the path to its end [NM]")
+    groundspeed_kt: GroundspeedKt
+    time_to_go_s: float = Field(ge=0, description="Nominal time to the path's end [s]")
+
+
+class PathIn(BaseModel):
+    """One flow's path as given on PUT (derived fields optional)."""
+
+    id: PathId
+    n_tracks: int = Field(0, ge=0, description="Tracks (flights) in the flow's cluster")
+    distance_nm: float | None = Field(
+        None, gt=0, description="Along-path length [NM]; omitted: from the waypoints"
+    )
+    nominal_time_s: float | None = Field(
+        None,
+        gt=0,
+        description="Nominal time to fly the path [s]; omitted: from the speed profile, else "
+        "from the waypoints' median ground speeds",
+    )
+    runway: RunwayId | None = None
+    member_ids: list[str] = Field(default_factory=list, description="Flights of the cluster")
+    waypoints: list[WaypointDoc] = Field(min_length=2)
+    speed_profile: list[SpeedProfilePoint] | None = Field(
+        None,
+        min_length=2,
+        description="Nominal ground speed against distance to go (distance strictly "
+        "decreasing to 0, time to go decreasing to 0)",
+    )
+
+    @model_validator(mode="after")
+    def _consistent(self) -> PathIn:
+        dtg = [w.distance_to_go_nm for w in self.waypoints]
+        given = [d for d in dtg if d is not None]
+        if given and len(given) != len(dtg):
+            raise ValueError("give distance_to_go_nm for every waypoint or for none")
+        if given:
+            if any(b > a for a, b in itertools.pairwise(given)):
+                raise ValueError("waypoints' distance_to_go_nm must not increase along the path")
+            if given[-1] > 0.01:
+                raise ValueError("the last waypoint's distance_to_go_nm must be 0")
+        sp = self.speed_profile
+        if sp is not None:
+            d = [p.distance_to_go_nm for p in sp]
+            t = [p.time_to_go_s for p in sp]
+            if any(b >= a for a, b in itertools.pairwise(d)):
+                raise ValueError("speed_profile distance_to_go_nm must strictly decrease")
+            if any(b > a for a, b in itertools.pairwise(t)):
+                raise ValueError("speed_profile time_to_go_s must not increase")
+            if d[-1] > 0.01 or t[-1] > 1.0:
+                raise ValueError("speed_profile must end at the path's end (distance and time 0)")
+        return self
+
+    def to_domain(self) -> ApproachPath:
+        """The SI path, deriving the optional distances and nominal time."""
+        lat = np.array([w.lat_deg for w in self.waypoints])
+        lon = np.array([w.lon_deg for w in self.waypoints])
+        if self.waypoints[0].distance_to_go_nm is not None:
+            dtg = np.array([w.distance_to_go_nm or 0.0 for w in self.waypoints]) * NM
+        else:
+            _, _, step = _GEOD.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
+            dtg = np.concatenate((np.cumsum(np.asarray(step)[::-1])[::-1], [0.0]))
+        profile = None
+        if self.speed_profile is not None:
+            profile = SpeedProfile(
+                distance_to_go=np.array([p.distance_to_go_nm for p in self.speed_profile]) * NM,
+                groundspeed=np.array([p.groundspeed_kt for p in self.speed_profile]) * KT,
+                time_to_go=np.array([p.time_to_go_s for p in self.speed_profile]),
+            )
+        distance = self.distance_nm * NM if self.distance_nm is not None else float(dtg[0])
+        waypoints = tuple(
+            PathWaypoint(
+                lat=w.lat_deg,
+                lon=w.lon_deg,
+                altitude=w.altitude_ft.to_domain(),
+                groundspeed=w.groundspeed_kt.to_domain(),
+                distance_to_go=float(d),
+                name=w.name,
+            )
+            for w, d in zip(self.waypoints, dtg, strict=True)
+        )
+        return ApproachPath(
+            id=self.id,
+            waypoints=waypoints,
+            distance=distance,
+            nominal_time=self._nominal_time(profile, waypoints, distance),
+            n_tracks=self.n_tracks,
+            speed_profile=profile,
+            member_ids=tuple(self.member_ids),
+            runway=self.runway,
+        )
+
+    def _nominal_time(
+        self,
+        profile: SpeedProfile | None,
+        waypoints: tuple[PathWaypoint, ...],
+        distance: float,
+    ) -> float:
+        if self.nominal_time_s is not None:
+            return self.nominal_time_s
+        if profile is not None:
+            return float(profile.time_to_go_at(distance))
+        # Each leg flown at the mean of its end waypoints' median ground speeds.
+        legs = [a.distance_to_go - b.distance_to_go for a, b in itertools.pairwise(waypoints)]
+        speeds = [
+            0.5 * (a.groundspeed.median + b.groundspeed.median)
+            for a, b in itertools.pairwise(waypoints)
+        ]
+        if any(v <= 0 for v in speeds):
+            raise ValueError(f"path {self.id}: give nominal_time_s (a median ground speed is 0)")
+        return float(sum(d / v for d, v in zip(legs, speeds, strict=True)))
+
+
+class PathOut(BaseModel):
+    """One flow's representative path (Ma Table 2: distance and nominal time)."""
+
+    id: str
+    n_tracks: int = Field(description="Tracks (flights) in the flow's cluster")
+    distance_nm: float = Field(description="Along-path length from the first waypoint [NM]")
+    nominal_time_s: float = Field(description="Time to fly the path on its speed profile [s]")
+    runway: str | None = None
+    member_ids: list[str] = Field(description="Flights of the cluster")
+    waypoints: list[WaypointDoc]
+    speed_profile: list[SpeedProfilePoint] | None = None
+
+    @classmethod
+    def from_domain(cls, p: ApproachPath) -> PathOut:
+        """From the SI path."""
+        sp = p.speed_profile
+        return cls(
+            id=p.id,
+            n_tracks=p.n_tracks,
+            distance_nm=p.distance / NM,
+            nominal_time_s=p.nominal_time,
+            runway=p.runway,
+            member_ids=list(p.member_ids),
+            waypoints=[
+                WaypointDoc(
+                    name=w.name,
+                    lat_deg=w.lat,
+                    lon_deg=w.lon,
+                    distance_to_go_nm=w.distance_to_go / NM,
+                    altitude_ft=AltitudeRangeFt.from_domain(w.altitude),
+                    groundspeed_kt=GroundspeedRangeKt.from_domain(w.groundspeed),
+                )
+                for w in p.waypoints
+            ],
+            speed_profile=None
+            if sp is None
+            else [
+                SpeedProfilePoint(
+                    distance_to_go_nm=float(d) / NM,
+                    groundspeed_kt=float(v) / KT,
+                    time_to_go_s=float(t),
+                )
+                for d, v, t in zip(sp.distance_to_go, sp.groundspeed, sp.time_to_go, strict=True)
+            ],
+        )
+
+
+class Clustering(BaseModel):
+    """How the paths were learnt (``method`` "dtw-ward") or "manual" for a hand-made library;
+    further keys (silhouettes per k, outlier ids, radius_nm, ...) are kept as given."""
+
+    method: str = "manual"
+    n_clusters: int | None = None
+    silhouette: float | None = None
+
+    model_config = {"extra": "allow"}
+
+    def to_domain(self, n_paths: int) -> dict[str, Any]:
+        """The SI clustering dict of the library document."""
+        out: dict[str, Any] = _finite(self.model_dump())
+        if out.get("n_clusters") is None:
+            out["n_clusters"] = n_paths
+        for si_key, (http_key, factor) in _CLUSTERING_UNITS.items():
+            if out.get(http_key) is not None:
+                out[si_key] = float(out.pop(http_key)) * factor
+        return out
+
+    @classmethod
+    def from_domain(cls, clustering: dict[str, Any]) -> Clustering:
+        """From the SI clustering dict."""
+        out = _finite(dict(clustering))
+        for si_key, (http_key, factor) in _CLUSTERING_UNITS.items():
+            if out.get(si_key) is not None:
+                out[http_key] = float(out.pop(si_key)) / factor
+        return cls(**out)
+
+
+# Path P1 of the demo library (south-west flow into ESGG), rounded; distances and nominal time
+# are derived on PUT (from the great circles and the median ground speeds).
+_EXAMPLE_WAYPOINTS: list[JsonValue] = [
+    {
+        "lat_deg": 57.1481,
+        "lon_deg": 11.6486,
+        "altitude_ft": {"min": 9275, "median": 10049, "max": 13297},
+        "groundspeed_kt": {"min": 253, "median": 291, "max": 398},
+    },
+    {
+        "name": "GG717",
+        "lat_deg": 57.3405,
+        "lon_deg": 11.9895,
+        "altitude_ft": {"min": 4407, "median": 5777, "max": 6798},
+        "groundspeed_kt": {"min": 189, "median": 250, "max": 353},
+    },
+    {
+        "lat_deg": 57.4813,
+        "lon_deg": 12.1155,
+        "altitude_ft": {"min": 2697, "median": 3586, "max": 4323},
+        "groundspeed_kt": {"min": 169, "median": 240, "max": 338},
+    },
+]
+
+
+class PathLibraryIn(BaseModel):
+    """A whole path library as PUT by hand or imported (the shape GET returns)."""
+
+    id: LibraryId | None = Field(None, description="If given, must equal the id in the path")
+    airport_icao: Icao
+    runway: RunwayId | None = None
+    clustering: Clustering = Field(default_factory=Clustering)
+    paths: list[PathIn] = Field(min_length=1)
+
+    model_config = {
+        "json_schema_extra": {
+            "examples": [
+                {
+                    "airport_icao": "ESGG",
+                    "clustering": {"method": "manual"},
+                    "paths": [{"id": "SW", "n_tracks": 25, "waypoints": _EXAMPLE_WAYPOINTS}],
+                }
+            ]
+        }
+    }
+
+    @field_validator("airport_icao")
+    @classmethod
+    def _upper(cls, v: str) -> str:
+        return v.upper()
+
+    @model_validator(mode="after")
+    def _unique_paths(self) -> PathLibraryIn:
+        ids = [p.id for p in self.paths]
+        dup = sorted({i for i in ids if ids.count(i) > 1})
+        if dup:
+            raise ValueError(f"duplicate path ids: {', '.join(dup)}")
+        return self
+
+    def to_domain(self) -> PathLibrary:
+        """The SI library."""
+        return PathLibrary(
+            airport_icao=self.airport_icao,
+            paths=tuple(p.to_domain() for p in self.paths),
+            runway=self.runway,
+            clustering=self.clustering.to_domain(len(self.paths)),
+        )
+
+
+class PathLibraryOut(BaseModel):
+    """A stored path library in aviation units."""
+
+    id: str
+    airport_icao: str
+    runway: str | None = None
+    clustering: Clustering
+    paths: list[PathOut]
+    source_job_id: str | None = Field(None, description="The job that learnt it, if any")
+    created_at: datetime
+    updated_at: datetime
+
+    @classmethod
+    def from_domain(
+        cls,
+        lib: PathLibrary,
+        *,
+        id: str,
+        source_job_id: str | None,
+        created_at: datetime,
+        updated_at: datetime,
+    ) -> PathLibraryOut:
+        """From the SI library and its row's metadata."""
+        return cls(
+            id=id,
+            airport_icao=lib.airport_icao,
+            runway=lib.runway,
+            clustering=Clustering.from_domain(lib.clustering),
+            paths=[PathOut.from_domain(p) for p in lib.paths],
+            source_job_id=source_job_id,
+            created_at=created_at,
+            updated_at=updated_at,
+        )
+
+
+class PathLibrarySummary(BaseModel):
+    """One library in the collection (without its paths' geometry)."""
+
+    id: str
+    airport_icao: str
+    runway: str | None = None
+    method: str | None = None
+    n_paths: int
+    path_ids: list[str]
+    n_tracks: int = Field(description="Tracks over all paths (outliers excluded)")
+    source_job_id: str | None = None
+    created_at: datetime
+    updated_at: datetime
+
+
+class PathLibraryList(BaseModel):
+    """Stored path libraries, newest first."""
+
+    items: list[PathLibrarySummary]
+
+
+# ---------------------------------------------------------------------------------------------
+# GeoJSON
+
+
+class LineString(BaseModel):
+    """A GeoJSON LineString: ``[lon_deg, lat_deg]`` positions (RFC 7946 order)."""
+
+    type: Literal["LineString"] = "LineString"
+    coordinates: list[tuple[float, float]]
+
+
+class PathFeature(BaseModel):
+    """One path as a GeoJSON Feature; its properties carry the aviation-unit attributes."""
+
+    type: Literal["Feature"] = "Feature"
+    id: str
+    geometry: LineString
+    properties: dict[str, Any]
+
+
+class PathFeatureCollection(BaseModel):
+    """The library's paths as GeoJSON (``application/geo+json``)."""
+
+    type: Literal["FeatureCollection"] = "FeatureCollection"
+    features: list[PathFeature]
+
+    @classmethod
+    def from_domain(cls, lib: PathLibrary, library_id: str) -> PathFeatureCollection:
+        """One LineString Feature per path."""
+        features = []
+        for p in lib.paths:
+            features.append(
+                PathFeature(
+                    id=p.id,
+                    geometry=LineString(coordinates=[(w.lon, w.lat) for w in p.waypoints]),
+                    properties={
+                        "library_id": library_id,
+                        "path_id": p.id,
+                        "airport_icao": lib.airport_icao,
+                        "runway": p.runway or lib.runway,
+                        "n_tracks": p.n_tracks,
+                        "distance_nm": p.distance / NM,
+                        "nominal_time_s": p.nominal_time,
+                        "waypoint_names": [w.name for w in p.waypoints],
+                        "altitude_ft_median": [w.altitude.median / FT for w in p.waypoints],
+                        "groundspeed_kt_median": [w.groundspeed.median / KT for w in p.waypoints],
+                        "distance_to_go_nm": [w.distance_to_go / NM for w in p.waypoints],
+                    },
+                )
+            )
+        return cls(features=features)
+
+
+# ---------------------------------------------------------------------------------------------
+# Matching a live flight
+
+
+class TrackPoint(BaseModel):
+    """One surveillance point of the flight so far."""
+
+    time: AwareDatetime
+    lat_deg: LatDeg
+    lon_deg: LonDeg
+    altitude_ft: AltitudeFt
+    groundspeed_kt: GroundspeedKt | None = Field(
+        None, description="Accepted for completeness; the matcher uses position and altitude"
+    )
+
+
+_EXAMPLE_POINTS = [
+    ("2019-04-10T19:29:55Z", 58.52414, 13.30212, 25574, 380),
+    ("2019-04-10T19:30:30Z", 58.47735, 13.22522, 24947, 382),
+    ("2019-04-10T19:31:05Z", 58.42959, 13.15185, 24373, 379),
+    ("2019-04-10T19:31:40Z", 58.38236, 13.07990, 23773, 368),
+    ("2019-04-10T19:32:15Z", 58.33600, 13.00900, 23199, 365),
+    ("2019-04-10T19:32:50Z", 58.29009, 12.93922, 22624, 361),
+    ("2019-04-10T19:33:25Z", 58.24461, 12.86996, 22047, 362),
+]
+
+
+class MatchIn(BaseModel):
+    """A live flight's track so far, in time order (at least two points)."""
+
+    points: list[TrackPoint] = Field(min_length=2, max_length=20000)
+
+    model_config = {
+        "json_schema_extra": {
+            "examples": [
+                {
+                    # TAY143K into ESGG on 2019-04-10 from 62 to 40 NM out (the demo tracks)
+                    "points": [
+                        {
+                            "time": t,
+                            "lat_deg": la,
+                            "lon_deg": lo,
+                            "altitude_ft": alt,
+                            "groundspeed_kt": gs,
+                        }
+                        for t, la, lo, alt, gs in _EXAMPLE_POINTS
+                    ]
+                }
+            ]
+        }
+    }
+
+    @model_validator(mode="after")
+    def _time_ordered(self) -> MatchIn:
+        for i in range(1, len(self.points)):
+            if self.points[i].time < self.points[i - 1].time:
+                raise ValueError(
+                    f"points must be in time order (point {i} is earlier than {i - 1})"
+                )
+        return self
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``lat``, ``lon`` [deg] and ``altitude`` [m]."""
+        lat = np.array([p.lat_deg for p in self.points], dtype=np.float64)
+        lon = np.array([p.lon_deg for p in self.points], dtype=np.float64)
+        alt = np.array([p.altitude_ft for p in self.points], dtype=np.float64) * FT
+        return lat, lon, alt
+
+
+class MatchCandidateOut(BaseModel):
+    """One path's match."""
+
+    path_id: str
+    distance_nm: float = Field(description="DTW match distance, RMS per query point [NM]")
+    distance_to_go_nm: float = Field(description="From the flight's last point to the path end")
+    nominal_time_to_go_s: float = Field(description="On the path's nominal speed profile [s]")
+
+    @classmethod
+    def from_domain(cls, c: MatchCandidate) -> MatchCandidateOut:
+        """From the SI candidate."""
+        return cls(
+            path_id=c.path_id,
+            distance_nm=c.distance / NM,
+            distance_to_go_nm=c.distance_to_go / NM,
+            nominal_time_to_go_s=c.nominal_time_to_go,
+        )
+
+
+class MatchOut(BaseModel):
+    """The flow the flight is on (best candidate) and every candidate, best first."""
+
+    path_id: str
+    distance_nm: float = Field(description="DTW match distance, RMS per query point [NM]")
+    distance_to_go_nm: float = Field(description="From the flight's last point to the path end")
+    nominal_time_to_go_s: float = Field(description="On the path's nominal speed profile [s]")
+    eta_path_end: datetime = Field(
+        description="Last point's time plus the nominal time to go: arrival at the path's end"
+    )
+    candidates: list[MatchCandidateOut]
+
+    @classmethod
+    def from_domain(cls, m: MatchResult, last_time: datetime) -> MatchOut:
+        """From the SI match result."""
+        return cls(
+            path_id=m.path_id,
+            distance_nm=m.distance / NM,
+            distance_to_go_nm=m.distance_to_go / NM,
+            nominal_time_to_go_s=m.nominal_time_to_go,
+            eta_path_end=from_posix(last_time.timestamp() + m.nominal_time_to_go),
+            candidates=[MatchCandidateOut.from_domain(c) for c in m.candidates],
+        )
+
+
+def _finite(obj: Any) -> Any:
+    """``obj`` with NaN/inf floats replaced by ``None`` (JSON and JSONB refuse them)."""
+    if isinstance(obj, float | np.floating):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {str(k): _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+json_safe = _finite
