@@ -293,15 +293,43 @@ def eta_window(
     entry_time: datetime,
     wind: WindProvider,
     *,
-    elevation: float = 0.0,
+    elevation: float | None = None,
+    airport_icao: str | None = None,
 ) -> EtaWindow:
     """ETA window at gate and runway for ``aircraft_type`` entering ``path`` at ``entry_time``.
 
-    ``wind`` any :class:`~planner.wind.WindProvider`; ``elevation`` [m] of the runway threshold
-    (see :func:`field_elevation`). The scheduler's entry point: one call per flight.
+    ``wind`` any :class:`~planner.wind.WindProvider`; ``elevation`` [m] of the runway threshold,
+    else that of ``airport_icao`` (:func:`field_elevation`), else 0 - give one of them so that
+    the runway times agree with :func:`plan_flight`'s. The scheduler's entry point: one call
+    per flight (or :func:`eta_windows` for all paths of a library at once).
     """
-    prepared = prepare_path(path, performance(aircraft_type), elevation=elevation)
+    elev = _elevation(elevation, airport_icao)
+    prepared = prepare_path(path, performance(aircraft_type), elevation=elev)
     return _window(prepared, to_posix(entry_time), wind)[0]
+
+
+def eta_windows(
+    library: PathLibrary,
+    aircraft_type: str,
+    entry_time: datetime,
+    wind: WindProvider,
+    *,
+    elevation: float | None = None,
+) -> list[EtaWindow]:
+    """:func:`eta_window` of every path of ``library`` in one vectorised flight.
+
+    ``elevation`` [m] defaults to the library airport's (openap's airport table).
+    """
+    elev = _elevation(elevation, library.airport_icao)
+    perf = performance(aircraft_type)
+    prepared = [prepare_path(p, perf, elevation=elev) for p in library.paths]
+    return [w for w, _ in _windows(prepared, to_posix(entry_time), wind)]
+
+
+def _elevation(elevation: float | None, airport_icao: str | None) -> float:
+    if elevation is not None:
+        return elevation
+    return field_elevation(airport_icao) if airport_icao else 0.0
 
 
 @dataclass(frozen=True)
@@ -427,7 +455,7 @@ def plan_flight(
     assert goal is not None
     loc_name = "sta" if target == "runway" else "sta_gate"
     perf = performance(aircraft_type)
-    elev = field_elevation(library.airport_icao) if elevation is None else elevation
+    elev = _elevation(elevation, library.airport_icao)
     pool = tuple(paths) if paths is not None else library.paths
     if path_id is not None:
         pool = tuple(p for p in pool if p.id == path_id)

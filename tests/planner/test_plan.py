@@ -15,7 +15,7 @@ import weather
 from planner.errors import InfeasibleTimeError
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range
 from planner.performance import performance
-from planner.plan import eta_window, plan_flight, prepare_path
+from planner.plan import eta_window, eta_windows, plan_flight, prepare_path
 from planner.units import KT, to_posix
 from planner.wind import CALM, SteadyWind
 from radar_analysis.library_io import library_from_dict
@@ -238,3 +238,23 @@ def test_esgg_gate_target_and_selection(esgg_library: PathLibrary, era5: weather
     # the selected path is one of the feasible ones with the smallest nominal error
     feas = [c for c in plan.candidates if c.feasible]
     assert plan.path_id == min(feas, key=lambda c: abs(c.nominal_time_error)).path_id
+
+
+def test_eta_windows_match_single_windows(
+    esgg_library: PathLibrary, era5: weather.WindField
+) -> None:
+    # the scheduler's batch call: same windows as one call per path (ESGG elevation 506 ft
+    # from openap's airport table, as plan_flight uses), to 0.05 s (one wind pass each)
+    entry = datetime(2019, 4, 10, 18, 0, tzinfo=UTC)
+    batch = eta_windows(esgg_library, "A320", entry, era5)
+    for w, p in zip(batch, esgg_library.paths, strict=True):
+        one = eta_window(p, "A320", entry, era5, airport_icao="ESGG")
+        assert w.path_id == p.id
+        for a, b in zip(
+            w.at("runway") + w.at("gate"), one.at("runway") + one.at("gate"), strict=True
+        ):
+            assert abs((a - b).total_seconds()) < 0.05
+    # the elevation matters: a field at 0 ft lengthens the final approach
+    low = eta_window(esgg_library.paths[0], "A320", entry, era5, elevation=0.0)
+    assert low.runway_nominal > batch[0].runway_nominal
+    assert low.gate_nominal == pytest.approx(batch[0].gate_nominal, abs=timedelta(seconds=0.05))
