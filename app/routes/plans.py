@@ -2,67 +2,38 @@
 
 from __future__ import annotations
 
-import tempfile
-from pathlib import Path
-
 from fastapi import APIRouter
 from sqlalchemy.orm import Session
 
-import weather
 from app.auth import ViewerDep
 from app.deps import AppState, SessionDep, StateDep
 from app.errors import NotFound, responses
+from app.routes import path_libraries
+from app.routes import weather as weather_routes
 from app.schemas.plans import FlyAroundIn, PlanIn, PlanOut, geo_areas
-from app.store.blobs import get_blob
-from app.store.models import GribFile, PathLibraryRow
 from planner.errors import FlyAroundError, PlannerError
 from planner.flyaround.splice import splice_path
 from planner.paths import ApproachPath, PathLibrary
 from planner.performance import performance
 from planner.plan import plan_flight
 from planner.wind import CALM, WindProvider
-from radar_analysis.library_io import library_from_dict
 
 router = APIRouter(prefix="/v1/plans", tags=["planning"])
 
 
-def load_library(session: Session, state: AppState, library_id: str) -> PathLibrary:
-    """The stored path library ``library_id``, parsed once per version (per-process cache)."""
-    row = session.get(PathLibraryRow, library_id)
-    if row is None:
-        raise NotFound(f"no path library {library_id}", loc=("body", "path_library_id"))
-    key = f"path_library:{row.id}:{row.updated_at.isoformat()}"
-    lib = state.caches.get(key)
-    if lib is None:
-        lib = library_from_dict(row.document)
-        state.caches[key] = lib
-    assert isinstance(lib, PathLibrary)
-    return lib
+def _library(session: Session, state: AppState, library_id: str) -> PathLibrary:
+    # the radar-analysis routes own the store and the parse cache; the id is a body field here
+    try:
+        return path_libraries.load_library(session, state, library_id)
+    except NotFound as exc:
+        raise NotFound(exc.detail, loc=("body", "path_library_id")) from None
 
 
-def load_wind(session: Session, state: AppState, grib_id: str | None) -> tuple[WindProvider, str]:
-    """The decoded forecast ``grib_id`` (cached by content hash), or still air and ISA."""
+def _wind(session: Session, state: AppState, grib_id: str | None) -> tuple[WindProvider, str]:
+    # the weather routes own the decoded-field cache (LRU by size)
     if grib_id is None:
         return CALM, "still air, ISA (no grib_id)"
-    row = session.get(GribFile, grib_id)
-    if row is None:
-        raise NotFound(f"no GRIB file {grib_id}", loc=("body", "grib_id"))
-    key = f"wind:{row.sha256}"
-    field = state.caches.get(key)
-    if field is None:
-        data = get_blob(session, row.sha256)
-        if data is None:
-            raise NotFound(
-                f"the content of GRIB file {grib_id} is missing", loc=("body", "grib_id")
-            )
-        # weather.load reads files (cfgrib/h5netcdf need a path): decode from a temporary copy
-        suffix = Path(row.filename).suffix or ".grib"
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / f"forecast{suffix}"
-            path.write_bytes(data)
-            field = weather.load(path)
-        state.caches[key] = field
-    return field, f"grib:{grib_id}"
+    return weather_routes.load_wind(session, state, grib_id), f"grib:{grib_id}"
 
 
 def body_loc(exc: PlannerError) -> PlannerError:
@@ -85,8 +56,8 @@ def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep
     temperatures come from ``grib_id``. An STA outside every candidate's ETA window is a 422
     whose body carries ``eta_window`` (and each candidate's window).
     """
-    library = load_library(session, state, body.path_library_id)
-    wind, source = load_wind(session, state, body.grib_id)
+    library = _library(session, state, body.path_library_id)
+    wind, source = _wind(session, state, body.grib_id)
     paths: tuple[ApproachPath, ...] | None = None
     applied = False
     if body.no_go_areas is not None:
