@@ -26,7 +26,8 @@ OPTIMA = {
 
 
 @pytest.mark.parametrize("runways", [1, 2])
-@pytest.mark.parametrize("k", sorted(OPTIMA))
+# all 16 cases run through HTTP in tests/app/test_schedule.py; here a subset keeps CI light
+@pytest.mark.parametrize("k", [1, 3, 6, 7])
 def test_airland_optimum(airland_dir, k, runways):
     inst = read_airland(airland_dir / f"airland{k}.txt")
     p = inst.with_runways(runways)
