@@ -222,3 +222,20 @@ def test_bad_no_go_areas(stored: TestClient, viewer_headers: dict[str, str]) -> 
     r = _plan(stored, viewer_headers, sta="2019-04-10T13:20:00Z", no_go_areas=bad)
     assert r.status_code == 422
     assert r.json()["errors"][0]["loc"][:2] == ["body", "no_go_areas"]
+
+
+def test_docs_examples_run_on_the_demo_data(tmp_path: Path) -> None:
+    # the /docs examples name the demo rows (demo-esgg, demo-esgg-era5): they must work as is
+    from app.main import create_app
+    from app.schemas.plans import DescentIn, PlanIn
+    from tests.conftest import make_settings
+
+    headers = {"Authorization": "Bearer viewer-key"}
+    with TestClient(create_app(make_settings(tmp_path, load_demo=True))) as c:
+        plan = PlanIn.model_config["json_schema_extra"]["examples"][0]  # type: ignore[index]
+        r = c.post("/v1/plans", json=plan, headers=headers)
+        assert r.status_code == 200, r.text
+        assert r.json()["converged"]
+        desc = DescentIn.model_config["json_schema_extra"]["examples"][0]  # type: ignore[index]
+        r = c.post("/v1/descents/cas-mach-cas", json=desc, headers=headers)
+        assert r.status_code == 200, r.text
