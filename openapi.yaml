@@ -131,6 +131,318 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /v1/weather/grib:
+    get:
+      tags:
+      - weather
+      summary: List forecast files
+      description: Every stored forecast file, newest first.
+      operationId: list_grib
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/GribList'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
+    post:
+      tags:
+      - weather
+      summary: Upload a forecast (GRIB1, GRIB2 or NetCDF)
+      description: 'Decode u, v (required), t and z/gh (optional) on isobaric levels
+        and store the file
+
+        content-addressed. The same bytes answer the existing file (201, same id).
+        Not GRIB or
+
+        NetCDF: 415; empty, truncated, without u and v, or u without v: 422 naming
+        the reason.'
+      operationId: upload_grib
+      requestBody:
+        content:
+          multipart/form-data:
+            schema:
+              $ref: '#/components/schemas/Body_upload_grib'
+        required: true
+      responses:
+        '201':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/GribOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Request Entity Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Unsupported Media Type
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
+  /v1/weather/grib/{grib_id}:
+    get:
+      tags:
+      - weather
+      summary: A forecast file
+      description: 'What a stored file holds: variables, levels, valid times, grid,
+        bounding box, notes.'
+      operationId: get_grib
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: grib_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Grib Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/GribOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+    delete:
+      tags:
+      - weather
+      summary: Delete a forecast file
+      description: Delete the file's row, its bytes when no other row uses them, and
+        its cached field.
+      operationId: delete_grib
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: grib_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Grib Id
+      responses:
+        '204':
+          description: Successful Response
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/weather/wind:
+    post:
+      tags:
+      - weather
+      summary: Wind and temperature at 4-D points
+      description: 'Interpolate u, v and T at each point: bilinear in the horizontal,
+        linear in time, and in
+
+        the vertical on geopotential height (files with z/gh) or ISA pressure altitude
+
+        (`vertical_coordinate`). Without `grib_id` the newest file covering every
+        point answers. A
+
+        point outside the grid, above the top level or outside the time range is a
+        422 naming its
+
+        index (`errors[0].loc` = `["body", "points", i, field]`).'
+      operationId: query_wind
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/WindQuery'
+        required: true
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/WindOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
   /v1/tracks:
     get:
       tags:
@@ -1064,6 +1376,534 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - HTTPBearer: []
+  /v1/schedule/solve:
+    post:
+      tags:
+      - scheduling
+      summary: Solve a static landing problem (what-if, benchmarks)
+      description: FCFS, CPS or the exact MILP (Beasley et al. 2000) for the given
+        aircraft.
+      operationId: solve_schedule
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SolveIn'
+        required: true
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SolveOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
+  /v1/airports/{icao}:
+    put:
+      tags:
+      - scheduling
+      summary: Configure an airport (runways, feeder fixes, separation)
+      description: Create or replace the configuration; the live schedule is recomputed.
+      operationId: put_airport
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Icao
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/AirportIn'
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AirportOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    get:
+      tags:
+      - scheduling
+      summary: An airport's configuration
+      description: The stored configuration.
+      operationId: get_airport
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Icao
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AirportOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/flights/{callsign}:
+    put:
+      tags:
+      - scheduling
+      summary: Register or update a flight (reschedules its airport)
+      description: Store the flight and store a new schedule version of its airport.
+      operationId: put_flight
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: callsign
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Callsign
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/FlightIn'
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FlightOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    get:
+      tags:
+      - scheduling
+      summary: One flight
+      description: The stored flight.
+      operationId: get_flight
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: callsign
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Callsign
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FlightOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+    delete:
+      tags:
+      - scheduling
+      summary: Remove a flight (reschedules its airport)
+      description: Delete the flight and store a new schedule version.
+      operationId: delete_flight
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: callsign
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Callsign
+      responses:
+        '204':
+          description: Successful Response
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/flights:
+    get:
+      tags:
+      - scheduling
+      summary: All registered flights
+      description: Every flight (optionally of one airport).
+      operationId: list_flights
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: airport_icao
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Airport Icao
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FlightList'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/airports/{icao}/schedule:
+    get:
+      tags:
+      - scheduling
+      summary: The latest schedule version of an airport
+      description: Sequence with gate/runway STAs, delay and its absorption, and the
+        frozen flag.
+      operationId: get_schedule
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Icao
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ScheduleOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/airports/{icao}/time-distance.svg:
+    get:
+      tags:
+      - scheduling
+      summary: Time-distance diagram of the latest schedule (SVG)
+      description: One line per flight, blocked intervals shaded.
+      operationId: get_time_distance_svg
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Icao
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            image/svg+xml: {}
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/airports/{icao}/time-distance.png:
+    get:
+      tags:
+      - scheduling
+      summary: Time-distance diagram of the latest schedule (PNG)
+      description: One line per flight, blocked intervals shaded.
+      operationId: get_time_distance_png
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Icao
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            image/png: {}
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
   /v1/reroutes:
     post:
       tags:
@@ -1143,6 +1983,136 @@ paths:
       - HTTPBearer: []
 components:
   schemas:
+    Absorption:
+      properties:
+        speed_s:
+          type: number
+          title: Speed S
+        path_stretch_s:
+          type: number
+          title: Path Stretch S
+        holding_s:
+          type: number
+          title: Holding S
+      type: object
+      required:
+      - speed_s
+      - path_stretch_s
+      - holding_s
+      title: Absorption
+      description: Where the delay goes [s].
+    AirportIn:
+      properties:
+        runways:
+          items:
+            $ref: '#/components/schemas/RunwayConfig'
+          type: array
+          minItems: 1
+          title: Runways
+        gates:
+          items:
+            additionalProperties: true
+            type: object
+          type: array
+          title: Gates
+        feeder_fixes:
+          items:
+            $ref: '#/components/schemas/FeederFix'
+          type: array
+          title: Feeder Fixes
+        separation:
+          type: string
+          enum:
+          - icao
+          - recat_eu
+          title: Separation
+          default: icao
+        path_library_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Path Library Id
+        freeze_horizon_s:
+          type: number
+          maximum: 7200.0
+          minimum: 0.0
+          title: Freeze Horizon S
+          default: 1200.0
+        max_path_stretch_s:
+          type: number
+          maximum: 1800.0
+          minimum: 0.0
+          title: Max Path Stretch S
+          default: 180.0
+        gate_spacing_nm:
+          type: number
+          maximum: 20.0
+          exclusiveMinimum: 0.0
+          title: Gate Spacing Nm
+          default: 5.0
+      type: object
+      required:
+      - runways
+      title: AirportIn
+      description: Airport configuration for the live schedule.
+    AirportOut:
+      properties:
+        runways:
+          items:
+            $ref: '#/components/schemas/RunwayConfig'
+          type: array
+          minItems: 1
+          title: Runways
+        gates:
+          items:
+            additionalProperties: true
+            type: object
+          type: array
+          title: Gates
+        feeder_fixes:
+          items:
+            $ref: '#/components/schemas/FeederFix'
+          type: array
+          title: Feeder Fixes
+        separation:
+          type: string
+          enum:
+          - icao
+          - recat_eu
+          title: Separation
+          default: icao
+        path_library_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Path Library Id
+        freeze_horizon_s:
+          type: number
+          maximum: 7200.0
+          minimum: 0.0
+          title: Freeze Horizon S
+          default: 1200.0
+        max_path_stretch_s:
+          type: number
+          maximum: 1800.0
+          minimum: 0.0
+          title: Max Path Stretch S
+          default: 180.0
+        gate_spacing_nm:
+          type: number
+          maximum: 20.0
+          exclusiveMinimum: 0.0
+          title: Gate Spacing Nm
+          default: 5.0
+        icao:
+          type: string
+          title: Icao
+      type: object
+      required:
+      - runways
+      - icao
+      title: AirportOut
+      description: Stored airport configuration.
     AltitudeRangeFt:
       properties:
         min:
@@ -1170,6 +2140,41 @@ components:
       - max
       title: AltitudeRangeFt
       description: Altitude range over a flow's members at a waypoint [ft].
+    BBoxOut:
+      properties:
+        lat_min_deg:
+          type: number
+          title: Lat Min Deg
+        lat_max_deg:
+          type: number
+          title: Lat Max Deg
+        lon_min_deg:
+          type: number
+          title: Lon Min Deg
+        lon_max_deg:
+          type: number
+          title: Lon Max Deg
+      type: object
+      required:
+      - lat_min_deg
+      - lat_max_deg
+      - lon_min_deg
+      - lon_max_deg
+      title: BBoxOut
+      description: Horizontal extent; ``lon_min_deg > lon_max_deg`` when the grid
+        crosses 180 deg.
+    Body_upload_grib:
+      properties:
+        file:
+          type: string
+          format: binary
+          contentMediaType: application/octet-stream
+          title: File
+          description: The forecast file
+      type: object
+      required:
+      - file
+      title: Body_upload_grib
     Body_upload_tracks:
       properties:
         file:
@@ -1598,6 +2603,213 @@ components:
       - features
       title: FeatureCollection
       description: A GeoJSON FeatureCollection of no-go areas.
+    FeederFix:
+      properties:
+        name:
+          type: string
+          title: Name
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+        distance_to_threshold_nm:
+          type: number
+          maximum: 300.0
+          exclusiveMinimum: 0.0
+          title: Distance To Threshold Nm
+          description: Along the path [NM]
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+      type: object
+      required:
+      - name
+      - lat_deg
+      - lon_deg
+      - distance_to_threshold_nm
+      title: FeederFix
+      description: A feeder fix (metering fix) of an arrival flow.
+    FlightIn:
+      properties:
+        airport_icao:
+          type: string
+          maxLength: 4
+          minLength: 4
+          title: Airport Icao
+        aircraft_type:
+          type: string
+          maxLength: 4
+          minLength: 2
+          title: Aircraft Type
+        wake_category:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Wake Category
+        feeder_fix:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Feeder Fix
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+        eta_feeder:
+          type: string
+          format: date-time
+          title: Eta Feeder
+        eta_gate:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Gate
+        eta_runway:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Runway
+        gate_earliest:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Gate Earliest
+        gate_latest:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Gate Latest
+        final_groundspeed_kt:
+          anyOf:
+          - type: number
+            maximum: 300.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Final Groundspeed Kt
+      type: object
+      required:
+      - airport_icao
+      - aircraft_type
+      - eta_feeder
+      title: FlightIn
+      description: 'A flight registered with an airport''s live schedule.
+
+
+        Until the flight has a plan (POST /v1/plans), its window comes from here:
+        the explicit
+
+        ``gate_earliest``/``gate_latest`` if given, else a default controllability
+        margin
+
+        (-5 %/+15 % of the flight times).'
+      examples:
+      - aircraft_type: A320
+        airport_icao: ESGG
+        eta_feeder: '2019-04-10T08:00:00Z'
+        feeder_fix: LOBBI
+    FlightList:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/FlightOut'
+          type: array
+          title: Items
+      type: object
+      required:
+      - items
+      title: FlightList
+      description: Collection of flights.
+    FlightOut:
+      properties:
+        airport_icao:
+          type: string
+          maxLength: 4
+          minLength: 4
+          title: Airport Icao
+        aircraft_type:
+          type: string
+          maxLength: 4
+          minLength: 2
+          title: Aircraft Type
+        wake_category:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Wake Category
+        feeder_fix:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Feeder Fix
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+        eta_feeder:
+          type: string
+          format: date-time
+          title: Eta Feeder
+        eta_gate:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Gate
+        eta_runway:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Runway
+        gate_earliest:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Gate Earliest
+        gate_latest:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Gate Latest
+        final_groundspeed_kt:
+          anyOf:
+          - type: number
+            maximum: 300.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Final Groundspeed Kt
+        callsign:
+          type: string
+          title: Callsign
+      type: object
+      required:
+      - airport_icao
+      - aircraft_type
+      - eta_feeder
+      - callsign
+      title: FlightOut
+      description: A stored flight.
+      examples:
+      - aircraft_type: A320
+        airport_icao: ESGG
+        eta_feeder: '2019-04-10T08:00:00Z'
+        feeder_fix: LOBBI
     FlyAroundIn:
       properties:
         safety_distance_nm:
@@ -1621,6 +2833,109 @@ components:
       type: object
       title: FlyAroundIn
       description: How paths are rerouted around ``no_go_areas`` (planner.flyaround).
+    GribList:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/GribOut'
+          type: array
+          title: Items
+      type: object
+      required:
+      - items
+      title: GribList
+      description: Stored forecast files, newest first.
+    GribOut:
+      properties:
+        id:
+          type: string
+          title: Id
+        sha256:
+          type: string
+          title: Sha256
+        filename:
+          type: string
+          title: Filename
+        variables:
+          items:
+            type: string
+          type: array
+          title: Variables
+          description: 'CF short names held: u, v and maybe t, z'
+        pressure_levels_hpa:
+          items:
+            type: number
+          type: array
+          title: Pressure Levels Hpa
+          description: Isobaric levels used, bottom up [hPa]
+        valid_times:
+          items:
+            type: string
+            format: date-time
+          type: array
+          title: Valid Times
+        time_range:
+          prefixItems:
+          - type: string
+            format: date-time
+          - type: string
+            format: date-time
+          type: array
+          maxItems: 2
+          minItems: 2
+          title: Time Range
+          description: 'Interval in which queries are accepted (a one-time file: ±3
+            h)'
+        bbox:
+          $ref: '#/components/schemas/BBoxOut'
+        grid_type:
+          type: string
+          title: Grid Type
+          description: regular_ll, regular_gg or lambert
+        grid_shape:
+          prefixItems:
+          - type: integer
+          - type: integer
+          type: array
+          maxItems: 2
+          minItems: 2
+          title: Grid Shape
+          description: (ny, nx) nodes
+        vertical_coordinate:
+          type: string
+          enum:
+          - geopotential
+          - pressure
+          title: Vertical Coordinate
+          description: 'What altitude_ft is interpolated on: geopotential height (when
+            the file holds z or gh) or ISA pressure altitude'
+        notes:
+          items:
+            type: string
+          type: array
+          title: Notes
+          description: What was chosen while decoding, and why
+        created_at:
+          type: string
+          format: date-time
+          title: Created At
+      type: object
+      required:
+      - id
+      - sha256
+      - filename
+      - variables
+      - pressure_levels_hpa
+      - valid_times
+      - time_range
+      - bbox
+      - grid_type
+      - grid_shape
+      - vertical_coordinate
+      - notes
+      - created_at
+      title: GribOut
+      description: A stored forecast file and what it holds.
     GroundspeedRangeKt:
       properties:
         min:
@@ -1758,6 +3073,24 @@ components:
       - created_at
       title: JobOut
       description: A job's state.
+    Landing:
+      properties:
+        id:
+          type: string
+          title: Id
+        runway:
+          type: integer
+          title: Runway
+        time_s:
+          type: number
+          title: Time S
+      type: object
+      required:
+      - id
+      - runway
+      - time_s
+      title: Landing
+      description: Assigned landing.
     LatLon:
       properties:
         lat_deg:
@@ -2840,6 +4173,42 @@ components:
       - max_turn_deg
       title: RouteOut
       description: One fly-around route.
+    RunwayConfig:
+      properties:
+        id:
+          type: string
+          title: Id
+        threshold_lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Threshold Lat Deg
+        threshold_lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Threshold Lon Deg
+        heading_deg:
+          type: number
+          exclusiveMaximum: 360.0
+          minimum: 0.0
+          title: Heading Deg
+          description: True heading of the landing direction
+        gate_distance_nm:
+          type: number
+          maximum: 40.0
+          exclusiveMinimum: 0.0
+          title: Gate Distance Nm
+          description: Gate (merge point / FAF) distance to threshold [NM]
+          default: 10.0
+      type: object
+      required:
+      - id
+      - threshold_lat_deg
+      - threshold_lon_deg
+      - heading_deg
+      title: RunwayConfig
+      description: A landing runway.
     RunwayIn:
       properties:
         threshold_lat_deg:
@@ -2918,6 +4287,35 @@ components:
       - distance_nm
       title: SampleOut
       description: Reference state at a sample time.
+    ScheduleOut:
+      properties:
+        airport_icao:
+          type: string
+          title: Airport Icao
+        version:
+          type: integer
+          title: Version
+        generated_at:
+          type: string
+          format: date-time
+          title: Generated At
+        freeze_horizon_s:
+          type: number
+          title: Freeze Horizon S
+        sequence:
+          items:
+            $ref: '#/components/schemas/SequenceEntry'
+          type: array
+          title: Sequence
+      type: object
+      required:
+      - airport_icao
+      - version
+      - generated_at
+      - freeze_horizon_s
+      - sequence
+      title: ScheduleOut
+      description: The latest schedule version of an airport.
     SelectionOut:
       properties:
         method:
@@ -2937,6 +4335,233 @@ components:
       - candidates
       title: SelectionOut
       description: How the path was chosen.
+    SequenceEntry:
+      properties:
+        callsign:
+          type: string
+          title: Callsign
+        runway:
+          type: string
+          title: Runway
+        position:
+          type: integer
+          title: Position
+        eta_gate:
+          type: string
+          format: date-time
+          title: Eta Gate
+        sta_gate:
+          type: string
+          format: date-time
+          title: Sta Gate
+        eta_runway:
+          type: string
+          format: date-time
+          title: Eta Runway
+        sta_runway:
+          type: string
+          format: date-time
+          title: Sta Runway
+        delay_s:
+          type: number
+          title: Delay S
+        absorption:
+          $ref: '#/components/schemas/Absorption'
+        frozen:
+          type: boolean
+          title: Frozen
+        plan:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Plan
+          description: The 4-D plan meeting the STAs (from /v1/plans) when available
+      type: object
+      required:
+      - callsign
+      - runway
+      - position
+      - eta_gate
+      - sta_gate
+      - eta_runway
+      - sta_runway
+      - delay_s
+      - absorption
+      - frozen
+      title: SequenceEntry
+      description: One flight of the schedule.
+    SolveAircraft:
+      properties:
+        id:
+          type: string
+          title: Id
+        earliest_s:
+          type: number
+          title: Earliest S
+          description: Earliest landing time [s]
+        target_s:
+          type: number
+          title: Target S
+          description: Target landing time [s]
+        latest_s:
+          type: number
+          title: Latest S
+          description: Latest landing time [s]
+        cost_early_per_s:
+          type: number
+          minimum: 0.0
+          title: Cost Early Per S
+          description: Cost per second early [1/s]
+          default: 1.0
+        cost_late_per_s:
+          type: number
+          minimum: 0.0
+          title: Cost Late Per S
+          description: Cost per second late [1/s]
+          default: 1.0
+        wake_category:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Wake Category
+          description: ICAO J/H/M/L or RECAT-EU A..F; needed when `separation` is
+            given
+        groundspeed_kt:
+          anyOf:
+          - type: number
+            maximum: 400.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Groundspeed Kt
+          description: Final-approach ground speed [kt]; default per category
+      type: object
+      required:
+      - id
+      - earliest_s
+      - target_s
+      - latest_s
+      title: SolveAircraft
+      description: One aircraft of a static landing problem (times in seconds on any
+        common origin).
+    SolveIn:
+      properties:
+        aircraft:
+          items:
+            $ref: '#/components/schemas/SolveAircraft'
+          type: array
+          maxItems: 1000
+          minItems: 1
+          title: Aircraft
+        separation_s:
+          anyOf:
+          - items:
+              items:
+                type: number
+              type: array
+            type: array
+          - type: 'null'
+          title: Separation S
+          description: Full separation matrix [s], row = leader, column = follower
+        separation:
+          anyOf:
+          - type: string
+            enum:
+            - icao
+            - recat_eu
+          - type: 'null'
+          title: Separation
+        runways:
+          type: integer
+          maximum: 10.0
+          minimum: 1.0
+          title: Runways
+          default: 1
+        method:
+          type: string
+          enum:
+          - fcfs
+          - cps
+          - optimal
+          title: Method
+          default: optimal
+        max_shift:
+          type: integer
+          maximum: 6.0
+          minimum: 0.0
+          title: Max Shift
+          description: CPS maximum position shift
+          default: 2
+        time_limit_s:
+          type: number
+          maximum: 600.0
+          exclusiveMinimum: 0.0
+          title: Time Limit S
+          description: Solver time limit [s]
+          default: 10.0
+      type: object
+      required:
+      - aircraft
+      title: SolveIn
+      description: Stateless what-if solver input.
+      examples:
+      - aircraft:
+        - earliest_s: 0
+          id: A
+          latest_s: 600
+          target_s: 60
+        - earliest_s: 0
+          id: B
+          latest_s: 600
+          target_s: 70
+        method: optimal
+        runways: 1
+        separation_s:
+        - - 0
+          - 90
+        - - 120
+          - 0
+    SolveOut:
+      properties:
+        landings:
+          items:
+            $ref: '#/components/schemas/Landing'
+          type: array
+          title: Landings
+        cost:
+          type: number
+          title: Cost
+        method:
+          type: string
+          title: Method
+        optimal:
+          type: boolean
+          title: Optimal
+        gap:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Gap
+        feasible:
+          type: boolean
+          title: Feasible
+        message:
+          type: string
+          title: Message
+        elapsed_s:
+          type: number
+          title: Elapsed S
+      type: object
+      required:
+      - landings
+      - cost
+      - method
+      - optimal
+      - feasible
+      - message
+      - elapsed_s
+      title: SolveOut
+      description: Solver result.
     SpeedProfilePoint:
       properties:
         distance_to_go_nm:
@@ -3646,6 +5271,123 @@ components:
       - altitude_ft
       title: WindLevelIn
       description: One level of a wind profile.
+    WindOut:
+      properties:
+        grib_id:
+          type: string
+          title: Grib Id
+        vertical_coordinate:
+          type: string
+          enum:
+          - geopotential
+          - pressure
+          title: Vertical Coordinate
+        points:
+          items:
+            $ref: '#/components/schemas/WindValue'
+          type: array
+          title: Points
+      type: object
+      required:
+      - grib_id
+      - vertical_coordinate
+      - points
+      title: WindOut
+      description: The answer, one value per query point, in order.
+    WindPoint:
+      properties:
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+          description: Latitude [deg WGS-84]
+        lon_deg:
+          type: number
+          maximum: 360.0
+          minimum: -360.0
+          title: Lon Deg
+          description: Longitude [deg WGS-84], -180..180 or 0..360
+        altitude_ft:
+          type: number
+          maximum: 150000.0
+          minimum: -1500.0
+          title: Altitude Ft
+          description: Altitude [ft] (see vertical_coordinate)
+        time:
+          type: string
+          format: date-time
+          title: Time
+      type: object
+      required:
+      - lat_deg
+      - lon_deg
+      - altitude_ft
+      - time
+      title: WindPoint
+      description: A 4-D query point.
+    WindQuery:
+      properties:
+        grib_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Grib Id
+          description: Forecast to use; else the newest whose time range and area
+            cover every point
+        points:
+          items:
+            $ref: '#/components/schemas/WindPoint'
+          type: array
+          maxItems: 100000
+          minItems: 1
+          title: Points
+      type: object
+      required:
+      - points
+      title: WindQuery
+      description: Points to query; without ``grib_id`` the newest file covering them
+        answers.
+      examples:
+      - grib_id: demo-esgg-era5
+        points:
+        - altitude_ft: 10000
+          lat_deg: 57.66
+          lon_deg: 12.28
+          time: '2019-04-10T08:30:00Z'
+        - altitude_ft: 35000
+          lat_deg: 58.2
+          lon_deg: 11.5
+          time: '2019-04-10T12:00:00Z'
+    WindValue:
+      properties:
+        u_kt:
+          type: number
+          title: U Kt
+          description: Towards east [kt]
+        v_kt:
+          type: number
+          title: V Kt
+          description: Towards north [kt]
+        speed_kt:
+          type: number
+          title: Speed Kt
+        direction_from_deg:
+          type: number
+          title: Direction From Deg
+          description: 'Meteorological: where the wind blows from'
+        temperature_k:
+          type: number
+          title: Temperature K
+      type: object
+      required:
+      - u_kt
+      - v_kt
+      - speed_kt
+      - direction_from_deg
+      - temperature_k
+      title: WindValue
+      description: Wind and temperature at one point.
     WindowOut:
       properties:
         earliest:
