@@ -239,3 +239,14 @@ def test_field_cache_evicts_least_recently_used_beyond_its_size() -> None:
     assert big.get("a") is a  # touch a: b becomes the least recently used
     big.put("c", b)
     assert big.get("b") is None and big.get("a") is a
+
+
+def test_cli_weather_info(capsys: pytest.CaptureFixture[str]) -> None:
+    from app.cli import main
+
+    assert main(["weather", "info", str(DATA / "uv_on_different_levels.grib")]) == 0
+    out = capsys.readouterr().out
+    assert "variables:  u, v" in out and "3 (1000, 700, 500 hPa)" in out
+    assert "u and v on different levels: used common levels 1000, 700, 500 hPa" in out
+    assert main(["weather", "info", str(DATA / "multi_param_on_multi_dims.grib")]) == 2
+    assert "u without v" in capsys.readouterr().err
