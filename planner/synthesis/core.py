@@ -138,23 +138,21 @@ def synthesize(
         for sg, w in zip(segs, seg_winds, strict=True)
     )
     kins = kinematics(segs)
-    # Eq. 38-41 need the airspeed above the wind speed in turns (C2 real).
+    # Eqs. 38-41 need the airspeed above the wind speed (C2 real; positive ground speed on
+    # straights), as eq. 32 assumes: every airspeed the profile may fly on a segment (its
+    # leg's and the next range, the initial airspeed on the first leg) must exceed its wind.
     for sg, k in zip(segs, kins, strict=True):
         vmin = min(wps[sg.leg - 1].speed_min, wps[sg.leg].speed_min)
-        if k.arc and vmin <= k.w * 1.0001:
-            return SynthesisResult(
-                False,
-                (
-                    *diags,
-                    Diagnostic(
-                        "wind_exceeds_airspeed",
-                        f"the wind in the turn at waypoint {sg.leg} is not below the minimum "
-                        "airspeed",
-                        (sg.leg,),
-                    ),
-                ),
-                segs,
+        if sg.leg == 1:
+            vmin = min(vmin, initial_airspeed)
+        if vmin <= k.w * 1.0001:
+            bad = Diagnostic(
+                "wind_exceeds_airspeed",
+                f"the wind on the leg to waypoint {sg.leg} is not below the lowest airspeed "
+                "to be flown there",
+                (sg.leg - 1, sg.leg),
             )
+            return SynthesisResult(False, (*diags, bad), segs, leg_end_s=path.leg_end_s)
     leg_seg_end = [0] * len(wps)
     for j, sg in enumerate(segs):
         leg_seg_end[sg.leg] = j + 1
@@ -168,7 +166,17 @@ def synthesize(
         params.accel,
         params.speed_change_rule is SpeedChangeRule.WITHIN_LEG,
     )
-    pieces, windows, tdiags = _time_control(prof, wps, initial_airspeed, params)
+    try:
+        pieces, windows, tdiags = _time_control(prof, wps, initial_airspeed, params)
+    except (ValueError, ZeroDivisionError, OverflowError):
+        # Degenerate kinematics the checks above do not foresee (e.g. a speed change that
+        # would stop the aircraft): a result, not a crash.
+        bad = Diagnostic(
+            "speed_profile_failed",
+            "no speed profile can be computed for these speed ranges, wind and acceleration",
+            (0, len(wps) - 1),
+        )
+        return SynthesisResult(False, (*diags, bad), segs, leg_end_s=path.leg_end_s)
     all_diags = (*diags, *tdiags)
     turns = _turns(segs, kins, pieces, params, path.turns)
     for tr in turns:

@@ -379,3 +379,19 @@ def test_wind_field_through_a_frame():
             params=SynthesisParams(accel=1.5 * FT),
             wind=_ShearByLatitude(),
         )
+
+
+def test_wind_stronger_than_airspeed_is_a_diagnostic():
+    # Eq. 32 / C2 = sqrt(Va² - Vw²) need Va > Vw: an initial airspeed below the wind speed
+    # (25 ft/s here) is reported on the first leg, not raised.
+    res = synthesize(
+        waypoints(),
+        initial_heading=0.0,
+        final_heading=0.0,
+        initial_airspeed=20 * FT,
+        params=SynthesisParams(accel=1.5 * FT),
+        wind=SteadyWind(*uv_from_wind(25 * FT, 0.0)),
+    )
+    assert not res.feasible
+    assert res.diagnostics[-1].code == "wind_exceeds_airspeed"
+    assert res.diagnostics[-1].waypoint_indices == (0, 1)
