@@ -9,6 +9,8 @@ from pathlib import Path
 import eccodes
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pyproj import Geod
 
 import weather
@@ -258,3 +260,21 @@ def test_eta_windows_match_single_windows(
     low = eta_window(esgg_library.paths[0], "A320", entry, era5, elevation=0.0)
     assert low.runway_nominal > batch[0].runway_nominal
     assert low.gate_nominal == pytest.approx(batch[0].gate_nominal, abs=timedelta(seconds=0.05))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-25.0, 25.0), st.floats(-25.0, 25.0), st.floats(0.0, 1.0))
+def test_any_sta_in_window_converges(u: float, v: float, frac: float) -> None:
+    # Invariant: for any steady wind and any STA inside the window, the safeguarded Newton
+    # meets it within 1 s in at most 6 iterations, and time runs forward along the trajectory
+    path = table2_path(3, 160, 1112, altitude=4000.0)
+    lib = PathLibrary("ZSPD", (path,))
+    wind = SteadyWind(u, v)
+    w = eta_window(path, "A320", ENTRY, wind, elevation=0.0)
+    sta = w.runway_earliest + frac * (w.runway_latest - w.runway_earliest)
+    plan = plan_flight(lib, "A320", ENTRY, wind, sta=sta, elevation=0.0)
+    assert plan.sap.success
+    assert abs(plan.sap.time_error) <= 1.0
+    assert plan.sap.nit <= 6
+    assert np.all(np.diff(plan.trajectory.time) > 0)
+    assert plan.eta_gate < plan.eta_runway
