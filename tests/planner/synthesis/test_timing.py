@@ -395,3 +395,22 @@ def test_wind_stronger_than_airspeed_is_a_diagnostic():
     assert not res.feasible
     assert res.diagnostics[-1].code == "wind_exceeds_airspeed"
     assert res.diagnostics[-1].waypoint_indices == (0, 1)
+
+
+def test_untimed_legs_fly_the_free_level_or_the_last_solved_one():
+    # No assigned time: every leg at params.free_speed_level (1.0 = fastest), so the touchdown
+    # time equals the unconditional Tmin of the timed example (≈305 s, same rules).
+    wps = [dataclasses.replace(w, time=None) for w in waypoints()]
+    res = run(wps)
+    assert res.feasible and res.time_windows == ()
+    assert res.commands[-1].t == pytest.approx(run().time_windows[1].t_min, abs=1e-6)
+    assert res.commands[-1].airspeed == pytest.approx(110 * FT, abs=1e-9)
+    # Only WP6 timed: the last leg keeps WP6's interval level λ (both ranges are 110-135 ft/s,
+    # so the WP6 row holds that level until the final deceleration to 110 ft/s).
+    wps6 = waypoints()
+    wps6[6] = dataclasses.replace(wps6[6], time=None)
+    res6 = run(wps6)
+    lam = res6.time_windows[0].speed_level
+    last_leg = next(c for c in res6.commands if abs(c.t - 300.0) < 0.01)
+    assert last_leg.accel == 0.0
+    assert last_leg.airspeed == pytest.approx((110 + lam * 25) * FT, abs=1e-6)
