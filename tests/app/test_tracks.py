@@ -12,7 +12,6 @@ from typing import Any
 import pandas as pd
 import pytest
 from fastapi.testclient import TestClient
-from httpx import Response
 from sqlalchemy import func, select
 
 from app.store.models import Blob, TrackSet
@@ -23,7 +22,7 @@ EIDW = DATA / "tracks" / "EIDW_PM_WEST_dataset_week2.csv.gz"
 HEADER = "icao24,callsign,timestamp,latitude,longitude,altitude,groundspeed,track\n"
 
 
-def problem(r: Response, status: int) -> dict[str, Any]:
+def problem(r: Any, status: int) -> dict[str, Any]:
     assert r.status_code == status, r.text
     assert r.headers["content-type"].startswith("application/problem+json"), r.headers
     body: dict[str, Any] = r.json()
@@ -37,7 +36,7 @@ def upload(
     data: bytes,
     name: str = "tracks.csv",
     preset: str | None = None,
-) -> Response:
+) -> Any:
     form = {"preset": preset} if preset else {}
     return client.post(
         "/v1/tracks", files={"file": (name, data, "text/csv")}, data=form, headers=headers
