@@ -263,8 +263,6 @@ class WindField:
         metres at most, about one level), then walks the points that miss one level at a time.
         """
         nl = self.level_altitude.shape[0]
-        bottom = self._height_at(np.zeros(alt.shape, dtype=np.intp), st)
-        top = self._height_at(np.full(alt.shape, nl - 1, dtype=np.intp), st)
         lo = bracket(self.level_altitude, alt).i0
         h_lo, h_hi = self._height_at(lo, st), self._height_at(lo + 1, st)
         for _ in range(nl):
@@ -278,6 +276,11 @@ class WindField:
             h_lo[move] = self._height_at(lo[move], sub)
             h_hi[move] = self._height_at(lo[move] + 1, sub)
         frac = (alt - h_lo) / (h_hi - h_lo)
+        # After the walk a point below the column sits at lo = 0 (h_lo is the bottom) and a
+        # point above it at lo = nl - 2 (h_hi is the top); elsewhere these bounds are loose
+        # but on the right side, so the column's ends need no gathers of their own.
+        bottom = np.where(lo == 0, h_lo, -np.inf)
+        top = np.where(lo == nl - 2, h_hi, np.inf)
         return lo, frac, bottom, top
 
     def _vertical(

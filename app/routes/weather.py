@@ -299,9 +299,10 @@ def delete_grib(grib_id: str, session: SessionDep, state: StateDep, _: PlannerDe
 @router.post(
     "/wind",
     summary="Wind and temperature at 4-D points",
+    response_model=WindOut,
     responses=responses(401, 403, 404, 422),
 )
-def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerDep) -> WindOut:
+def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerDep) -> Response:
     """Interpolate u, v and T at each point: bilinear in the horizontal, linear in time, and in
     the vertical on geopotential height (files with z/gh) or ISA pressure altitude
     (`vertical_coordinate`). Without `grib_id` the newest file covering every point answers. A
@@ -319,7 +320,9 @@ def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerD
         sample = field.sample(lat, lon, alt, t)
     except weather.OutsideGridError as exc:
         raise _in_body(exc) from exc
-    return WindOut.from_domain(row.id, field.vertical, sample)
+    return Response(
+        WindOut.json_bytes(row.id, field.vertical, sample), media_type="application/json"
+    )
 
 
 def load_demo(session: Session, demo_dir: Path) -> None:

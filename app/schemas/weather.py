@@ -6,6 +6,8 @@ Aviation units at the boundary: ``altitude_ft``, ``*_kt``, ``*_deg``, ISO-8601 U
 
 from __future__ import annotations
 
+import json
+import math
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
@@ -121,11 +123,13 @@ class WindQuery(BaseModel):
 class WindValue(BaseModel):
     """Wind and temperature at one point."""
 
-    u_kt: float = Field(description="Towards east [kt]")
-    v_kt: float = Field(description="Towards north [kt]")
-    speed_kt: float
-    direction_from_deg: float = Field(description="Meteorological: where the wind blows from")
-    temperature_k: float
+    u_kt: float | None = Field(description="Towards east [kt] (null: missing in the file)")
+    v_kt: float | None = Field(description="Towards north [kt]")
+    speed_kt: float | None
+    direction_from_deg: float | None = Field(
+        description="Meteorological: where the wind blows from, clockwise from north [deg]"
+    )
+    temperature_k: float | None
 
 
 class WindOut(BaseModel):
@@ -135,20 +139,26 @@ class WindOut(BaseModel):
     vertical_coordinate: Literal["geopotential", "pressure"]
     points: list[WindValue]
 
-    @classmethod
-    def from_domain(cls, grib_id: str, vertical: VerticalCoordinate, s: WindSample) -> WindOut:
-        """Convert a ``WindSample`` (SI) to knots and the meteorological direction."""
+    @staticmethod
+    def json_bytes(grib_id: str, vertical: VerticalCoordinate, s: WindSample) -> bytes:
+        """The response body as JSON bytes, built from the arrays (knots, met direction).
+
+        Serialised directly: validating and dumping 100,000 response models through pydantic
+        costs more than the interpolation itself; the schema above still documents it.
+        """
         u, v = ms_to_kt(s.u), ms_to_kt(s.v)
         speed, direction = wind_from_uv(u, v)
-        rows = np.column_stack([u, v, speed, direction, s.temperature]).tolist()
-        # model_construct: the values are computed here, validating 100k floats again is waste
-        points = [
-            WindValue.model_construct(
-                u_kt=r[0], v_kt=r[1], speed_kt=r[2], direction_from_deg=r[3], temperature_k=r[4]
-            )
-            for r in rows
-        ]
-        return cls.model_construct(grib_id=grib_id, vertical_coordinate=vertical, points=points)
+        keys = ("u_kt", "v_kt", "speed_kt", "direction_from_deg", "temperature_k")
+        table = np.column_stack([u, v, speed, direction, s.temperature])
+        rows: list[list[float | None]] = table.tolist()
+        if not np.all(np.isfinite(table)):  # missing values in the file (GRIB bitmap): null
+            rows = [[x if math.isfinite(x) else None for x in r] for r in table.tolist()]
+        body = {
+            "grib_id": grib_id,
+            "vertical_coordinate": vertical,
+            "points": [dict(zip(keys, r, strict=True)) for r in rows],
+        }
+        return json.dumps(body, allow_nan=False, separators=(",", ":")).encode()
 
 
 def meta_to_json(m: FieldMetadata) -> dict[str, Any]:
