@@ -5362,22 +5362,33 @@ components:
     WindValue:
       properties:
         u_kt:
-          type: number
+          anyOf:
+          - type: number
+          - type: 'null'
           title: U Kt
-          description: Towards east [kt]
+          description: 'Towards east [kt] (null: missing in the file)'
         v_kt:
-          type: number
+          anyOf:
+          - type: number
+          - type: 'null'
           title: V Kt
           description: Towards north [kt]
         speed_kt:
-          type: number
+          anyOf:
+          - type: number
+          - type: 'null'
           title: Speed Kt
         direction_from_deg:
-          type: number
+          anyOf:
+          - type: number
+          - type: 'null'
           title: Direction From Deg
-          description: 'Meteorological: where the wind blows from'
+          description: 'Meteorological: where the wind blows from, clockwise from
+            north [deg]'
         temperature_k:
-          type: number
+          anyOf:
+          - type: number
+          - type: 'null'
           title: Temperature K
       type: object
       required:
