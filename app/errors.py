@@ -11,6 +11,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
+from sqlalchemy.exc import IntegrityError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from planner.errors import (
@@ -209,6 +210,12 @@ def install(app: FastAPI) -> None:
 
     for typ, _ in DOMAIN_STATUS:
         app.add_exception_handler(typ, _domain)
+
+    @app.exception_handler(IntegrityError)
+    async def _integrity(request: Request, exc: IntegrityError) -> JSONResponse:
+        # A concurrent write won the race for a unique key: the client may retry.
+        log.warning("integrity conflict", extra={"path": request.url.path})
+        return problem_response(request, 409, "conflicting concurrent update; retry the request")
 
     @app.exception_handler(Exception)
     async def _unhandled(request: Request, exc: Exception) -> JSONResponse:

@@ -49,13 +49,14 @@ class Server:
         )
         exe = str(Path(sys.executable).parent / "aman")
         cmd = [exe, "serve", "--no-demo", "--port", str(self.port), "--log-level", "warning"]
-        self.proc = subprocess.Popen(
-            cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
-        )
+        # stderr to a file, not a pipe: a chatty server must never block on a full pipe.
+        self.log_path = self.data_dir / f"server-{self.port}.log"
+        with self.log_path.open("wb") as log:
+            self.proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=log)
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if self.proc.poll() is not None:
-                err = self.proc.stderr.read().decode() if self.proc.stderr else ""
+                err = self.log_path.read_text(errors="replace")
                 raise RuntimeError(f"server exited: {err[-2000:]}")
             try:
                 if httpx.get(f"{self.url}/readyz", timeout=1).status_code == 200:
@@ -63,7 +64,8 @@ class Server:
             except httpx.HTTPError:
                 pass
             time.sleep(0.1)
-        raise RuntimeError("server did not become ready")
+        self.kill()
+        raise RuntimeError("server did not become ready: " + self.log_path.read_text()[-2000:])
 
     def stop(self) -> None:
         if self.proc and self.proc.poll() is None:

@@ -5,9 +5,9 @@ configuration needs admin. Walks every route the app serves, so new routes are c
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 
 import pytest
-from fastapi.routing import APIRoute
 from fastapi.testclient import TestClient
 
 from app.main import create_app
@@ -26,11 +26,13 @@ ADMIN_ONLY = {("PUT", "/v1/airports/{icao}")}
 
 
 def _write_routes() -> list[tuple[str, str]]:
+    # From the served OpenAPI document: it lists every operation whatever the router nesting.
     out = []
-    for r in create_app().routes:
-        if isinstance(r, APIRoute) and r.path.startswith("/v1"):
-            for m in r.methods - {"GET", "HEAD"}:
-                out.append((m, r.path))
+    for path, item in create_app().openapi()["paths"].items():
+        if path.startswith("/v1"):
+            for m in item:
+                if m.upper() not in ("GET", "HEAD"):
+                    out.append((m.upper(), path))
     return sorted(out)
 
 
@@ -43,6 +45,16 @@ def _normalise(path: str) -> str:
 
 
 WRITE_ROUTES = _write_routes()
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    # One app for the whole walk (each call is independent; no call here can succeed in
+    # changing state, because every body is empty and fails validation after auth).
+    from tests.conftest import make_settings
+
+    with TestClient(create_app(make_settings(tmp_path_factory.mktemp("auth")))) as c:
+        yield c
 
 
 def test_there_are_write_routes_to_check() -> None:
