@@ -81,9 +81,7 @@ def test_restart_reads_everything_back(database_url: str, tmp_path: Path) -> Non
             }
             # The stored file is still usable, not just listed.
             with GRIB.open("rb") as fh:
-                re_up = c.post(
-                    "/v1/weather/grib", files={"file": (GRIB.name, fh)}, headers=PLANNER
-                )
+                re_up = c.post("/v1/weather/grib", files={"file": (GRIB.name, fh)}, headers=PLANNER)
             assert re_up.json()["id"] == up.json()["id"]
     finally:
         again.stop()
