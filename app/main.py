@@ -6,7 +6,6 @@ import importlib
 import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from pathlib import Path
 from typing import Any
 
 from fastapi import FastAPI
@@ -50,9 +49,7 @@ def _operation_id(route: APIRoute) -> str:
 
 
 def _router_modules() -> list[str]:
-    here = Path(__file__).resolve().parent / "routes"
-    # TODO(lead): make strict once every area has landed its module.
-    return [m for m in ROUTER_MODULES if (here / f"{m}.py").exists()]
+    return list(ROUTER_MODULES)
 
 
 def build_state(settings: Settings) -> AppState:
