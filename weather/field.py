@@ -1,5 +1,9 @@
 """``WindField``: a decoded forecast answering wind and temperature at 4-D points.
 
+The planner turns the wind into ground speed with Grevtsov's relation (after his eq. 3),
+V_g = sqrt(V^2 - W^2 sin^2 psi_W) + W cos psi_W, W and psi_W from the (u, v) given here. None of
+the seed papers prescribes how a forecast is interpolated; the scheme below is issue 3's.
+
 Interpolation (vectorised over N points, no per-point Python):
 
 - horizontal: bilinear in (lat, lon) [deg] on lat/lon and Gaussian grids, in (x, y) [m] on
