@@ -24,7 +24,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from planner.units import G0
-from weather.errors import GribDecodeError, UnsupportedGridError
+from weather.errors import GribDecodeError, UnsupportedGridError, WeatherError
 from weather.grid import FloatArray, HorizontalGrid, LatLonGrid, ProjectedGrid
 from weather.projection import grid_to_earth, lambert_grid
 
@@ -245,7 +245,11 @@ def _piece(
     values = np.asarray(da.values, dtype=np.float64)
     nt = int(np.prod([da.sizes[d] for d in tdims])) if tdims else 1
     values = values.reshape(nt, *values.shape[len(tdims) :])
-    valid = _broadcast_time(da, "valid_time", tdims)
+    # cfgrib (and recent CDS NetCDF) name valid_time; older CF files only have time.
+    vcoord = "valid_time" if "valid_time" in da.coords else "time"
+    if vcoord not in da.coords:
+        raise GribDecodeError(f"{name}: no valid_time or time coordinate")
+    valid = _broadcast_time(da, vcoord, tdims)
     run = _broadcast_time(da, "time", tdims) if "time" in da.coords else valid
     keep = ~np.all(np.isnan(values), axis=(1, 2, 3))  # empty (run, step) combinations
     values, valid, run = values[keep], valid[keep], run[keep]
@@ -301,6 +305,18 @@ def read_file(path: str, *, ensemble: Ensemble = "control") -> FileContents:
     Raises ``GribDecodeError`` for unreadable input and ``UnsupportedGridError`` for grids we
     cannot interpolate; missing variables are left to the caller (they may be in another file).
     """
+    try:
+        return _read_file(path, ensemble)
+    except WeatherError:
+        raise
+    except (KeyError, ValueError, IndexError, TypeError) as exc:
+        # a file that decodes but whose structure we did not foresee: still the file's fault
+        raise GribDecodeError(
+            f"cannot interpret the file's contents: {exc!r}", extra={"reason": "decode_failed"}
+        ) from exc
+
+
+def _read_file(path: str, ensemble: Ensemble) -> FileContents:
     kind = sniff(path)
     notes: list[str] = []
     best: dict[str, Piece] = {}

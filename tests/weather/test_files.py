@@ -211,3 +211,16 @@ def test_real_ensemble_temperature_with_winds_from_another_file(tmp_path: Path) 
         expected = float(reduce(t_raw).sel(time=when.replace(tzinfo=None)))
         assert temp[0] == pytest.approx(expected, abs=1e-4)
         assert wf.wind([45.0], [12.0], [height], [when.timestamp()])[0][0] == pytest.approx(5.0)
+
+
+def test_older_cf_netcdf_layout(tmp_path: Path) -> None:
+    # Older CDS NetCDF: time (no valid_time) and level in millibars; same data, same answers.
+    ds = xr.open_dataset(DATA / "esgg_weather_190410.nc", engine="h5netcdf")
+    old = ds.rename(valid_time="time", pressure_level="level").drop_vars(["expver", "number"])
+    old.level.attrs["units"] = "millibars"
+    old.to_netcdf(tmp_path / "old.nc", engine="h5netcdf")
+    a, b = weather.load(DATA / "esgg_weather_190410.nc"), weather.load(tmp_path / "old.nc")
+    assert b.metadata.valid_times == a.metadata.valid_times
+    assert b.metadata.pressure_levels_hpa == a.metadata.pressure_levels_hpa
+    q = ([58.1, 57.3], [11.0, 13.9], [900.0, 10500.0], [a.times[3] + 100.0, a.times[20]])
+    np.testing.assert_array_equal(a.sample(*q).u, b.sample(*q).u)
