@@ -346,11 +346,18 @@ def _read_file(path: str, ensemble: Ensemble) -> FileContents:
                     raise _decode_error(kind, exc) from exc
                 for ds in datasets:
                     with ds:
-                        if name == "u" and "u" in ds.data_vars:
-                            uv_relative = bool(ds["u"].attrs.get("GRIB_uvRelativeToGrid", 0))
+                        if name in ("u", "v") and name in ds.data_vars:
+                            flag = ds[name].attrs.get("GRIB_uvRelativeToGrid", 0)
+                            uv_relative = uv_relative or bool(flag)
                         _collect(ds, sub, ensemble, notes, best, source=path)
     # rotate grid-relative winds of projected grids once u and v are both known
     u, v = best.get("u"), best.get("v")
+    one = u if v is None else v if u is None else None
+    if one is not None and isinstance(one.grid, ProjectedGrid) and uv_relative:
+        # the rotation needs both components: refuse rather than serve unrotated winds
+        raise UnsupportedGridError(
+            "grid-relative winds on a projected grid need u and v in the same file"
+        )
     if u is not None and v is not None and isinstance(u.grid, ProjectedGrid) and uv_relative:
         if u.data.shape != v.data.shape:
             raise GribDecodeError("grid-relative u and v on different levels/times")

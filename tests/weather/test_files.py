@@ -224,3 +224,33 @@ def test_older_cf_netcdf_layout(tmp_path: Path) -> None:
     assert b.metadata.pressure_levels_hpa == a.metadata.pressure_levels_hpa
     q = ([58.1, 57.3], [11.0, 13.9], [900.0, 10500.0], [a.times[3] + 100.0, a.times[20]])
     np.testing.assert_array_equal(a.sample(*q).u, b.sample(*q).u)
+
+
+@pytest.mark.parametrize(
+    ("sample", "grid_type"),
+    [
+        ("reduced_gg_pl_32_grib2", "reduced_gg"),
+        ("rotated_ll_pl_grib2", "rotated_ll"),
+        ("polar_stereographic_pl_grib2", "polar_stereographic"),
+    ],
+)
+def test_unsupported_grids_are_refused_with_their_type(
+    tmp_path: Path, sample: str, grid_type: str
+) -> None:
+    import eccodes
+
+    path = tmp_path / f"{grid_type}.grib2"
+    with open(path, "wb") as f:
+        for name in ("u", "v"):
+            for level in (1000, 500):
+                gid = eccodes.codes_grib_new_from_samples(sample)
+                eccodes.codes_set(gid, "typeOfLevel", "isobaricInhPa")
+                eccodes.codes_set(gid, "level", level)
+                eccodes.codes_set(gid, "shortName", name)
+                n = eccodes.codes_get(gid, "numberOfDataPoints")
+                eccodes.codes_set_values(gid, np.linspace(0.0, 10.0, n))
+                eccodes.codes_write(gid, f)
+                eccodes.codes_release(gid)
+    with pytest.raises(weather.UnsupportedGridError, match=grid_type) as err:
+        weather.load(path)
+    assert err.value.extra["grid_type"] == grid_type
