@@ -121,11 +121,11 @@ def _frame() -> pd.DataFrame:
 @pytest.mark.parametrize(
     ("name", "encode"),
     [
-        ("tracks.csv.gz", lambda: gzip.compress(small_csv().encode())),
+        ("tracks.csv.gz", lambda: gzip.compress(small_csv().encode(), mtime=0)),
         ("tracks.jsonl", lambda: _frame().to_json(orient="records", lines=True).encode()),
         ("tracks.json", lambda: json.dumps(_frame().to_dict(orient="records")).encode()),
         ("tracks.parquet", lambda: _frame().to_parquet()),
-        ("tracks.parquet.gz", lambda: gzip.compress(_frame().to_parquet())),
+        ("tracks.parquet.gz", lambda: gzip.compress(_frame().to_parquet(), mtime=0)),
     ],
 )
 def test_other_formats_read_the_same(
@@ -177,13 +177,15 @@ def test_unparsable_timestamp_names_first_bad_row(
 @pytest.mark.parametrize(
     ("data", "status", "words"),
     [
-        (b"", 422, "empty"),
-        (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x01", 415, "binary"),
-        (gzip.compress(b"\x00\x01\x02\xff" * 100), 415, "binary"),
-        (b"\x1f\x8b\x08\x00garbage that is not deflate", 422, "gzip"),
-        (b'{"icao24": "4ca1b2", "callsign": ', 422, "parse"),
-        (b"hello,world\n1,2\n", 422, "missing required columns"),
-        (HEADER.encode(), 422, "no valid track point"),
+        pytest.param(b"", 422, "empty", id="empty"),
+        pytest.param(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x01", 415, "binary", id="png"),
+        pytest.param(
+            gzip.compress(b"\x00\x01\x02\xff" * 100, mtime=0), 415, "binary", id="gzip-binary"
+        ),
+        pytest.param(b"\x1f\x8b\x08\x00garbage, not deflate", 422, "gzip", id="corrupt-gzip"),
+        pytest.param(b'{"icao24": "4ca1b2", "callsign": ', 422, "parse", id="broken-json"),
+        pytest.param(b"hello,world\n1,2\n", 422, "missing required columns", id="other-csv"),
+        pytest.param(HEADER.encode(), 422, "no valid track point", id="header-only"),
     ],
 )
 def test_refused_files_store_nothing(
