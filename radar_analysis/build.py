@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from planner.paths import PathLibrary
 from planner.units import NM
@@ -20,12 +20,15 @@ from radar_analysis.segment import (
     segment_flights,
     select_arrivals,
 )
+from radar_analysis.time_to_go import TimeToGoModel, fit_time_model
 
 
 @dataclass(frozen=True)
 class BuildParams:
     """Parameters of :func:`build_path_library`: ``radius`` [m] of the crop around the airport,
-    ``max_gap`` [s] splitting flights, the clustering and extraction settings."""
+    ``max_gap`` [s] splitting flights, the clustering and extraction settings; ``time_model``
+    conditions matched flights' time to go on their state and, with ``learn_time_model``, its
+    decay and altitude term are learnt from the arrivals (``fit_time_model``)."""
 
     radius: float = 60.0 * NM
     n_clusters: int | None = None
@@ -39,6 +42,8 @@ class BuildParams:
     criteria: ArrivalCriteria = field(default_factory=ArrivalCriteria)
     extraction: ExtractionParams = field(default_factory=ExtractionParams)
     snap_to_fixes: bool = True
+    time_model: TimeToGoModel = field(default_factory=TimeToGoModel)
+    learn_time_model: bool = True
 
 
 @dataclass(frozen=True)
@@ -49,6 +54,41 @@ class BuildResult:
     learner: PathLearner
     selection: ArrivalSelection
     prepared: PreparedTracks
+
+
+def learn_library(
+    prepared: PreparedTracks,
+    airport_icao: str,
+    params: BuildParams | None = None,
+    runway: str | None = None,
+    fixes: FixTable | None = None,
+    progress: ProgressCallback | None = None,
+) -> tuple[PathLibrary, PathLearner]:
+    """The library of already prepared arrivals: DTW + Ward + extraction (Ma §4.1–4.3), then the
+    time-to-go model learnt from the same tracks, in ``clustering["time_model"]``.
+
+    ``fixes`` is used as given (None: no snapping). :func:`build_path_library` calls it after
+    reading, selecting and preparing; a leave-one-out evaluation calls it on subsets.
+    """
+    p = params or BuildParams()
+    learner = PathLearner(
+        airport_icao=airport_icao,
+        n_clusters=p.n_clusters,
+        k_range=p.k_range,
+        min_cluster_size=p.min_cluster_size,
+        min_cluster_silhouette=p.min_cluster_silhouette,
+        dtw_window_fraction=p.dtw_window_fraction,
+        extraction=p.extraction,
+        fixes=fixes,
+        runway=runway,
+    ).fit(prepared, progress)
+    time_model = (
+        fit_time_model(prepared, learner.library_.paths, p.time_model)
+        if p.learn_time_model
+        else p.time_model
+    )
+    clustering = {**learner.library_.clustering, "time_model": time_model.to_dict()}
+    return replace(learner.library_, clustering=clustering), learner
 
 
 def build_path_library(
@@ -62,7 +102,9 @@ def build_path_library(
     """Learn the approach paths of ``airport_icao`` from a track table (Ma §4.1–4.3).
 
     Raises :class:`NoArrivalsError` when no track is an arrival into the airport. ``fixes``
-    defaults to openap's fix database when ``params.snap_to_fixes``.
+    defaults to openap's fix database when ``params.snap_to_fixes``. The library's
+    ``clustering["time_model"]`` holds the time-to-go model that matching applies
+    (:mod:`radar_analysis.time_to_go`).
     """
     p = params or BuildParams()
     airport = airport_position(airport_icao)
@@ -79,18 +121,8 @@ def build_path_library(
     prepared = prepare_tracks(sel.arrivals, airport, p.resample_points)
     if fixes is None and p.snap_to_fixes:
         fixes = openap_fixes()
-    learner = PathLearner(
-        airport_icao=airport.icao,
-        n_clusters=p.n_clusters,
-        k_range=p.k_range,
-        min_cluster_size=p.min_cluster_size,
-        min_cluster_silhouette=p.min_cluster_silhouette,
-        dtw_window_fraction=p.dtw_window_fraction,
-        extraction=p.extraction,
-        fixes=fixes,
-        runway=runway,
-    ).fit(prepared, progress)
-    clustering = dict(learner.library_.clustering)
+    library, learner = learn_library(prepared, airport.icao, p, runway, fixes, progress)
+    clustering = dict(library.clustering)
     clustering.update(
         {
             "radius_m": p.radius,
@@ -101,10 +133,5 @@ def build_path_library(
             "airport_lon": airport.lon,
         }
     )
-    library = PathLibrary(
-        airport_icao=airport.icao,
-        paths=learner.library_.paths,
-        runway=runway,
-        clustering=clustering,
-    )
+    library = replace(library, clustering=clustering)
     return BuildResult(library=library, learner=learner, selection=sel, prepared=prepared)

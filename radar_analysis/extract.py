@@ -5,8 +5,9 @@ barycenter can cut corners). It is simplified to waypoints with Ramer–Douglas�
 local plane (shapely's ``simplify`` without topology preservation is exactly RDP) and each
 inner waypoint is snapped to the nearest named fix within a tolerance. Per waypoint, the
 altitude and ground-speed ranges are robust percentiles over the members (Ma §4.2: "the
-altitude and velocity range of each waypoint"); the nominal speed profile is the members' median
-ground speed against distance to go, whose integral gives the nominal time of Ma Table 2.
+altitude and velocity range of each waypoint"); the nominal profile is, against distance to go
+along the path, the members' median time to go and median ground speed (the nominal time of Ma
+Table 2 is its value at the path's entry; :func:`speed_profile`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from numpy.typing import NDArray
 from shapely import LineString
 
 from planner.paths import ApproachPath, PathWaypoint, Range, SpeedProfile
+from radar_analysis.along_path import member_time_to_go, project_distance_to_go
 from radar_analysis.fixes import FixTable
 from radar_analysis.prepare import PreparedTracks, arc_length
 
@@ -28,12 +30,15 @@ IntArray = NDArray[np.intp]
 @dataclass(frozen=True)
 class ExtractionParams:
     """``rdp_tolerance`` and ``snap_tolerance`` [m]; ``percentiles`` [%] of the ranges;
-    ``search_fraction`` of the path around a waypoint where a member's nearest point is sought."""
+    ``search_fraction`` of the path around a waypoint where a member's nearest point is sought
+    (and around a member point where its projection on the path is); ``start_tolerance`` [m]
+    by which a member beginning after the path's entry still votes for the time to go there."""
 
     rdp_tolerance: float = 0.5 * 1852.0
     snap_tolerance: float = 1.0 * 1852.0
     percentiles: tuple[float, float] = (2.5, 97.5)
     search_fraction: float = 0.25
+    start_tolerance: float = 1.0 * 1852.0
 
 
 def rdp_indices(x: FloatArray, y: FloatArray, tolerance: float) -> IntArray:
@@ -76,27 +81,51 @@ def _range(values: FloatArray, percentiles: tuple[float, float]) -> Range:
 
 
 def speed_profile(
-    tracks: PreparedTracks, members: IntArray, distance: float, n_points: int
+    tracks: PreparedTracks,
+    members: IntArray,
+    wx: FloatArray,
+    wy: FloatArray,
+    dtg: FloatArray,
+    n_points: int,
+    search_fraction: float = 0.25,
+    start_tolerance: float = 1.0 * 1852.0,
 ) -> SpeedProfile:
-    """Median ground speed [m/s] of the members against distance to go [m] and its integral.
+    """Nominal profile of a path (Ma §4.3, Table 2): members' median time to go and ground speed.
 
-    Each member's ground speed is taken at the same distance to go along its own path; beyond a
-    member's length it does not vote. ``time_to_go`` = ∫ ds / v from the end (trapezoids).
+    ``wx, wy`` [m] are the path's waypoints in the local plane and ``dtg`` [m] their distance to
+    go. Every member point is projected onto the path (:mod:`radar_analysis.along_path`); at
+    ``n_points`` distances to go from the path's length to 0, ``time_to_go`` [s] is the median
+    over the members of their own time to go from there to the path's end and ``groundspeed``
+    [m/s] the median of their ground speeds there. A member does not vote farther out than its
+    start (+ ``start_tolerance`` [m], :func:`~radar_analysis.along_path.member_time_to_go`).
+
+    The time is the median of the members' times, not the integral of the median speed: it
+    keeps the track miles the flow really flew beyond the representative's geometry (vectors,
+    path stretching), which the integral along the medoid's shorter path leaves out, and it is
+    the predictor an AMAN compares with (the flow's median time from a point). It is made
+    non-decreasing with the distance (a running maximum from the end): the set of voters
+    changes where members begin, and a time to go must not shrink farther out.
     """
-    dtg = np.linspace(distance, 0.0, n_points)
-    length = tracks.length[members][:, None]
-    own = length * np.linspace(1.0, 0.0, tracks.features.shape[1])[None, :]  # (M, L) decreasing
-    gs = tracks.groundspeed[members]
-    per = np.array([np.interp(dtg, o[::-1], g[::-1]) for o, g in zip(own, gs, strict=True)])
-    per = np.where(dtg[None, :] > length + 1e-6, np.nan, per)
-    # The medoid is a member and spans the whole path, so every column has a vote; nanmedian
-    # sees no all-NaN slice unless the path is longer than every member.
-    med = np.nanmedian(np.where(np.isnan(per).all(axis=0)[None, :], gs.mean(), per), axis=0)
-    med = np.maximum(med, 1.0)  # a zero speed would make the time integral blow up
-    inv = 1.0 / med
-    step = -np.diff(dtg)
-    ttg_rev = np.concatenate(([0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1])[::-1] * step[::-1])))
-    return SpeedProfile(distance_to_go=dtg, groundspeed=med, time_to_go=ttg_rev[::-1].copy())
+    grid = np.linspace(float(dtg[0]), 0.0, n_points)
+    f = tracks.features[members]
+    proj = project_distance_to_go(f[:, :, 0], f[:, :, 1], wx, wy, dtg, search_fraction)
+    ttg, gs = member_time_to_go(
+        proj, tracks.time[members], tracks.groundspeed[members], grid, start_tolerance
+    )
+    voted = np.isfinite(ttg).any(axis=0)
+    # The medoid is a member and starts at the path's first point, so every grid point has a
+    # vote unless snapping moved the entry; fill such a gap from the nearest voted point.
+    first = int(np.argmax(voted))
+    ttg_med = np.full(n_points, np.nan)
+    gs_med = np.full(n_points, np.nan)
+    ttg_med[voted] = np.nanmedian(ttg[:, voted], axis=0)
+    gs_med[voted] = np.nanmedian(gs[:, voted], axis=0)
+    gs_med[:first] = gs_med[first]
+    gs_med = np.maximum(gs_med, 1.0)  # a zero speed is a stalled track, not a profile
+    ttg_med[:first] = ttg_med[first] + (grid[:first] - grid[first]) / gs_med[first]
+    ttg_med[-1] = 0.0
+    ttg_med = np.maximum.accumulate(ttg_med[::-1])[::-1].copy()
+    return SpeedProfile(distance_to_go=grid, groundspeed=gs_med, time_to_go=ttg_med)
 
 
 def extract_path(
@@ -148,7 +177,9 @@ def extract_path(
         )
         for k in range(wx.size)
     )
-    profile = speed_profile(tracks, members, distance, rep.shape[0])
+    profile = speed_profile(
+        tracks, members, wx, wy, dtg, rep.shape[0], params.search_fraction, params.start_tolerance
+    )
     return ApproachPath(
         id=path_id,
         waypoints=waypoints,

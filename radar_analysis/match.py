@@ -3,8 +3,10 @@
 The track so far is compared with the beginning of each path by open-end DTW (the warping path
 ends at the track's last point anywhere along the path), so a flight 40 NM out is matched to the
 first part of its flow, not to the whole path. The best path gives the distance to go (the last
-point projected onto the path near the DTW end index) and the nominal time to go along that path's
-speed profile (Ma §4.3: the nominal speed profile time).
+point projected onto the path near the DTW end index; a flight still short of the path's entry
+adds its distance to the entry), the nominal time to go on that path's profile (Ma §4.3: the
+nominal speed profile time; the members' median time from there) and the time to go conditioned
+on the flight's own speed and altitude (:mod:`radar_analysis.time_to_go`).
 """
 
 from __future__ import annotations
@@ -14,10 +16,21 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from planner.atmosphere import tas_to_cas
 from planner.paths import ApproachPath, PathLibrary
+from planner.units import NM
+from radar_analysis.along_path import project_distance_to_go
 from radar_analysis.dtw import open_end_distance
 from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError
 from radar_analysis.prepare import LocalProjection, arc_length, resample_along
+from radar_analysis.time_to_go import (
+    TimeToGoModel,
+    conditioned_time,
+    nominal_groundspeed,
+    nominal_time,
+    path_altitude,
+    speed_ratio,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -25,12 +38,17 @@ FloatArray = NDArray[np.float64]
 @dataclass(frozen=True)
 class MatchCandidate:
     """One path's match: ``distance`` [m] RMS DTW distance per query point, ``distance_to_go``
-    [m] along the path from the matched point, ``nominal_time_to_go`` [s]."""
+    [m] along the path from the matched point, ``nominal_time_to_go`` [s] on the path's profile,
+    ``time_to_go`` [s] conditioned on the flight's state, with its ``speed_ratio`` (flight over
+    flow, 1 when the track has no times) and ``altitude_excess`` [m] over the path's median."""
 
     path_id: str
     distance: float
     distance_to_go: float
     nominal_time_to_go: float
+    time_to_go: float = float("nan")
+    speed_ratio: float = 1.0
+    altitude_excess: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -42,6 +60,9 @@ class MatchResult:
     distance_to_go: float
     nominal_time_to_go: float
     candidates: tuple[MatchCandidate, ...]
+    time_to_go: float = float("nan")
+    speed_ratio: float = 1.0
+    altitude_excess: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -61,26 +82,107 @@ def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Ref
 
 
 def nominal_time_to_go(path: ApproachPath, distance_to_go: float) -> float:
-    """Time to go [s] from ``distance_to_go`` [m] on the path's nominal speed profile.
+    """Time to go [s] from ``distance_to_go`` [m] on the path's nominal profile (Ma §4.3).
 
-    A path without a profile (hand-made) is flown at its mean nominal speed.
+    Beyond the path's entry the extra distance is flown at the entry's nominal ground speed. A
+    path without a profile (hand-made) is flown at its mean nominal speed.
     """
     if path.speed_profile is not None:
-        return float(path.speed_profile.time_to_go_at(distance_to_go))
+        return float(nominal_time(path.speed_profile, np.array(distance_to_go)))
     return path.nominal_time * distance_to_go / path.distance if path.distance > 0 else 0.0
 
 
 def _project_end(ref: _Reference, point: FloatArray, j: int, half_width: int) -> float:
-    """Distance to go [m] of ``point`` (x, y) projected on the reference segments near ``j``."""
-    lo, hi = max(0, j - half_width), min(ref.xyz.shape[0] - 1, j + half_width)
-    a = ref.xyz[lo:hi, :2]
-    b = ref.xyz[lo + 1 : hi + 1, :2]
-    ab = b - a
-    seg2 = np.maximum((ab**2).sum(axis=1), 1e-9)
-    t = np.clip(((point[None, :] - a) * ab).sum(axis=1) / seg2, 0.0, 1.0)
-    foot = a + t[:, None] * ab
-    k = int(np.argmin(np.hypot(*(foot - point[None, :]).T)))
-    return float(ref.dtg[lo + k] - t[k] * (ref.dtg[lo + k] - ref.dtg[lo + k + 1]))
+    """Distance to go [m] of ``point`` (x, y) projected on the reference segments near ``j``.
+
+    The path's first segment is extended backwards (and its last forwards) when they are in
+    reach: a flight before the entry is that much farther out than the path's length.
+    """
+    last = ref.xyz.shape[0] - 1
+    lo, hi = max(0, j - half_width), min(last, j + half_width)
+    d = project_distance_to_go(
+        point[:1, None],
+        point[1:, None],
+        ref.xyz[lo : hi + 1, 0],
+        ref.xyz[lo : hi + 1, 1],
+        ref.dtg[lo : hi + 1],
+        search_fraction=None,
+        extend=(lo == 0, hi == last),
+    )
+    return max(float(d[0, 0]), 0.0)
+
+
+def _join(ref: _Reference, point: FloatArray, dtg: float, beyond: float) -> float:
+    """Distance to go [m] of a flight off its path: if ``point`` (x, y) lies more than
+    ``beyond`` [m] from the path at its projected ``dtg`` [m], the shortest way to join the path
+    and follow it, ``min_j |point - path_j| + dtg_j``; else ``dtg`` unchanged.
+
+    A flight that matches no flow well (an outlier's route, a vector far off the flow) would
+    otherwise be put wherever the DTW happened to end, possibly at the far end of a long path.
+    """
+    xy = ref.xyz[:, :2]
+    if dtg <= ref.dtg[0]:
+        foot = np.array(
+            [np.interp(dtg, ref.dtg[::-1], xy[::-1, 0]), np.interp(dtg, ref.dtg[::-1], xy[::-1, 1])]
+        )
+    else:  # on the first segment's extension before the entry
+        u = xy[0] - xy[1]
+        foot = xy[0] + u / max(float(np.hypot(*u)), 1e-9) * (dtg - ref.dtg[0])
+    if float(np.hypot(*(point - foot))) <= beyond:
+        return dtg
+    return float(np.min(np.hypot(*(xy - point[None, :]).T) + ref.dtg))
+
+
+def _state(
+    path: ApproachPath,
+    dtg: float,
+    qx: FloatArray,
+    qy: FloatArray,
+    altitude: FloatArray,
+    time: FloatArray | None,
+    groundspeed: FloatArray | None,
+    model: TimeToGoModel,
+) -> tuple[float, float]:
+    """Speed ratio (flight over flow) and altitude excess [m] of the flight at ``dtg`` [m].
+
+    The ratio is of calibrated airspeeds (ground speeds taken as true airspeeds): over the
+    track's last ``model.speed_window`` seconds (its own positions and times, so a derived
+    ground speed's noise does not enter), else from the last ground speed, else 1.
+    """
+    profile = path.speed_profile
+    h_path = path_altitude(path, np.array(dtg))
+    dh = float(altitude[-1] - h_path)
+    if profile is None:
+        return 1.0, dh
+    if time is not None and time.size == qx.size:
+        j0 = int(np.searchsorted(time, time[-1] - model.speed_window, side="left"))
+        j0 = min(j0, qx.size - 2)
+        flown = float(arc_length(qx[j0:], qy[j0:])[-1])
+        rho = speed_ratio(
+            profile,
+            np.array(dtg),
+            np.array(flown),
+            np.array(time[-1] - time[j0]),
+            model.ratio_limits,
+            np.array(altitude[-1]),
+            h_path,
+        )
+        return float(rho), dh
+    if groundspeed is not None and groundspeed.size and np.isfinite(groundspeed[-1]):
+        v = nominal_groundspeed(profile, np.array(dtg))
+        # Calibrated airspeeds (ISA), as in speed_ratio: the altitude's share of the deficit.
+        cas = tas_to_cas(np.array([groundspeed[-1], v]), np.array([altitude[-1], h_path]))
+        return float(np.clip(cas[0] / max(float(cas[1]), 1.0), *model.ratio_limits)), dh
+    return 1.0, dh
+
+
+def _model(library: PathLibrary, model: TimeToGoModel | None) -> TimeToGoModel:
+    """The given model, else the library's learnt one (``clustering["time_model"]``), else the
+    default."""
+    if model is not None:
+        return model
+    stored = library.clustering.get("time_model")
+    return TimeToGoModel.from_dict(stored) if isinstance(stored, dict) else TimeToGoModel()
 
 
 def match_track(
@@ -90,6 +192,10 @@ def match_track(
     altitude: FloatArray,
     center: tuple[float, float],
     n_points: int = 100,
+    time: FloatArray | None = None,
+    groundspeed: FloatArray | None = None,
+    model: TimeToGoModel | None = None,
+    off_path: float = 10.0 * NM,
 ) -> MatchResult:
     """Match a partial track (lat, lon [deg], altitude [m], in time order) to the library.
 
@@ -97,11 +203,18 @@ def match_track(
     densified to ``n_points``; the track is resampled at the same spacing and compared with
     open-end DTW. Leading track points farther from the airport than the path's farthest point
     (+2 NM) are ignored for that path, since the path starts where the learnt tracks entered.
+
+    ``time`` [s] (per point) or else ``groundspeed`` [m/s] give the flight's speed for the
+    conditioned ``time_to_go``; ``model`` defaults to the library's learnt one
+    (:func:`radar_analysis.time_to_go.fit_time_model`, stored by ``build_path_library``). A
+    flight more than ``off_path`` [m] from a path at its matched point joins that path by the
+    shortest way (:func:`_join`).
     """
     if not library.paths:
         raise EmptyLibraryError("the path library has no paths", loc=("path_library_id",))
     if lat.size < 2:
         raise RadarAnalysisError("a track to match needs at least two points", loc=("points",))
+    tm = _model(library, model)
     proj = LocalProjection(*center)
     qx, qy = proj.to_xy(lat, lon)
     r = np.hypot(qx, qy)
@@ -118,17 +231,45 @@ def match_track(
         n_q = int(np.clip(round(qlen / max(ref.spacing, 1.0)) + 1, 2, 4 * n_points))
         rx, ry, (ra,), _ = resample_along(sx, sy, (sa,), n_q)
         m = open_end_distance(np.column_stack([rx, ry, ra]), ref.xyz)
-        dtg = _project_end(ref, np.array([sx[-1], sy[-1]]), m.end_index, max(3, n_points // 10))
+        last = np.array([sx[-1], sy[-1]])
+        dtg = _project_end(ref, last, m.end_index, max(3, n_points // 10))
+        dtg = _join(ref, last, dtg, off_path)
+        nominal = nominal_time_to_go(path, dtg)
+        rho, dh = _state(path, dtg, qx, qy, altitude, time, groundspeed, tm)
+        conditioned = (
+            nominal
+            if path.speed_profile is None
+            else float(
+                conditioned_time(
+                    path.speed_profile,
+                    np.array(dtg),
+                    np.array(rho),
+                    np.array(dh),
+                    tm.speed_decay,
+                    tm.altitude_time,
+                )[0]
+            )
+        )
         cands.append(
             MatchCandidate(
                 path_id=path.id,
                 distance=m.distance / np.sqrt(n_q),
                 distance_to_go=dtg,
-                nominal_time_to_go=nominal_time_to_go(path, dtg),
+                nominal_time_to_go=nominal,
+                time_to_go=conditioned,
+                speed_ratio=rho,
+                altitude_excess=dh,
             )
         )
     cands.sort(key=lambda c: c.distance)
     best = cands[0]
     return MatchResult(
-        best.path_id, best.distance, best.distance_to_go, best.nominal_time_to_go, tuple(cands)
+        path_id=best.path_id,
+        distance=best.distance,
+        distance_to_go=best.distance_to_go,
+        nominal_time_to_go=best.nominal_time_to_go,
+        candidates=tuple(cands),
+        time_to_go=best.time_to_go,
+        speed_ratio=best.speed_ratio,
+        altitude_excess=best.altitude_excess,
     )

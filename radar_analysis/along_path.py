@@ -1,0 +1,132 @@
+"""Positions along a path: distance to go of track points and the members' time to go (Ma §4.3).
+
+Ma §4.3 gives each horizontal path a total distance and the time to fly it on the nominal speed
+profile (Table 2). Here both are read off the member tracks themselves: every member point is
+projected onto the path's polyline, which gives its distance to go *along the path* (not along
+the member's own, possibly vectored, track), and the member's time to go to the path's end is
+read at each distance to go. The median over the members of those times is the path's nominal
+time-to-go profile; a member that was vectored or held near a point therefore counts with the
+time it really took from there, which the medoid's geometry alone cannot show.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+def project_distance_to_go(
+    px: FloatArray,
+    py: FloatArray,
+    wx: FloatArray,
+    wy: FloatArray,
+    dtg: FloatArray,
+    search_fraction: float | None = 0.25,
+    extend: tuple[bool, bool] = (True, True),
+) -> FloatArray:
+    """Distance to go [m] along the polyline ``wx, wy`` [m] of track points ``px, py`` (M, L).
+
+    ``dtg`` (W,) is the polyline vertices' distance to go [m], decreasing to 0. Each point is
+    projected onto its nearest segment; with ``search_fraction`` only the segments within that
+    fraction of the path around the point's own fraction along its track (index / (L - 1)) are
+    candidates, so that a point on a downwind leg is not put on the parallel final. With
+    ``extend``, the first segment is extended backwards and the last forwards, so that a point
+    before the path's entry gets more than the path's length and a point past its end a negative
+    distance (pass False for a piece cut out of a longer polyline). Rows are made
+    non-increasing along the track (a running minimum): a track does not fly backwards along its
+    flow, and the projection's jitter on a turn must not make it appear to.
+    """
+    ax, ay = wx[:-1], wy[:-1]
+    abx, aby = np.diff(wx), np.diff(wy)
+    seg2 = np.maximum(abx**2 + aby**2, 1e-9)
+    t = ((px[..., None] - ax) * abx + (py[..., None] - ay) * aby) / seg2
+    lo = np.zeros(ax.size)
+    hi = np.ones(ax.size)
+    if extend[0]:
+        lo[0] = -np.inf
+    if extend[1]:
+        hi[-1] = np.inf
+    t = np.clip(t, lo, hi)
+    d2 = (px[..., None] - ax - t * abx) ** 2 + (py[..., None] - ay - t * aby) ** 2
+    if search_fraction is not None:
+        total = max(float(dtg[0]), 1e-9)
+        own = np.linspace(0.0, 1.0, px.shape[-1])[:, None]  # (L, 1) along the track
+        seg_lo = 1.0 - dtg[:-1] / total  # fraction along the path at each segment's start
+        seg_hi = 1.0 - dtg[1:] / total
+        near = (seg_hi[None, :] >= own - search_fraction) & (
+            seg_lo[None, :] <= own + search_fraction
+        )
+        d2 = np.where(near, d2, np.inf)
+    k = np.argmin(d2, axis=-1)
+    tk = np.take_along_axis(t, k[..., None], axis=-1)[..., 0]
+    out = dtg[k] - tk * (dtg[k] - dtg[k + 1])
+    return np.asarray(np.minimum.accumulate(out, axis=-1), dtype=np.float64)
+
+
+def interp_rows(x: FloatArray, xp: FloatArray, fp: FloatArray) -> FloatArray:
+    """Row-wise ``np.interp``: ``x`` (G,) against each row of ``xp``, ``fp`` (M, L).
+
+    Rows of ``xp`` must be increasing; outside a row's span the value is NaN (no extrapolation).
+    One ``searchsorted`` per row (M calls of O(G log L)); the interpolation itself is vectorised.
+    """
+    m, n = xp.shape
+    idx = np.stack([np.searchsorted(row, x, side="right") for row in xp])  # (M, G)
+    inside = ((idx > 0) & (idx < n)) | (x[None, :] == xp[:, -1:])
+    i1 = np.clip(idx, 1, n - 1)
+    rows = np.arange(m)[:, None]
+    x0, x1 = xp[rows, i1 - 1], xp[rows, i1]
+    f0, f1 = fp[rows, i1 - 1], fp[rows, i1]
+    w = np.where(x1 > x0, (x[None, :] - x0) / np.where(x1 > x0, x1 - x0, 1.0), 0.0)
+    return np.where(inside, f0 + w * (f1 - f0), np.nan)
+
+
+def time_at_end(dtg: FloatArray, time: FloatArray, groundspeed: FloatArray) -> FloatArray:
+    """Time [s] (M, 1) at which each member reaches the path's end (projected distance 0).
+
+    ``dtg`` (M, L) from :func:`project_distance_to_go`, ``time`` [s] and ``groundspeed`` [m/s]
+    (M, L). A member that stopped short of the end (surveillance ended a fraction of a mile
+    early) is extended to it at its last ground speed.
+    """
+    strict = dtg - np.arange(dtg.shape[1])[None, :] * 1e-6
+    t_end = interp_rows(np.zeros(1), strict[:, ::-1], time[:, ::-1])
+    v_last = np.maximum(groundspeed[:, -1:], 1.0)
+    return np.where(np.isfinite(t_end), t_end, time[:, -1:] + dtg[:, -1:] / v_last)
+
+
+def member_time_to_go(
+    dtg: FloatArray,
+    time: FloatArray,
+    groundspeed: FloatArray,
+    grid: FloatArray,
+    start_tolerance: float = 0.0,
+) -> tuple[FloatArray, FloatArray]:
+    """Each member's time to go [s] to the path's end and ground speed [m/s] at ``grid`` [m].
+
+    ``dtg`` (M, L) is the members' projected distance to go (:func:`project_distance_to_go`),
+    ``time`` [s] and ``groundspeed`` [m/s] (M, L) their samples. The time to go at distance d is
+    the time from the member's first reaching d to its reaching the path's end (distance 0). The
+    ends are extended at the member's ground speed there: a member that stopped short of the
+    path's end (surveillance ended a fraction of a mile early) all the way to it, and a member
+    that began after the path's entry by up to ``start_tolerance`` [m] (tracks cropped at a
+    radius start on a circle, so half of them begin just inside the medoid's entry). Grid points
+    farther out are NaN (no vote).
+    """
+    # Strictly decreasing rows: a plateau (the running minimum of a point that lagged) keeps the
+    # first time the member reached that distance.
+    strict = dtg - np.arange(dtg.shape[1])[None, :] * 1e-6
+    xp, tp, gp = strict[:, ::-1], time[:, ::-1], groundspeed[:, ::-1]
+    v_first = np.maximum(groundspeed[:, :1], 1.0)
+    v_last = np.maximum(groundspeed[:, -1:], 1.0)
+    t_end = time_at_end(dtg, time, groundspeed)
+    t_at = interp_rows(grid, xp, tp)
+    g_at = interp_rows(grid, xp, gp)
+    g = grid[None, :]
+    gap = g < dtg[:, -1:]  # between a short member's end and the path's end
+    t_at = np.where(gap, t_end - g / v_last, t_at)
+    g_at = np.where(gap, v_last, g_at)
+    lead = (g > dtg[:, :1]) & (g <= dtg[:, :1] + start_tolerance)
+    t_at = np.where(lead, time[:, :1] - (g - dtg[:, :1]) / v_first, t_at)
+    g_at = np.where(lead, v_first, g_at)
+    return t_end - t_at, g_at
