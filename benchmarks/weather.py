@@ -16,6 +16,7 @@ from __future__ import annotations
 import resource
 import socket
 import statistics
+import sys
 import tempfile
 import threading
 import time
@@ -24,6 +25,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+if __name__ == "__main__":
+    # Run as a script, this folder is sys.path[0] and "weather" would be this very file:
+    # put the project root there instead so the weather package is imported.
+    sys.path[0] = str(Path(__file__).resolve().parents[1])
 
 import weather
 
@@ -137,7 +143,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    import sys
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     main()
