@@ -113,11 +113,12 @@ class WindQuery(BaseModel):
 
     def to_domain(self) -> tuple[NDArray[np.float64], ...]:
         """Arrays lat [deg], lon [deg], altitude [m], time [POSIX s] of the points."""
-        n = len(self.points)
-        lat, lon, alt, t = (np.empty(n) for _ in range(4))
-        for i, p in enumerate(self.points):
-            lat[i], lon[i], alt[i], t[i] = p.lat_deg, p.lon_deg, p.altitude_ft, p.time.timestamp()
-        return lat, lon, alt * FT, t
+        pts = self.points
+        lat = np.array([p.lat_deg for p in pts], dtype=np.float64)
+        lon = np.array([p.lon_deg for p in pts], dtype=np.float64)
+        alt = np.array([p.altitude_ft for p in pts], dtype=np.float64) * FT
+        t = np.array([p.time.timestamp() for p in pts], dtype=np.float64)
+        return lat, lon, alt, t
 
 
 class WindValue(BaseModel):
@@ -143,22 +144,31 @@ class WindOut(BaseModel):
     def json_bytes(grib_id: str, vertical: VerticalCoordinate, s: WindSample) -> bytes:
         """The response body as JSON bytes, built from the arrays (knots, met direction).
 
-        Serialised directly: validating and dumping 100,000 response models through pydantic
-        costs more than the interpolation itself; the schema above still documents it.
+        Serialised directly: validating and dumping 10,000s of response models through
+        pydantic costs far more than the interpolation; the schema above still documents it.
+        Finite floats are written with ``repr`` (the shortest round-trip form, what
+        ``json.dumps`` writes too) into a fixed template, ~5x faster than dumping dicts.
         """
         u, v = ms_to_kt(s.u), ms_to_kt(s.v)
         speed, direction = wind_from_uv(u, v)
-        keys = ("u_kt", "v_kt", "speed_kt", "direction_from_deg", "temperature_k")
-        table = np.column_stack([u, v, speed, direction, s.temperature])
-        rows: list[list[float | None]] = table.tolist()
-        if not np.all(np.isfinite(table)):  # missing values in the file (GRIB bitmap): null
-            rows = [[x if math.isfinite(x) else None for x in r] for r in table.tolist()]
-        body = {
-            "grib_id": grib_id,
-            "vertical_coordinate": vertical,
-            "points": [dict(zip(keys, r, strict=True)) for r in rows],
-        }
-        return json.dumps(body, allow_nan=False, separators=(",", ":")).encode()
+        table = np.column_stack([u, v, speed, direction, s.temperature]).ravel()
+        head = json.dumps({"grib_id": grib_id, "vertical_coordinate": vertical})[:-1]
+        values = table.tolist()
+        if np.all(np.isfinite(table)):
+            row = '{"u_kt":%r,"v_kt":%r,"speed_kt":%r,"direction_from_deg":%r,"temperature_k":%r}'
+            points = ",".join([row] * (len(values) // 5)) % tuple(values)
+        else:  # missing values in the file (GRIB bitmap): null
+            keys = ("u_kt", "v_kt", "speed_kt", "direction_from_deg", "temperature_k")
+            points = ",".join(
+                json.dumps(
+                    {
+                        k: (x if math.isfinite(x) else None)
+                        for k, x in zip(keys, values[i : i + 5], strict=True)
+                    }
+                )
+                for i in range(0, len(values), 5)
+            )
+        return f'{head},"points":[{points}]}}'.encode()
 
 
 def meta_to_json(m: FieldMetadata) -> dict[str, Any]:
