@@ -19,7 +19,7 @@ member's real time to the path's end.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -129,6 +129,35 @@ def speed_ratio(
     return np.asarray(np.clip(rho, *limits), dtype=np.float64)
 
 
+def _legs(
+    profile: SpeedProfile, distance_to_go: FloatArray, n_legs: int
+) -> tuple[FloatArray, FloatArray]:
+    """Nominal time [s] of ``n_legs`` equal legs from each ``distance_to_go`` [m] to the end, and
+    each leg's middle's distance [m] from the flight (S, n_legs)."""
+    d = np.atleast_1d(np.asarray(distance_to_go, dtype=np.float64))
+    u = np.linspace(0.0, 1.0, n_legs + 1)
+    t_nom = nominal_time(profile, d[:, None] * (1.0 - u[None, :]))  # from the flight to the end
+    s_mid = d[:, None] * 0.5 * (u[:-1] + u[1:])[None, :]
+    return t_nom[:, :-1] - t_nom[:, 1:], s_mid
+
+
+def _apply(
+    legs: tuple[FloatArray, FloatArray],
+    ratio: FloatArray,
+    altitude_excess: FloatArray,
+    speed_decay: float,
+    altitude_time: float,
+) -> FloatArray:
+    """The module doc's sum over the legs of :func:`_legs`, at the given decay [m] and slope
+    [s/m]."""
+    leg, s_mid = legs
+    if speed_decay > 0.0:
+        rho = np.atleast_1d(np.asarray(ratio, dtype=np.float64))[:, None]
+        leg = leg / (1.0 + (rho - 1.0) * np.exp(-s_mid / speed_decay))
+    t = leg.sum(axis=1) + altitude_time * np.atleast_1d(np.asarray(altitude_excess))
+    return np.asarray(np.maximum(t, 0.0), dtype=np.float64)
+
+
 def conditioned_time(
     profile: SpeedProfile,
     distance_to_go: FloatArray,
@@ -140,18 +169,8 @@ def conditioned_time(
 ) -> FloatArray:
     """Time to go [s] from ``distance_to_go`` [m] at speed ``ratio`` and ``altitude_excess`` [m]
     (module doc's formula, with ``n_legs`` equal legs; vectorised over flights)."""
-    d = np.atleast_1d(np.asarray(distance_to_go, dtype=np.float64))
-    u = np.linspace(0.0, 1.0, n_legs + 1)
-    grid = d[:, None] * (1.0 - u[None, :])  # (S, K+1) from the flight to the end
-    t_nom = nominal_time(profile, grid)
-    leg = t_nom[:, :-1] - t_nom[:, 1:]
-    rho = np.atleast_1d(np.asarray(ratio, dtype=np.float64))[:, None]
-    if speed_decay > 0.0:
-        s_mid = d[:, None] * 0.5 * (u[:-1] + u[1:])[None, :]
-        w = np.exp(-s_mid / speed_decay)
-        leg = leg / (1.0 + (rho - 1.0) * w)
-    t = leg.sum(axis=1) + altitude_time * np.atleast_1d(np.asarray(altitude_excess))
-    return np.asarray(np.maximum(t, 0.0), dtype=np.float64)
+    legs = _legs(profile, distance_to_go, n_legs)
+    return _apply(legs, ratio, altitude_excess, speed_decay, altitude_time)
 
 
 def _member_samples(
@@ -196,6 +215,7 @@ def fit_time_model(
     paths: Sequence[ApproachPath],
     base: TimeToGoModel | None = None,
     decays: Sequence[float] | None = None,
+    windows: Sequence[float] | None = (30.0, 60.0, 120.0),
     stride: int = 5,
     clip: float = 120.0,
 ) -> TimeToGoModel:
@@ -213,34 +233,37 @@ def fit_time_model(
     model = base or TimeToGoModel()
     if decays is None:
         decays = [x * NM for x in (0.0, 5.0, 7.5, 10.0, 15.0, 20.0, 30.0, 40.0, 60.0, 80.0, 120.0)]
-    samples = [
-        (p, s)
-        for p in paths
-        if p.speed_profile is not None
-        and (s := _member_samples(tracks, p, tracks.projection, model, stride)) is not None
-        and s[0].size > 0
-    ]
-    if not samples:
-        return model
-    best: tuple[float, float, float] | None = None
-    for lam in decays:
-        resid_parts, dh_parts = [], []
-        for p, (d, rho, dh, actual) in samples:
-            assert p.speed_profile is not None
-            pred = conditioned_time(p.speed_profile, d, rho, dh, lam, 0.0)
-            resid_parts.append(actual - pred)
-            dh_parts.append(dh)
-        r = np.concatenate(resid_parts)
-        h = np.concatenate(dh_parts)
-        rc = np.clip(r, -clip, clip)
-        c = float((rc * h).sum() / max(float((h * h).sum()), 1e-9))
-        loss = float(np.mean(np.clip(r - c * h, -clip, clip) ** 2))
-        if best is None or loss < best[0]:
-            best = (loss, lam, c)
+    best: tuple[float, float, float, float] | None = None
+    for window in windows or (model.speed_window,):
+        trial = replace(model, speed_window=window)
+        samples = [
+            (p, s)
+            for p in paths
+            if p.speed_profile is not None
+            and (s := _member_samples(tracks, p, tracks.projection, trial, stride)) is not None
+            and s[0].size > 0
+        ]
+        if not samples:
+            return model
+        # The nominal legs do not depend on the decay: once per path and window.
+        legs = [_legs(p.speed_profile, s[0], 64) for p, s in samples if p.speed_profile]
+        h = np.concatenate([s[2] for _, s in samples])
+        for lam in decays:
+            r = np.concatenate(
+                [
+                    actual - _apply(lg, rho, dh, lam, 0.0)
+                    for lg, (_, (_, rho, dh, actual)) in zip(legs, samples, strict=True)
+                ]
+            )
+            rc = np.clip(r, -clip, clip)
+            c = float((rc * h).sum() / max(float((h * h).sum()), 1e-9))
+            loss = float(np.mean(np.clip(r - c * h, -clip, clip) ** 2))
+            if best is None or loss < best[0]:
+                best = (loss, lam, c, window)
     assert best is not None
     return TimeToGoModel(
         speed_decay=best[1],
         altitude_time=best[2],
-        speed_window=model.speed_window,
+        speed_window=best[3],
         ratio_limits=model.ratio_limits,
     )
