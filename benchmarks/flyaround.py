@@ -1,6 +1,11 @@
 """Fly-around benchmark (issue 8, acceptance 5): a 200 km x 200 km safety map on a 2 km grid
-with 5 no-go areas (convex and concave, static); time to generate, rectify and measure all
-routes. Prints ``name: value unit`` lines."""
+with 5 no-go areas (convex and concave, static); time to generate (§5.2 tangents and the
+visibility-graph safety net), rectify and measure all routes. Prints ``name: value unit``
+lines.
+
+The map is given explicitly (``map_bounds``) as the 200 km x 200 km square of Grevtsov's
+Fig. 7 setting: the default extent (end points and areas plus a margin beyond the corridor)
+would be 244 km x 162 km here, which is not the size the acceptance names."""
 
 from __future__ import annotations
 
@@ -44,22 +49,31 @@ def main() -> None:
     origin = np.array([0.0, 100 * KM])
     dest = np.array([200 * KM, 100 * KM])
     areas = _areas()
-    plan = plan_local(origin, dest, areas, params)  # warm-up (imports, pyproj, caches)
+    square = (0.0, 0.0, 200 * KM, 200 * KM)
+    plan = plan_local(origin, dest, areas, params, map_bounds=square)  # warm-up (imports, caches)
     runs = []
+    cpu = []
     for _ in range(7):
-        t0 = time.perf_counter()
-        plan = plan_local(origin, dest, areas, params)
+        t0, c0 = time.perf_counter(), time.process_time()
+        plan = plan_local(origin, dest, areas, params, map_bounds=square)
         runs.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     xmin, ymin, xmax, ymax = plan.bounds
     nodes = (round((xmax - xmin) / params.grid_step) + 1) * (
         round((ymax - ymin) / params.grid_step) + 1
     )
+    # The map as finally used: it stays 200 km x 200 km unless a route had to leave it (§5.1).
+    print(f"flyaround_map_size: {(xmax - xmin) / KM:.0f} x {(ymax - ymin) / KM:.0f} km")
     print(f"flyaround_map_nodes: {nodes} nodes")
     print(f"flyaround_areas: {len(areas)} areas")
     print(f"flyaround_routes: {len(plan.routes)} routes")
     print(f"flyaround_expansions: {plan.expansions} expansions")
     print(f"flyaround_all_routes_median: {statistics.median(runs) * 1e3:.1f} ms")
     print(f"flyaround_all_routes_max: {max(runs) * 1e3:.1f} ms")
+    # CPU time of this process: the wall figures include waiting for a busy machine.
+    print(f"flyaround_all_routes_cpu_median: {statistics.median(cpu) * 1e3:.1f} ms")
+    methods = ",".join(r.method for r in plan.routes)
+    print(f"flyaround_route_methods: {methods}")
     best = plan.routes[plan.chosen_index] if plan.chosen_index is not None else None
     if best is not None:
         print(f"flyaround_best_length: {best.length / KM:.1f} km")

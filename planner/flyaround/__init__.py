@@ -1,7 +1,8 @@
 """Safe fly-around of static and moving no-go areas on a digital safety map (Grevtsov §5).
 
 ``plan_reroutes`` (WGS-84) and ``plan_local`` (local plane [m]) return every feasible route
-with its length, time and exact minimum clearance, and the one chosen by a criterion;
+with its length, time and exact minimum clearance, and the one chosen by a criterion (the
+§5.2 routes plus, for static areas, the shortest path over the safety zones' visibility graph);
 ``splice_path`` replaces the blocked part of an approach path with the chosen route.
 """
 
@@ -14,6 +15,7 @@ from planner.flyaround.plan import (
     LocalPlan,
     LocalRoute,
     RerouteResult,
+    RouteMethod,
     plan_local,
     plan_reroutes,
 )
@@ -28,6 +30,7 @@ __all__ = [
     "LocalPlan",
     "LocalRoute",
     "RerouteResult",
+    "RouteMethod",
     "choose",
     "plan_local",
     "plan_reroutes",

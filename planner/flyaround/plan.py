@@ -1,10 +1,12 @@
-"""The fly-around pipeline: validate, generate (§5.2), rectify (§5.3), measure, choose."""
+"""The fly-around pipeline: validate, generate (§5.2, plus the visibility-graph safety net),
+rectify (§5.3), check, measure, choose."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import shapely
@@ -16,12 +18,18 @@ from planner.flyaround.choose import Criterion, choose
 from planner.flyaround.clearance import AreaSet, leg_distances
 from planner.flyaround.frame import LocalFrame
 from planner.flyaround.params import FlyAroundParams
-from planner.flyaround.rectify import rectify
+from planner.flyaround.rectify import leg_times, rectify, route_ok
 from planner.flyaround.routes import generate_routes, turn_angle
 from planner.flyaround.timing import CalmTimer, LegTimer, WindTimer
+from planner.flyaround.visibility import visibility_route
 from planner.wind import WindProvider
 
 FloatArray = NDArray[np.float64]
+
+RouteMethod = Literal["tangents", "visibility"]
+"""How a route was generated: ``"tangents"``, the pseudo-waypoints of Grevtsov §5.2;
+``"visibility"``, the shortest path over the safety zones' visibility graph (the safety net of
+:mod:`planner.flyaround.visibility`)."""
 
 
 @dataclass(frozen=True)
@@ -30,7 +38,8 @@ class LocalRoute:
 
     ``points`` (n, 2) [m] from the origin to the destination, ``times`` (n,) [s] at each;
     ``length`` [m], ``time`` [s]; ``min_clearance`` [m]: least exact distance to any area over
-    the whole route (inf without areas); ``n_turns`` intermediate waypoints, ``max_turn`` [rad].
+    the whole route (inf without areas); ``n_turns`` intermediate waypoints, ``max_turn`` [rad];
+    ``method`` how it was generated (:data:`RouteMethod`).
     """
 
     points: FloatArray
@@ -40,6 +49,7 @@ class LocalRoute:
     min_clearance: float
     n_turns: int
     max_turn: float
+    method: RouteMethod = "tangents"
 
 
 @dataclass(frozen=True)
@@ -58,7 +68,9 @@ class LocalPlan:
     expansions: int
 
 
-def _measure(points: FloatArray, times: FloatArray, areas: AreaSet) -> LocalRoute:
+def _measure(
+    points: FloatArray, times: FloatArray, areas: AreaSet, method: RouteMethod
+) -> LocalRoute:
     legs = np.hypot(*np.diff(points, axis=0).T)
     clearance = math.inf
     max_turn = 0.0
@@ -70,7 +82,14 @@ def _measure(points: FloatArray, times: FloatArray, areas: AreaSet) -> LocalRout
             turn = turn_angle(points[k] - points[k - 1], points[k], points[k + 1])
             max_turn = max(max_turn, turn)
     return LocalRoute(
-        points, times, float(legs.sum()), float(times[-1]), clearance, len(points) - 2, max_turn
+        points,
+        times,
+        float(legs.sum()),
+        float(times[-1]),
+        clearance,
+        len(points) - 2,
+        max_turn,
+        method,
     )
 
 
@@ -94,6 +113,45 @@ def _check_endpoint(name: str, p: FloatArray, areas: Sequence[Area], safety: flo
             )
 
 
+def _visibility_candidate(
+    origin: FloatArray,
+    destination: FloatArray,
+    areas: Sequence[Area],
+    params: FlyAroundParams,
+    timer: LegTimer,
+) -> tuple[FloatArray, FloatArray] | None:
+    # The safety net of planner.flyaround.visibility: the §5.2 construction can miss a way
+    # through a gap narrower than the corridor between three or more areas, so the true
+    # shortest path is added as one more candidate. Only for static areas (a static graph
+    # cannot model where a moving area will be), and within the same detour budget as the
+    # §5.2 branches.
+    if any(a.moving for a in areas):
+        return None
+    pts = visibility_route(origin, destination, [a.geometry for a in areas], params.safety_distance)
+    if pts is None:
+        return None
+    length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+    if length > params.max_detour * float(np.hypot(*(destination - origin))):
+        return None
+    return pts, leg_times(pts, timer)
+
+
+def _covering_bounds(
+    bounds: tuple[float, float, float, float], step: float, routes: Sequence[LocalRoute]
+) -> tuple[float, float, float, float]:
+    # §5.1: the map is extended when a route leaves it. The §5.2 search extends its grid as it
+    # goes; a visibility route around areas near the edge of a map given by the caller may
+    # still leave it, so the reported map grows by whole grid steps to cover every route.
+    xmin, ymin, xmax, ymax = bounds
+    for r in routes:
+        lo, hi = r.points.min(axis=0), r.points.max(axis=0)
+        xmin -= step * math.ceil(max(0.0, xmin - float(lo[0])) / step)
+        ymin -= step * math.ceil(max(0.0, ymin - float(lo[1])) / step)
+        xmax += step * math.ceil(max(0.0, float(hi[0]) - xmax) / step)
+        ymax += step * math.ceil(max(0.0, float(hi[1]) - ymax) / step)
+    return xmin, ymin, xmax, ymax
+
+
 def plan_local(
     origin: FloatArray,
     destination: FloatArray,
@@ -102,13 +160,21 @@ def plan_local(
     criterion: Criterion | str = Criterion.SHORTEST,
     timer: LegTimer | None = None,
     initial_heading: FloatArray | None = None,
+    map_bounds: tuple[float, float, float, float] | None = None,
 ) -> LocalPlan:
     """Every fly-around route from ``origin`` to ``destination`` [m] around ``areas``, each
     keeping ``params.safety_distance`` [m] exactly (Grevtsov §5.2-§5.4).
 
-    ``timer`` gives leg times (default: constant ``params.speed``); ``initial_heading`` (a
-    direction vector) constrains the first turn. Raises :class:`FlyAroundError` for an empty
-    area, or an origin/destination inside (or within the safety distance of) an area.
+    The routes of the §5.2 tangent construction come first (the direct one first when clear);
+    with static areas the shortest path over the safety zones' visibility graph follows
+    (``method="visibility"``, see :mod:`planner.flyaround.visibility`), unless it duplicates one
+    of them. Every route is rectified (§5.3) and keeps the clearance exactly and turns at most
+    ``params.max_turn``. ``timer`` gives leg times (default: constant ``params.speed``);
+    ``initial_heading`` (a direction vector) constrains the first turn; ``map_bounds``
+    (xmin, ymin, xmax, ymax) [m] fixes the map's initial extent (§5.1: the area observed from
+    the aircraft; default: the end points and areas with a margin). Raises
+    :class:`FlyAroundError` for an empty area, or an origin/destination inside (or within the
+    safety distance of) an area.
     """
     origin = np.asarray(origin, dtype=np.float64)
     destination = np.asarray(destination, dtype=np.float64)
@@ -123,16 +189,27 @@ def plan_local(
     _check_endpoint("destination", destination, checked, params.safety_distance)
     aset = AreaSet.build(checked, params.safety_distance)
     timer = timer or CalmTimer(params.speed)
-    cands = generate_routes(origin, destination, aset, params, timer, initial_heading)
+    cands = generate_routes(origin, destination, aset, params, timer, initial_heading, map_bounds)
+    raw: list[tuple[FloatArray, FloatArray, RouteMethod]] = [
+        (pts, times, "tangents") for pts, times in cands.routes
+    ]
+    net = _visibility_candidate(origin, destination, checked, params, timer)
+    if net is not None:
+        raw.append((net[0], net[1], "visibility"))
     routes: list[LocalRoute] = []
-    for pts, times in cands.routes:
+    for pts, times, method in raw:
         rp, rt = rectify(pts, times, aset, timer, params.max_turn, params.merge, initial_heading)
+        # The §5.2 legs were checked as they were built; the visibility path was not, so it
+        # must pass the same exact clearance and turn checks here (rectify falls back on the
+        # unrectified route, which may itself break the 120° rule after an initial heading).
+        if method == "visibility" and not route_ok(rp, rt, aset, params.max_turn, initial_heading):
+            continue
         if any(
             len(r.points) == len(rp) and np.allclose(r.points, rp, atol=0.5 * params.grid_step)
             for r in routes
         ):
             continue
-        routes.append(_measure(rp, rt, aset))
+        routes.append(_measure(rp, rt, aset, method))
     crit = Criterion(criterion)
     idx = choose(routes, crit)
     msg = f"{len(routes)} route(s)" if routes else "no feasible fly-around route found"
@@ -140,7 +217,7 @@ def plan_local(
         tuple(routes),
         idx,
         crit,
-        cands.grid.bounds,
+        _covering_bounds(cands.grid.bounds, params.grid_step, routes),
         tuple(notes),
         bool(routes),
         msg,
@@ -151,7 +228,8 @@ def plan_local(
 @dataclass(frozen=True)
 class GeoRoute:
     """A fly-around route in WGS-84: ``lat``, ``lon`` [deg] of the waypoints, ``length`` [m],
-    ``time`` [s], ``min_clearance`` [m] (inf without areas), ``n_turns``, ``max_turn`` [rad]."""
+    ``time`` [s], ``min_clearance`` [m] (inf without areas), ``n_turns``, ``max_turn`` [rad],
+    ``method`` how it was generated (:data:`RouteMethod`)."""
 
     lat: FloatArray
     lon: FloatArray
@@ -160,6 +238,7 @@ class GeoRoute:
     min_clearance: float
     n_turns: int
     max_turn: float
+    method: RouteMethod = "tangents"
 
 
 @dataclass(frozen=True)
@@ -213,7 +292,9 @@ def plan_reroutes(
     geo = []
     for r in plan.routes:
         lat, lon = frame.to_latlon(r.points[:, 0], r.points[:, 1])
-        geo.append(GeoRoute(lat, lon, r.length, r.time, r.min_clearance, r.n_turns, r.max_turn))
+        geo.append(
+            GeoRoute(lat, lon, r.length, r.time, r.min_clearance, r.n_turns, r.max_turn, r.method)
+        )
     return RerouteResult(
         tuple(geo),
         plan.chosen_index,

@@ -94,17 +94,14 @@ class _Search:
         areas: AreaSet,
         params: FlyAroundParams,
         timer: LegTimer,
+        bounds: tuple[float, float, float, float],
     ) -> None:
         self.origin = origin
         self.destination = destination
         self.areas = areas
         self.params = params
         self.timer = timer
-        self.grid = make_grid(
-            initial_bounds(origin, destination, areas, params),
-            params.grid_step,
-            params.max_grid_nodes,
-        )
+        self.grid = make_grid(bounds, params.grid_step, params.max_grid_nodes)
         self.extensions = 0
         self._static: dict[int, SafetyMap] = {}
 
@@ -254,14 +251,24 @@ def generate_routes(
     params: FlyAroundParams,
     timer: LegTimer,
     initial_heading: FloatArray | None = None,
+    map_bounds: tuple[float, float, float, float] | None = None,
 ) -> Candidates:
     """All fly-around routes found from ``origin`` to ``destination`` [m] (Grevtsov §5.2).
 
     ``areas`` carry the clearance every leg must keep; ``timer`` gives leg times;
-    ``initial_heading`` (a direction vector) constrains the first turn. The direct route, when
-    clear, is the first one returned.
+    ``initial_heading`` (a direction vector) constrains the first turn; ``map_bounds``
+    (xmin, ymin, xmax, ymax) [m] is the map's initial extent (default
+    :func:`initial_bounds`), which must hold both end points; either way the map is extended
+    when a route leaves it (§5.1). The direct route, when clear, is the first one returned.
     """
-    search = _Search(origin, destination, areas, params, timer)
+    if map_bounds is None:
+        map_bounds = initial_bounds(origin, destination, areas, params)
+    else:
+        xmin, ymin, xmax, ymax = map_bounds
+        for name, p in (("origin", origin), ("destination", destination)):
+            if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
+                raise ValueError(f"the {name} {p.tolist()} m lies outside map_bounds {map_bounds}")
+    search = _Search(origin, destination, areas, params, timer, map_bounds)
     direct = float(np.hypot(*(destination - origin)))
     budget = params.max_detour * direct
     static = not any(a.moving for a in areas.areas)

@@ -69,11 +69,11 @@ def _random_polygon(rng: np.random.Generator) -> shapely.Polygon:
 
 
 def test_random_fields_best_route_within_10_percent() -> None:
-    # 80 seeded random fields of 1-4 areas. The tangent construction of §5.2 can miss a way
-    # through a gap narrower than the corridor between three or more areas (measured: ~2% of
-    # fields, worst 1.38x), so this asserts the rate rather than every field: at least 95% of
-    # the fields within 10% of the visibility-graph optimum, none without a route when a path
-    # exists, and the median within 5%.
+    # 80 seeded random fields of 1-4 areas, every one of them: the best route within 10% of
+    # the visibility-graph optimum computed above. The §5.2 tangents alone miss a way through
+    # a gap narrower than the corridor on ~3% of such fields (worst 1.38x on 300 fields); the
+    # planner's own visibility-graph candidate (planner.flyaround.visibility, built
+    # independently of this reference) closes that, so the bound holds for each field.
     rng = np.random.default_rng(20260101)
     ratios = []
     while len(ratios) < 80:
@@ -92,7 +92,13 @@ def test_random_fields_best_route_within_10_percent() -> None:
             continue
         plan = plan_local(ORIGIN, DEST, areas, PARAMS)
         assert plan.success, "a path exists around the buffered areas but no route was found"
+        # The paper's routes stay on offer: the safety net adds a route, it replaces none.
+        assert any(r.method == "tangents" for r in plan.routes)
         ratios.append(plan.routes[plan.chosen_index].length / true)
     r = np.array(ratios)
-    assert np.mean(r <= 1.10) >= 0.95
-    assert float(np.median(r)) <= 1.05  # measured 1.038
+    worst = int(np.argmax(r))
+    assert np.all(r <= 1.10), f"field {worst}: best route {r[worst]:.3f}x the optimum"
+    # Measured: median 1.0005, worst 1.0017 (the zones' polygonal contours lie up to 1.1%
+    # outside the true offset curve along arcs, see visibility.zone_radius).
+    assert float(np.median(r)) <= 1.01
+    assert float(r.max()) <= 1.02
