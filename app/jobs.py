@@ -175,8 +175,11 @@ class JobRunner:
     def _done(self, job_id: str, fut: Future[str]) -> None:
         with self._lock:
             self.futures.pop(job_id, None)
-        exc = fut.exception()
-        if exc is not None:  # the worker itself died (e.g. out of memory)
+        if fut.cancelled():  # shut down before it started: say so rather than leave it queued
+            exc: BaseException | None = RuntimeError("the service shut down before it started")
+        else:
+            exc = fut.exception()
+        if exc is not None:  # the worker itself died (e.g. out of memory), or never ran
             with self.factory() as s:
                 s.execute(
                     update(Job)
