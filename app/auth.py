@@ -26,6 +26,7 @@ class Unauthorized(AppError):
     """Missing or unknown credentials."""
 
     status = 401
+    headers = {"WWW-Authenticate": 'Bearer realm="aman"'}  # noqa: RUF012
 
 
 class Forbidden(AppError):

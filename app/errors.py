@@ -55,6 +55,7 @@ class AppError(Exception):
     """Errors raised by the HTTP layer itself (not found, conflict, ...)."""
 
     status = 400
+    headers: dict[str, str] | None = None
 
     def __init__(
         self,
@@ -194,7 +195,12 @@ def install(app: FastAPI) -> None:
     @app.exception_handler(AppError)
     async def _app_error(request: Request, exc: AppError) -> JSONResponse:
         return problem_response(
-            request, exc.status, exc.detail, errors=_loc_errors(exc, exc.detail), extra=exc.extra
+            request,
+            exc.status,
+            exc.detail,
+            errors=_loc_errors(exc, exc.detail),
+            extra=exc.extra,
+            headers=exc.headers,
         )
 
     async def _domain(request: Request, exc: Exception) -> JSONResponse:

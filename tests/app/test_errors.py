@@ -107,3 +107,33 @@ def test_keys_never_logged(client: TestClient, caplog: pytest.LogCaptureFixture)
         client.get("/v1/jobs/x", headers={"Authorization": "Bearer wrong-secret-key"})
     text = "\n".join(rec.getMessage() for rec in caplog.records)
     assert "planner-key" not in text and "wrong-secret-key" not in text
+
+
+def test_401_and_403_are_problems(client: TestClient, viewer_headers: dict[str, str]) -> None:
+    r = client.delete("/v1/weather/grib/x")
+    body = _is_problem(r, 401)
+    assert r.headers["www-authenticate"].lower().startswith("bearer")
+    assert "bearer" in str(body["detail"]).lower()
+    body = _is_problem(client.delete("/v1/weather/grib/x", headers=viewer_headers), 403)
+    assert "planner" in str(body["detail"])
+
+
+def test_415_not_a_weather_file(client: TestClient, planner_headers: dict[str, str]) -> None:
+    png = b"\x89PNG\r\n\x1a\n" + bytes(200)
+    r = client.post(
+        "/v1/weather/grib", files={"file": ("x.png", png, "image/png")}, headers=planner_headers
+    )
+    body = _is_problem(r, 415)
+    assert body["detail"]
+
+
+def test_422_names_the_field(client: TestClient, viewer_headers: dict[str, str]) -> None:
+    r = client.post(
+        "/v1/weather/wind",
+        json={"points": [{"lat_deg": 95, "lon_deg": 12, "altitude_ft": 5000, "time": "x"}]},
+        headers=viewer_headers,
+    )
+    body = _is_problem(r, 422)
+    locs = [e["loc"] for e in body["errors"]]  # type: ignore[union-attr]
+    assert ["points", 0, "lat_deg"] in locs and ["points", 0, "time"] in locs
+    assert all(e["msg"] for e in body["errors"])  # type: ignore[union-attr]
