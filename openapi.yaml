@@ -1491,6 +1491,15 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '422':
           description: Unprocessable Entity
           content:
@@ -1611,6 +1620,15 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '422':
           description: Unprocessable Entity
           content:
@@ -1720,6 +1738,15 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '422':
           description: Validation Error
           content:
@@ -1801,6 +1828,81 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '404':
           description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /v1/flights/{callsign}/plan:
+    get:
+      tags:
+      - scheduling
+      summary: The 4-D plan that meets the flight's scheduled times
+      description: 'The plan of the latest schedule version, in the shape of ``POST
+        /v1/plans``.
+
+
+        It is that of ``POST /v1/plans`` with the flight''s path (``path_id``), its
+        entry time plus
+
+        the delay absorbed upstream (path stretch + holding), ``sta`` = its STA at
+        the threshold and
+
+        the forecast its window was computed in: flown again from these inputs, which
+        the schedule
+
+        version keeps (not the trajectory). 404 when the flight has no plan (not on
+        a library path,
+
+        or no plan meets its STA: the schedule entry''s ``plan_note`` says why); 409
+        when the library
+
+        or the forecast changed since the version was stored (the next update replans).'
+      operationId: get_flight_plan
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: callsign
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Callsign
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PlanOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
           content:
             application/problem+json:
               schema:
@@ -2032,6 +2134,9 @@ components:
           - type: string
           - type: 'null'
           title: Path Library Id
+          description: 'Path library whose paths the arrivals fly: flights on one
+            of its paths get their ETA windows and plans from the planner (else from
+            the flight record)'
         freeze_horizon_s:
           type: number
           maximum: 7200.0
@@ -2050,6 +2155,13 @@ components:
           exclusiveMinimum: 0.0
           title: Gate Spacing Nm
           default: 5.0
+        plan_tolerance_s:
+          type: number
+          maximum: 30.0
+          exclusiveMinimum: 0.0
+          title: Plan Tolerance S
+          description: '|ETA - STA| the plans of scheduled flights reach [s]'
+          default: 1.0
       type: object
       required:
       - runways
@@ -2086,6 +2198,9 @@ components:
           - type: string
           - type: 'null'
           title: Path Library Id
+          description: 'Path library whose paths the arrivals fly: flights on one
+            of its paths get their ETA windows and plans from the planner (else from
+            the flight record)'
         freeze_horizon_s:
           type: number
           maximum: 7200.0
@@ -2104,6 +2219,13 @@ components:
           exclusiveMinimum: 0.0
           title: Gate Spacing Nm
           default: 5.0
+        plan_tolerance_s:
+          type: number
+          maximum: 30.0
+          exclusiveMinimum: 0.0
+          title: Plan Tolerance S
+          description: '|ETA - STA| the plans of scheduled flights reach [s]'
+          default: 1.0
         icao:
           type: string
           title: Icao
@@ -2560,6 +2682,84 @@ components:
       title: DiagnosticOut
       description: Why the synthesis is not feasible; waypoint indices are 0-based
         into the request.
+    EtaWindowOut:
+      properties:
+        source:
+          type: string
+          enum:
+          - planner
+          - flight_record
+          title: Source
+          description: 'planner: planner.plan.eta_window on the flight''s path in
+            the forecast wind; flight_record: the record''s explicit or default window'
+        path_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Path Id
+        path_match:
+          anyOf:
+          - type: string
+            enum:
+            - path_id
+            - nearest_entry
+          - type: 'null'
+          title: Path Match
+          description: How the flight was tied to its path
+        entry_offset_nm:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Entry Offset Nm
+          description: Distance from its position/feeder fix to the path's first waypoint
+        wind_source:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Wind Source
+          description: grib:<id> (newest stored forecast covering the flight) or calm
+            air
+        gate_earliest:
+          type: string
+          format: date-time
+          title: Gate Earliest
+        gate_nominal:
+          type: string
+          format: date-time
+          title: Gate Nominal
+        gate_latest:
+          type: string
+          format: date-time
+          title: Gate Latest
+        runway_earliest:
+          type: string
+          format: date-time
+          title: Runway Earliest
+        runway_nominal:
+          type: string
+          format: date-time
+          title: Runway Nominal
+        runway_latest:
+          type: string
+          format: date-time
+          title: Runway Latest
+        note:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Note
+          description: Why the planner's window was not used, if so
+      type: object
+      required:
+      - source
+      - gate_earliest
+      - gate_nominal
+      - gate_latest
+      - runway_earliest
+      - runway_nominal
+      - runway_latest
+      title: EtaWindowOut
+      description: The window the scheduler used for a flight, and where it came from.
     Feature:
       properties:
         type:
@@ -2659,15 +2859,36 @@ components:
           - type: string
           - type: 'null'
           title: Feeder Fix
+        position:
+          anyOf:
+          - $ref: '#/components/schemas/Position'
+          - type: 'null'
+          description: Where the flight is at `time` (instead of a feeder fix)
+        path_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Path Id
+          description: The path of the airport's library the flight flies (else matched)
         runway:
           anyOf:
           - type: string
           - type: 'null'
           title: Runway
         eta_feeder:
-          type: string
-          format: date-time
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
           title: Eta Feeder
+          description: Time at the feeder fix
+        time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Time
+          description: Time at `position` (or eta_feeder)
         eta_gate:
           anyOf:
           - type: string
@@ -2703,13 +2924,26 @@ components:
       required:
       - airport_icao
       - aircraft_type
-      - eta_feeder
       title: FlightIn
       description: 'A flight registered with an airport''s live schedule.
 
 
-        Until the flight has a plan (POST /v1/plans), its window comes from here:
-        the explicit
+        Where the flight is at its entry time: at ``feeder_fix`` at ``eta_feeder``,
+        or at
+
+        ``position`` at ``time``.
+
+
+        Its ETA window comes from the planner when the airport has a path library
+        and the flight is
+
+        on one of its paths: the path named by ``path_id``, else the path whose first
+        waypoint is
+
+        nearest ``position`` (or the feeder fix) within 5 NM; the entry time is then
+        the time at the
+
+        path''s first waypoint. Otherwise the window comes from here: the explicit
 
         ``gate_earliest``/``gate_latest`` if given, else a default controllability
         margin
@@ -2719,7 +2953,7 @@ components:
       - aircraft_type: A320
         airport_icao: ESGG
         eta_feeder: '2019-04-10T08:00:00Z'
-        feeder_fix: LOBBI
+        feeder_fix: ENTRY-SW
     FlightList:
       properties:
         items:
@@ -2754,15 +2988,36 @@ components:
           - type: string
           - type: 'null'
           title: Feeder Fix
+        position:
+          anyOf:
+          - $ref: '#/components/schemas/Position'
+          - type: 'null'
+          description: Where the flight is at `time` (instead of a feeder fix)
+        path_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Path Id
+          description: The path of the airport's library the flight flies (else matched)
         runway:
           anyOf:
           - type: string
           - type: 'null'
           title: Runway
         eta_feeder:
-          type: string
-          format: date-time
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
           title: Eta Feeder
+          description: Time at the feeder fix
+        time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Time
+          description: Time at `position` (or eta_feeder)
         eta_gate:
           anyOf:
           - type: string
@@ -2801,7 +3056,6 @@ components:
       required:
       - airport_icao
       - aircraft_type
-      - eta_feeder
       - callsign
       title: FlightOut
       description: A stored flight.
@@ -2809,7 +3063,7 @@ components:
       - aircraft_type: A320
         airport_icao: ESGG
         eta_feeder: '2019-04-10T08:00:00Z'
-        feeder_fix: LOBBI
+        feeder_fix: ENTRY-SW
     FlyAroundIn:
       properties:
         safety_distance_nm:
@@ -3909,6 +4163,82 @@ components:
       - trajectory
       title: PlanOut
       description: A 4-D plan that meets the STA.
+    PlanSummary:
+      properties:
+        path_id:
+          type: string
+          title: Path Id
+        sap:
+          type: number
+          title: Sap
+          description: Speed adjustment parameter (Ma eq. 5)
+        iterations:
+          type: integer
+          title: Iterations
+        converged:
+          type: boolean
+          title: Converged
+        entry_time:
+          type: string
+          format: date-time
+          title: Entry Time
+          description: 'Time it enters its path: entry + path stretch + holding at
+            the feeder fix'
+        eta_gate:
+          type: string
+          format: date-time
+          title: Eta Gate
+        eta_runway:
+          type: string
+          format: date-time
+          title: Eta Runway
+        time_error_s:
+          type: number
+          title: Time Error S
+          description: eta_runway - sta_runway [s]
+        gate_time_error_s:
+          type: number
+          title: Gate Time Error S
+          description: eta_gate - sta_gate [s]
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+        wind_source:
+          type: string
+          title: Wind Source
+      type: object
+      required:
+      - path_id
+      - sap
+      - iterations
+      - converged
+      - entry_time
+      - eta_gate
+      - eta_runway
+      - time_error_s
+      - gate_time_error_s
+      - fuel_kg
+      - wind_source
+      title: PlanSummary
+      description: 'The 4-D plan meeting the flight''s STA (full trajectory: GET /v1/flights/{callsign}/plan).'
+    Position:
+      properties:
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+      type: object
+      required:
+      - lat_deg
+      - lon_deg
+      title: Position
+      description: A flight's position (WGS-84).
     Problem:
       properties:
         type:
@@ -4370,13 +4700,21 @@ components:
         frozen:
           type: boolean
           title: Frozen
+        eta_window:
+          anyOf:
+          - $ref: '#/components/schemas/EtaWindowOut'
+          - type: 'null'
         plan:
           anyOf:
-          - additionalProperties: true
-            type: object
+          - $ref: '#/components/schemas/PlanSummary'
           - type: 'null'
-          title: Plan
-          description: The 4-D plan meeting the STAs (from /v1/plans) when available
+          description: The 4-D plan meeting the STAs, for flights on a library path
+        plan_note:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Plan Note
+          description: Why the flight has no plan, if so
       type: object
       required:
       - callsign

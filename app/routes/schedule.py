@@ -2,19 +2,28 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
+import threading
 import time
+from collections import OrderedDict
+from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from fastapi import APIRouter, Response
-from sqlalchemy import select
+from pyproj import Geod
+from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
 from app.auth import AdminDep, PlannerDep, ReaderDep, ViewerDep
-from app.deps import SessionDep
-from app.errors import NotFound, Unprocessable, responses
+from app.deps import AppState, SessionDep, StateDep
+from app.errors import Conflict, NotFound, Unprocessable, responses
+from app.routes import path_libraries
+from app.routes import weather as weather_routes
+from app.schemas.plans import PlanIn, PlanOut
 from app.schemas.schedule import (
     AirportIn,
     AirportOut,
@@ -26,10 +35,25 @@ from app.schemas.schedule import (
     SolveIn,
     SolveOut,
 )
-from app.store.models import Airport, Flight, ScheduleVersion
-from planner.errors import UnknownAircraftError
+from app.store.blobs import get_blob
+from app.store.models import Airport, Flight, GribFile, PathLibraryRow, ScheduleVersion
+from planner.errors import PlannerError, UnknownAircraftError
+from planner.paths import ApproachPath, PathLibrary
+from planner.performance import performance
+from planner.plan import field_elevation, plan_flight
 from planner.scheduling.diagram import DiagramFlight, render
-from planner.scheduling.live import LiveFlight, default_window, reschedule
+from planner.scheduling.live import (
+    ENTRY_RADIUS,
+    LiveFlight,
+    PathTie,
+    PlannedWindow,
+    default_window,
+    plan_to_meet,
+    planned_flight,
+    planned_window,
+    reschedule,
+    tie_to_path,
+)
 from planner.scheduling.problem import make_problem
 from planner.scheduling.separation import (
     SeparationRules,
@@ -39,6 +63,9 @@ from planner.scheduling.separation import (
 )
 from planner.scheduling.solve import solve
 from planner.units import KT, NM, from_posix, to_posix
+from planner.wind import CALM, WindProvider
+from radar_analysis.library_io import library_from_dict
+from weather.errors import WeatherError
 
 router = APIRouter(tags=["scheduling"])
 
@@ -46,6 +73,7 @@ _UPSTREAM_GS = 250.0 * KT  # default ground speed feeder -> gate without a plan 
 _GATE_GS = 180.0 * KT  # default ground speed at the gate [m/s]
 _FINAL_GS = 150.0 * KT  # default mean ground speed gate -> threshold [m/s]
 _DEFAULT_FEEDER_NM = 40.0
+_GEOD = Geod(ellps="WGS84")
 
 
 @router.post(
@@ -102,6 +130,41 @@ def solve_schedule(body: SolveIn, _: ViewerDep) -> SolveOut:
     )
 
 
+# ---------------------------------------------------------------- locking
+
+
+def _lock_airports(session: Session, codes: Iterable[str]) -> set[str]:
+    """Lock the rows of these airports until the transaction ends; the codes that exist.
+
+    Every operation that stores a schedule version takes this lock before it reads anything,
+    so that "read the latest version, store version + 1" is serialised per airport and two
+    concurrent writers never race for ``uq_schedule_version``. Codes are locked in sorted
+    order, so two operations on the same pair of airports cannot deadlock.
+    """
+    found = set()
+    sqlite = session.get_bind().dialect.name == "sqlite"
+    for code in sorted(set(codes)):
+        if sqlite:
+            # SQLite has no row locks (FOR UPDATE is dropped) and pysqlite opens its
+            # transaction at the first write, not at a SELECT: a no-op write takes the
+            # database's write lock now (waiting busy_timeout), before the reads below.
+            session.execute(
+                update(Airport)
+                .where(Airport.icao == code)
+                .values(updated_at=Airport.updated_at)
+                .execution_options(synchronize_session=False)
+            )
+        row = session.scalars(
+            select(Airport)
+            .where(Airport.icao == code)
+            .with_for_update()
+            .execution_options(populate_existing=True)
+        ).first()
+        if row is not None:
+            found.add(code)
+    return found
+
+
 # ---------------------------------------------------------------- airports
 
 
@@ -115,18 +178,21 @@ def _airport(session: Session, icao: str) -> AirportIn:
 @router.put(
     "/v1/airports/{icao}",
     summary="Configure an airport (runways, feeder fixes, separation)",
-    responses=responses(401, 403, 422),
+    responses=responses(401, 403, 409, 422),
 )
-def put_airport(icao: str, body: AirportIn, session: SessionDep, _: AdminDep) -> AirportOut:
+def put_airport(
+    icao: str, body: AirportIn, session: SessionDep, state: StateDep, _: AdminDep
+) -> AirportOut:
     """Create or replace the configuration; the live schedule is recomputed."""
     code = icao.upper()
+    _lock_airports(session, [code])
     row = session.get(Airport, code)
     if row is None:
         session.add(Airport(icao=code, config=body.model_dump(mode="json")))
     else:
         row.config = body.model_dump(mode="json")
     session.flush()
-    store_schedule(session, code)
+    store_schedule(session, code, state)
     session.commit()
     return AirportOut(icao=code, **body.model_dump())
 
@@ -144,14 +210,45 @@ def _flight_out(row: Flight) -> FlightOut:
     return FlightOut(callsign=row.callsign, **row.data)
 
 
+def _locked_flight(session: Session, callsign: str, also: str | None = None) -> Flight | None:
+    """The flight's row, read after locking its airport (and ``also``) (see _lock_airports)."""
+    for _ in range(3):
+        current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
+        wanted = {c for c in (current, also) if c is not None}
+        _lock_airports(session, wanted)
+        row = session.get(Flight, callsign, populate_existing=True)
+        if row is None or row.airport_icao in wanted:
+            return row
+        # moved to another airport between the read and the lock: lock that one too
+    raise Conflict("the flight is being moved between airports concurrently; retry")
+
+
+def _check_path(session: Session, state: AppState, airport: AirportIn, path_id: str) -> None:
+    if airport.path_library_id is None:
+        raise Unprocessable(
+            "path_id needs an airport with a path_library_id", loc=("body", "path_id")
+        )
+    try:
+        library = path_libraries.load_library(session, state, airport.path_library_id)
+    except NotFound:
+        return  # the library is gone: the schedule falls back to the record and says so
+    if path_id not in {p.id for p in library.paths}:
+        raise Unprocessable(
+            f"no path {path_id} in library {airport.path_library_id}", loc=("body", "path_id")
+        )
+
+
 @router.put(
     "/v1/flights/{callsign}",
     summary="Register or update a flight (reschedules its airport)",
-    responses=responses(401, 403, 404, 422),
+    responses=responses(401, 403, 404, 409, 422),
 )
-def put_flight(callsign: str, body: FlightIn, session: SessionDep, _: PlannerDep) -> FlightOut:
+def put_flight(
+    callsign: str, body: FlightIn, session: SessionDep, state: StateDep, _: PlannerDep
+) -> FlightOut:
     """Store the flight and store a new schedule version of its airport."""
     code = body.airport_icao.upper()
+    row = _locked_flight(session, callsign, also=code)
     airport = _airport(session, code)
     data = body.model_dump(mode="json")
     data["airport_icao"] = code
@@ -167,17 +264,18 @@ def put_flight(callsign: str, body: FlightIn, session: SessionDep, _: PlannerDep
             f"wake_category must be one of {SeparationRules(airport.separation).categories}",
             loc=("body", "wake_category"),
         )
+    if body.path_id is not None:
+        _check_path(session, state, airport, body.path_id)
     old_airport = None
-    row = session.get(Flight, callsign)
     if row is None:
         session.add(Flight(callsign=callsign, airport_icao=code, data=data))
     else:
         old_airport = row.airport_icao if row.airport_icao != code else None
         row.airport_icao, row.data = code, data
     session.flush()
-    store_schedule(session, code)
-    if old_airport is not None:
-        store_schedule(session, old_airport)
+    store_schedule(session, code, state)
+    if old_airport is not None and session.get(Airport, old_airport) is not None:
+        store_schedule(session, old_airport, state)
     session.commit()
     return FlightOut(callsign=callsign, **{**data, "airport_icao": code})
 
@@ -204,39 +302,149 @@ def get_flight(callsign: str, session: SessionDep, _: ReaderDep) -> FlightOut:
     "/v1/flights/{callsign}",
     status_code=204,
     summary="Remove a flight (reschedules its airport)",
-    responses=responses(401, 403, 404),
+    responses=responses(401, 403, 404, 409),
 )
-def delete_flight(callsign: str, session: SessionDep, _: PlannerDep) -> Response:
+def delete_flight(callsign: str, session: SessionDep, state: StateDep, _: PlannerDep) -> Response:
     """Delete the flight and store a new schedule version."""
-    row = session.get(Flight, callsign)
+    row = _locked_flight(session, callsign)
     if row is None:
         raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
     code = row.airport_icao
     session.delete(row)
     session.flush()
     if session.get(Airport, code) is not None:
-        store_schedule(session, code)
+        store_schedule(session, code, state)
     session.commit()
     return Response(status_code=204)
 
 
-# ---------------------------------------------------------------- live schedule
+# ---------------------------------------------------------------- live schedule: inputs
+
+_WINDOW_MODEL = "planner-window-1"  # part of every cache key: bump when the model changes
+_FORECAST_MARGIN_S = 300.0  # beyond the still-air latest landing, for the wind's effect [s]
 
 
-def _live_flight(airport: AirportIn, row: Flight) -> tuple[LiveFlight, str]:
-    """The scheduler's view of a stored flight (window from the record until plans exist)."""
-    d = FlightIn.model_validate(row.data)
+def _now() -> float:
+    """The current time [POSIX s] (tests and benchmarks replace it to replay a day)."""
+    return time.time()
+
+
+def _key(*parts: object) -> str:
+    return hashlib.sha1(repr(parts).encode(), usedforsecurity=False).hexdigest()
+
+
+def _utc(t: float) -> str:
+    return from_posix(t).isoformat()
+
+
+class _Inputs:
+    """What planning an airport's flights needs, read once per reschedule.
+
+    The library comes from the radar-analysis routes' store and parse cache, forecasts and
+    decoded fields from the weather routes' (``state`` None: the demo loader, parsed directly).
+    """
+
+    def __init__(self, session: Session, state: AppState | None, airport: AirportIn) -> None:
+        self.session, self.state = session, state
+        self.library: PathLibrary | None = None
+        self.library_id = airport.path_library_id
+        self.library_version = ""
+        self.note: str | None = None
+        self.elevation = 0.0
+        self._fingerprint: str | None = None
+        self._fields: dict[str, WindProvider] = {}
+        if self.library_id is None:
+            self.note = "the airport has no path_library_id"
+            return
+        updated = session.scalar(
+            select(PathLibraryRow.updated_at).where(PathLibraryRow.id == self.library_id)
+        )
+        if updated is None:
+            self.note = f"path library {self.library_id} not found"
+            return
+        self.library_version = updated.isoformat()
+        if state is not None:
+            self.library = path_libraries.load_library(session, state, self.library_id)
+        else:
+            row = session.get(PathLibraryRow, self.library_id)
+            assert row is not None
+            self.library = library_from_dict(row.document)
+        self.elevation = field_elevation(self.library.airport_icao)
+
+    @property
+    def forecasts(self) -> str:
+        """Fingerprint of the stored forecasts (any upload or delete changes it)."""
+        if self._fingerprint is None:
+            ids = self.session.scalars(select(GribFile.id).order_by(GribFile.id)).all()
+            self._fingerprint = _key(*ids)
+        return self._fingerprint
+
+    def covering(self, path: ApproachPath, t0: float, t1: float) -> GribFile | None:
+        """The newest stored forecast covering the path from ``t0`` to ``t1`` [POSIX s]."""
+        lat = np.array([w.lat for w in path.waypoints])
+        lon = np.array([w.lon for w in path.waypoints])
+        try:
+            return weather_routes.latest_covering(self.session, lat, lon, np.array([t0, t1]))
+        except Unprocessable:
+            return None
+
+    def wind(self, grib_id: str | None) -> WindProvider:
+        """The decoded field of ``grib_id`` (calm air for None)."""
+        if grib_id is None:
+            return CALM
+        field = self._fields.get(grib_id)
+        if field is None:
+            row = self.session.get(GribFile, grib_id)
+            if row is None:
+                raise NotFound(f"no GRIB file {grib_id}")
+            if self.state is not None:
+                field = weather_routes.wind_field(self.session, self.state, row)
+            else:
+                data = get_blob(self.session, row.sha256)
+                if data is None:
+                    raise NotFound(f"the content of GRIB file {grib_id} is missing")
+                field = weather_routes.decode(data)
+            self._fields[grib_id] = field
+        return field
+
+
+@dataclass
+class _Window:
+    """A flight's window for the scheduler, its description and its cache key."""
+
+    flight: LiveFlight
+    runway_id: str
+    public: dict[str, Any]  # the entry's ``eta_window``
+    planned: PlannedWindow | None = None
+    key: str | None = None
+    grib_id: str | None = None
+    path_id: str | None = None
+
+
+def _record_window(
+    airport: AirportIn, row: Flight, d: FlightIn, note: str | None
+) -> tuple[LiveFlight, str, dict[str, Any]]:
+    """The window from the flight record (explicit or default margins): the fallback."""
     rw_ids = [r.id for r in airport.runways]
     fixes = {f.name: f for f in airport.feeder_fixes}
     fix = fixes.get(d.feeder_fix or "")
     rw_id = d.runway or (fix.runway if fix and fix.runway else None) or rw_ids[0]
     runway = airport.runways[rw_ids.index(rw_id)] if rw_id in rw_ids else airport.runways[0]
-    feeder = (fix.distance_to_threshold_nm if fix else _DEFAULT_FEEDER_NM) * NM
+    if d.position is not None:
+        _, _, dist = _GEOD.inv(
+            d.position.lon_deg,
+            d.position.lat_deg,
+            runway.threshold_lon_deg,
+            runway.threshold_lat_deg,
+        )
+        feeder = max(float(dist), 1.0)
+    else:
+        feeder = (fix.distance_to_threshold_nm if fix else _DEFAULT_FEEDER_NM) * NM
     gate = min(runway.gate_distance_nm * NM, feeder)
     rules = SeparationRules(airport.separation)
     cat = str(row.data["wake_category"])
     gs_final = d.final_groundspeed_kt * KT if d.final_groundspeed_kt else rules.approach_speed(cat)
-    t_feeder = to_posix(d.eta_feeder)
+    t_feeder = to_posix(d.entry_time)
     if d.eta_runway is not None:
         t_runway = to_posix(d.eta_runway)
     else:
@@ -263,31 +471,235 @@ def _live_flight(airport: AirportIn, row: Flight) -> tuple[LiveFlight, str]:
         feeder_distance=feeder,
         gate_distance=gate,
     )
-    return flight, runway.id
+    public = {
+        "source": "flight_record",
+        "gate_earliest": _utc(g_lo),
+        "gate_nominal": _utc(t_gate),
+        "gate_latest": _utc(g_hi),
+        "runway_earliest": _utc(g_lo + f_lo),
+        "runway_nominal": _utc(t_runway),
+        "runway_latest": _utc(g_hi + f_hi),
+        "note": note,
+    }
+    return flight, runway.id, public
 
 
-def store_schedule(session: Session, icao: str) -> dict[str, Any]:
-    """Reschedule every flight of ``icao`` and store the result as a new version."""
-    airport = _airport(session, icao)
-    rows = list(session.scalars(select(Flight).where(Flight.airport_icao == icao)))
-    last = session.scalars(
+def _tie(inputs: _Inputs, airport: AirportIn, d: FlightIn) -> tuple[PathTie | None, str | None]:
+    """The flight's path in the airport's library (live.tie_to_path), or why there is none."""
+    if inputs.library is None:
+        return None, inputs.note
+    fix = next((f for f in airport.feeder_fixes if f.name == d.feeder_fix), None)
+    point = None
+    if d.position is not None:
+        point = (d.position.lat_deg, d.position.lon_deg)
+    elif fix is not None:
+        point = (fix.lat_deg, fix.lon_deg)
+    tie = tie_to_path(inputs.library, path_id=d.path_id, point=point)
+    if tie is not None:
+        return tie, None
+    if d.path_id is not None:
+        return None, f"no path {d.path_id} in library {inputs.library_id}"
+    if point is None:
+        return None, "neither a position nor a known feeder fix to match a path with"
+    radius = ENTRY_RADIUS / NM
+    where = "position" if d.position is not None else "feeder fix"
+    return (
+        None,
+        f"no path of library {inputs.library_id} starts within {radius:g} NM of its {where}",
+    )
+
+
+def _planned(
+    inputs: _Inputs, tie: PathTie, d: FlightIn, prev: dict[str, Any] | None
+) -> tuple[PlannedWindow, str, str | None, str]:
+    """(window, key, grib id, wind source) from the previous version when its key matches.
+
+    Else planner.plan.eta_window on the path in the newest stored forecast that covers the
+    flight from its entry to its still-air latest landing (+ a margin for the wind), or in calm
+    air when none does. Raises PlannerError (e.g. an aircraft type openap does not know).
+    """
+    assert inputs.library is not None
+    entry = d.entry_time
+    key = _key(
+        _WINDOW_MODEL,
+        inputs.library_id,
+        inputs.library_version,
+        tie.path.id,
+        d.aircraft_type.upper(),
+        to_posix(entry),
+        inputs.forecasts,
+    )
+    if prev is not None and prev.get("_window_key") == key:
+        w = prev["_window"]
+        return PlannedWindow.from_json(w), key, w.get("grib_id"), str(w["wind_source"])
+    still = planned_window(tie.path, d.aircraft_type, entry, CALM, elevation=inputs.elevation)
+    t1 = still.runway_latest + _FORECAST_MARGIN_S
+    row = inputs.covering(tie.path, to_posix(entry), t1)
+    if row is None:
+        source = f"calm air, ISA: no stored forecast covers {entry.isoformat()} .. {_utc(t1)}"
+        return still, key, None, source
+    try:
+        wind = inputs.wind(row.id)
+        pw = planned_window(tie.path, d.aircraft_type, entry, wind, elevation=inputs.elevation)
+    except (WeatherError, NotFound) as exc:
+        reason = getattr(exc, "message", None) or getattr(exc, "detail", str(exc))
+        return still, key, None, f"calm air, ISA: forecast {row.id} unusable ({reason})"
+    return pw, key, row.id, f"grib:{row.id}"
+
+
+def _window(
+    inputs: _Inputs,
+    airport: AirportIn,
+    row: Flight,
+    prev: dict[str, Any] | None,
+) -> _Window:
+    """The flight's window: the planner's on its path, else the record's (with the reason)."""
+    d = FlightIn.model_validate(row.data)
+    tie, note = _tie(inputs, airport, d)
+    if tie is not None:
+        try:
+            pw, key, grib_id, source = _planned(inputs, tie, d, prev)
+        except PlannerError as exc:
+            note = f"the planner cannot fly it: {exc.message}"
+        else:
+            flight, runway_id, _ = _record_window(airport, row, d, None)
+            cat = flight.wake_category
+            gs_final = flight.final_groundspeed
+            live = planned_flight(
+                row.callsign,
+                pw,
+                runway=flight.runway,
+                wake_category=cat,
+                final_groundspeed=gs_final,
+            )
+            offset = None if np.isnan(tie.entry_offset) else round(tie.entry_offset / NM, 3)
+            public = {
+                "source": "planner",
+                "path_id": pw.path_id,
+                "path_match": tie.method,
+                "entry_offset_nm": offset,
+                "wind_source": source,
+                "gate_earliest": _utc(pw.gate_earliest),
+                "gate_nominal": _utc(pw.eta_gate),
+                "gate_latest": _utc(pw.gate_latest),
+                "runway_earliest": _utc(pw.runway_earliest),
+                "runway_nominal": _utc(pw.eta_runway),
+                "runway_latest": _utc(pw.runway_latest),
+                "note": None,
+            }
+            return _Window(live, runway_id, public, pw, key, grib_id, pw.path_id)
+    flight, runway_id, public = _record_window(airport, row, d, note)
+    return _Window(flight, runway_id, public)
+
+
+# ---------------------------------------------------------------- live schedule: plans
+
+
+def _plan(
+    inputs: _Inputs,
+    w: _Window,
+    aircraft_type: str,
+    sta_gate: float,
+    sta_runway: float,
+    upstream: float,
+    tolerance: float,
+    prev: dict[str, Any] | None,
+) -> dict[str, Any]:
+    """The entry's ``plan``, ``plan_note`` and what GET .../plan needs to fly it again.
+
+    Reused from the previous version when neither its inputs nor its STA changed; else
+    planner.scheduling.live.plan_to_meet (path + SAP meeting the STA at the threshold).
+    """
+    if w.planned is None or inputs.library is None:
+        return {"plan": None, "plan_note": "not on a path of the airport's library", **_NO_PLAN}
+    key = _key(w.key, round(sta_runway, 3), round(upstream, 3), tolerance)
+    if prev is not None and prev.get("_plan_key") == key:
+        return {k: prev.get(k) for k in ("plan", "plan_note", "_plan_key", "_plan_inputs")}
+    source = w.public["wind_source"]
+    entry = from_posix(w.planned.eta_feeder)
+    try:
+        fp = plan_to_meet(
+            inputs.library,
+            w.planned.path_id,
+            aircraft_type,
+            entry,
+            inputs.wind(w.grib_id),
+            sta_runway=from_posix(sta_runway),
+            upstream_delay=upstream,
+            tolerance=tolerance,
+            elevation=inputs.elevation,
+        )
+    except (PlannerError, WeatherError) as exc:
+        return {"plan": None, "plan_note": f"no plan meets the STA: {exc.message}", **_NO_PLAN}
+    eta_r, eta_g = to_posix(fp.eta_runway), to_posix(fp.eta_gate)
+    plan = {
+        "path_id": fp.path_id,
+        "sap": fp.sap.sap,
+        "iterations": fp.sap.nit,
+        "converged": fp.sap.success,
+        "entry_time": _utc(to_posix(entry) + upstream),
+        "eta_gate": _utc(eta_g),
+        "eta_runway": _utc(eta_r),
+        "time_error_s": eta_r - sta_runway,
+        "gate_time_error_s": eta_g - sta_gate,
+        "fuel_kg": fp.fuel,
+        "wind_source": source,
+    }
+    replay = {
+        "library_id": inputs.library_id,
+        "library_version": inputs.library_version,
+        "grib_id": w.grib_id,
+        "wind_source": source,
+        "aircraft_type": aircraft_type,
+        "path_id": fp.path_id,
+        "entry_time": _utc(to_posix(entry) + upstream),
+        "sta": _utc(sta_runway),
+        "tolerance_s": tolerance,
+    }
+    return {"plan": plan, "plan_note": None, "_plan_key": key, "_plan_inputs": replay}
+
+
+_NO_PLAN = {"_plan_key": None, "_plan_inputs": None}
+
+
+# ---------------------------------------------------------------- live schedule: versions
+
+
+def _last_version(session: Session, icao: str) -> ScheduleVersion | None:
+    return session.scalars(
         select(ScheduleVersion)
         .where(ScheduleVersion.airport_icao == icao)
         .order_by(ScheduleVersion.version.desc())
         .limit(1)
     ).first()
+
+
+def store_schedule(session: Session, icao: str, state: AppState | None = None) -> dict[str, Any]:
+    """Reschedule every flight of ``icao`` and store the result as a new version.
+
+    The caller holds the airport's lock (:func:`_lock_airports`) or is the demo loader. Each
+    flight's window and plan are carried over from the previous version when their inputs
+    (flight data, library version, stored forecasts, STA) are unchanged, so an update only
+    flies the flights it touched.
+    """
+    airport = _airport(session, icao)
+    rows = list(session.scalars(select(Flight).where(Flight.airport_icao == icao)))
+    last = _last_version(session, icao)
+    before: dict[str, dict[str, Any]] = {}
     prev: dict[str, tuple[float, float, bool]] = {}
     if last is not None:
         for e in last.document.get("sequence", []):
+            before[e["callsign"]] = e
             prev[e["callsign"]] = (
                 to_posix(_iso(e["sta_gate"])),
                 to_posix(_iso(e["sta_runway"])),
                 bool(e["frozen"]),
             )
-    pairs = [_live_flight(airport, r) for r in rows]
-    flights = [p[0] for p in pairs]
+    inputs = _Inputs(session, state, airport)
     rules = SeparationRules(airport.separation, gate_spacing=airport.gate_spacing_nm * NM)
-    now = time.time()
+    windows = [_window(inputs, airport, r, before.get(r.callsign)) for r in rows]
+    flights = [w.flight for w in windows]
+    now = _now()
     live = reschedule(
         flights,
         rules,
@@ -300,16 +712,17 @@ def store_schedule(session: Session, icao: str) -> dict[str, Any]:
     sequence = []
     order = np.lexsort((r.position, r.sta_runway)).tolist() if flights else []
     for i in order:
-        f = flights[i]
+        f, w = flights[i], windows[i]
+        upstream = float(r.path_stretch[i] + r.holding[i])
         sequence.append(
             {
                 "callsign": f.callsign,
-                "runway": pairs[i][1],
+                "runway": w.runway_id,
                 "position": int(r.position[i]),
-                "eta_gate": from_posix(f.eta_gate).isoformat(),
-                "sta_gate": from_posix(r.sta_gate[i]).isoformat(),
-                "eta_runway": from_posix(f.eta_runway).isoformat(),
-                "sta_runway": from_posix(r.sta_runway[i]).isoformat(),
+                "eta_gate": _utc(f.eta_gate),
+                "sta_gate": _utc(r.sta_gate[i]),
+                "eta_runway": _utc(f.eta_runway),
+                "sta_runway": _utc(r.sta_runway[i]),
                 "delay_s": float(r.delay[i]),
                 "absorption": {
                     "speed_s": float(r.speed[i]),
@@ -317,7 +730,28 @@ def store_schedule(session: Session, icao: str) -> dict[str, Any]:
                     "holding_s": float(r.holding[i]),
                 },
                 "frozen": bool(r.frozen[i]),
-                "plan": None,
+                "eta_window": w.public,
+                **_plan(
+                    inputs,
+                    w,
+                    str(rows[i].data["aircraft_type"]),
+                    float(r.sta_gate[i]),
+                    float(r.sta_runway[i]),
+                    upstream,
+                    airport.plan_tolerance_s,
+                    before.get(f.callsign),
+                ),
+                # for reuse by the next version
+                "_window_key": w.key,
+                "_window": (
+                    None
+                    if w.planned is None
+                    else {
+                        **w.planned.to_json(),
+                        "grib_id": w.grib_id,
+                        "wind_source": w.public["wind_source"],
+                    }
+                ),
                 # for the time-distance diagram
                 "_eta_feeder_s": f.eta_feeder,
                 "_feeder_distance_m": f.feeder_distance,
@@ -330,7 +764,7 @@ def store_schedule(session: Session, icao: str) -> dict[str, Any]:
         )
     version = (last.version + 1) if last is not None else 1
     doc = {
-        "generated_at": from_posix(now).isoformat(),
+        "generated_at": _utc(now),
         "freeze_horizon_s": airport.freeze_horizon_s,
         "sequence": sequence,
     }
@@ -348,12 +782,7 @@ def _iso(s: str) -> Any:
 def _latest(session: Session, icao: str) -> ScheduleVersion:
     code = icao.upper()
     _airport(session, code)
-    last = session.scalars(
-        select(ScheduleVersion)
-        .where(ScheduleVersion.airport_icao == code)
-        .order_by(ScheduleVersion.version.desc())
-        .limit(1)
-    ).first()
+    last = _last_version(session, code)
     if last is None:
         raise NotFound(f"no schedule for {code} yet", loc=("path", "icao"))
     return last
@@ -375,6 +804,123 @@ def get_schedule(icao: str, session: SessionDep, _: ReaderDep) -> ScheduleOut:
         freeze_horizon_s=doc["freeze_horizon_s"],
         sequence=[{k: v for k, v in e.items() if not k.startswith("_")} for e in doc["sequence"]],
     )
+
+
+class _PlanCache:
+    """Serialised plans by plan key, least recently used evicted beyond ``size``."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self._items: OrderedDict[str, PlanOut] = OrderedDict()
+        self._lock = threading.Lock()  # handlers run in FastAPI's thread pool
+
+    def get(self, key: str) -> PlanOut | None:
+        with self._lock:
+            out = self._items.get(key)
+            if out is not None:
+                self._items.move_to_end(key)
+            return out
+
+    def put(self, key: str, out: PlanOut) -> None:
+        with self._lock:
+            self._items[key] = out
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+
+
+def _plan_cache(state: AppState) -> _PlanCache:
+    cache = state.caches.get(_PLAN_CACHE)
+    if cache is None:
+        cache = state.caches.setdefault(_PLAN_CACHE, _PlanCache(256))
+    assert isinstance(cache, _PlanCache)
+    return cache
+
+
+_PLAN_CACHE = "schedule.plans"
+
+
+@router.get(
+    "/v1/flights/{callsign}/plan",
+    summary="The 4-D plan that meets the flight's scheduled times",
+    responses=responses(404, 409),
+)
+def get_flight_plan(callsign: str, session: SessionDep, state: StateDep, _: ReaderDep) -> PlanOut:
+    """The plan of the latest schedule version, in the shape of ``POST /v1/plans``.
+
+    It is that of ``POST /v1/plans`` with the flight's path (``path_id``), its entry time plus
+    the delay absorbed upstream (path stretch + holding), ``sta`` = its STA at the threshold and
+    the forecast its window was computed in: flown again from these inputs, which the schedule
+    version keeps (not the trajectory). 404 when the flight has no plan (not on a library path,
+    or no plan meets its STA: the schedule entry's ``plan_note`` says why); 409 when the library
+    or the forecast changed since the version was stored (the next update replans).
+    """
+    row = session.get(Flight, callsign)
+    if row is None:
+        raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
+    last = _last_version(session, row.airport_icao)
+    entry = None
+    if last is not None:
+        entry = next((e for e in last.document["sequence"] if e["callsign"] == callsign), None)
+    if last is None or entry is None:
+        raise NotFound(f"flight {callsign} is not scheduled yet", loc=("path", "callsign"))
+    p = entry.get("_plan_inputs")
+    if p is None:
+        why = entry.get("plan_note") or "no plan"
+        raise NotFound(
+            f"flight {callsign} has no plan in schedule version {last.version}: {why}",
+            loc=("path", "callsign"),
+        )
+    cache = _plan_cache(state)
+    out = cache.get(entry["_plan_key"])
+    if out is not None:
+        return out
+    updated = session.scalar(
+        select(PathLibraryRow.updated_at).where(PathLibraryRow.id == p["library_id"])
+    )
+    if updated is None or updated.isoformat() != p["library_version"]:
+        raise Conflict(
+            f"path library {p['library_id']} changed since schedule version {last.version}; "
+            "the next flight update replans"
+        )
+    if p["grib_id"] is not None and session.get(GribFile, p["grib_id"]) is None:
+        raise Conflict(
+            f"forecast {p['grib_id']} was deleted since schedule version {last.version}; "
+            "the next flight update replans"
+        )
+    library = path_libraries.load_library(session, state, p["library_id"])
+    body = PlanIn.model_construct(
+        callsign=callsign,
+        aircraft_type=p["aircraft_type"],
+        path_library_id=p["library_id"],
+        path_id=p["path_id"],
+        entry_time=_iso(p["entry_time"]),
+        sta=_iso(p["sta"]),
+        sta_gate=None,
+        grib_id=p["grib_id"],
+        tolerance_s=p["tolerance_s"],
+        max_iterations=20,
+        mass_kg=None,
+        no_go_areas=None,
+        fly_around=None,
+    )
+    field: WindProvider = CALM
+    if p["grib_id"] is not None:
+        field = weather_routes.load_wind(session, state, p["grib_id"])
+    try:
+        plan = plan_flight(
+            library,
+            body.aircraft_type,
+            body.entry_time,
+            field,
+            sta=body.sta,
+            path_id=body.path_id,
+            tolerance=body.tolerance_s,
+        )
+    except (KeyError, PlannerError) as exc:  # the library changed under the same version
+        raise Conflict(f"the stored plan cannot be flown again: {exc}") from exc
+    out = PlanOut.from_domain(body, plan, performance(body.aircraft_type), p["wind_source"])
+    cache.put(entry["_plan_key"], out)
+    return out
 
 
 def _diagram(session: Session, icao: str, fmt: str) -> bytes:
@@ -429,12 +975,19 @@ def get_time_distance_png(icao: str, session: SessionDep, _: ReaderDep) -> Respo
 
 
 def load_demo(session: Session, demo_dir: Path) -> None:
-    """ESGG runway 03 with a handful of flights, so /schedule and the diagram show something."""
+    """ESGG runway 03 on the demo path library (``demo-esgg``) and the demo forecast's day.
+
+    Eight flights of 2019-04-10 around 08:00Z: seven on the library's paths (tied by feeder
+    fix, by ``path_id`` or by position), whose windows and plans come from the planner in the
+    ERA5 winds, and one off every path (DEMO08), scheduled on its record's default window.
+    """
     path = demo_dir / "schedule" / "esgg.json"
     if not path.exists():
         return
     demo = json.loads(path.read_text(encoding="utf-8"))
     airport = AirportIn.model_validate(demo["airport"])
+    if session.get(PathLibraryRow, airport.path_library_id or "") is None:
+        airport.path_library_id = None  # the library's demo was not loaded
     session.add(Airport(icao=demo["icao"], config=airport.model_dump(mode="json")))
     session.flush()
     for callsign, f in demo["flights"].items():

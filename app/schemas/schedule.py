@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from datetime import datetime
 from typing import Annotated, Literal
 
-from pydantic import AwareDatetime, BaseModel, Field
+from pydantic import AwareDatetime, BaseModel, Field, model_validator
 
 Seconds = Annotated[float, Field(description="Time [s]")]
 
@@ -106,10 +107,17 @@ class AirportIn(BaseModel):
     gates: list[dict[str, object]] = Field(default_factory=list)
     feeder_fixes: list[FeederFix] = Field(default_factory=list)
     separation: Literal["icao", "recat_eu"] = "icao"
-    path_library_id: str | None = None
+    path_library_id: str | None = Field(
+        None,
+        description="Path library whose paths the arrivals fly: flights on one of its paths get "
+        "their ETA windows and plans from the planner (else from the flight record)",
+    )
     freeze_horizon_s: float = Field(1200.0, ge=0, le=7200)
     max_path_stretch_s: float = Field(180.0, ge=0, le=1800)
     gate_spacing_nm: float = Field(5.0, gt=0, le=20)
+    plan_tolerance_s: float = Field(
+        1.0, gt=0, le=30, description="|ETA - STA| the plans of scheduled flights reach [s]"
+    )
 
 
 class AirportOut(AirportIn):
@@ -118,10 +126,23 @@ class AirportOut(AirportIn):
     icao: str
 
 
+class Position(BaseModel):
+    """A flight's position (WGS-84)."""
+
+    lat_deg: float = Field(ge=-90, le=90)
+    lon_deg: float = Field(ge=-180, le=180)
+
+
 class FlightIn(BaseModel):
     """A flight registered with an airport's live schedule.
 
-    Until the flight has a plan (POST /v1/plans), its window comes from here: the explicit
+    Where the flight is at its entry time: at ``feeder_fix`` at ``eta_feeder``, or at
+    ``position`` at ``time``.
+
+    Its ETA window comes from the planner when the airport has a path library and the flight is
+    on one of its paths: the path named by ``path_id``, else the path whose first waypoint is
+    nearest ``position`` (or the feeder fix) within 5 NM; the entry time is then the time at the
+    path's first waypoint. Otherwise the window comes from here: the explicit
     ``gate_earliest``/``gate_latest`` if given, else a default controllability margin
     (-5 %/+15 % of the flight times).
     """
@@ -130,8 +151,15 @@ class FlightIn(BaseModel):
     aircraft_type: str = Field(min_length=2, max_length=4)
     wake_category: str | None = None
     feeder_fix: str | None = None
+    position: Position | None = Field(
+        None, description="Where the flight is at `time` (instead of a feeder fix)"
+    )
+    path_id: str | None = Field(
+        None, description="The path of the airport's library the flight flies (else matched)"
+    )
     runway: str | None = None
-    eta_feeder: AwareDatetime
+    eta_feeder: AwareDatetime | None = Field(None, description="Time at the feeder fix")
+    time: AwareDatetime | None = Field(None, description="Time at `position` (or eta_feeder)")
     eta_gate: AwareDatetime | None = None
     eta_runway: AwareDatetime | None = None
     gate_earliest: AwareDatetime | None = None
@@ -144,12 +172,25 @@ class FlightIn(BaseModel):
                 {
                     "airport_icao": "ESGG",
                     "aircraft_type": "A320",
-                    "feeder_fix": "LOBBI",
+                    "feeder_fix": "ENTRY-SW",
                     "eta_feeder": "2019-04-10T08:00:00Z",
                 }
             ]
         }
     }
+
+    @model_validator(mode="after")
+    def _one_time(self) -> FlightIn:
+        if (self.eta_feeder is None) == (self.time is None):
+            raise ValueError("give exactly one of eta_feeder and time")
+        return self
+
+    @property
+    def entry_time(self) -> datetime:
+        """The time at the feeder fix or the position."""
+        t = self.eta_feeder or self.time
+        assert t is not None  # the validator guarantees one
+        return t
 
 
 class FlightOut(FlightIn):
@@ -172,6 +213,50 @@ class Absorption(BaseModel):
     holding_s: float
 
 
+class EtaWindowOut(BaseModel):
+    """The window the scheduler used for a flight, and where it came from."""
+
+    source: Literal["planner", "flight_record"] = Field(
+        description="planner: planner.plan.eta_window on the flight's path in the forecast "
+        "wind; flight_record: the record's explicit or default window"
+    )
+    path_id: str | None = None
+    path_match: Literal["path_id", "nearest_entry"] | None = Field(
+        None, description="How the flight was tied to its path"
+    )
+    entry_offset_nm: float | None = Field(
+        None, description="Distance from its position/feeder fix to the path's first waypoint"
+    )
+    wind_source: str | None = Field(
+        None, description="grib:<id> (newest stored forecast covering the flight) or calm air"
+    )
+    gate_earliest: AwareDatetime
+    gate_nominal: AwareDatetime
+    gate_latest: AwareDatetime
+    runway_earliest: AwareDatetime
+    runway_nominal: AwareDatetime
+    runway_latest: AwareDatetime
+    note: str | None = Field(None, description="Why the planner's window was not used, if so")
+
+
+class PlanSummary(BaseModel):
+    """The 4-D plan meeting the flight's STA (full trajectory: GET /v1/flights/{callsign}/plan)."""
+
+    path_id: str
+    sap: float = Field(description="Speed adjustment parameter (Ma eq. 5)")
+    iterations: int
+    converged: bool
+    entry_time: AwareDatetime = Field(
+        description="Time it enters its path: entry + path stretch + holding at the feeder fix"
+    )
+    eta_gate: AwareDatetime
+    eta_runway: AwareDatetime
+    time_error_s: float = Field(description="eta_runway - sta_runway [s]")
+    gate_time_error_s: float = Field(description="eta_gate - sta_gate [s]")
+    fuel_kg: float
+    wind_source: str
+
+
 class SequenceEntry(BaseModel):
     """One flight of the schedule."""
 
@@ -185,9 +270,11 @@ class SequenceEntry(BaseModel):
     delay_s: float
     absorption: Absorption
     frozen: bool
-    plan: dict[str, object] | None = Field(
-        None, description="The 4-D plan meeting the STAs (from /v1/plans) when available"
+    eta_window: EtaWindowOut | None = None
+    plan: PlanSummary | None = Field(
+        None, description="The 4-D plan meeting the STAs, for flights on a library path"
     )
+    plan_note: str | None = Field(None, description="Why the flight has no plan, if so")
 
 
 class ScheduleOut(BaseModel):

@@ -6,25 +6,36 @@ controllers' clearances stay valid. Here a flight whose previous STA at the runw
 other flights are rescheduled by time-distance blocking (FCFS at the feeder fix, Erzberger &
 Pecsvaradi 1972) around them.
 
-ETA windows normally come from the planner (earliest/latest achievable gate and threshold
-times from the SAP bounds). Until a flight has a plan, :func:`default_window` derives a window
-from its nominal ETAs with controllability margins.
+ETA windows come from the planner when the flight is on a path of the airport's library
+(:func:`tie_to_path`, :func:`planned_window`: earliest/latest achievable gate and threshold
+times from the SAP bounds, Ma §2-§4); otherwise :func:`default_window` derives one from the
+flight's nominal ETAs with controllability margins. After scheduling, :func:`plan_to_meet`
+gives each flight on a path the 4-D plan that meets its STA (DESIGN §1: path selection + SAP
+-> ETA window -> scheduler -> planner again).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields, replace
+from datetime import datetime, timedelta
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
+from pyproj import Geod
 
+from planner.paths import ApproachPath, PathLibrary
+from planner.performance import performance
+from planner.plan import FlightPlan, eta_window, plan_flight, prepare_path
 from planner.scheduling.blocking import Arrivals, BlockingSchedule, schedule_blocking
 from planner.scheduling.separation import (
     SeparationRules,
     gate_separation,
     runway_separation,
 )
+from planner.units import NM, to_posix
+from planner.wind import WindProvider
 
 
 @dataclass(frozen=True)
@@ -169,7 +180,7 @@ def reschedule(
     *,
     now: float,
     freeze_horizon: float = 1200.0,
-    previous: LiveSchedule | None = None,
+    previous: LiveSchedule | Mapping[str, tuple[float, float, bool]] | None = None,
     max_path_stretch: float = 180.0,
 ) -> LiveSchedule:
     """A new schedule version after any change (new, updated or removed flight).
@@ -182,22 +193,26 @@ def reschedule(
         rules: separation rules.
         now: current time [POSIX s].
         freeze_horizon: time before touchdown inside which STAs never move [s].
-        previous: the previous schedule version, if any.
+        previous: the previous schedule version, or its times as ``{callsign: (sta_gate [s],
+            sta_runway [s], frozen)}`` (what a stored version keeps), if any.
         max_path_stretch: path-stretch capacity per flight [s].
     """
     n = len(flights)
     fg = np.full(n, np.nan)
     fr = np.full(n, np.nan)
-    if previous is not None:
-        prev_idx = previous.index()
+    prev: Mapping[str, tuple[float, float, bool]] = {}
+    if isinstance(previous, LiveSchedule):
         res = previous.result
-        for i, f in enumerate(flights):
-            p = prev_idx.get(f.callsign)
-            if p is None:
-                continue
-            frozen = bool(res.frozen[p]) or res.sta_runway[p] <= now + freeze_horizon
-            if frozen:
-                fg[i], fr[i] = res.sta_gate[p], res.sta_runway[p]
+        prev = {
+            f.callsign: (float(res.sta_gate[p]), float(res.sta_runway[p]), bool(res.frozen[p]))
+            for p, f in enumerate(previous.flights)
+        }
+    elif previous is not None:
+        prev = previous
+    for i, f in enumerate(flights):
+        old = prev.get(f.callsign)
+        if old is not None and (old[2] or old[1] <= now + freeze_horizon):
+            fg[i], fr[i] = old[0], old[1]
     arrivals = to_arrivals(
         flights, rules, max_path_stretch=max_path_stretch, frozen_gate=fg, frozen_runway=fr
     )
@@ -210,3 +225,235 @@ def update_flight(flights: Sequence[LiveFlight], flight: LiveFlight) -> tuple[Li
     out = [f for f in flights if f.callsign != flight.callsign]
     out.append(replace(flight))
     return tuple(out)
+
+
+# ---------------------------------------------------- windows and plans from the planner
+
+ENTRY_RADIUS = 5.0 * NM  # a flight's entry point this close to a path's first waypoint flies it [m]
+_GEOD = Geod(ellps="WGS84")
+
+
+@dataclass(frozen=True)
+class PathTie:
+    """Which path of the airport's library a flight flies, and why.
+
+    Attributes:
+        path: the path.
+        method: ``"path_id"`` (the flight named it) or ``"nearest_entry"`` (its first waypoint
+            is the nearest to the flight's position or feeder fix).
+        entry_offset: distance from the flight's point to the path's first waypoint [m]; NaN
+            when the flight named its path without giving a point.
+    """
+
+    path: ApproachPath
+    method: Literal["path_id", "nearest_entry"]
+    entry_offset: float
+
+
+def tie_to_path(
+    library: PathLibrary,
+    *,
+    path_id: str | None = None,
+    point: tuple[float, float] | None = None,
+    radius: float = ENTRY_RADIUS,
+) -> PathTie | None:
+    """The path a flight flies: the one it names, else the one whose entry is nearest.
+
+    Args:
+        library: the airport's path library.
+        path_id: the path the flight names, if any (None when the library has no such path).
+        point: (lat [deg], lon [deg]) where the flight is at its entry time: its position or
+            its feeder fix.
+        radius: largest distance from ``point`` to a path's first waypoint [m].
+
+    Returns:
+        The tie, or None when the flight is not on any path of the library.
+    """
+    offsets = np.full(len(library.paths), np.nan)
+    if point is not None and library.paths:
+        first = np.array([[p.waypoints[0].lat, p.waypoints[0].lon] for p in library.paths])
+        n = first.shape[0]
+        _, _, dist = _GEOD.inv(np.full(n, point[1]), np.full(n, point[0]), first[:, 1], first[:, 0])
+        offsets = np.asarray(dist, dtype=np.float64)
+    if path_id is not None:
+        for k, p in enumerate(library.paths):
+            if p.id == path_id:
+                return PathTie(p, "path_id", float(offsets[k]))
+        return None
+    if point is None or not library.paths:
+        return None
+    k = int(np.argmin(offsets))
+    if offsets[k] > radius:
+        return None
+    return PathTie(library.paths[k], "nearest_entry", float(offsets[k]))
+
+
+@dataclass(frozen=True)
+class PlannedWindow:
+    """A flight's ETA window from the planner, in the scheduler's terms (SI, POSIX seconds).
+
+    Attributes:
+        path_id: the path flown.
+        eta_feeder: entry time at the path's first waypoint [s].
+        eta_gate: nominal gate time (SAP 0) [s]; the gate is the path's last waypoint.
+        eta_runway: nominal threshold time [s].
+        gate_earliest: gate time at SAP_max [s].
+        gate_latest: gate time at SAP_min [s].
+        runway_earliest: threshold time at SAP_max [s].
+        runway_latest: threshold time at SAP_min [s].
+        feeder_distance: ground distance entry -> threshold along the path and its final [m].
+        gate_distance: ground distance gate -> threshold (the final approach) [m].
+        gate_groundspeed: nominal ground speed at the gate (the last waypoint's median) [m/s].
+    """
+
+    path_id: str
+    eta_feeder: float
+    eta_gate: float
+    eta_runway: float
+    gate_earliest: float
+    gate_latest: float
+    runway_earliest: float
+    runway_latest: float
+    feeder_distance: float
+    gate_distance: float
+    gate_groundspeed: float
+
+    @property
+    def final_range(self) -> tuple[float, float]:
+        """(shortest, longest) gate -> threshold flight time [s].
+
+        The final is flown at the type's approach speeds whatever the SAP (planner.plan), so
+        it only varies with the wind met at different times. Taking it from the fastest and the
+        slowest flights makes the scheduler's threshold window exactly the planner's.
+        """
+        fast = self.runway_earliest - self.gate_earliest
+        slow = self.runway_latest - self.gate_latest
+        return min(fast, slow), max(fast, slow)
+
+    def to_json(self) -> dict[str, float | str]:
+        """The fields as a JSON object (what a stored schedule version keeps)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, float | str]) -> PlannedWindow:
+        """Inverse of :meth:`to_json`."""
+        return cls(
+            path_id=str(d["path_id"]),
+            **{f.name: float(d[f.name]) for f in fields(cls) if f.name != "path_id"},
+        )
+
+
+def planned_window(
+    path: ApproachPath,
+    aircraft_type: str,
+    entry_time: datetime,
+    wind: WindProvider,
+    *,
+    elevation: float,
+) -> PlannedWindow:
+    """:func:`planner.plan.eta_window` of ``path`` with the distances the schedule needs.
+
+    Args:
+        path: the path flown.
+        aircraft_type: ICAO type.
+        entry_time: time at the path's first waypoint (UTC).
+        wind: the forecast (or calm air).
+        elevation: runway threshold elevation [m] (as for :func:`planner.plan.plan_flight`).
+    """
+    w = eta_window(path, aircraft_type, entry_time, wind, elevation=elevation)
+    prepared = prepare_path(path, performance(aircraft_type), elevation=elevation)
+    s = prepared.sampled.distance
+    return PlannedWindow(
+        path_id=path.id,
+        eta_feeder=to_posix(entry_time),
+        eta_gate=to_posix(w.gate_nominal),
+        eta_runway=to_posix(w.runway_nominal),
+        gate_earliest=to_posix(w.gate_earliest),
+        gate_latest=to_posix(w.gate_latest),
+        runway_earliest=to_posix(w.runway_earliest),
+        runway_latest=to_posix(w.runway_latest),
+        feeder_distance=float(s[prepared.runway]),
+        gate_distance=float(s[prepared.runway] - s[prepared.gate]),
+        gate_groundspeed=float(path.waypoints[-1].groundspeed.median),
+    )
+
+
+def planned_flight(
+    callsign: str,
+    window: PlannedWindow,
+    *,
+    runway: int,
+    wake_category: str,
+    final_groundspeed: float,
+) -> LiveFlight:
+    """The scheduler's view of a flight whose window comes from the planner.
+
+    Args:
+        callsign: identifier.
+        window: the planner's window (:func:`planned_window`).
+        runway: runway index in the airport configuration.
+        wake_category: category in the airport's separation scheme.
+        final_groundspeed: final-approach ground speed for the wake separation [m/s].
+    """
+    f_lo, f_hi = window.final_range
+    return LiveFlight(
+        callsign=callsign,
+        runway=runway,
+        wake_category=wake_category,
+        eta_feeder=window.eta_feeder,
+        eta_gate=window.eta_gate,
+        eta_runway=window.eta_runway,
+        gate_earliest=window.gate_earliest,
+        gate_latest=window.gate_latest,
+        final_min=f_lo,
+        final_max=f_hi,
+        final_groundspeed=final_groundspeed,
+        gate_groundspeed=window.gate_groundspeed,
+        feeder_distance=window.feeder_distance,
+        gate_distance=window.gate_distance,
+    )
+
+
+def plan_to_meet(
+    library: PathLibrary,
+    path_id: str,
+    aircraft_type: str,
+    entry_time: datetime,
+    wind: WindProvider,
+    *,
+    sta_runway: datetime,
+    upstream_delay: float = 0.0,
+    tolerance: float = 1.0,
+    elevation: float | None = None,
+) -> FlightPlan:
+    """The 4-D plan that meets a scheduled flight's STA at the threshold (DESIGN §1 step 4).
+
+    The delay the schedule absorbs before the gate by path stretching or holding at the feeder
+    fix (:class:`~planner.scheduling.blocking.BlockingSchedule`) is flown first: the flight
+    enters its path ``upstream_delay`` later; the SAP iteration of
+    :func:`planner.plan.plan_flight` then meets ``sta_runway`` on that path.
+
+    Args:
+        library: the airport's library.
+        path_id: the path the flight flies.
+        aircraft_type: ICAO type.
+        entry_time: time at the path's first waypoint without the absorbed delay (UTC).
+        wind: the forecast (or calm air).
+        sta_runway: scheduled time at the threshold (UTC).
+        upstream_delay: path stretch + holding before the entry [s].
+        tolerance: |ETA - STA| to reach [s].
+        elevation: threshold elevation [m] (default: the library airport's).
+
+    Raises:
+        InfeasibleTimeError: the STA is outside the path's window from the delayed entry.
+    """
+    return plan_flight(
+        library,
+        aircraft_type,
+        entry_time + timedelta(seconds=upstream_delay),
+        wind,
+        sta=sta_runway,
+        path_id=path_id,
+        tolerance=tolerance,
+        elevation=elevation,
+    )
