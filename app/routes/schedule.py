@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from fastapi import APIRouter, Response
 from pyproj import Geod
-from sqlalchemy import select, update
+from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
 
 from app.auth import AdminDep, PlannerDep, ReaderDep, ViewerDep
@@ -27,10 +27,12 @@ from app.schemas.plans import PlanIn, PlanOut
 from app.schemas.schedule import (
     AirportIn,
     AirportOut,
+    FeederFix,
     FlightIn,
     FlightList,
     FlightOut,
     Landing,
+    RunwayConfig,
     ScheduleOut,
     SolveIn,
     SolveOut,
@@ -192,8 +194,9 @@ def put_airport(
     else:
         row.config = body.model_dump(mode="json")
     session.flush()
-    store_schedule(session, code, state)
+    stored = [store_schedule(session, code, state)]
     session.commit()
+    remember_committed(state, stored)
     return AirportOut(icao=code, **body.model_dump())
 
 
@@ -273,10 +276,11 @@ def put_flight(
         old_airport = row.airport_icao if row.airport_icao != code else None
         row.airport_icao, row.data = code, data
     session.flush()
-    store_schedule(session, code, state)
+    stored = [store_schedule(session, code, state)]
     if old_airport is not None and session.get(Airport, old_airport) is not None:
-        store_schedule(session, old_airport, state)
+        stored.append(store_schedule(session, old_airport, state))
     session.commit()
+    remember_committed(state, stored)
     return FlightOut(callsign=callsign, **{**data, "airport_icao": code})
 
 
@@ -312,9 +316,11 @@ def delete_flight(callsign: str, session: SessionDep, state: StateDep, _: Planne
     code = row.airport_icao
     session.delete(row)
     session.flush()
+    stored = []
     if session.get(Airport, code) is not None:
-        store_schedule(session, code, state)
+        stored.append(store_schedule(session, code, state))
     session.commit()
+    remember_committed(state, stored)
     return Response(status_code=204)
 
 
@@ -353,6 +359,7 @@ class _Inputs:
         self.elevation = 0.0
         self._fingerprint: str | None = None
         self._fields: dict[str, WindProvider] = {}
+        self._ties: dict[tuple[str | None, tuple[float, float] | None], PathTie | None] = {}
         if self.library_id is None:
             self.note = "the airport has no path_library_id"
             return
@@ -370,6 +377,14 @@ class _Inputs:
             assert row is not None
             self.library = library_from_dict(row.document)
         self.elevation = field_elevation(self.library.airport_icao)
+
+    def tie(self, path_id: str | None, point: tuple[float, float] | None) -> PathTie | None:
+        """live.tie_to_path, once per (path_id, point): flights share a few feeder fixes."""
+        assert self.library is not None
+        k = (path_id, point)
+        if k not in self._ties:
+            self._ties[k] = tie_to_path(self.library, path_id=path_id, point=point)
+        return self._ties[k]
 
     @property
     def forecasts(self) -> str:
@@ -421,15 +436,26 @@ class _Window:
     path_id: str | None = None
 
 
+def _runway(airport: AirportIn, d: FlightIn) -> tuple[int, RunwayConfig, FeederFix | None]:
+    """(runway index, runway, feeder fix): the flight's, else its fix's, else the first."""
+    rw_ids = [r.id for r in airport.runways]
+    fix = next((f for f in airport.feeder_fixes if f.name == d.feeder_fix), None)
+    rw_id = d.runway or (fix.runway if fix and fix.runway else None) or rw_ids[0]
+    k = rw_ids.index(rw_id) if rw_id in rw_ids else 0
+    return k, airport.runways[k], fix
+
+
+def _final_groundspeed(airport: AirportIn, d: FlightIn, category: str) -> float:
+    if d.final_groundspeed_kt:
+        return d.final_groundspeed_kt * KT
+    return SeparationRules(airport.separation).approach_speed(category)
+
+
 def _record_window(
-    airport: AirportIn, row: Flight, d: FlightIn, note: str | None
+    airport: AirportIn, callsign: str, category: str, d: FlightIn, note: str | None
 ) -> tuple[LiveFlight, str, dict[str, Any]]:
     """The window from the flight record (explicit or default margins): the fallback."""
-    rw_ids = [r.id for r in airport.runways]
-    fixes = {f.name: f for f in airport.feeder_fixes}
-    fix = fixes.get(d.feeder_fix or "")
-    rw_id = d.runway or (fix.runway if fix and fix.runway else None) or rw_ids[0]
-    runway = airport.runways[rw_ids.index(rw_id)] if rw_id in rw_ids else airport.runways[0]
+    k, runway, fix = _runway(airport, d)
     if d.position is not None:
         _, _, dist = _GEOD.inv(
             d.position.lon_deg,
@@ -441,9 +467,6 @@ def _record_window(
     else:
         feeder = (fix.distance_to_threshold_nm if fix else _DEFAULT_FEEDER_NM) * NM
     gate = min(runway.gate_distance_nm * NM, feeder)
-    rules = SeparationRules(airport.separation)
-    cat = str(row.data["wake_category"])
-    gs_final = d.final_groundspeed_kt * KT if d.final_groundspeed_kt else rules.approach_speed(cat)
     t_feeder = to_posix(d.entry_time)
     if d.eta_runway is not None:
         t_runway = to_posix(d.eta_runway)
@@ -456,9 +479,9 @@ def _record_window(
     if d.gate_latest is not None:
         g_hi = max(to_posix(d.gate_latest), t_gate)
     flight = LiveFlight(
-        callsign=row.callsign,
-        runway=rw_ids.index(runway.id),
-        wake_category=cat,
+        callsign=callsign,
+        runway=k,
+        wake_category=category,
         eta_feeder=t_feeder,
         eta_gate=t_gate,
         eta_runway=t_runway,
@@ -466,7 +489,7 @@ def _record_window(
         gate_latest=g_hi,
         final_min=f_lo,
         final_max=f_hi,
-        final_groundspeed=gs_final,
+        final_groundspeed=_final_groundspeed(airport, d, category),
         gate_groundspeed=_GATE_GS,
         feeder_distance=feeder,
         gate_distance=gate,
@@ -494,7 +517,7 @@ def _tie(inputs: _Inputs, airport: AirportIn, d: FlightIn) -> tuple[PathTie | No
         point = (d.position.lat_deg, d.position.lon_deg)
     elif fix is not None:
         point = (fix.lat_deg, fix.lon_deg)
-    tie = tie_to_path(inputs.library, path_id=d.path_id, point=point)
+    tie = inputs.tie(d.path_id, point)
     if tie is not None:
         return tie, None
     if d.path_id is not None:
@@ -511,8 +534,8 @@ def _tie(inputs: _Inputs, airport: AirportIn, d: FlightIn) -> tuple[PathTie | No
 
 def _planned(
     inputs: _Inputs, tie: PathTie, d: FlightIn, prev: dict[str, Any] | None
-) -> tuple[PlannedWindow, str, str | None, str]:
-    """(window, key, grib id, wind source) from the previous version when its key matches.
+) -> tuple[PlannedWindow, str, str | None, str, bool]:
+    """(window, key, grib id, wind source, reused) - the previous version's if its key matches.
 
     Else planner.plan.eta_window on the path in the newest stored forecast that covers the
     flight from its entry to its still-air latest landing (+ a margin for the wind), or in calm
@@ -531,64 +554,70 @@ def _planned(
     )
     if prev is not None and prev.get("_window_key") == key:
         w = prev["_window"]
-        return PlannedWindow.from_json(w), key, w.get("grib_id"), str(w["wind_source"])
+        return PlannedWindow.from_json(w), key, w.get("grib_id"), str(w["wind_source"]), True
     still = planned_window(tie.path, d.aircraft_type, entry, CALM, elevation=inputs.elevation)
     t1 = still.runway_latest + _FORECAST_MARGIN_S
     row = inputs.covering(tie.path, to_posix(entry), t1)
     if row is None:
         source = f"calm air, ISA: no stored forecast covers {entry.isoformat()} .. {_utc(t1)}"
-        return still, key, None, source
+        return still, key, None, source, False
     try:
         wind = inputs.wind(row.id)
         pw = planned_window(tie.path, d.aircraft_type, entry, wind, elevation=inputs.elevation)
     except (WeatherError, NotFound) as exc:
         reason = getattr(exc, "message", None) or getattr(exc, "detail", str(exc))
-        return still, key, None, f"calm air, ISA: forecast {row.id} unusable ({reason})"
-    return pw, key, row.id, f"grib:{row.id}"
+        return still, key, None, f"calm air, ISA: forecast {row.id} unusable ({reason})", False
+    return pw, key, row.id, f"grib:{row.id}", False
 
 
 def _window(
     inputs: _Inputs,
     airport: AirportIn,
-    row: Flight,
+    callsign: str,
+    data: dict[str, Any],
     prev: dict[str, Any] | None,
 ) -> _Window:
     """The flight's window: the planner's on its path, else the record's (with the reason)."""
-    d = FlightIn.model_validate(row.data)
+    d = FlightIn.model_validate(data)
+    category = str(data["wake_category"])
     tie, note = _tie(inputs, airport, d)
     if tie is not None:
         try:
-            pw, key, grib_id, source = _planned(inputs, tie, d, prev)
+            pw, key, grib_id, source, reused = _planned(inputs, tie, d, prev)
         except PlannerError as exc:
             note = f"the planner cannot fly it: {exc.message}"
         else:
-            flight, runway_id, _ = _record_window(airport, row, d, None)
-            cat = flight.wake_category
-            gs_final = flight.final_groundspeed
+            k, runway, _ = _runway(airport, d)
             live = planned_flight(
-                row.callsign,
+                callsign,
                 pw,
-                runway=flight.runway,
-                wake_category=cat,
-                final_groundspeed=gs_final,
+                runway=k,
+                wake_category=category,
+                final_groundspeed=_final_groundspeed(airport, d, category),
             )
             offset = None if np.isnan(tie.entry_offset) else round(tie.entry_offset / NM, 3)
-            public = {
-                "source": "planner",
-                "path_id": pw.path_id,
-                "path_match": tie.method,
-                "entry_offset_nm": offset,
-                "wind_source": source,
-                "gate_earliest": _utc(pw.gate_earliest),
-                "gate_nominal": _utc(pw.eta_gate),
-                "gate_latest": _utc(pw.gate_latest),
-                "runway_earliest": _utc(pw.runway_earliest),
-                "runway_nominal": _utc(pw.eta_runway),
-                "runway_latest": _utc(pw.runway_latest),
-                "note": None,
-            }
-            return _Window(live, runway_id, public, pw, key, grib_id, pw.path_id)
-    flight, runway_id, public = _record_window(airport, row, d, note)
+            public = prev.get("eta_window") if reused and prev is not None else None
+            if (
+                public is None
+                or public.get("path_match") != tie.method
+                or public.get("entry_offset_nm") != offset
+            ):
+                public = {
+                    "source": "planner",
+                    "path_id": pw.path_id,
+                    "path_match": tie.method,
+                    "entry_offset_nm": offset,
+                    "wind_source": source,
+                    "gate_earliest": _utc(pw.gate_earliest),
+                    "gate_nominal": _utc(pw.eta_gate),
+                    "gate_latest": _utc(pw.gate_latest),
+                    "runway_earliest": _utc(pw.runway_earliest),
+                    "runway_nominal": _utc(pw.eta_runway),
+                    "runway_latest": _utc(pw.runway_latest),
+                    "note": None,
+                }
+            return _Window(live, runway.id, public, pw, key, grib_id, pw.path_id)
+    flight, runway_id, public = _record_window(airport, callsign, category, d, note)
     return _Window(flight, runway_id, public)
 
 
@@ -674,21 +703,62 @@ def _last_version(session: Session, icao: str) -> ScheduleVersion | None:
     ).first()
 
 
-def store_schedule(session: Session, icao: str, state: AppState | None = None) -> dict[str, Any]:
+_LATEST = "schedule.latest"  # state.caches: {icao: (version, document)} of committed versions
+
+
+def _last_document(
+    session: Session, state: AppState | None, icao: str
+) -> tuple[int, dict[str, Any]] | None:
+    """(version, document) of the latest stored version, from the cache when it is current.
+
+    A committed version is never changed and ``(airport, version)`` is unique, so a cached
+    document is valid as long as it is still the latest: only the number is read then.
+    """
+    head = session.scalar(
+        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == icao)
+    )
+    if head is None:
+        return None
+    cached = state.caches.get(_LATEST, {}).get(icao) if state is not None else None
+    if cached is not None and cached[0] == head:
+        return int(cached[0]), dict(cached[1])
+    doc: dict[str, Any] | None = session.scalar(
+        select(ScheduleVersion.document).where(
+            ScheduleVersion.airport_icao == icao, ScheduleVersion.version == head
+        )
+    )
+    return (int(head), doc) if doc is not None else None
+
+
+def remember_committed(state: AppState, stored: list[tuple[str, int, dict[str, Any]]]) -> None:
+    """Cache versions the caller has just committed (see :func:`_last_document`)."""
+    latest = state.caches.setdefault(_LATEST, {})
+    for icao, version, doc in stored:
+        latest[icao] = (version, doc)
+
+
+def store_schedule(
+    session: Session, icao: str, state: AppState | None = None
+) -> tuple[str, int, dict[str, Any]]:
     """Reschedule every flight of ``icao`` and store the result as a new version.
 
     The caller holds the airport's lock (:func:`_lock_airports`) or is the demo loader. Each
     flight's window and plan are carried over from the previous version when their inputs
     (flight data, library version, stored forecasts, STA) are unchanged, so an update only
-    flies the flights it touched.
+    flies the flights it touched. Returns (icao, version, document) for
+    :func:`remember_committed` once the caller has committed.
     """
     airport = _airport(session, icao)
-    rows = list(session.scalars(select(Flight).where(Flight.airport_icao == icao)))
-    last = _last_version(session, icao)
+    rows = session.execute(
+        select(Flight.callsign, Flight.data)
+        .where(Flight.airport_icao == icao)
+        .order_by(Flight.callsign)
+    ).all()
+    last = _last_document(session, state, icao)
     before: dict[str, dict[str, Any]] = {}
     prev: dict[str, tuple[float, float, bool]] = {}
     if last is not None:
-        for e in last.document.get("sequence", []):
+        for e in last[1].get("sequence", []):
             before[e["callsign"]] = e
             prev[e["callsign"]] = (
                 to_posix(_iso(e["sta_gate"])),
@@ -697,7 +767,7 @@ def store_schedule(session: Session, icao: str, state: AppState | None = None) -
             )
     inputs = _Inputs(session, state, airport)
     rules = SeparationRules(airport.separation, gate_spacing=airport.gate_spacing_nm * NM)
-    windows = [_window(inputs, airport, r, before.get(r.callsign)) for r in rows]
+    windows = [_window(inputs, airport, cs, data, before.get(cs)) for cs, data in rows]
     flights = [w.flight for w in windows]
     now = _now()
     live = reschedule(
@@ -709,11 +779,43 @@ def store_schedule(session: Session, icao: str, state: AppState | None = None) -
         max_path_stretch=airport.max_path_stretch_s,
     )
     r = live.result
+    blocks: dict[tuple[str, float], float] = {}  # same-category runway block per (cat, gs)
     sequence = []
     order = np.lexsort((r.position, r.sta_runway)).tolist() if flights else []
     for i in order:
         f, w = flights[i], windows[i]
+        old = before.get(f.callsign)
         upstream = float(r.path_stretch[i] + r.holding[i])
+        times = (r.sta_gate[i], r.sta_runway[i], r.delay[i], r.speed[i], r.path_stretch[i])
+        planned = _plan(
+            inputs,
+            w,
+            str(rows[i][1]["aircraft_type"]),
+            float(r.sta_gate[i]),
+            float(r.sta_runway[i]),
+            upstream,
+            airport.plan_tolerance_s,
+            old,
+        )
+        # an entry whose every input and result is unchanged is the previous one, as is
+        sig = _key(
+            w.key or sorted(w.public.items()),
+            w.runway_id,
+            int(r.position[i]),
+            *(float(x) for x in times),
+            float(r.holding[i]),
+            bool(r.frozen[i]),
+            planned["_plan_key"],
+            f.gate_groundspeed,
+            f.final_groundspeed,
+            f.wake_category,
+        )
+        if old is not None and old.get("_sig") == sig:
+            sequence.append(old)
+            continue
+        bk = (f.wake_category, f.final_groundspeed)
+        if bk not in blocks:
+            blocks[bk] = float(runway_separation([bk[0]] * 2, rules, [bk[1]] * 2)[0, 1])
         sequence.append(
             {
                 "callsign": f.callsign,
@@ -731,17 +833,9 @@ def store_schedule(session: Session, icao: str, state: AppState | None = None) -
                 },
                 "frozen": bool(r.frozen[i]),
                 "eta_window": w.public,
-                **_plan(
-                    inputs,
-                    w,
-                    str(rows[i].data["aircraft_type"]),
-                    float(r.sta_gate[i]),
-                    float(r.sta_runway[i]),
-                    upstream,
-                    airport.plan_tolerance_s,
-                    before.get(f.callsign),
-                ),
+                **planned,
                 # for reuse by the next version
+                "_sig": sig,
                 "_window_key": w.key,
                 "_window": (
                     None
@@ -757,12 +851,10 @@ def store_schedule(session: Session, icao: str, state: AppState | None = None) -
                 "_feeder_distance_m": f.feeder_distance,
                 "_gate_distance_m": f.gate_distance,
                 "_block_gate_s": rules.gate_spacing / f.gate_groundspeed,
-                "_block_runway_s": float(
-                    runway_separation([f.wake_category] * 2, rules, [f.final_groundspeed] * 2)[0, 1]
-                ),
+                "_block_runway_s": blocks[bk],
             }
         )
-    version = (last.version + 1) if last is not None else 1
+    version = (last[0] + 1) if last is not None else 1
     doc = {
         "generated_at": _utc(now),
         "freeze_horizon_s": airport.freeze_horizon_s,
@@ -770,7 +862,7 @@ def store_schedule(session: Session, icao: str, state: AppState | None = None) -
     }
     session.add(ScheduleVersion(airport_icao=icao, version=version, document=doc))
     session.flush()
-    return doc
+    return icao, version, doc
 
 
 def _iso(s: str) -> Any:

@@ -332,15 +332,15 @@ class PlannedWindow:
 
     def to_json(self) -> dict[str, float | str]:
         """The fields as a JSON object (what a stored schedule version keeps)."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        return {name: getattr(self, name) for name in _WINDOW_FIELDS}
 
     @classmethod
     def from_json(cls, d: Mapping[str, float | str]) -> PlannedWindow:
         """Inverse of :meth:`to_json`."""
-        return cls(
-            path_id=str(d["path_id"]),
-            **{f.name: float(d[f.name]) for f in fields(cls) if f.name != "path_id"},
-        )
+        return cls(str(d["path_id"]), *(float(d[name]) for name in _WINDOW_FIELDS[1:]))
+
+
+_WINDOW_FIELDS = tuple(f.name for f in fields(PlannedWindow))  # path_id first
 
 
 def planned_window(
