@@ -2493,7 +2493,10 @@ components:
         mass_kg:
           anyOf:
           - type: number
-            exclusiveMinimum: 0.0
+            maximum: 700000.0
+            minimum: 1000.0
+            description: Aircraft mass [kg]; must lie in the type's OEW..MTOW (default
+              90 % of its MLW)
           - type: 'null'
           title: Mass Kg
         wind:
@@ -2510,6 +2513,7 @@ components:
         required_time_s:
           anyOf:
           - type: number
+            maximum: 86400.0
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Required Time S
@@ -2517,6 +2521,7 @@ components:
         distance_to_go_nm:
           anyOf:
           - type: number
+            maximum: 12000.0
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Distance To Go Nm
@@ -3068,21 +3073,25 @@ components:
       properties:
         safety_distance_nm:
           type: number
-          maximum: 50.0
-          exclusiveMinimum: 0.0
+          maximum: 100.0
+          minimum: 0.5
           title: Safety Distance Nm
+          description: Least distance from every area [NM]
           default: 5.0
         corridor_width_nm:
           type: number
-          maximum: 50.0
+          maximum: 100.0
           minimum: 0.0
           title: Corridor Width Nm
+          description: Corridor beyond the safety line for the waypoints [NM]
           default: 3.0
         grid_step_nm:
           type: number
-          maximum: 10.0
-          exclusiveMinimum: 0.05
+          maximum: 50.0
+          minimum: 0.1
           title: Grid Step Nm
+          description: Safety-map grid step [NM]; a map over the node limit is a 422
+            naming it
           default: 1.0
       type: object
       title: FlyAroundIn
@@ -3988,7 +3997,7 @@ components:
           type: string
           format: date-time
           title: Entry Time
-          description: Time at the paths' first waypoint (UTC)
+          description: Time at the paths' first waypoint (UTC), from 1970 to 2999
         sta:
           anyOf:
           - type: string
@@ -4025,7 +4034,10 @@ components:
         mass_kg:
           anyOf:
           - type: number
-            exclusiveMinimum: 0.0
+            maximum: 700000.0
+            minimum: 1000.0
+            description: Aircraft mass [kg]; must lie in the type's OEW..MTOW (default
+              90 % of its MLW)
           - type: 'null'
           title: Mass Kg
           description: Mass for the fuel estimate
@@ -4336,26 +4348,27 @@ components:
           $ref: '#/components/schemas/FeatureCollection'
         safety_distance_nm:
           type: number
-          maximum: 500.0
-          exclusiveMinimum: 0.0
+          maximum: 100.0
+          minimum: 0.5
           title: Safety Distance Nm
           description: Least distance from every area [NM]
         corridor_width_nm:
           type: number
-          maximum: 500.0
+          maximum: 100.0
           minimum: 0.0
           title: Corridor Width Nm
           description: Corridor beyond the safety line for the waypoints [NM]
         grid_step_nm:
           type: number
           maximum: 50.0
-          exclusiveMinimum: 0.0
+          minimum: 0.1
           title: Grid Step Nm
-          description: Safety-map grid step [NM]
+          description: Safety-map grid step [NM]; a map over the node limit is a 422
+            naming it
         groundspeed_kt:
           type: number
-          maximum: 1000.0
-          exclusiveMinimum: 0.0
+          maximum: 800.0
+          minimum: 50.0
           title: Groundspeed Kt
           description: Ground speed [kt] (the true airspeed when a wind is given)
         criterion:
@@ -4951,22 +4964,23 @@ components:
         initial_airspeed_kt:
           type: number
           maximum: 1000.0
-          exclusiveMinimum: 0.0
+          minimum: 30.0
           title: Initial Airspeed Kt
           description: Airspeed [kt]
         accel_kt_s:
           type: number
           maximum: 20.0
-          exclusiveMinimum: 0.0
+          minimum: 0.05
           title: Accel Kt S
           description: Airspeed acceleration limit [kt/s]
         max_bank_deg:
           anyOf:
           - type: number
-            exclusiveMaximum: 90.0
-            exclusiveMinimum: 0.0
+            maximum: 75.0
+            minimum: 1.0
           - type: 'null'
           title: Max Bank Deg
+          description: Bank limit [deg]
         fpa_min_deg:
           type: number
           maximum: 0.0
@@ -5459,12 +5473,16 @@ components:
         x_ft:
           anyOf:
           - type: number
+            maximum: 3000000.0
+            minimum: -3000000.0
           - type: 'null'
           title: X Ft
           description: Along the landing direction [ft]
         y_ft:
           anyOf:
           - type: number
+            maximum: 3000000.0
+            minimum: -3000000.0
           - type: 'null'
           title: Y Ft
           description: Right of the landing direction [ft]
@@ -5501,20 +5519,20 @@ components:
           anyOf:
           - type: number
             maximum: 500000.0
-            exclusiveMinimum: 0.0
+            minimum: 100.0
           - type: 'null'
           title: Turn Radius Ft
           description: Turn radius [ft]
         speed_min_kt:
           type: number
           maximum: 1000.0
-          exclusiveMinimum: 0.0
+          minimum: 30.0
           title: Speed Min Kt
           description: Airspeed [kt]
         speed_max_kt:
           type: number
           maximum: 1000.0
-          exclusiveMinimum: 0.0
+          minimum: 30.0
           title: Speed Max Kt
           description: Airspeed [kt]
         time_s:

@@ -44,7 +44,8 @@ class DescentConditions:
     """The fixed data of a descent.
 
     ``cruise_altitude`` and ``end_altitude`` [m], ``cruise_mach`` [-], ``cas`` [m/s] the CAS
-    of the last part of the law, ``mass`` [kg], ``wind_along`` [m/s, tail wind positive] and
+    of the last part of the law, ``mass`` [kg] (within the type's OEW..MTOW, else
+    :class:`~planner.errors.OutOfEnvelopeError`), ``wind_along`` [m/s, tail wind positive] and
     ``wind_cross`` [m/s] along and across the ground track.
     """
 
@@ -58,15 +59,31 @@ class DescentConditions:
     wind_cross: float = 0.0
 
     def __post_init__(self) -> None:
+        # openap's polar and idle thrust mean nothing outside the type's masses (a mass near 0
+        # makes n_xa overflow; one far above MTOW a descent that never ends)
+        self.perf.check_mass(self.mass, loc=("mass_kg",))
         if not self.end_altitude < self.cruise_altitude:
             raise PlannerError(
                 "the end altitude must lie below the cruise altitude", loc=("end_altitude_ft",)
             )
 
     def groundspeed(self, tas: FloatArray | float) -> FloatArray:
-        """Ground speed [m/s] at true airspeed ``tas`` [m/s] (Grevtsov's ``V_g``)."""
+        """Ground speed [m/s] at true airspeed ``tas`` [m/s] (Grevtsov's ``V_g``).
+
+        Raises :class:`PlannerError` (``loc=("wind",)``) where the wind leaves no progress
+        along the track (a head wind or cross wind at least the airspeed): the descent's time
+        and range would be meaningless.
+        """
         v = np.asarray(tas, dtype=np.float64)
-        return np.sqrt(np.maximum(v * v - self.wind_cross**2, 0.0)) + self.wind_along
+        along = v * v - self.wind_cross**2
+        gs = np.sqrt(np.maximum(along, 0.0)) + self.wind_along
+        if np.any(along <= 0.0) or np.any(gs <= 0.0):
+            raise PlannerError(
+                f"the wind ({np.hypot(self.wind_along, self.wind_cross):.0f} m/s) leaves no "
+                f"ground speed at a true airspeed of {float(np.min(v)):.0f} m/s",
+                loc=("wind",),
+            )
+        return gs
 
     @property
     def cruise_tas(self) -> float:

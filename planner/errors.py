@@ -45,3 +45,7 @@ class SchedulingError(PlannerError):
 
 class FlyAroundError(PlannerError):
     """A fly-around problem that cannot be solved as posed."""
+
+
+class OutOfEnvelopeError(PlannerError):
+    """A value outside the aircraft type's performance envelope (e.g. a mass not in OEW..MTOW)."""

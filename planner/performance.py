@@ -18,8 +18,8 @@ import openap
 from numpy.typing import ArrayLike, NDArray
 from openap import prop
 
-from planner.errors import UnknownAircraftError
-from planner.units import FPM, FT, KT
+from planner.errors import OutOfEnvelopeError, UnknownAircraftError
+from planner.units import FPM, FT, G0, KT
 
 FloatArray = NDArray[np.float64]
 
@@ -68,6 +68,10 @@ class Masses:
         """A typical arrival mass [kg]: 90 % of MLW (our choice; openap gives no typical value)."""
         return 0.9 * self.mlw
 
+    def contains(self, mass: float) -> bool:
+        """Whether ``mass`` [kg] lies in OEW..MTOW, the range the type can weigh (NaN: no)."""
+        return bool(self.oew <= mass <= self.mtow)
+
 
 @dataclass(frozen=True)
 class AircraftPerformance:
@@ -87,6 +91,23 @@ class AircraftPerformance:
     cd0: float
     k: float
 
+    def check_mass(self, mass: float, *, loc: tuple[str | int, ...] = ("mass",)) -> float:
+        """``mass`` [kg] if the type can weigh it (OEW..MTOW), else :class:`OutOfEnvelopeError`.
+
+        The drag polar and the fuel model are fitted over that range; far outside it they
+        return numbers without meaning (a 700 t A320 needs more thrust than its engines give).
+        ``loc`` names the caller's field; ``extra["mass_range_kg"]`` holds the range.
+        """
+        m = self.masses
+        if not m.contains(mass):
+            raise OutOfEnvelopeError(
+                f"mass {mass:.0f} kg is outside the {self.icao} range "
+                f"{m.oew:.0f}..{m.mtow:.0f} kg (OEW..MTOW)",
+                loc=loc,
+                extra={"mass_range_kg": {"min": m.oew, "max": m.mtow}},
+            )
+        return float(mass)
+
     def drag(self, mass: ArrayLike, tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
         """Clean-configuration drag [N] at ``mass`` [kg], ``tas`` [m/s], ``altitude`` [m]."""
         d = _drag(self.model).clean(mass, _kt(tas), _ft(altitude))
@@ -100,14 +121,27 @@ class AircraftPerformance:
     def fuel_flow(
         self, mass: ArrayLike, tas: ArrayLike, altitude: ArrayLike, vs: ArrayLike = 0.0
     ) -> FloatArray:
-        """Fuel flow [kg/s] in level or descending flight: ``vs`` [m/s], negative going down."""
-        f = _fuel(self.model).enroute(mass, _kt(tas), _ft(altitude), np.asarray(vs) / FPM)
-        return np.asarray(f, dtype=np.float64)
+        """Fuel flow [kg/s] in level or descending flight: ``vs`` [m/s], negative going down.
+
+        openap's ``FuelFlow.enroute`` (thrust = drag + m g sin γ, then its fuel law at that
+        thrust) with the thrust capped at :func:`_thrust_cap`: a thrust the engines cannot give
+        has no fuel flow, and openap's smooth limiter overflows ``exp`` for thrust ratios above
+        ~14 instead of saturating.
+        """
+        v = np.asarray(tas, dtype=np.float64)
+        m = np.asarray(mass, dtype=np.float64)
+        w = np.asarray(vs, dtype=np.float64)
+        drag = np.asarray(_drag(self.model).clean(m, _kt(v), _ft(altitude), w / FPM))
+        thrust = drag + m * G0 * np.sin(np.arctan2(w, v))
+        return self._fuel_at_thrust(thrust)
+
+    def _fuel_at_thrust(self, thrust: FloatArray) -> FloatArray:
+        capped = np.minimum(thrust, _thrust_cap(self.model))
+        return np.asarray(_fuel(self.model).at_thrust(capped), dtype=np.float64)
 
     def idle_fuel_flow(self, tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
         """Fuel flow [kg/s] at idle thrust (the descent)."""
-        thrust = self.idle_thrust(tas, altitude)
-        return np.asarray(_fuel(self.model).at_thrust(thrust), dtype=np.float64)
+        return self._fuel_at_thrust(self.idle_thrust(tas, altitude))
 
 
 # openap's model API takes kt, ft and ft/min (its aero module is SI): convert here, once, so
@@ -204,3 +238,15 @@ def _fuel(model: str) -> Any:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return openap.FuelFlow(model, use_synonym=True)
+
+
+# openap's fuel law limits the thrust ratio r = T / (n T_max) smoothly to [0.03, 1.2]; we stop
+# the thrust at that upper corner (the law is only fitted up to full thrust).
+_MAX_THRUST_RATIO = 1.2
+
+
+@lru_cache(maxsize=64)
+def _thrust_cap(model: str) -> float:
+    """Largest total thrust [N] passed to openap's fuel law: 1.2 x the engines' maximum."""
+    f = _fuel(model)
+    return _MAX_THRUST_RATIO * float(f.engine["max_thrust"]) * int(f.aircraft["engine"]["number"])

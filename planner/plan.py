@@ -446,7 +446,8 @@ def plan_flight(
     ``tolerance`` [s] on |ETA - STA| (Ma used 3 s); ``mass`` [kg] for the fuel (default: the
     type's typical landing mass); ``elevation`` [m] of the threshold (default: openap's airport
     table). Raises :class:`InfeasibleTimeError` (``extra["eta_window"]``) when no considered
-    path can meet the STA, ``KeyError`` for an unknown ``path_id``.
+    path can meet the STA, :class:`~planner.errors.OutOfEnvelopeError` (``loc=("mass_kg",)``)
+    for a mass outside the type's OEW..MTOW, ``KeyError`` for an unknown ``path_id``.
     """
     if (sta is None) == (sta_gate is None):
         raise PlannerError("give exactly one of sta and sta_gate", loc=("sta",))
@@ -455,6 +456,7 @@ def plan_flight(
     assert goal is not None
     loc_name = "sta" if target == "runway" else "sta_gate"
     perf = performance(aircraft_type)
+    m = perf.masses.typical_landing if mass is None else perf.check_mass(mass, loc=("mass_kg",))
     elev = _elevation(elevation, library.airport_icao)
     pool = tuple(paths) if paths is not None else library.paths
     if path_id is not None:
@@ -511,7 +513,6 @@ def plan_flight(
             extra=_window_extra([windows[idx]], target),
         )
     traj = state["traj"]
-    m = perf.masses.typical_landing if mass is None else mass
     return FlightPlan(
         path_id=chosen.path_id,
         target=target,

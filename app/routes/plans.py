@@ -17,6 +17,7 @@ from planner.paths import ApproachPath, PathLibrary
 from planner.performance import performance
 from planner.plan import plan_flight
 from planner.wind import CALM, WindProvider
+from weather.errors import OutsideGridError
 
 router = APIRouter(prefix="/v1/plans", tags=["planning"])
 
@@ -82,7 +83,23 @@ def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep
                        loc=("body", "path_id")) from exc  # fmt: skip
     except PlannerError as exc:
         raise body_loc(exc) from None
+    except OutsideGridError as exc:
+        raise _outside_forecast(exc, body) from None
     return PlanOut.from_domain(body, plan, perf, source, applied)
+
+
+def _outside_forecast(exc: OutsideGridError, body: PlanIn) -> OutsideGridError:
+    """The forecast's refusal located in this body: the flight's times (``entry_time``) or
+    its paths (outside the forecast's area: ``grib_id``) rather than a trajectory point."""
+    coord = exc.extra.get("coordinate")
+    if coord == "time":
+        when = body.entry_time.isoformat()
+        msg = f"the flight from {when} is outside forecast {body.grib_id}'s time range"
+        loc: tuple[str | int, ...] = ("body", "entry_time")
+    else:
+        msg = f"the paths leave forecast {body.grib_id}'s area ({exc.message})"
+        loc = ("body", "grib_id")
+    return OutsideGridError(msg, loc=loc, extra=exc.extra)
 
 
 def _fly_around(library: PathLibrary, body: PlanIn) -> tuple[tuple[ApproachPath, ...], bool]:

@@ -6,7 +6,8 @@ from fastapi import APIRouter
 
 from app.auth import ViewerDep
 from app.errors import responses
-from app.schemas.trajectories import SynthesisIn, SynthesisOut
+from app.schemas.trajectories import SynthesisIn, SynthesisOut, http_loc
+from planner.errors import PlannerError
 from planner.synthesis import sample, synthesize
 
 router = APIRouter(prefix="/v1/trajectories", tags=["trajectories"])
@@ -23,7 +24,11 @@ def synthesize_trajectory(body: SynthesisIn, _: ViewerDep) -> SynthesisOut:
     the time windows. Infeasible inputs answer 200 with ``feasible: false`` and diagnostics
     naming the waypoints; malformed ones are a 422. Compute-only: nothing is stored."""
     args = body.to_domain()
-    result = synthesize(**args)
+    try:
+        result = synthesize(**args)
+    except PlannerError as exc:
+        exc.loc = http_loc(exc.loc)
+        raise
     samples = None
     if body.sample_interval_s is not None and result.pieces:
         samples = sample(result, body.sample_interval_s)

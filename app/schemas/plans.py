@@ -7,15 +7,22 @@ convert with ``planner.units``.
 from __future__ import annotations
 
 import math
-from datetime import datetime
+from datetime import UTC, datetime
 from typing import Annotated, Any, Literal
 
 import numpy as np
 import shapely
 import shapely.errors
 import shapely.geometry
-from pydantic import AwareDatetime, BaseModel, Field, model_validator
+from pydantic import AwareDatetime, BaseModel, Field, field_validator, model_validator
 
+from app.schemas.reroutes import (
+    CorridorWidthNm,
+    GridStepNm,
+    SafetyDistanceNm,
+    area_velocity,
+    check_lonlat,
+)
 from planner.descent import DescentConditions, DescentSolution
 from planner.flyaround import FlyAroundParams, GeoArea
 from planner.kinematics import Trajectory
@@ -32,6 +39,16 @@ AircraftType = Annotated[
 ]
 AltitudeFt = Annotated[float, Field(ge=-1500, le=60000, description="Pressure altitude [ft]")]
 Mach = Annotated[float, Field(gt=0.1, lt=1.0, description="Mach number [-]")]
+MassKg = Annotated[
+    float,
+    Field(
+        ge=1000,
+        le=700000,
+        description="Aircraft mass [kg]; must lie in the type's OEW..MTOW (default 90 % of its "
+        "MLW)",
+    ),
+]
+ENTRY_TIME_RANGE = (datetime(1970, 1, 1, tzinfo=UTC), datetime(3000, 1, 1, tzinfo=UTC))
 
 
 # --------------------------------------------------------------------------- plans
@@ -40,9 +57,9 @@ Mach = Annotated[float, Field(gt=0.1, lt=1.0, description="Mach number [-]")]
 class FlyAroundIn(BaseModel):
     """How paths are rerouted around ``no_go_areas`` (planner.flyaround)."""
 
-    safety_distance_nm: float = Field(default=5.0, gt=0, le=50)
-    corridor_width_nm: float = Field(default=3.0, ge=0, le=50)
-    grid_step_nm: float = Field(default=1.0, gt=0.05, le=10)
+    safety_distance_nm: SafetyDistanceNm = 5.0
+    corridor_width_nm: CorridorWidthNm = 3.0
+    grid_step_nm: GridStepNm = 1.0
 
     def to_domain(self, path: ApproachPath, entry: datetime) -> FlyAroundParams:
         """Parameters for splicing ``path``: its mean nominal speed and altitude."""
@@ -72,21 +89,25 @@ def geo_areas(collection: dict[str, Any]) -> list[GeoArea]:
         raise Unprocessable("no_go_areas must be a GeoJSON FeatureCollection", loc=loc)
     out = []
     for i, feat in enumerate(collection["features"]):
+        floc = (*loc, "features", i)
+        if not isinstance(feat, dict):
+            raise Unprocessable(f"feature {i}: not a GeoJSON Feature object", loc=floc)
         try:
             geom = shapely.geometry.shape(feat["geometry"])
         except (KeyError, TypeError, ValueError, AttributeError, shapely.errors.GEOSException):
-            raise Unprocessable(
-                f"feature {i}: not a GeoJSON geometry", loc=(*loc, "features", i)
-            ) from None
+            raise Unprocessable(f"feature {i}: not a GeoJSON geometry", loc=floc) from None
         if geom.geom_type not in ("Polygon", "MultiPolygon") or geom.is_empty:
             raise Unprocessable(
                 f"feature {i}: a Polygon or MultiPolygon is required, got {geom.geom_type}",
-                loc=(*loc, "features", i),
+                loc=floc,
             )
+        check_lonlat(geom, i, (*floc, "geometry"))
         props = feat.get("properties") or {}
-        speed = float(props.get("speed_kt", 0.0) or 0.0) * KT
-        track = float(props.get("track_deg", 0.0) or 0.0) * DEG
-        out.append(GeoArea(geom, velocity=(speed * math.sin(track), speed * math.cos(track))))
+        if not isinstance(props, dict):
+            raise Unprocessable(
+                f"feature {i}: properties must be an object", loc=(*floc, "properties")
+            )
+        out.append(GeoArea(geom, velocity=area_velocity(props, i, floc)))
     return out
 
 
@@ -97,7 +118,9 @@ class PlanIn(BaseModel):
     aircraft_type: AircraftType
     path_library_id: str
     path_id: str | None = Field(default=None, description="Force a path; else Ma §4.3 selects")
-    entry_time: AwareDatetime = Field(description="Time at the paths' first waypoint (UTC)")
+    entry_time: AwareDatetime = Field(
+        description="Time at the paths' first waypoint (UTC), from 1970 to 2999"
+    )
     sta: AwareDatetime | None = Field(default=None, description="STA at the runway threshold")
     sta_gate: AwareDatetime | None = Field(
         default=None, description="STA at the gate (the paths' last waypoint), instead of sta"
@@ -107,7 +130,7 @@ class PlanIn(BaseModel):
     )
     tolerance_s: float = Field(default=1.0, gt=0, le=120, description="|ETA - STA| target [s]")
     max_iterations: int = Field(default=20, ge=1, le=100)
-    mass_kg: float | None = Field(default=None, gt=0, description="Mass for the fuel estimate")
+    mass_kg: MassKg | None = Field(default=None, description="Mass for the fuel estimate")
     no_go_areas: dict[str, Any] | None = Field(
         default=None,
         description="GeoJSON FeatureCollection of Polygons to fly around (Grevtsov §5); "
@@ -132,6 +155,14 @@ class PlanIn(BaseModel):
             ]
         }
     }
+
+    @field_validator("entry_time")
+    @classmethod
+    def _plausible_entry(cls, t: datetime) -> datetime:
+        # the trajectory's instants must stay representable (datetime stops at year 9999)
+        if not ENTRY_TIME_RANGE[0] <= t < ENTRY_TIME_RANGE[1]:
+            raise ValueError("entry_time must lie between 1970 and 2999")
+        return t
 
     @model_validator(mode="after")
     def _one_target(self) -> PlanIn:
@@ -329,16 +360,19 @@ class DescentIn(BaseModel):
     cas_kt: float = Field(gt=80, lt=400, description="CAS of the final constant-CAS part [kt]")
     mach_min: Mach | None = None
     mach_max: Mach | None = None
-    mass_kg: float | None = Field(default=None, gt=0)
+    mass_kg: MassKg | None = None
     wind: DescentWindIn | None = None
     track_deg: float = Field(
         default=0.0, ge=0, le=360, description="Ground track of the descent (for the wind)"
     )
     required_time_s: float | None = Field(
-        default=None, gt=0, description="Required time to the end point from now [s]"
+        default=None, gt=0, le=86400, description="Required time to the end point from now [s]"
     )
     distance_to_go_nm: float | None = Field(
-        default=None, gt=0, description="Distance from here to the end point [NM] (eq. 24)"
+        default=None,
+        gt=0,
+        le=12000,
+        description="Distance from here to the end point [NM] (eq. 24)",
     )
 
     model_config = {

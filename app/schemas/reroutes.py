@@ -18,6 +18,7 @@ from typing import Annotated, Any, Literal
 import shapely
 import shapely.geometry
 from pydantic import BaseModel, Field
+from shapely.geometry.base import BaseGeometry
 
 from app.errors import Unprocessable
 from planner.errors import FlyAroundError
@@ -28,7 +29,73 @@ from planner.wind import SteadyWind
 EXAMPLE_FILE = Path(__file__).resolve().parent.parent / "demo" / "reroutes" / "esgg_reroute.json"
 EXAMPLE: dict[str, Any] = json.loads(EXAMPLE_FILE.read_text(encoding="utf-8"))
 
-Nm = Annotated[float, Field(gt=0, le=500)]
+# Physical ranges of the fly-around inputs (also used by ``POST /v1/plans``' ``fly_around``).
+# Below them the safety map's arithmetic degenerates (a step of 1e-300 NM overflows the node
+# count before the memory bound can refuse it) and no aircraft flies that way anyway.
+SafetyDistanceNm = Annotated[
+    float, Field(ge=0.5, le=100, description="Least distance from every area [NM]")
+]
+CorridorWidthNm = Annotated[
+    float,
+    Field(ge=0, le=100, description="Corridor beyond the safety line for the waypoints [NM]"),
+]
+GridStepNm = Annotated[
+    float,
+    Field(
+        ge=0.1,
+        le=50,
+        description="Safety-map grid step [NM]; a map over the node limit is a 422 naming it",
+    ),
+]
+GroundSpeedKt = Annotated[
+    float,
+    Field(ge=50, le=800, description="Ground speed [kt] (the true airspeed when a wind is given)"),
+]
+# A moving area's motion (GeoJSON properties): a storm cell drifts at tens of knots, another
+# aircraft at up to a few hundred.
+AREA_SPEED_MAX_KT = 800.0
+AREA_RADIUS_MAX_NM = 500.0
+
+
+def check_lonlat(geom: BaseGeometry, k: int, loc: tuple[str | int, ...]) -> None:
+    """Unprocessable (naming feature ``k``) unless every vertex is a WGS-84 lon/lat [deg]."""
+    if geom.is_empty:
+        raise Unprocessable(f"feature {k}: the geometry is empty", loc=loc)
+    lon0, lat0, lon1, lat1 = geom.bounds
+    if not (-180.0 <= lon0 <= lon1 <= 180.0 and -90.0 <= lat0 <= lat1 <= 90.0):
+        raise Unprocessable(
+            f"feature {k}: coordinates must be [lon, lat] in degrees (-180..180, -90..90)",
+            loc=loc,
+        )
+
+
+def area_property(
+    props: dict[str, Any],
+    name: str,
+    lo: float,
+    hi: float,
+    k: int,
+    loc: tuple[str | int, ...],
+) -> float:
+    """A numeric GeoJSON property of feature ``k`` in [lo, hi] (0 when absent or null)."""
+    raw = props.get(name)
+    if raw is None:
+        return 0.0
+    if isinstance(raw, bool) or not isinstance(raw, int | float):
+        raise Unprocessable(f"feature {k}: {name} must be a number", loc=(*loc, "properties", name))
+    value = float(raw)
+    if not lo <= value <= hi:  # also refuses NaN
+        raise Unprocessable(
+            f"feature {k}: {name} must lie in {lo:g}..{hi:g}", loc=(*loc, "properties", name)
+        )
+    return value
+
+
+def area_velocity(props: dict[str, Any], k: int, loc: tuple[str | int, ...]) -> tuple[float, float]:
+    """(east, north) velocity [m/s] of a moving area from ``speed_kt`` and ``track_deg``."""
+    speed = area_property(props, "speed_kt", 0.0, AREA_SPEED_MAX_KT, k, loc) * KT
+    track = area_property(props, "track_deg", -360.0, 360.0, k, loc) * DEG
+    return speed * math.sin(track), speed * math.cos(track)
 
 
 class LatLon(BaseModel):
@@ -69,14 +136,10 @@ class RerouteIn(BaseModel):
     origin: LatLon
     destination: LatLon
     no_go_areas: FeatureCollection
-    safety_distance_nm: Nm = Field(description="Least distance from every area [NM]")
-    corridor_width_nm: float = Field(
-        ge=0, le=500, description="Corridor beyond the safety line for the waypoints [NM]"
-    )
-    grid_step_nm: float = Field(gt=0, le=50, description="Safety-map grid step [NM]")
-    groundspeed_kt: float = Field(
-        gt=0, le=1000, description="Ground speed [kt] (the true airspeed when a wind is given)"
-    )
+    safety_distance_nm: SafetyDistanceNm
+    corridor_width_nm: CorridorWidthNm
+    grid_step_nm: GridStepNm
+    groundspeed_kt: GroundSpeedKt
     criterion: Literal["shortest", "fastest", "fewest_turns"] = "shortest"
     wind: Wind | None = None
 
@@ -97,17 +160,9 @@ class RerouteIn(BaseModel):
                     f"feature {k}: a {geom.geom_type}; expected Polygon, MultiPolygon or Point",
                     loc=(*loc, "geometry"),
                 )
-            try:
-                radius = float(props.get("radius_nm", 0.0)) * NM
-                speed = float(props.get("speed_kt", 0.0)) * KT
-                track = float(props.get("track_deg", 0.0)) * DEG
-            except (TypeError, ValueError) as exc:
-                raise Unprocessable(f"feature {k}: {exc}", loc=(*loc, "properties")) from exc
-            if radius < 0 or not math.isfinite(radius + speed + track):
-                raise Unprocessable(
-                    f"feature {k}: bad radius_nm/speed_kt/track_deg", loc=(*loc, "properties")
-                )
-            velocity = (speed * math.sin(track), speed * math.cos(track))
+            check_lonlat(geom, k, (*loc, "geometry"))
+            radius = area_property(props, "radius_nm", 0.0, AREA_RADIUS_MAX_NM, k, loc) * NM
+            velocity = area_velocity(props, k, loc)
             out.append(GeoArea(geom, radius, velocity, str(props.get("name", ""))))
         return out
 

@@ -35,7 +35,7 @@ EXAMPLE_FILE = (
 EXAMPLE: dict[str, Any] = json.loads(EXAMPLE_FILE.read_text(encoding="utf-8"))
 
 AltitudeFt = Annotated[float, Field(ge=-1500, le=60000, description="Altitude [ft]")]
-SpeedKt = Annotated[float, Field(gt=0, le=1000, description="Airspeed [kt]")]
+SpeedKt = Annotated[float, Field(ge=30, le=1000, description="Airspeed [kt]")]
 HeadingDeg = Annotated[
     float, Field(ge=-360, le=360, description="Heading [deg], clockwise from +x")
 ]
@@ -44,13 +44,17 @@ HeadingDeg = Annotated[
 class WaypointIn(BaseModel):
     """A waypoint: x/y in the runway frame, or lat/lon with a ``runway``."""
 
-    x_ft: float | None = Field(None, description="Along the landing direction [ft]")
-    y_ft: float | None = Field(None, description="Right of the landing direction [ft]")
+    x_ft: float | None = Field(
+        None, ge=-3e6, le=3e6, description="Along the landing direction [ft]"
+    )
+    y_ft: float | None = Field(
+        None, ge=-3e6, le=3e6, description="Right of the landing direction [ft]"
+    )
     lat_deg: float | None = Field(None, ge=-90, le=90, description="Latitude [deg WGS-84]")
     lon_deg: float | None = Field(None, ge=-180, le=180, description="Longitude [deg WGS-84]")
     altitude_ft: AltitudeFt
     kind: Literal["initial", "ordinary", "final_heading"]
-    turn_radius_ft: float | None = Field(None, gt=0, le=500000, description="Turn radius [ft]")
+    turn_radius_ft: float | None = Field(None, ge=100, le=500000, description="Turn radius [ft]")
     speed_min_kt: SpeedKt
     speed_max_kt: SpeedKt
     time_s: float | None = Field(
@@ -98,8 +102,8 @@ class SynthesisIn(BaseModel):
     initial_heading_deg: HeadingDeg = 0.0
     final_heading_deg: HeadingDeg = 0.0
     initial_airspeed_kt: SpeedKt
-    accel_kt_s: float = Field(gt=0, le=20, description="Airspeed acceleration limit [kt/s]")
-    max_bank_deg: float | None = Field(None, gt=0, lt=90)
+    accel_kt_s: float = Field(ge=0.05, le=20, description="Airspeed acceleration limit [kt/s]")
+    max_bank_deg: float | None = Field(None, ge=1, le=75, description="Bank limit [deg]")
     fpa_min_deg: float = Field(-10.0, ge=-45, le=0)
     fpa_max_deg: float = Field(10.0, ge=0, le=45)
     wind: WindIn | None = None
@@ -185,6 +189,25 @@ class SynthesisIn(BaseModel):
             "wind": wind,
             "frame": frame,
         }
+
+
+# Library argument names (SI) -> request fields (aviation units), for PlannerError locations.
+_FIELD = {
+    "accel": "accel_kt_s",
+    "initial_airspeed": "initial_airspeed_kt",
+    "x": "x_ft",
+    "y": "y_ft",
+    "altitude": "altitude_ft",
+    "speed_min": "speed_min_kt",
+    "speed_max": "speed_max_kt",
+    "turn_radius": "turn_radius_ft",
+    "time": "time_s",
+}
+
+
+def http_loc(loc: tuple[str | int, ...] | None) -> tuple[str | int, ...]:
+    """A synthesis error's ``loc`` as a path into this request body."""
+    return ("body", *(_FIELD.get(p, p) if isinstance(p, str) else p for p in loc or ()))
 
 
 class DiagnosticOut(BaseModel):

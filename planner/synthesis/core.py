@@ -12,6 +12,8 @@ from planner.synthesis.commands import command_table
 from planner.synthesis.frames import RunwayFrame
 from planner.synthesis.geometry import G0, TWO_PI, build_path, min_turn_radius, position
 from planner.synthesis.model import (
+    ACCEL_MAX,
+    ACCEL_MIN,
     Diagnostic,
     Piece,
     Segment,
@@ -34,24 +36,37 @@ def _validate(wps: Sequence[Waypoint], params: SynthesisParams, v0: float) -> No
         raise PlannerError("at least two waypoints are needed", loc=("waypoints",))
     if wps[0].kind is not WaypointKind.INITIAL:
         raise PlannerError("waypoint 0 must be the initial position", loc=("waypoints", 0, "kind"))
-    if params.accel <= 0.0:
-        raise PlannerError("the acceleration limit must be positive", loc=("accel",))
-    if v0 <= 0.0:
+    if not ACCEL_MIN <= params.accel <= ACCEL_MAX:  # also refuses NaN
+        raise PlannerError(
+            f"the acceleration limit {params.accel:g} m/s² is outside "
+            f"{ACCEL_MIN:g}..{ACCEL_MAX:g} m/s²",
+            loc=("accel",),
+        )
+    if not (v0 > 0.0 and math.isfinite(v0)):
         raise PlannerError("the initial airspeed must be positive", loc=("initial_airspeed",))
     last_t = 0.0
     for i, w in enumerate(wps):
+        for name in ("x", "y", "altitude", "speed_max"):
+            if not math.isfinite(getattr(w, name)):
+                raise PlannerError(
+                    f"waypoint {i}: {name} is not finite", loc=("waypoints", i, name)
+                )
         if i > 0 and w.kind is WaypointKind.INITIAL:
             raise PlannerError("only waypoint 0 may be initial", loc=("waypoints", i, "kind"))
         if not 0.0 < w.speed_min <= w.speed_max:
             raise PlannerError(
                 f"waypoint {i}: need 0 < speed_min <= speed_max", loc=("waypoints", i, "speed_min")
             )
-        if w.turn_radius is not None and w.turn_radius <= 0.0:
+        if w.turn_radius is not None and not (0.0 < w.turn_radius < math.inf):
             raise PlannerError(
                 f"waypoint {i}: the turn radius must be positive",
                 loc=("waypoints", i, "turn_radius"),
             )
         if w.time is not None:
+            if not math.isfinite(w.time):
+                raise PlannerError(
+                    f"waypoint {i}: the time is not finite", loc=("waypoints", i, "time")
+                )
             if i == 0:
                 raise PlannerError("waypoint 0 is at time 0", loc=("waypoints", 0, "time"))
             if w.time <= last_t:

@@ -55,11 +55,19 @@ class Waypoint:
     time: float | None = None
 
 
+# Airspeed rate limits [m/s²] a synthesis may be asked for: from ~0.04 kt/s (gentler than any
+# transport's speed change) to ~1.2 g. Outside them the analytic pieces degenerate: eq. 39's
+# τ²·a/(2 V0) and the ramp lengths v²/(2a) overflow or lose every digit (a = 1e-300 m/s²).
+ACCEL_MIN = 0.02
+ACCEL_MAX = 12.0
+
+
 @dataclass(frozen=True, slots=True)
 class SynthesisParams:
     """Aircraft limits and algorithm settings.
 
-    ``accel`` [m/s²] airspeed acceleration/deceleration limit; ``max_bank`` [rad] bank limit
+    ``accel`` [m/s²] airspeed acceleration/deceleration limit (``ACCEL_MIN``..``ACCEL_MAX``,
+    checked by :func:`~planner.synthesis.synthesize`); ``max_bank`` [rad] bank limit
     (eq. 1 radii and the bank check; None: no check); ``fpa_min``/``fpa_max`` [rad] permissible
     flight-path angles (eq. 29 check); ``time_tolerance`` [s] for the speed-level iteration;
     ``free_speed_level`` [-] the speed level λ flown where no time is assigned at all.

@@ -239,3 +239,64 @@ def test_docs_examples_run_on_the_demo_data(tmp_path: Path) -> None:
         desc = DescentIn.model_config["json_schema_extra"]["examples"][0]  # type: ignore[index]
         r = c.post("/v1/descents/cas-mach-cas", json=desc, headers=headers)
         assert r.status_code == 200, r.text
+
+
+def _locs(r) -> list[list[object]]:  # type: ignore[no-untyped-def]
+    return [e["loc"] for e in r.json().get("errors", [])]
+
+
+def test_mass_outside_the_type_range_is_a_422_naming_it(
+    stored: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    # fuzz regression: mass_kg 699999 for an A320 was a 500 (overflow in openap's fuel law)
+    r = _plan(stored, viewer_headers, sta="2019-04-10T13:17:00Z", mass_kg=699999.0)
+    assert r.status_code == 422, r.text
+    assert r.headers["content-type"].startswith("application/problem+json")
+    assert _locs(r) == [["body", "mass_kg"]]
+    assert r.json()["mass_range_kg"] == {"min": 42600.0, "max": 78000.0}
+
+
+def test_descent_mass_outside_the_type_range_is_a_422(
+    client: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    # fuzz regression: mass_kg 5e-324 was a 500 (overflow in divide, planner/descent.py)
+    base = {"aircraft_type": "A320", "cruise_altitude_ft": 37000, "cruise_mach": 0.78,
+            "end_altitude_ft": 10000, "cas_kt": 250}  # fmt: skip
+    url = "/v1/descents/cas-mach-cas"
+    r = client.post(url, json={**base, "mass_kg": 5e-324}, headers=viewer_headers)
+    assert r.status_code == 422 and _locs(r) == [["mass_kg"]]  # the schema's 1000 kg floor
+    r = client.post(url, json={**base, "mass_kg": 1000.0}, headers=viewer_headers)
+    assert r.status_code == 422 and _locs(r) == [["body", "mass_kg"]]  # below the A320's OEW
+    head = {**base, "wind": {"speed_kt": 300, "direction_from_deg": 0}, "track_deg": 0}
+    r = client.post(url, json=head, headers=viewer_headers)
+    assert r.status_code == 422 and _locs(r) == [["body", "wind"]]
+
+
+def test_entry_time_outside_the_forecast_or_the_calendar_is_a_422(
+    stored: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    r = _plan(stored, viewer_headers, entry_time="2019-04-09T13:00:00Z", sta="2019-04-09T13:17:00Z")
+    assert r.status_code == 422 and _locs(r) == [["body", "entry_time"]]
+    # still air: the trajectory's instants ran past year 9999 (a 500 from datetime)
+    r = _plan(stored, viewer_headers, grib_id=None, entry_time="9999-12-31T23:59:00Z",
+              sta="9999-12-31T23:59:59Z")  # fmt: skip
+    assert r.status_code == 422 and _locs(r) == [["entry_time"]]
+
+
+@pytest.mark.parametrize(
+    ("properties", "field"),
+    [
+        ({"speed_kt": 1e308}, "speed_kt"),
+        ({"speed_kt": "fast"}, "speed_kt"),
+        ({"track_deg": float("1e300")}, "track_deg"),
+    ],
+)
+def test_bad_moving_area_properties_are_a_422_naming_them(
+    stored: TestClient, viewer_headers: dict[str, str], properties: dict[str, object], field: str
+) -> None:
+    # speed_kt 1e308 overflowed in planner.flyaround; "fast" was a ValueError (500)
+    bad = json.loads(json.dumps(NO_GO))
+    bad["features"][0]["properties"] = properties
+    r = _plan(stored, viewer_headers, sta="2019-04-10T13:20:00Z", no_go_areas=bad)
+    assert r.status_code == 422, r.text
+    assert _locs(r) == [["body", "no_go_areas", "features", 0, "properties", field]]

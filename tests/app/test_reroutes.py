@@ -52,11 +52,15 @@ def test_origin_inside_an_area_is_a_422_naming_it(
 def test_grid_too_large_is_a_422_with_the_limit(
     client: TestClient, viewer_headers: dict[str, str]
 ) -> None:
+    # the finest step the schema accepts over a ~560 km trip: ~3000 x 2000 nodes of 185 m
     req: dict[str, Any] = copy.deepcopy(EXAMPLE)
-    req["grid_step_nm"] = 0.005
+    req["grid_step_nm"] = 0.1
+    req["destination"] = {"lat_deg": 54.0, "lon_deg": 18.0}
     r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
     assert r.status_code == 422
-    assert r.json()["max_grid_nodes"] > 0
+    body = r.json()
+    assert body["grid_nodes"] > body["max_grid_nodes"] > 0
+    assert body["errors"][0]["loc"] == ["body", "grid_step_nm"]
 
 
 def test_bow_tie_polygon_is_repaired_and_said_so(
@@ -68,3 +72,38 @@ def test_bow_tie_polygon_is_repaired_and_said_so(
     r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
     assert r.status_code == 200, r.text
     assert any("make_valid" in n for n in r.json()["notes"])
+
+
+def test_degenerate_speed_and_grid_step_are_422s_naming_them(
+    client: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    # fuzz regressions: groundspeed_kt 5e-324 and grid_step_nm 5e-324 were 500s inside
+    # planner.flyaround (inf horizon, inf grid levels); the schema now holds physical ranges
+    for field, value in [("groundspeed_kt", 5e-324), ("grid_step_nm", 5e-324),
+                         ("safety_distance_nm", 5e-324), ("groundspeed_kt", 1e4)]:  # fmt: skip
+        req: dict[str, Any] = copy.deepcopy(EXAMPLE)
+        req[field] = value
+        r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
+        assert r.status_code == 422, (field, r.text)
+        assert r.headers["content-type"].startswith("application/problem+json")
+        assert [e["loc"] for e in r.json()["errors"]] == [[field]]
+
+
+def test_bad_area_properties_and_coordinates_are_422s(
+    client: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    cases = [
+        ({"speed_kt": 1e308}, None, ["properties", "speed_kt"]),
+        ({"radius_nm": -1}, None, ["properties", "radius_nm"]),
+        ({"track_deg": "north"}, None, ["properties", "track_deg"]),
+        ({}, [[[11.7, 57.78], [11.86, 157.76], [11.92, 57.84], [11.7, 57.78]]], ["geometry"]),
+    ]
+    for props, coords, where in cases:
+        req: dict[str, Any] = copy.deepcopy(EXAMPLE)
+        feat = req["no_go_areas"]["features"][0]
+        feat["properties"] = props
+        if coords is not None:
+            feat["geometry"]["coordinates"] = coords
+        r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
+        assert r.status_code == 422, (props, r.text)
+        assert r.json()["errors"][0]["loc"] == ["body", "no_go_areas", "features", 0, *where]

@@ -198,3 +198,19 @@ def test_max_bank_derives_radii(client, viewer_headers):
     assert turn2["radius_ft"] == pytest.approx(r2, rel=1e-3)
     # Every turn's bank then stays inside the limit (the radius is sized for the fastest case).
     assert all(t["max_bank_deg"] <= 45.0 + 1e-6 for t in out["turns"])
+
+
+def test_tiny_acceleration_is_a_422(client, viewer_headers):
+    # fuzz regression: accel_kt_s 5e-324 gave NaN in planner/synthesis/speed.py (a 500)
+    body = copy.deepcopy(EXAMPLE)
+    body["accel_kt_s"] = 5e-324
+    r = client.post(URL, json=body, headers=viewer_headers)
+    assert r.status_code == 422
+    assert [e["loc"] for e in r.json()["errors"]] == [["accel_kt_s"]]
+
+
+def test_library_errors_name_the_request_field():
+    from app.schemas.trajectories import http_loc
+
+    assert http_loc(("accel",)) == ("body", "accel_kt_s")
+    assert http_loc(("waypoints", 3, "speed_min")) == ("body", "waypoints", 3, "speed_min_kt")

@@ -14,7 +14,7 @@ from planner.descent import (
     solve_descent,
     speed_law,
 )
-from planner.errors import PlannerError
+from planner.errors import OutOfEnvelopeError, PlannerError
 from planner.performance import performance
 from planner.units import FT, KT, NM
 
@@ -106,3 +106,22 @@ def test_invalid_descents() -> None:
         a320(end_altitude=40000 * FT)
     with pytest.raises(PlannerError):
         descent_profile(a320(), 0.80)  # above the cruise Mach
+
+
+@pytest.mark.parametrize("mass", [5e-324, 1000.0, 699999.0])
+def test_mass_outside_the_type_range_is_refused(mass: float) -> None:
+    # fuzz regression: 5e-324 kg overflowed n_xa = (P - D) / (m g) (descent.py, divide)
+    with pytest.raises(OutOfEnvelopeError) as info:
+        a320(mass=mass)
+    assert info.value.loc == ("mass_kg",)
+    assert info.value.extra["mass_range_kg"]["max"] == pytest.approx(78000.0)
+
+
+def test_wind_leaving_no_ground_speed_is_refused() -> None:
+    # a 150 m/s head wind against ~130 m/s TAS at FL100: R_des used to come out negative
+    c = a320(wind_along=-150.0)
+    with pytest.raises(PlannerError) as info:
+        solve_descent(c, required_time=1900.0, distance_to_go=200 * NM)
+    assert info.value.loc == ("wind",)
+    with pytest.raises(PlannerError):
+        descent_profile(a320(wind_cross=200.0), 0.7)  # cross wind above every airspeed

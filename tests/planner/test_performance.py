@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import openap
 import pytest
 from openap import prop
 
-from planner.errors import UnknownAircraftError
+from planner.errors import OutOfEnvelopeError, UnknownAircraftError
 from planner.performance import performance, supported_aircraft
-from planner.units import FT, KT
+from planner.units import FPM, FT, KT
 
 
 def test_a320_limits_and_masses_match_openap_data() -> None:
@@ -65,3 +66,39 @@ def test_drag_thrust_fuel_in_si() -> None:
     # vectorised over points
     out = p.drag(mass, np.array([120.0, 230.0]), np.array([1000 * FT, 35000 * FT]))
     assert out.shape == (2,)
+
+
+@pytest.mark.parametrize("mass", [699999.0, 5e-324, 0.0, -1.0, float("nan"), float("inf")])
+def test_mass_outside_oew_mtow_is_an_envelope_error(mass: float) -> None:
+    # fuzz regressions: 699999 kg overflowed exp in openap's fuel law, 5e-324 kg divided by ~0
+    # in the descent; the A320's range is openap's OEW 42 600 kg .. MTOW 78 000 kg
+    p = performance("A320")
+    with pytest.raises(OutOfEnvelopeError) as info:
+        p.check_mass(mass, loc=("mass_kg",))
+    assert info.value.loc == ("mass_kg",)
+    assert info.value.extra["mass_range_kg"] == {"min": 42600.0, "max": 78000.0}
+    assert "42600..78000 kg" in info.value.message
+
+
+def test_mass_range_bounds_are_accepted() -> None:
+    p = performance("A320")
+    assert p.check_mass(p.masses.oew) == p.masses.oew
+    assert p.check_mass(p.masses.mtow) == p.masses.mtow
+
+
+def test_fuel_flow_matches_openap_enroute_and_never_overflows() -> None:
+    p = performance("A320")
+    fuel = openap.FuelFlow("a320")
+    mass, tas, alt = 60000.0, np.array([120.0, 150.0, 230.0]), np.array([300.0, 1000.0, 11000.0])
+    vs = np.array([-5.0, -10.0, 0.0])
+    # same formula as openap's FuelFlow.enroute (which takes kt, ft, ft/min and g = 9.81)
+    ours = p.fuel_flow(mass, tas, alt, vs)
+    theirs = fuel.enroute(mass, tas / KT, alt / FT, vs / FPM)
+    np.testing.assert_allclose(ours, theirs, rtol=1e-3)
+    # a thrust far beyond the engines' (a 700 t A320, a vertical climb) is capped at 1.2 x
+    # max thrust, openap's limiter corner, instead of overflowing exp: finite and equal
+    capped = p.fuel_flow(700000.0, tas, alt, vs)
+    climb = p.fuel_flow(mass, tas, alt, 1e6)
+    assert np.all(np.isfinite(capped)) and np.all(np.isfinite(climb))
+    np.testing.assert_allclose(capped, climb, rtol=1e-12)
+    assert np.all(capped > ours)

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from pyproj import Geod
 
 import weather
-from planner.errors import InfeasibleTimeError
+from planner.errors import InfeasibleTimeError, OutOfEnvelopeError
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range
 from planner.performance import performance
 from planner.plan import eta_window, eta_windows, plan_flight, prepare_path
@@ -278,3 +278,15 @@ def test_any_sta_in_window_converges(u: float, v: float, frac: float) -> None:
     assert plan.sap.nit <= 6
     assert np.all(np.diff(plan.trajectory.time) > 0)
     assert plan.eta_gate < plan.eta_runway
+
+
+@pytest.mark.parametrize("mass", [699999.0, 5e-324])
+def test_mass_outside_the_type_range_is_refused_before_flying(mass: float) -> None:
+    # fuzz regression: 699 999 kg for an A320 overflowed exp in openap's fuel law
+    lib = table2_library()
+    sta = ENTRY + timedelta(seconds=1410)
+    with pytest.raises(OutOfEnvelopeError) as info:
+        plan_flight(lib, "A320", ENTRY, CALM, sta=sta, mass=mass, elevation=0.0)
+    assert info.value.loc == ("mass_kg",)
+    plan = plan_flight(lib, "A320", ENTRY, CALM, sta=sta, mass=78000.0, elevation=0.0)
+    assert plan.mass == 78000.0 and np.isfinite(plan.fuel) and plan.fuel > 0.0
