@@ -98,7 +98,6 @@ def test_random_fields_best_route_within_10_percent() -> None:
     r = np.array(ratios)
     worst = int(np.argmax(r))
     assert np.all(r <= 1.10), f"field {worst}: best route {r[worst]:.3f}x the optimum"
-    # Measured: median 1.0005, worst 1.0017 (the zones' polygonal contours lie up to 1.1%
-    # outside the true offset curve along arcs, see visibility.zone_radius).
-    assert float(np.median(r)) <= 1.01
-    assert float(r.max()) <= 1.02
+    # Measured: median 1.0001, worst 1.0004 (arcs are flown on tangent legs, 0.25% longer).
+    assert float(np.median(r)) <= 1.005
+    assert float(r.max()) <= 1.01

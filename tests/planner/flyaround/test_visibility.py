@@ -9,13 +9,14 @@ import pytest
 import shapely
 
 from planner.flyaround import Area, plan_local
-from planner.flyaround.visibility import QUAD_SEGS, visibility_route, zone_radius
-from tests.planner.flyaround.helpers import KM, assert_route_invariants, box_km, poly_km
+from planner.flyaround.visibility import ARC_STEP, MARGIN, visibility_route
+from tests.planner.flyaround.helpers import KM, assert_route_invariants, box_km, turns
 from tests.planner.flyaround.test_moving import CELL, FIG7, INTRUDER
 from tests.planner.flyaround.test_moving import DEST as DEST7
 from tests.planner.flyaround.test_moving import ORIGIN as O7
 from tests.planner.flyaround.test_optimality import visibility_shortest
 from tests.planner.flyaround.test_properties import DEST, ORIGIN, PARAMS
+from tests.planner.flyaround.test_routes import AREA1, FIG5, F, S
 
 SAFETY = PARAMS.safety_distance
 
@@ -24,53 +25,45 @@ def _length(points: np.ndarray) -> float:
     return float(np.hypot(*np.diff(points, axis=0).T).sum())
 
 
-def test_zone_contour_keeps_the_clearance_everywhere() -> None:
-    # The polygonal contour of radius zone_radius must lie outside the true 15 km offset
-    # curve, chords included (a plain shapely buffer of 15 km dips inside it between its
-    # vertices). Sampled every 100 m along the contour of a box, a star and a point.
-    star = poly_km(
-        [
-            (100 + r * math.cos(a), 100 + r * math.sin(a))
-            for a, r in zip(np.arange(10) * math.pi / 5, [20, 8] * 5, strict=True)
-        ]
-    )
-    for geom in (box_km(80, 80, 40, 25), star, shapely.Point(100 * KM, 100 * KM)):
-        zone = geom.buffer(zone_radius(SAFETY), quad_segs=QUAD_SEGS)
-        samples = shapely.points(shapely.get_coordinates(shapely.segmentize(zone, 100.0)))
-        d = shapely.distance(geom, samples)
-        assert float(d.min()) >= SAFETY
-        # ... and not much outside it: within the 1.1% bound of zone_radius's docstring.
-        assert float(d.max()) <= zone_radius(SAFETY) + 1e-6 <= 1.012 * SAFETY
-        plain = geom.buffer(SAFETY, quad_segs=QUAD_SEGS)
-        inside = shapely.distance(
-            geom, shapely.points(shapely.get_coordinates(shapely.segmentize(plain, 100.0)))
-        )
-        assert float(inside.min()) < SAFETY - 10.0  # the control: a plain buffer dips inside
-
-
-def test_single_circle_matches_the_analytic_shortest_path() -> None:
-    # A 20 km circle midway on the 200 km line, 15 km clearance: the shortest path is two
-    # tangents to the 35 km circle and the arc between them,
-    # 2 sqrt(L² - ρ²) + ρ (π - 2 acos(ρ / L)), L = 100 km, ρ = 35 km (plane geometry).
-    circle = shapely.Point(100 * KM, 100 * KM).buffer(20 * KM, quad_segs=64)
-    rho, half = 35 * KM, 100 * KM
-    exact = 2 * math.sqrt(half**2 - rho**2) + rho * (math.pi - 2 * math.acos(rho / half))
-    pts = visibility_route(ORIGIN, DEST, [circle], SAFETY)
+def test_point_area_matches_the_analytic_shortest_path() -> None:
+    # A static point area (another aircraft at rest) midway on the 200 km line, 15 km
+    # clearance: the shortest path is two tangents to the 15 km circle and the arc between
+    # them, 2 sqrt(L² - r²) + r (π - 2 acos(r / L)), L = 100 km (plane geometry). The route
+    # flies the arc on tangent legs turning at most 10° each (0.25% longer than the arc).
+    point = shapely.Point(100 * KM, 100 * KM)
+    rad, half = SAFETY, 100 * KM
+    exact = 2 * math.sqrt(half**2 - rad**2) + rad * (math.pi - 2 * math.acos(rad / half))
+    pts = visibility_route(ORIGIN, DEST, [point], SAFETY)
     assert pts is not None
-    assert exact <= _length(pts) <= 1.011 * exact
-    plan = plan_local(ORIGIN, DEST, [Area(circle)], PARAMS)
+    assert exact <= _length(pts) <= 1.0025 * exact
+    assert point.distance(shapely.LineString(pts)) >= SAFETY
+    assert max(turns(pts)) <= ARC_STEP + 1e-9
+    plan = plan_local(ORIGIN, DEST, [Area(point)], PARAMS)
     best = plan.routes[plan.chosen_index]
     assert best.method == "visibility"
-    assert exact - 1.0 <= best.length <= 1.011 * exact
+    assert exact <= best.length <= 1.0025 * exact
     assert best.min_clearance >= SAFETY
 
 
-def test_channel_narrower_than_a_grid_step_is_found() -> None:
-    # Two 40 km boxes whose safety zones leave a 2 km channel, narrower than the 5 km grid
-    # step and far narrower than the 10 km corridor: no pseudo-waypoint of §5.2 lands in it,
-    # so the tangent routes go round the outside (measured 1.29x the optimum); the
-    # visibility route goes through the channel, keeping 15 km from both boxes exactly.
-    lo, hi = box_km(60, 57, 40, 30), box_km(60, 119, 40, 30)
+def test_concave_area_route_is_tangent_to_its_safety_line() -> None:
+    # Fig. 5's concave area 1 (a pocket towards S): the shortest way round keeps exactly the
+    # safety distance (plus the 1 m margin) at its closest, and is no longer than the
+    # independent polygonal reference allows.
+    plan = plan_local(S, F, [AREA1], FIG5)
+    best = plan.routes[plan.chosen_index]
+    true = visibility_shortest(S, F, [AREA1.geometry], FIG5.safety_distance)
+    assert best.method == "visibility"
+    assert true <= best.length <= 1.003 * true
+    assert FIG5.safety_distance <= best.min_clearance <= FIG5.safety_distance + MARGIN + 1.0
+
+
+def test_channel_narrower_than_a_polygonal_buffer_excess_is_found() -> None:
+    # Two 40 km boxes whose safety zones leave a 250 m channel: narrower than the 5 km grid
+    # step (no pseudo-waypoint of §5.2 lands in it, the tangent routes go round the outside,
+    # measured 1.29x the optimum), and narrower than twice the 164 m excess of a polygonal
+    # 15 km buffer circumscribed at 8 segments per quadrant, which would close it. The
+    # tangent graph of the exact safety contours flies through it, keeping 15 km from both.
+    lo, hi = box_km(60, 57, 40, 30), box_km(60, 117.25, 40, 30)
     areas = [Area(lo), Area(hi)]
     true = visibility_shortest(ORIGIN, DEST, [lo, hi], SAFETY)
     plan = plan_local(ORIGIN, DEST, areas, PARAMS)
@@ -79,14 +72,14 @@ def test_channel_narrower_than_a_grid_step_is_found() -> None:
     assert tangents and min(tangents) > 1.2 * true
     best = plan.routes[plan.chosen_index]
     assert best.method == "visibility"
-    assert best.length <= 1.01 * true
+    assert best.length <= 1.001 * true
     assert best.min_clearance >= SAFETY
-    # Through the channel: between the boxes' zones (y = 102 to 104 km) at x = 80 km.
+    # Through the channel: between the boxes' zones (y = 102 to 102.25 km) at x = 80 km.
     cut = shapely.LineString(best.points).intersection(
         shapely.LineString([(80 * KM, 0.0), (80 * KM, 200 * KM)])
     )
     y = float(shapely.get_coordinates(cut)[:, 1].mean())
-    assert 102 * KM <= y <= 104 * KM
+    assert 102 * KM <= y <= 102.25 * KM
 
 
 def test_closed_off_destination_has_no_visibility_route() -> None:
