@@ -38,48 +38,85 @@ def project_distance_to_go(
     non-increasing along the track (a running minimum): a track does not fly backwards along its
     flow, and the projection's jitter on a turn must not make it appear to.
     """
-    ax, ay = wx[:-1], wy[:-1]
     abx, aby = np.diff(wx), np.diff(wy)
     seg2 = np.maximum(abx**2 + aby**2, 1e-9)
-    t = ((px[..., None] - ax) * abx + (py[..., None] - ay) * aby) / seg2
-    lo = np.zeros(ax.size)
-    hi = np.ones(ax.size)
+    dx = px[..., None] - wx[:-1]  # (M, L, S) from each segment's start
+    dy = py[..., None] - wy[:-1]
+    lo = np.zeros(abx.size)
+    hi = np.ones(abx.size)
     if extend[0]:
         lo[0] = -np.inf
     if extend[1]:
         hi[-1] = np.inf
-    t = np.clip(t, lo, hi)
-    d2 = (px[..., None] - ax - t * abx) ** 2 + (py[..., None] - ay - t * aby) ** 2
+    t = np.clip((dx * abx + dy * aby) / seg2, lo, hi)
+    dx -= t * abx
+    dy -= t * aby
+    d2 = dx * dx + dy * dy
     if search_fraction is not None:
         total = max(float(dtg[0]), 1e-9)
         own = np.linspace(0.0, 1.0, px.shape[-1])[:, None]  # (L, 1) along the track
         seg_lo = 1.0 - dtg[:-1] / total  # fraction along the path at each segment's start
         seg_hi = 1.0 - dtg[1:] / total
-        near = (seg_hi[None, :] >= own - search_fraction) & (
-            seg_lo[None, :] <= own + search_fraction
-        )
-        d2 = np.where(near, d2, np.inf)
+        far = (seg_hi[None, :] < own - search_fraction) | (seg_lo[None, :] > own + search_fraction)
+        d2 += np.where(far, np.inf, 0.0)  # (L, S), broadcast over the tracks
     k = np.argmin(d2, axis=-1)
     tk = np.take_along_axis(t, k[..., None], axis=-1)[..., 0]
-    out = dtg[k] - tk * (dtg[k] - dtg[k + 1])
+    out = dtg[k] - tk * (dtg[:-1] - dtg[1:])[k]
     return np.asarray(np.minimum.accumulate(out, axis=-1), dtype=np.float64)
 
 
-def interp_rows(x: FloatArray, xp: FloatArray, fp: FloatArray) -> FloatArray:
-    """Row-wise ``np.interp``: ``x`` (G,) against each row of ``xp``, ``fp`` (M, L).
+def _count_le(xp: FloatArray, x: FloatArray) -> NDArray[np.intp]:
+    """Per row of sorted ``xp`` (M, L), how many entries are <= each ``x`` (G,): a row-wise
+    ``searchsorted(side="right")`` without a loop over rows.
 
-    Rows of ``xp`` must be increasing; outside a row's span the value is NaN (no extrapolation).
-    One ``searchsorted`` per row (M calls of O(G log L)); the interpolation itself is vectorised.
+    ``x`` is common to all rows, so each entry of ``xp`` is located in ``x`` once (one
+    ``searchsorted`` of all M x L entries) and the counts are a cumulative histogram per row.
     """
     m, n = xp.shape
-    idx = np.stack([np.searchsorted(row, x, side="right") for row in xp])  # (M, G)
+    order = np.argsort(x, kind="stable")
+    xs = x[order]
+    g = xs.size
+    # xp[r, l] <= xs[j]  <=>  searchsorted(xs, xp[r, l], "left") <= j
+    pos = np.searchsorted(xs, xp.ravel(), side="left").reshape(m, n)
+    hist = np.bincount((pos + (g + 1) * np.arange(m)[:, None]).ravel(), minlength=m * (g + 1))
+    counts = np.cumsum(hist.reshape(m, g + 1), axis=1)[:, :g]
+    out = np.empty((m, g), dtype=np.intp)
+    out[:, order] = counts
+    return out
+
+
+def interp_rows(x: FloatArray, xp: FloatArray, *fps: FloatArray) -> list[FloatArray]:
+    """Row-wise ``np.interp``: ``x`` (G,) against each row of ``xp`` and of each ``fps`` (M, L).
+
+    Rows of ``xp`` must be increasing; outside a row's span the value is NaN (no extrapolation).
+    The bracketing indices are found once for all ``fps``.
+    """
+    m, n = xp.shape
+    idx = _count_le(xp, x)
     inside = ((idx > 0) & (idx < n)) | (x[None, :] == xp[:, -1:])
     i1 = np.clip(idx, 1, n - 1)
     rows = np.arange(m)[:, None]
     x0, x1 = xp[rows, i1 - 1], xp[rows, i1]
-    f0, f1 = fp[rows, i1 - 1], fp[rows, i1]
     w = np.where(x1 > x0, (x[None, :] - x0) / np.where(x1 > x0, x1 - x0, 1.0), 0.0)
-    return np.where(inside, f0 + w * (f1 - f0), np.nan)
+    out = []
+    for fp in fps:
+        f0, f1 = fp[rows, i1 - 1], fp[rows, i1]
+        out.append(np.where(inside, f0 + w * (f1 - f0), np.nan))
+    return out
+
+
+def _strict(dtg: FloatArray) -> FloatArray:
+    """Rows made strictly decreasing: a plateau (the running minimum of a point that lagged)
+    keeps the first time the member reached that distance."""
+    return dtg - np.arange(dtg.shape[1])[None, :] * 1e-6
+
+
+def _end_time(
+    dtg: FloatArray, time: FloatArray, groundspeed: FloatArray, t0: FloatArray
+) -> FloatArray:
+    """Time at distance 0 from its interpolation ``t0`` (M, 1), extended for short members."""
+    v_last = np.maximum(groundspeed[:, -1:], 1.0)
+    return np.where(np.isfinite(t0), t0, time[:, -1:] + dtg[:, -1:] / v_last)
 
 
 def time_at_end(dtg: FloatArray, time: FloatArray, groundspeed: FloatArray) -> FloatArray:
@@ -89,10 +126,8 @@ def time_at_end(dtg: FloatArray, time: FloatArray, groundspeed: FloatArray) -> F
     (M, L). A member that stopped short of the end (surveillance ended a fraction of a mile
     early) is extended to it at its last ground speed.
     """
-    strict = dtg - np.arange(dtg.shape[1])[None, :] * 1e-6
-    t_end = interp_rows(np.zeros(1), strict[:, ::-1], time[:, ::-1])
-    v_last = np.maximum(groundspeed[:, -1:], 1.0)
-    return np.where(np.isfinite(t_end), t_end, time[:, -1:] + dtg[:, -1:] / v_last)
+    (t0,) = interp_rows(np.zeros(1), _strict(dtg)[:, ::-1], time[:, ::-1])
+    return _end_time(dtg, time, groundspeed, t0)
 
 
 def member_time_to_go(
@@ -113,15 +148,13 @@ def member_time_to_go(
     radius start on a circle, so half of them begin just inside the medoid's entry). Grid points
     farther out are NaN (no vote).
     """
-    # Strictly decreasing rows: a plateau (the running minimum of a point that lagged) keeps the
-    # first time the member reached that distance.
-    strict = dtg - np.arange(dtg.shape[1])[None, :] * 1e-6
-    xp, tp, gp = strict[:, ::-1], time[:, ::-1], groundspeed[:, ::-1]
+    xp, tp, gp = _strict(dtg)[:, ::-1], time[:, ::-1], groundspeed[:, ::-1]
     v_first = np.maximum(groundspeed[:, :1], 1.0)
     v_last = np.maximum(groundspeed[:, -1:], 1.0)
-    t_end = time_at_end(dtg, time, groundspeed)
-    t_at = interp_rows(grid, xp, tp)
-    g_at = interp_rows(grid, xp, gp)
+    # The end's time is read in the same pass as the grid's (one index search for all three).
+    t_all, g_at = interp_rows(np.append(grid, 0.0), xp, tp, gp)
+    t_end = _end_time(dtg, time, groundspeed, t_all[:, -1:])
+    t_at, g_at = t_all[:, :-1], g_at[:, :-1]
     g = grid[None, :]
     gap = g < dtg[:, -1:]  # between a short member's end and the path's end
     t_at = np.where(gap, t_end - g / v_last, t_at)
@@ -130,3 +163,18 @@ def member_time_to_go(
     t_at = np.where(lead, time[:, :1] - (g - dtg[:, :1]) / v_first, t_at)
     g_at = np.where(lead, v_first, g_at)
     return t_end - t_at, g_at
+
+
+def nanmedian_columns(a: FloatArray) -> FloatArray:
+    """Median of each column of ``a`` (M, G) over its finite entries; NaN for an empty column.
+
+    Equal to ``np.nanmedian(a, axis=0)``, whose small-array path goes through masked arrays and
+    costs more than the rest of a path's profile.
+    """
+    srt = np.sort(a, axis=0)  # NaNs sort last
+    cnt = np.isfinite(a).sum(axis=0)
+    lo = np.maximum((cnt - 1) // 2, 0)
+    hi = np.maximum(cnt // 2, 0)
+    cols = np.arange(a.shape[1])
+    med = 0.5 * (srt[lo, cols] + srt[hi, cols])
+    return np.where(cnt > 0, med, np.nan)

@@ -6,8 +6,9 @@ applied to the condensed DTW matrix. That is a documented heuristic (scikit-lear
 heights are not variances any more, but the merge order still joins the groups whose union
 grows least, which separates traffic flows well (acceptance test 4 checks it on synthetic flows).
 
-The number of clusters, when not given, is chosen with silhouettes (scikit-learn,
-``metric="precomputed"``) of the DTW matrix, not with the largest gap in the merge heights: on
+The number of clusters, when not given, is chosen with silhouettes of the DTW matrix (Rousseeuw's
+definition, as scikit-learn's ``silhouette_samples(metric="precomputed")``, computed for every k
+from one matrix product), not with the largest gap in the merge heights: on
 real days the flows differ in length (ESGG: 25 NM from the south, 70 NM from the north-east) and
 DTW distances grow with length, so both the top merge-height gap and the mean silhouette are
 dominated by the one long flow against the rest and pick k = 2, merging distinct short flows.
@@ -28,7 +29,6 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.cluster.hierarchy import fcluster, linkage
 from scipy.spatial.distance import squareform
-from sklearn.metrics import silhouette_samples
 
 from radar_analysis.errors import ClusteringError
 
@@ -57,18 +57,88 @@ def ward_linkage(condensed: FloatArray) -> FloatArray:
     return np.asarray(linkage(condensed, method="ward"), dtype=np.float64)
 
 
+def _silhouettes_for_all_k(
+    square: FloatArray, partitions: dict[int, IntArray], min_cluster_size: int
+) -> tuple[dict[int, float], dict[int, float]]:
+    """Mean silhouette over path members and lowest per-cluster mean, for every partition.
+
+    Rousseeuw's silhouette (a = mean DTW distance to the own cluster's other members, b = least
+    mean distance to another cluster, s = (b - a) / max(a, b), 0 for a singleton), over the
+    members of clusters with at least ``min_cluster_size`` tracks only: equal to
+    scikit-learn's ``silhouette_samples(metric="precomputed")`` on that submatrix (NaN when
+    fewer than two such clusters, or when they hold every track as singletons).
+
+    All partitions at once: their indicator matrices side by side (N x P·k_max, 132 columns for
+    k = 2..12) multiply the square matrix once (BLAS, O(N^2 P k_max)), which gives every track's
+    summed distance to every cluster of every partition; the rest is O(N P k_max) array work.
+    scikit-learn's per-k calls each read the N^2 matrix and copy its member block instead.
+    """
+    ks = list(partitions)
+    lab = np.stack([partitions[k] for k in ks])  # (P, N)
+    n_part, n = lab.shape
+    kmax = int(lab.max()) + 1
+    onehot = np.zeros((n_part, n, kmax))
+    np.put_along_axis(onehot, lab[:, :, None], 1.0, axis=2)
+    sums = (square @ onehot.transpose(1, 0, 2).reshape(n, n_part * kmax)).reshape(n, n_part, kmax)
+    sums = sums.transpose(1, 0, 2)  # (P, N, k_max)
+    counts = onehot.sum(axis=1)  # (P, k_max)
+    big = counts >= min_cluster_size
+    member = np.take_along_axis(big, lab, axis=1)
+    n_own = np.take_along_axis(counts, lab, axis=1)
+    a = np.take_along_axis(sums, lab[:, :, None], axis=2)[:, :, 0] / np.maximum(n_own - 1, 1)
+    mean_to = np.where(big[:, None, :], sums / np.maximum(counts, 1)[:, None, :], np.inf)
+    own = np.arange(kmax)[None, None, :] == lab[:, :, None]
+    b = np.where(own, np.inf, mean_to).min(axis=2)
+    den = np.maximum(a, b)
+    ok = member & (n_own > 1) & (den > 0) & np.isfinite(b)
+    sil = np.where(ok, (b - a) / np.where(ok, den, 1.0), 0.0)
+    n_members = member.sum(axis=1)
+    flat = (lab + kmax * np.arange(n_part)[:, None]).ravel()
+    per_sum = np.bincount(flat, weights=sil.ravel(), minlength=n_part * kmax)
+    per = np.where(big, per_sum.reshape(n_part, kmax) / np.maximum(counts, 1), np.inf)
+    n_big = big.sum(axis=1)
+    valid = (n_big > 1) & (n_big < n_members)
+    mean_all = np.where(valid, sil.sum(axis=1) / np.maximum(n_members, 1), np.nan)
+    worst_all = np.where(valid, per.min(axis=1), np.nan)
+    mean = {k: float(mean_all[i]) for i, k in enumerate(ks)}
+    worst = {k: float(worst_all[i]) for i, k in enumerate(ks)}
+    return mean, worst
+
+
 def _silhouettes(
     square: FloatArray, labels: IntArray, min_cluster_size: int
 ) -> tuple[float, float]:
-    """Mean silhouette over path members and the lowest per-cluster mean (outliers excluded)."""
-    ids, counts = np.unique(labels, return_counts=True)
-    big = np.isin(labels, ids[counts >= min_cluster_size])
-    if not 1 < np.unique(labels[big]).size < int(big.sum()):
-        return float("nan"), float("nan")
-    lab = labels[big]
-    s = silhouette_samples(square[np.ix_(big, big)], lab, metric="precomputed")
-    per = [float(s[lab == c].mean()) for c in np.unique(lab)]
-    return float(s.mean()), min(per)
+    """:func:`_silhouettes_for_all_k` of one partition."""
+    mean, worst = _silhouettes_for_all_k(square, {0: labels}, min_cluster_size)
+    return mean[0], worst[0]
+
+
+def _cut_levels(z: FloatArray, ks: range) -> dict[int, IntArray]:
+    """Flat clusters of the Ward tree for every k in ``ks``: ``fcluster(z, k, "maxclust")``.
+
+    For a tree whose top merge heights increase strictly, k clusters are the subtrees left when
+    the top k - 1 merges are undone: each leaf's cluster is its highest ancestor below them,
+    found for all leaves by pointer jumping (log2 N gathers per k, no Python loop over nodes).
+    With ties or inversions among the heights, ``fcluster`` itself decides (its threshold rule
+    can then give fewer than k clusters).
+    """
+    n = z.shape[0] + 1
+    top = z[-max(ks[-1], 1) :, 2]
+    if np.any(np.diff(z[:, 2]) < 0) or np.any(np.diff(top) <= 0):
+        return {k: np.asarray(fcluster(z, k, criterion="maxclust") - 1, dtype=np.intp) for k in ks}
+    parent = np.arange(2 * n - 1)
+    merged = z[:, :2].astype(np.intp)
+    parent[merged[:, 0]] = parent[merged[:, 1]] = n + np.arange(n - 1)
+    # Merge node n + j is the (n - 2 - j)-th from the top; leaves rank below every merge.
+    rank = np.concatenate([np.full(n, n), (n - 2) - np.arange(n - 1)])
+    n_jumps = int(np.ceil(np.log2(2 * n))) + 1
+    out: dict[int, IntArray] = {}
+    for k in ks:
+        step = np.where(rank[parent] >= k - 1, parent, np.arange(2 * n - 1))
+        for _ in range(n_jumps):
+            step = step[step]
+        out[k] = np.unique(step[:n], return_inverse=True)[1].astype(np.intp)
+    return out
 
 
 def cluster_tracks(
@@ -92,10 +162,8 @@ def cluster_tracks(
         lo, hi = k_range[0], min(k_range[1], n - 1)
         if hi < lo:
             raise ClusteringError(f"too few tracks ({n}) to choose a number of clusters")
-        worst: dict[int, float] = {}
-        for k in range(lo, hi + 1):
-            lab_k = np.asarray(fcluster(z, k, criterion="maxclust") - 1, dtype=np.intp)
-            scores[k], worst[k] = _silhouettes(square, lab_k, min_cluster_size)
+        partitions = _cut_levels(z, range(lo, hi + 1))
+        scores, worst = _silhouettes_for_all_k(square, partitions, min_cluster_size)
         passing = [k for k, w in worst.items() if w >= min_cluster_silhouette]
         valid = {k: v for k, v in scores.items() if np.isfinite(v)}
         k_best = max(passing) if passing else max(valid, key=lambda k: valid[k]) if valid else lo

@@ -19,7 +19,11 @@ from numpy.typing import NDArray
 from shapely import LineString
 
 from planner.paths import ApproachPath, PathWaypoint, Range, SpeedProfile
-from radar_analysis.along_path import member_time_to_go, project_distance_to_go
+from radar_analysis.along_path import (
+    member_time_to_go,
+    nanmedian_columns,
+    project_distance_to_go,
+)
 from radar_analysis.fixes import FixTable
 from radar_analysis.prepare import PreparedTracks, arc_length
 
@@ -72,12 +76,14 @@ def member_samples(
     return f[m, j, 2], tracks.groundspeed[members][m, j]
 
 
-def _range(values: FloatArray, percentiles: tuple[float, float]) -> Range:
-    """Robust range: the lower/higher order statistics at the percentiles (not interpolated,
-    so that with few members the extremes stay inside and the coverage is at least the span)."""
-    lo = np.percentile(values, percentiles[0], method="lower")
-    hi = np.percentile(values, percentiles[1], method="higher")
-    return Range(float(lo), float(np.median(values)), float(hi))
+def _ranges(values: FloatArray, percentiles: tuple[float, float]) -> list[Range]:
+    """Robust range per row of ``values`` (W, M): the lower/higher order statistics at the
+    percentiles (not interpolated, so that with few members the extremes stay inside and the
+    coverage is at least the span) and the median; one percentile call for all rows."""
+    lo = np.percentile(values, percentiles[0], axis=1, method="lower")
+    hi = np.percentile(values, percentiles[1], axis=1, method="higher")
+    med = np.median(values, axis=1)
+    return [Range(float(a), float(m), float(b)) for a, m, b in zip(lo, med, hi, strict=True)]
 
 
 def speed_profile(
@@ -118,8 +124,8 @@ def speed_profile(
     first = int(np.argmax(voted))
     ttg_med = np.full(n_points, np.nan)
     gs_med = np.full(n_points, np.nan)
-    ttg_med[voted] = np.nanmedian(ttg[:, voted], axis=0)
-    gs_med[voted] = np.nanmedian(gs[:, voted], axis=0)
+    ttg_med[voted] = nanmedian_columns(ttg[:, voted])
+    gs_med[voted] = nanmedian_columns(gs[:, voted])
     gs_med[:first] = gs_med[first]
     gs_med = np.maximum(gs_med, 1.0)  # a zero speed is a stalled track, not a profile
     ttg_med[:first] = ttg_med[first] + (grid[:first] - grid[first]) / gs_med[first]
@@ -166,12 +172,13 @@ def extract_path(
     frac = idx / (rep.shape[0] - 1)
     alt, gs = member_samples(tracks, members, wx, wy, frac, params.search_fraction)
     lat, lon = proj.to_latlon(wx, wy)
+    alt_r, gs_r = _ranges(alt, params.percentiles), _ranges(gs, params.percentiles)
     waypoints = tuple(
         PathWaypoint(
             lat=float(lat[k]),
             lon=float(lon[k]),
-            altitude=_range(alt[k], params.percentiles),
-            groundspeed=_range(gs[k], params.percentiles),
+            altitude=alt_r[k],
+            groundspeed=gs_r[k],
             distance_to_go=float(dtg[k]),
             name=names[k],
         )

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sklearn.metrics import adjusted_rand_score
+from scipy.cluster.hierarchy import fcluster, linkage
+from scipy.spatial.distance import pdist, squareform
+from sklearn.metrics import adjusted_rand_score, silhouette_samples
 
-from radar_analysis.cluster import cluster_tracks
+from radar_analysis.cluster import _cut_levels, _silhouettes_for_all_k, cluster_tracks
 from radar_analysis.dtw import distance_matrix
 from radar_analysis.estimator import PathLearner
 from radar_analysis.prepare import prepare_tracks
@@ -43,3 +45,34 @@ def test_given_number_of_clusters_is_kept() -> None:
     assert clus.n_clusters == 2
     assert clus.silhouettes == {}
     assert set(np.unique(clus.labels)) == {0, 1}
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_silhouettes_equal_scikit_learn(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    square = squareform(pdist(rng.normal(size=(60, 4))))
+    # Partitions with clusters below the minimum size (2 and 1 tracks): they are outliers.
+    parts = {k: rng.integers(0, k, size=60) for k in (2, 4, 7)}
+    parts[9] = np.concatenate([rng.integers(0, 7, size=57), [7, 7, 8]])
+    mean, worst = _silhouettes_for_all_k(square, parts, min_cluster_size=3)
+    for k, lab in parts.items():
+        ids, counts = np.unique(lab, return_counts=True)
+        big = np.isin(lab, ids[counts >= 3])
+        # Expected: scikit-learn on the members of the clusters of 3 tracks or more.
+        s = silhouette_samples(square[np.ix_(big, big)], lab[big], metric="precomputed")
+        assert mean[k] == pytest.approx(s.mean(), rel=1e-12, abs=1e-12)
+        per = [s[lab[big] == c].mean() for c in np.unique(lab[big])]
+        assert worst[k] == pytest.approx(min(per), rel=1e-12, abs=1e-12)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_cut_levels_equal_fcluster(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    condensed = pdist(rng.normal(size=(80, 3)))
+    z = linkage(condensed, method="ward")
+    got = _cut_levels(z, range(2, 13))
+    for k, lab in got.items():
+        want = fcluster(z, k, criterion="maxclust")
+        # The same partition (label numbers may differ): scipy's maxclust is the reference.
+        assert adjusted_rand_score(want, lab) == 1.0
+        assert np.unique(lab).size == k

@@ -58,7 +58,7 @@ def test_progress_blocks_equal_one_call(n: int, length: int) -> None:
     rng = np.random.default_rng(n * 100 + length)
     x = rng.normal(size=(n, length, 3))
     seen: list[float] = []
-    blocked = distance_matrix(x, 0.2, progress=seen.append, n_blocks=4)
+    blocked = distance_matrix(x, 0.2, progress=seen.append, n_blocks=4, min_block_pairs=1)
     np.testing.assert_allclose(blocked, distance_matrix(x, 0.2), rtol=1e-12)
     assert seen[0] == 0.0 and seen[-1] == pytest.approx(1.0)
     assert all(b >= a for a, b in itertools.pairwise(seen))
@@ -83,3 +83,11 @@ def test_open_end_finds_prefix() -> None:
     got = open_end_distance(r[:10], r)
     assert got.end_index == 9
     assert got.distance == pytest.approx(0.0, abs=1e-12)
+
+
+def test_small_matrix_is_one_block() -> None:
+    # 30 series: 435 pairs, far below the default minimum block: progress 0 then 1 only.
+    x = np.random.default_rng(3).normal(size=(30, 12, 3))
+    seen: list[float] = []
+    distance_matrix(x, 0.2, progress=seen.append)
+    assert seen == [0.0, 1.0]
