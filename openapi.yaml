@@ -1450,7 +1450,11 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
           title: Icao
+        description: ICAO code
       requestBody:
         required: true
         content:
@@ -1523,7 +1527,11 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
           title: Icao
+        description: ICAO code
       responses:
         '200':
           description: Successful Response
@@ -1570,6 +1578,8 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 1
+          maxLength: 16
           title: Callsign
       requestBody:
         required: true
@@ -1652,6 +1662,8 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 1
+          maxLength: 16
           title: Callsign
       responses:
         '200':
@@ -1698,6 +1710,8 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 1
+          maxLength: 16
           title: Callsign
       responses:
         '204':
@@ -1809,7 +1823,11 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
           title: Icao
+        description: ICAO code
       responses:
         '200':
           description: Successful Response
@@ -1875,6 +1893,8 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 1
+          maxLength: 16
           title: Callsign
       responses:
         '200':
@@ -1931,7 +1951,11 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
           title: Icao
+        description: ICAO code
       responses:
         '200':
           description: Successful Response
@@ -1976,7 +2000,11 @@ paths:
         required: true
         schema:
           type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
           title: Icao
+        description: ICAO code
       responses:
         '200':
           description: Successful Response
@@ -2922,9 +2950,10 @@ components:
           anyOf:
           - type: number
             maximum: 300.0
-            exclusiveMinimum: 0.0
+            minimum: 30.0
           - type: 'null'
           title: Final Groundspeed Kt
+          description: Final-approach ground speed [kt]; default per category
       type: object
       required:
       - airport_icao
@@ -3051,9 +3080,10 @@ components:
           anyOf:
           - type: number
             maximum: 300.0
-            exclusiveMinimum: 0.0
+            minimum: 30.0
           - type: 'null'
           title: Final Groundspeed Kt
+          description: Final-approach ground speed [kt]; default per category
         callsign:
           type: string
           title: Callsign
@@ -4749,24 +4779,32 @@ components:
           title: Id
         earliest_s:
           type: number
+          maximum: 10000000000.0
+          minimum: -10000000000.0
           title: Earliest S
           description: Earliest landing time [s]
         target_s:
           type: number
+          maximum: 10000000000.0
+          minimum: -10000000000.0
           title: Target S
           description: Target landing time [s]
         latest_s:
           type: number
+          maximum: 10000000000.0
+          minimum: -10000000000.0
           title: Latest S
           description: Latest landing time [s]
         cost_early_per_s:
           type: number
+          maximum: 1000000.0
           minimum: 0.0
           title: Cost Early Per S
           description: Cost per second early [1/s]
           default: 1.0
         cost_late_per_s:
           type: number
+          maximum: 1000000.0
           minimum: 0.0
           title: Cost Late Per S
           description: Cost per second late [1/s]
@@ -4782,7 +4820,7 @@ components:
           anyOf:
           - type: number
             maximum: 400.0
-            exclusiveMinimum: 0.0
+            minimum: 30.0
           - type: 'null'
           title: Groundspeed Kt
           description: Final-approach ground speed [kt]; default per category
@@ -4809,6 +4847,8 @@ components:
           - items:
               items:
                 type: number
+                maximum: 86400.0
+                minimum: 0.0
               type: array
             type: array
           - type: 'null'

@@ -10,10 +10,11 @@ from collections import OrderedDict
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import numpy as np
 from fastapi import APIRouter, Response
+from fastapi import Path as PathParam
 from pyproj import Geod
 from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
@@ -71,6 +72,10 @@ from weather.errors import WeatherError
 
 router = APIRouter(tags=["scheduling"])
 
+# the store's key lengths (Airport.icao, Flight.callsign): longer ids are a 422, not a 500
+IcaoPath = Annotated[str, PathParam(min_length=4, max_length=4, description="ICAO code")]
+CallsignPath = Annotated[str, PathParam(min_length=1, max_length=16)]
+
 _UPSTREAM_GS = 250.0 * KT  # default ground speed feeder -> gate without a plan [m/s]
 _GATE_GS = 180.0 * KT  # default ground speed at the gate [m/s]
 _FINAL_GS = 150.0 * KT  # default mean ground speed gate -> threshold [m/s]
@@ -87,16 +92,16 @@ def solve_schedule(body: SolveIn, _: ViewerDep) -> SolveOut:
     """FCFS, CPS or the exact MILP (Beasley et al. 2000) for the given aircraft."""
     n = len(body.aircraft)
     if body.separation_s is not None:
-        s = np.asarray(body.separation_s, dtype=np.float64)
-        if s.shape != (n, n):
+        if len(body.separation_s) != n or any(len(row) != n for row in body.separation_s):
             raise Unprocessable(f"separation_s must be {n}x{n}", loc=("body", "separation_s"))
+        s = np.asarray(body.separation_s, dtype=np.float64)
     else:
         rules = SeparationRules(scheme=body.separation or "icao")
         cats = []
         for i, a in enumerate(body.aircraft):
-            if a.wake_category is None:
+            if a.wake_category not in rules.categories:
                 raise Unprocessable(
-                    "wake_category is needed without separation_s",
+                    f"wake_category must be one of {rules.categories} without separation_s",
                     loc=("body", "aircraft", i, "wake_category"),
                 )
             cats.append(a.wake_category)
@@ -183,7 +188,7 @@ def _airport(session: Session, icao: str) -> AirportIn:
     responses=responses(401, 403, 409, 422),
 )
 def put_airport(
-    icao: str, body: AirportIn, session: SessionDep, state: StateDep, _: AdminDep
+    icao: IcaoPath, body: AirportIn, session: SessionDep, state: StateDep, _: AdminDep
 ) -> AirportOut:
     """Create or replace the configuration; the live schedule is recomputed."""
     code = icao.upper()
@@ -201,7 +206,7 @@ def put_airport(
 
 
 @router.get("/v1/airports/{icao}", summary="An airport's configuration", responses=responses(404))
-def get_airport(icao: str, session: SessionDep, _: ReaderDep) -> AirportOut:
+def get_airport(icao: IcaoPath, session: SessionDep, _: ReaderDep) -> AirportOut:
     """The stored configuration."""
     return AirportOut(icao=icao.upper(), **_airport(session, icao).model_dump())
 
@@ -247,7 +252,7 @@ def _check_path(session: Session, state: AppState, airport: AirportIn, path_id: 
     responses=responses(401, 403, 404, 409, 422),
 )
 def put_flight(
-    callsign: str, body: FlightIn, session: SessionDep, state: StateDep, _: PlannerDep
+    callsign: CallsignPath, body: FlightIn, session: SessionDep, state: StateDep, _: PlannerDep
 ) -> FlightOut:
     """Store the flight and store a new schedule version of its airport."""
     code = body.airport_icao.upper()
@@ -294,7 +299,7 @@ def list_flights(session: SessionDep, _: ReaderDep, airport_icao: str | None = N
 
 
 @router.get("/v1/flights/{callsign}", summary="One flight", responses=responses(404))
-def get_flight(callsign: str, session: SessionDep, _: ReaderDep) -> FlightOut:
+def get_flight(callsign: CallsignPath, session: SessionDep, _: ReaderDep) -> FlightOut:
     """The stored flight."""
     row = session.get(Flight, callsign)
     if row is None:
@@ -308,7 +313,9 @@ def get_flight(callsign: str, session: SessionDep, _: ReaderDep) -> FlightOut:
     summary="Remove a flight (reschedules its airport)",
     responses=responses(401, 403, 404, 409),
 )
-def delete_flight(callsign: str, session: SessionDep, state: StateDep, _: PlannerDep) -> Response:
+def delete_flight(
+    callsign: CallsignPath, session: SessionDep, state: StateDep, _: PlannerDep
+) -> Response:
     """Delete the flight and store a new schedule version."""
     row = _locked_flight(session, callsign)
     if row is None:
@@ -885,7 +892,7 @@ def _latest(session: Session, icao: str) -> ScheduleVersion:
     summary="The latest schedule version of an airport",
     responses=responses(404),
 )
-def get_schedule(icao: str, session: SessionDep, _: ReaderDep) -> ScheduleOut:
+def get_schedule(icao: IcaoPath, session: SessionDep, _: ReaderDep) -> ScheduleOut:
     """Sequence with gate/runway STAs, delay and its absorption, and the frozen flag."""
     last = _latest(session, icao)
     doc = last.document
@@ -936,7 +943,9 @@ _PLAN_CACHE = "schedule.plans"
     summary="The 4-D plan that meets the flight's scheduled times",
     responses=responses(404, 409),
 )
-def get_flight_plan(callsign: str, session: SessionDep, state: StateDep, _: ReaderDep) -> PlanOut:
+def get_flight_plan(
+    callsign: CallsignPath, session: SessionDep, state: StateDep, _: ReaderDep
+) -> PlanOut:
     """The plan of the latest schedule version, in the shape of ``POST /v1/plans``.
 
     It is that of ``POST /v1/plans`` with the flight's path (``path_id``), its entry time plus
@@ -962,10 +971,6 @@ def get_flight_plan(callsign: str, session: SessionDep, state: StateDep, _: Read
             f"flight {callsign} has no plan in schedule version {last.version}: {why}",
             loc=("path", "callsign"),
         )
-    cache = _plan_cache(state)
-    out = cache.get(entry["_plan_key"])
-    if out is not None:
-        return out
     updated = session.scalar(
         select(PathLibraryRow.updated_at).where(PathLibraryRow.id == p["library_id"])
     )
@@ -979,6 +984,10 @@ def get_flight_plan(callsign: str, session: SessionDep, state: StateDep, _: Read
             f"forecast {p['grib_id']} was deleted since schedule version {last.version}; "
             "the next flight update replans"
         )
+    cache, key = _plan_cache(state), f"{callsign}:{entry['_plan_key']}"
+    out = cache.get(key)  # the plan key covers the library version and the forecasts
+    if out is not None:
+        return out
     library = path_libraries.load_library(session, state, p["library_id"])
     body = PlanIn.model_construct(
         callsign=callsign,
@@ -1011,7 +1020,7 @@ def get_flight_plan(callsign: str, session: SessionDep, state: StateDep, _: Read
     except (KeyError, PlannerError) as exc:  # the library changed under the same version
         raise Conflict(f"the stored plan cannot be flown again: {exc}") from exc
     out = PlanOut.from_domain(body, plan, performance(body.aircraft_type), p["wind_source"])
-    cache.put(entry["_plan_key"], out)
+    cache.put(key, out)
     return out
 
 
@@ -1047,7 +1056,7 @@ def _diagram(session: Session, icao: str, fmt: str) -> bytes:
     response_class=Response,
     responses={200: {"content": {"image/svg+xml": {}}}, **responses(404)},
 )
-def get_time_distance_svg(icao: str, session: SessionDep, _: ReaderDep) -> Response:
+def get_time_distance_svg(icao: IcaoPath, session: SessionDep, _: ReaderDep) -> Response:
     """One line per flight, blocked intervals shaded."""
     return Response(_diagram(session, icao, "svg"), media_type="image/svg+xml")
 
@@ -1058,7 +1067,7 @@ def get_time_distance_svg(icao: str, session: SessionDep, _: ReaderDep) -> Respo
     response_class=Response,
     responses={200: {"content": {"image/png": {}}}, **responses(404)},
 )
-def get_time_distance_png(icao: str, session: SessionDep, _: ReaderDep) -> Response:
+def get_time_distance_png(icao: IcaoPath, session: SessionDep, _: ReaderDep) -> Response:
     """One line per flight, blocked intervals shaded."""
     return Response(_diagram(session, icao, "png"), media_type="image/png")
 

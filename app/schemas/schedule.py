@@ -2,28 +2,36 @@
 
 from __future__ import annotations
 
-from datetime import datetime
+from datetime import UTC, datetime
 from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field, model_validator
 
 Seconds = Annotated[float, Field(description="Time [s]")]
+# Problem times on any origin: OR-Library instants are small, POSIX ones about 1.8e9 s.
+ProblemTime = Annotated[float, Field(ge=-1e10, le=1e10, allow_inf_nan=False)]
+CostRate = Annotated[float, Field(ge=0, le=1e6, allow_inf_nan=False)]
+SeparationS = Annotated[float, Field(ge=0, le=86400, allow_inf_nan=False)]
+# Instants of a live flight: wide enough for any replay, narrow enough that every derived
+# time (+ hours of delay) stays a valid datetime.
+_EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
+_END = datetime(2200, 1, 1, tzinfo=UTC)
 
 
 class SolveAircraft(BaseModel):
     """One aircraft of a static landing problem (times in seconds on any common origin)."""
 
     id: str
-    earliest_s: float = Field(description="Earliest landing time [s]")
-    target_s: float = Field(description="Target landing time [s]")
-    latest_s: float = Field(description="Latest landing time [s]")
-    cost_early_per_s: float = Field(1.0, ge=0, description="Cost per second early [1/s]")
-    cost_late_per_s: float = Field(1.0, ge=0, description="Cost per second late [1/s]")
+    earliest_s: ProblemTime = Field(description="Earliest landing time [s]")
+    target_s: ProblemTime = Field(description="Target landing time [s]")
+    latest_s: ProblemTime = Field(description="Latest landing time [s]")
+    cost_early_per_s: CostRate = Field(1.0, description="Cost per second early [1/s]")
+    cost_late_per_s: CostRate = Field(1.0, description="Cost per second late [1/s]")
     wake_category: str | None = Field(
         None, description="ICAO J/H/M/L or RECAT-EU A..F; needed when `separation` is given"
     )
     groundspeed_kt: float | None = Field(
-        None, gt=0, le=400, description="Final-approach ground speed [kt]; default per category"
+        None, ge=30, le=400, description="Final-approach ground speed [kt]; default per category"
     )
 
 
@@ -31,7 +39,7 @@ class SolveIn(BaseModel):
     """Stateless what-if solver input."""
 
     aircraft: list[SolveAircraft] = Field(min_length=1, max_length=1000)
-    separation_s: list[list[float]] | None = Field(
+    separation_s: list[list[SeparationS]] | None = Field(
         None, description="Full separation matrix [s], row = leader, column = follower"
     )
     separation: Literal["icao", "recat_eu"] | None = None
@@ -164,7 +172,9 @@ class FlightIn(BaseModel):
     eta_runway: AwareDatetime | None = None
     gate_earliest: AwareDatetime | None = None
     gate_latest: AwareDatetime | None = None
-    final_groundspeed_kt: float | None = Field(None, gt=0, le=300)
+    final_groundspeed_kt: float | None = Field(
+        None, ge=30, le=300, description="Final-approach ground speed [kt]; default per category"
+    )
 
     model_config = {
         "json_schema_extra": {
@@ -183,6 +193,11 @@ class FlightIn(BaseModel):
     def _one_time(self) -> FlightIn:
         if (self.eta_feeder is None) == (self.time is None):
             raise ValueError("give exactly one of eta_feeder and time")
+        instants = ("eta_feeder", "time", "eta_gate", "eta_runway", "gate_earliest", "gate_latest")
+        for name in instants:
+            t = getattr(self, name)
+            if t is not None and not _EPOCH <= t < _END:
+                raise ValueError(f"{name} must lie in 1970 .. 2200")
         return self
 
     @property

@@ -265,11 +265,25 @@ def test_flight_record_validation_and_position(
     def put(callsign: str, **kw: object) -> httpx.Response:
         return demo.put(f"/v1/flights/{callsign}", json={**base, **kw}, headers=planner_headers)
 
-    r = put("BAD1", path_id="P9", eta_feeder="2019-04-10T09:00:00Z")
+    at = "2019-04-10T09:00:00Z"
+    r = put("BAD1", path_id="P9", eta_feeder=at)
     assert r.status_code == 422 and r.json()["errors"][0]["loc"] == ["body", "path_id"]
     r = put("BAD2", eta_feeder="2019-04-10T09:00:00Z", time="2019-04-10T09:00:00Z")
     assert r.status_code == 422
     assert put("BAD3", feeder_fix="ENTRY-S").status_code == 422  # no time at all
+    assert put("A" * 17, feeder_fix="ENTRY-S", eta_feeder="2019-04-10T09:00:00Z").status_code == 422
+    r = put("BAD4", feeder_fix="ENTRY-S", eta_feeder="9999-12-31T23:59:00Z")
+    assert r.status_code == 422  # its STAs would not be datetimes any more
+    r = put(
+        "BAD5", feeder_fix="ENTRY-S", eta_feeder="2019-04-10T09:00:00Z", final_groundspeed_kt=1e-9
+    )
+    assert r.status_code == 422
+    # a type openap does not know, with its wake category: on a path, but the record's window
+    r = put("ZZZ1", aircraft_type="ZZZZ", wake_category="M", feeder_fix="ENTRY-S", eta_feeder=at)
+    assert r.status_code == 200, r.text
+    e = _schedule(demo)["ZZZ1"]
+    assert e["eta_window"]["source"] == "flight_record" and e["plan"] is None
+    assert e["eta_window"]["note"].startswith("the planner cannot fly it: unknown aircraft type")
     # a position 1.4 NM from P4's entry at a time: tied to P4, entry = that time
     r = put("POS1", position={"lat_deg": 58.48, "lon_deg": 13.27}, time="2019-04-10T09:00:00Z")
     assert r.status_code == 200, r.text
@@ -281,7 +295,6 @@ def test_flight_record_validation_and_position(
     del airport["icao"]
     airport["path_library_id"] = None
     assert demo.put("/v1/airports/ESGX", json=airport, headers=ADMIN).status_code == 200
-    at = "2019-04-10T09:00:00Z"
     assert put("NOLIB", airport_icao="ESGX", path_id="P1", eta_feeder=at).status_code == 422
     assert put("NOLIB", airport_icao="ESGX", feeder_fix="ENTRY-S", eta_feeder=at).status_code == 200
     e = demo.get("/v1/airports/ESGX/schedule").json()["sequence"][0]
