@@ -1,4 +1,25 @@
-"""Scheduling: stateless solver, airport configuration, flights and the live schedule."""
+"""Scheduling: stateless solver, airport configuration, flights and the live schedule.
+
+Live schedule (DESIGN §1: path + SAP -> ETA window -> scheduler -> planner again). Every PUT or
+DELETE of a flight (and every PUT of its airport) locks the airport's row, reschedules all its
+flights and stores version + 1:
+
+1. Path: a flight flies the path of the airport's library it names (``path_id``), else the
+   path whose first waypoint lies within 5 NM of its ``position`` or feeder fix
+   (planner.scheduling.live.tie_to_path); its ``eta_feeder``/``time`` is the time there.
+2. Window: planner.plan.eta_window on that path, in the newest stored forecast covering the
+   flight from its entry to its still-air latest landing + 5 min (calm air, ISA, when none
+   does - the entry's ``eta_window.wind_source`` says which). A flight on no path, or that
+   the planner cannot fly, keeps its record's window, and ``eta_window.note`` says why.
+3. Schedule: freeze horizon + time-distance blocking (planner.scheduling.live.reschedule).
+4. Plan: planner.scheduling.live.plan_to_meet (entry delayed by the path stretch + holding,
+   SAP iteration to the STA at the threshold) for every flight on a path; the entry keeps a
+   summary, GET /v1/flights/{callsign}/plan flies it again from the inputs the version keeps.
+
+Windows, plans and whole entries are carried over from the previous version while their
+inputs (flight data, library version, the set of stored forecasts, STA) are unchanged, so an
+update only flies the flights it moved.
+"""
 
 from __future__ import annotations
 
