@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,7 @@ from radar_analysis.extract import member_samples
 from radar_analysis.io import read_tracks
 from radar_analysis.library_io import library_from_dict, library_to_dict
 from radar_analysis.presets import PRESETS
+from radar_analysis.time_to_go import TimeToGoModel
 
 DATA = Path(__file__).parents[1] / "data" / "tracks"
 
@@ -95,3 +97,15 @@ def test_no_arrival_for_airport() -> None:
     table = read_tracks(DATA / "ESGG_190410_actual_trajectories_with_IDs.csv", PRESETS["esgg"])
     with pytest.raises(NoArrivalsError, match="no arrival into EIDW"):
         build_path_library(table, "EIDW")
+
+
+def test_time_model_learnt_and_serialised(esgg: BuildResult) -> None:
+    stored = esgg.library.clustering["time_model"]
+    model = TimeToGoModel.from_dict(json.loads(json.dumps(stored)))
+    # Learnt from the day's member tracks: one of the candidate decays (0-120 NM) and windows.
+    assert 0.0 <= model.speed_decay <= 120 * 1852.0
+    assert model.speed_window in (30.0, 60.0, 120.0)
+    assert model == TimeToGoModel.from_dict(stored)
+    # The library round trip keeps it, so a loaded library matches with the same model.
+    back = library_from_dict(json.loads(json.dumps(library_to_dict(esgg.library))))
+    assert TimeToGoModel.from_dict(back.clustering["time_model"]) == model
