@@ -19,6 +19,9 @@ Figures (``name: value unit``):
   library change).
 - library level: ``reschedule`` on the 100 planner windows (freeze + blocking), one
   ``planned_window`` (still air + forecast, as a cache miss costs) and one ``plan_to_meet``.
+
+``*_cpu`` figures are the median CPU time of this process for the same requests (the app runs
+in a thread of it): steadier than wall time when other work shares the machine.
 """
 
 from __future__ import annotations
@@ -74,12 +77,19 @@ def _flight(i: int, shift_s: float = 0.0) -> dict[str, Any]:
     }
 
 
+CPU: dict[str, float] = {}  # the last _median_ms's median CPU time of this process [ms]
+
+
 def _median_ms(fn: Callable[[int], None], repeats: int = REPEATS) -> float:
-    times = []
+    """Median wall time [ms]; the median CPU time (all threads: TestClient runs the app in one
+    of ours) goes to ``CPU["last"]``: on a loaded machine it is the steadier figure."""
+    times, cpu = [], []
     for k in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn(k)
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    CPU["last"] = statistics.median(cpu) * 1e3
     return statistics.median(times) * 1e3
 
 
@@ -130,6 +140,7 @@ def _eta_update(c: TestClient, i: int, name: str) -> None:
         r.raise_for_status()
 
     ms = _median_ms(put)
+    cpu_ms = CPU["last"]
     plans, plan_ms = PLANS.calls / REPEATS, PLANS.seconds / REPEATS * 1e3
     windows, window_ms = WINDOWS.calls / REPEATS, WINDOWS.seconds / REPEATS * 1e3
     put(0)
@@ -137,6 +148,7 @@ def _eta_update(c: TestClient, i: int, name: str) -> None:
     moved = sum(after[k] != before[k] for k in before)
     put(1)  # back to the original
     print(f"put_eta_update_100_flights_{name}: {ms:.1f} ms")
+    print(f"put_eta_update_100_flights_{name}_cpu: {cpu_ms:.1f} ms")
     print(f"put_eta_update_100_flights_{name}_stas_moved: {moved} flights")
     print(f"put_eta_update_100_flights_{name}_plans: {plans:.1f} per request ({plan_ms:.1f} ms)")
     print(
@@ -184,6 +196,7 @@ def _app_figures(settings: Settings, tmp: Path) -> list[dict[str, Any]]:
             c.put("/v1/flights/B050", json=_flight(50), headers=PLANNER).raise_for_status()
 
         print(f"put_unchanged_100_flights: {_median_ms(same):.1f} ms")
+        print(f"put_unchanged_100_flights_cpu: {CPU['last']:.1f} ms")
 
         def cold(k: int) -> None:
             body = {**airport, "plan_tolerance_s": 1.0 + 0.01 * (k + 1)}  # new plan keys
@@ -234,7 +247,9 @@ def library_figures(seq: list[dict[str, Any]]) -> None:
     def again(_: int) -> None:
         reschedule(moved, rules, now=now, freeze_horizon=1200.0, previous=first)
 
-    print(f"library_reschedule_after_eta_update_{len(flights)}_flights: {_median_ms(again):.2f} ms")
+    ms = _median_ms(again)
+    print(f"library_reschedule_after_eta_update_{len(flights)}_flights: {ms:.2f} ms")
+    print(f"library_reschedule_after_eta_update_{len(flights)}_flights_cpu: {CPU['last']:.2f} ms")
 
     lib_doc = (DEMO_DIR / "radar" / "esgg_path_library.json").read_text()
     library = library_from_dict(json.loads(lib_doc))
@@ -255,6 +270,7 @@ def library_figures(seq: list[dict[str, Any]]) -> None:
         plan_to_meet(library, path.id, "A320", T0, field, sta_runway=sta, elevation=elev)
 
     print(f"library_plan_to_meet_one_flight: {_median_ms(plan):.2f} ms")
+    print(f"library_plan_to_meet_one_flight_cpu: {CPU['last']:.2f} ms")
 
 
 def main() -> None:
