@@ -5578,6 +5578,7 @@ components:
         time_s:
           anyOf:
           - type: number
+            maximum: 86400.0
             minimum: 0.0
           - type: 'null'
           title: Time S

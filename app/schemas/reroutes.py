@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal
 
 import shapely
 import shapely.geometry
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, ValidationInfo, field_validator
 from shapely.geometry.base import BaseGeometry
 
 from app.errors import Unprocessable
@@ -142,6 +142,19 @@ class RerouteIn(BaseModel):
     groundspeed_kt: GroundSpeedKt
     criterion: Literal["shortest", "fastest", "fewest_turns"] = "shortest"
     wind: Wind | None = None
+
+    @field_validator("wind")
+    @classmethod
+    def _slower_than_the_aircraft(cls, wind: Wind | None, info: ValidationInfo) -> Wind | None:
+        # the wind triangle has no solution on some tracks when the wind is at least the
+        # airspeed (every route would come back unflyable, infinite times)
+        tas = info.data.get("groundspeed_kt")
+        if wind is not None and tas is not None and wind.speed_kt >= tas:
+            raise ValueError(
+                f"the wind ({wind.speed_kt:g} kt) must be slower than the true airspeed "
+                f"groundspeed_kt ({tas:g} kt)"
+            )
+        return wind
 
     def areas(self) -> list[GeoArea]:
         """The no-go areas as library objects (422 naming a malformed feature)."""

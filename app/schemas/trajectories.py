@@ -58,7 +58,10 @@ class WaypointIn(BaseModel):
     speed_min_kt: SpeedKt
     speed_max_kt: SpeedKt
     time_s: float | None = Field(
-        None, ge=0, description="Assigned time [s] after the initial position (end of turn)"
+        None,
+        ge=0,
+        le=86400,
+        description="Assigned time [s] after the initial position (end of turn)",
     )
 
     @model_validator(mode="after")

@@ -107,3 +107,16 @@ def test_bad_area_properties_and_coordinates_are_422s(
         r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
         assert r.status_code == 422, (props, r.text)
         assert r.json()["errors"][0]["loc"] == ["body", "no_go_areas", "features", 0, *where]
+
+
+def test_wind_not_slower_than_the_airspeed_is_a_422(
+    client: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    # the wind triangle has no solution on some tracks: every route came back unflyable
+    req: dict[str, Any] = copy.deepcopy(EXAMPLE)
+    req.update(
+        groundspeed_kt=50, criterion="fastest", wind={"speed_kt": 300, "direction_from_deg": 90}
+    )
+    r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
+    assert r.status_code == 422
+    assert [e["loc"] for e in r.json()["errors"]] == [["wind"]]
