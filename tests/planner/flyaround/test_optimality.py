@@ -71,7 +71,7 @@ def _random_polygon(rng: np.random.Generator) -> shapely.Polygon:
 def test_random_fields_best_route_within_10_percent() -> None:
     # 80 seeded random fields of 1-4 areas, every one of them: the best route within 10% of
     # the visibility-graph optimum computed above. The §5.2 tangents alone miss a way through
-    # a gap narrower than the corridor on ~3% of such fields (worst 1.38x on 300 fields); the
+    # a gap narrower than the corridor on 3-5% of such fields (worst 1.49x in 1500); the
     # planner's own visibility-graph candidate (planner.flyaround.visibility, built
     # independently of this reference) closes that, so the bound holds for each field.
     rng = np.random.default_rng(20260101)
