@@ -121,13 +121,15 @@ def _visibility_candidate(
     timer: LegTimer,
 ) -> tuple[FloatArray, FloatArray] | None:
     # The safety net of planner.flyaround.visibility: the §5.2 construction can miss a way
-    # through a gap narrower than the corridor between three or more areas, so the true
-    # shortest path is added as one more candidate. Only for static areas (a static graph
-    # cannot model where a moving area will be), and within the same detour budget as the
-    # §5.2 branches.
-    if any(a.moving for a in areas):
+    # through a gap narrower than the corridor, so the true shortest path around the static
+    # areas is added as one more candidate, within the same detour budget as the §5.2
+    # branches. A static graph cannot say where a moving area will be (§5.4): moving areas
+    # are left out of it, and the exact time-dependent check in plan_local keeps the route
+    # only when they happen to leave it clear; with no static area there is nothing to add.
+    static = [a.geometry for a in areas if not a.moving]
+    if not static:
         return None
-    pts = visibility_route(origin, destination, [a.geometry for a in areas], params.safety_distance)
+    pts = visibility_route(origin, destination, static, params.safety_distance)
     if pts is None:
         return None
     length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
@@ -166,9 +168,9 @@ def plan_local(
     keeping ``params.safety_distance`` [m] exactly (Grevtsov §5.2-§5.4).
 
     The routes of the §5.2 tangent construction come first (the direct one first when clear);
-    with static areas the shortest path over the safety zones' visibility graph follows
-    (``method="visibility"``, see :mod:`planner.flyaround.visibility`), unless it duplicates one
-    of them. Every route is rectified (§5.3) and keeps the clearance exactly and turns at most
+    the shortest path around the static areas' safety zones follows (``method="visibility"``,
+    see :mod:`planner.flyaround.visibility`) unless it duplicates one of them or a moving area
+    blocks it. Every route is rectified (§5.3) and keeps the clearance exactly and turns at most
     ``params.max_turn``. ``timer`` gives leg times (default: constant ``params.speed``);
     ``initial_heading`` (a direction vector) constrains the first turn; ``map_bounds``
     (xmin, ymin, xmax, ymax) [m] fixes the map's initial extent (§5.1: the area observed from

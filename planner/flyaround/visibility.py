@@ -28,8 +28,10 @@ are flown as polylines of legs tangent to the circle (at most :data:`ARC_STEP` o
 waypoint), which never come inside it and add 0.25% to an arc's length.
 
 The graph only exists for areas that stay put: the shortest path around moving areas (§5.4)
-depends on when each point is reached, which a static graph cannot express, so problems with
-a moving area are left to the §5.2-§5.4 construction.
+depends on when each point is reached, which a static graph cannot express. With moving areas
+the graph is built around the static ones only, and the route is kept only when the exact
+time-dependent check finds that the moving areas leave it clear; otherwise the §5.2-§5.4
+construction alone answers.
 """
 
 from __future__ import annotations

@@ -101,10 +101,29 @@ def test_clear_direct_line_needs_no_extra_route() -> None:
 
 
 def test_moving_areas_are_left_to_the_time_dependent_map() -> None:
-    # §5.4: a static graph cannot say where a moving area will be, so no visibility route.
+    # §5.4: a static graph cannot say where a moving area will be; with only moving areas
+    # there is no visibility route, the §5.2-§5.4 routes answer alone.
     plan = plan_local(O7, DEST7, [INTRUDER, CELL], FIG7)
     assert plan.success
     assert all(r.method == "tangents" for r in plan.routes)
+
+
+def test_static_and_moving_areas_visibility_route_checked_against_both() -> None:
+    # A static box across the way and the Fig. 7 intruder: the visibility route is built
+    # around the box only, then kept only if the exact time-dependent check clears it of the
+    # intruder too (here it is: south of the box, the intruder crosses ahead of the aircraft).
+    # Every route keeps 10 km from both, the intruder where it is when the aircraft passes.
+    box = Area(box_km(60, 80, 30, 40), name="box")
+    plan = plan_local(O7, DEST7, [box, INTRUDER], FIG7)
+    assert plan.success
+    assert plan.routes[plan.chosen_index].method == "visibility"
+    assert all(r.min_clearance >= FIG7.safety_distance for r in plan.routes)
+    for r in plan.routes:
+        assert box.geometry.distance(shapely.LineString(r.points)) >= FIG7.safety_distance
+        t = np.arange(0.0, r.times[-1], 0.5)
+        ac = np.column_stack([np.interp(t, r.times, r.points[:, k]) for k in (0, 1)])
+        intr = np.array([100 * KM, 0.0]) + np.outer(t, INTRUDER.velocity)
+        assert float(np.hypot(*(ac - intr).T).min()) >= FIG7.safety_distance - 1.0
 
 
 def test_explicit_map_bounds_fix_the_map_size() -> None:
