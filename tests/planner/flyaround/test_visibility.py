@@ -134,5 +134,11 @@ def test_explicit_map_bounds_fix_the_map_size() -> None:
     plan = plan_local(ORIGIN, DEST, areas, PARAMS, map_bounds=square)
     assert plan.bounds == square
     assert_route_invariants(plan, ORIGIN, DEST, areas, SAFETY, PARAMS.grid_step)
+    # A map too tight for the way round: it grows (by whole grid steps) to hold every route.
+    tight = (0.0, 75 * KM, 200 * KM, 125 * KM)
+    plan = plan_local(ORIGIN, DEST, areas, PARAMS, map_bounds=tight)
+    assert plan.success
+    assert plan.bounds[1] < tight[1] or plan.bounds[3] > tight[3]
+    assert_route_invariants(plan, ORIGIN, DEST, areas, SAFETY, PARAMS.grid_step)
     with pytest.raises(ValueError, match="origin"):
         plan_local(ORIGIN, DEST, areas, PARAMS, map_bounds=(10 * KM, 0.0, 200 * KM, 200 * KM))
