@@ -1087,14 +1087,26 @@ paths:
     post:
       tags:
       - radar analysis
-      summary: Which flow a live flight is on, and its nominal time to go
+      summary: Which flow a live flight is on, and its time to go
       description: 'Open-end DTW of the track so far against the beginning of each
         path; the best path
 
-        gives the distance to go (the last point projected on it) and the nominal
-        time to go on
+        gives the distance to go (the last point projected on it), the nominal time
+        to go on its
 
-        its speed profile. Compute-only: nothing is stored.'
+        speed profile (the members'' median time from there) and the time to go conditioned
+        on the
+
+        flight''s own speed (from its positions and times over the model''s speed
+        window) and
+
+        altitude by the library''s time model (`clustering.time_model`, learnt when
+        the library
+
+        was built); `eta_path_end` is the last point''s time plus that conditioned
+        time. Every
+
+        candidate carries the same fields. Compute-only: nothing is stored.'
       operationId: match_path
       security:
       - HTTPBearer: []
@@ -2388,6 +2400,12 @@ components:
           - type: number
           - type: 'null'
           title: Silhouette
+        time_model:
+          anyOf:
+          - $ref: '#/components/schemas/TimeModelDoc'
+          - type: 'null'
+          description: 'Conditions a matched flight''s time to go on its speed and
+            altitude (POST .../match); omitted: the unfitted defaults'
       additionalProperties: true
       type: object
       title: Clustering
@@ -3439,17 +3457,38 @@ components:
         distance_to_go_nm:
           type: number
           title: Distance To Go Nm
-          description: From the flight's last point to the path end
+          description: From the flight's last point to the path end [NM]
         nominal_time_to_go_s:
           type: number
           title: Nominal Time To Go S
-          description: On the path's nominal speed profile [s]
+          description: The path's nominal profile alone (members' median time from
+            there) [s]
+        time_to_go_s:
+          type: number
+          title: Time To Go S
+          description: Conditioned on the flight's speed ratio and altitude excess
+            by the library's time model (clustering.time_model) [s]; equals the nominal
+            time on a path without a profile
+        speed_ratio:
+          type: number
+          title: Speed Ratio
+          description: The flight's calibrated airspeed over the flow's at the same
+            place, over the track's last speed_window_s (1 when unknown), clipped
+            to the model's limits
+        altitude_excess_ft:
+          type: number
+          title: Altitude Excess Ft
+          description: The last point's altitude above the path's median altitude
+            there [ft]
       type: object
       required:
       - path_id
       - distance_nm
       - distance_to_go_nm
       - nominal_time_to_go_s
+      - time_to_go_s
+      - speed_ratio
+      - altitude_excess_ft
       title: MatchCandidateOut
       description: One path's match.
     MatchIn:
@@ -3515,17 +3554,35 @@ components:
         distance_to_go_nm:
           type: number
           title: Distance To Go Nm
-          description: From the flight's last point to the path end
+          description: From the flight's last point to the path end [NM]
         nominal_time_to_go_s:
           type: number
           title: Nominal Time To Go S
-          description: On the path's nominal speed profile [s]
+          description: The path's nominal profile alone (members' median time from
+            there) [s]
+        time_to_go_s:
+          type: number
+          title: Time To Go S
+          description: Conditioned on the flight's speed ratio and altitude excess
+            by the library's time model (clustering.time_model) [s]; equals the nominal
+            time on a path without a profile
         eta_path_end:
           type: string
           format: date-time
           title: Eta Path End
-          description: 'Last point''s time plus the nominal time to go: arrival at
-            the path''s end'
+          description: 'Last point''s time plus time_to_go_s: arrival at the path''s
+            end (UTC)'
+        speed_ratio:
+          type: number
+          title: Speed Ratio
+          description: The flight's calibrated airspeed over the flow's at the same
+            place, over the track's last speed_window_s (1 when unknown), clipped
+            to the model's limits
+        altitude_excess_ft:
+          type: number
+          title: Altitude Excess Ft
+          description: The last point's altitude above the path's median altitude
+            there [ft]
         candidates:
           items:
             $ref: '#/components/schemas/MatchCandidateOut'
@@ -3537,7 +3594,10 @@ components:
       - distance_nm
       - distance_to_go_nm
       - nominal_time_to_go_s
+      - time_to_go_s
       - eta_path_end
+      - speed_ratio
+      - altitude_excess_ft
       - candidates
       title: MatchOut
       description: The flow the flight is on (best candidate) and every candidate,
@@ -5180,6 +5240,60 @@ components:
       - path_length_nm
       title: SynthesisOut
       description: The synthesised 4-D trajectory, or why it cannot be flown.
+    TimeModelDoc:
+      properties:
+        speed_decay_nm:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Speed Decay Nm
+          description: 'Distance over which a speed deviation decays [NM] (0: speed
+            ignored)'
+          default: 20.0
+        altitude_time_s_per_ft:
+          type: number
+          maximum: 1.0
+          minimum: -1.0
+          title: Altitude Time S Per Ft
+          description: Time added per foot above the path's median altitude [s/ft]
+          default: 0.0
+        speed_window_s:
+          type: number
+          maximum: 3600.0
+          exclusiveMinimum: 0.0
+          title: Speed Window S
+          description: The track's last stretch the speed ratio is measured over [s]
+          default: 60.0
+        ratio_min:
+          type: number
+          maximum: 1.0
+          minimum: 0.1
+          title: Ratio Min
+          description: The speed ratio is clipped to [ratio_min, ratio_max]
+          default: 0.7
+        ratio_max:
+          type: number
+          maximum: 10.0
+          minimum: 1.0
+          title: Ratio Max
+          default: 1.4
+      type: object
+      title: TimeModelDoc
+      description: 'How a matched flight''s state conditions its time to go (``radar_analysis.time_to_go``):
+
+        each remaining leg''s nominal time is divided by ``1 + (rho - 1) exp(-s /
+        speed_decay)``
+
+        (``rho`` the flight''s speed over the flow''s, ``s`` the distance from the
+        flight to the
+
+        leg), and ``altitude_time_s_per_ft`` is added per foot above the path''s median
+        altitude.
+
+        Learnt from the member tracks when a library is built; the defaults are the
+        unfitted
+
+        model''s.'
     TimeWindowOut:
       properties:
         waypoint_index:
@@ -5231,6 +5345,7 @@ components:
           type: string
           format: date-time
           title: Time
+          description: UTC instant, from 1970 to 2999
         lat_deg:
           type: number
           maximum: 90.0
@@ -5257,7 +5372,9 @@ components:
             description: Ground speed [kt]
           - type: 'null'
           title: Groundspeed Kt
-          description: Accepted for completeness; the matcher uses position and altitude
+          description: Optional. The flight's speed is measured from its positions
+            and times over the library's speed window; the last point's ground speed
+            is used instead only when the points span no time
       type: object
       required:
       - time

@@ -51,10 +51,13 @@ class PathWaypoint:
 
 @dataclass(frozen=True)
 class SpeedProfile:
-    """Nominal ground-speed profile along a path (Ma §4.2).
+    """Nominal speed profile along a path (Ma §4.2-4.3).
 
     ``distance_to_go`` [m] strictly decreasing to 0 at the path's end; ``groundspeed`` [m/s]
-    median over the members at each distance; ``time_to_go`` [s] is its integral.
+    median over the members at each distance; ``time_to_go`` [s] the median over the members
+    of their own time from that distance to the path's end (not the integral of the median
+    ground speed; non-increasing towards the end, 0 there). A hand-made (imported) profile
+    carries whatever times its author gave.
     """
 
     distance_to_go: FloatArray

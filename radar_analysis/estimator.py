@@ -1,7 +1,10 @@
 """A scikit-learn-style estimator: ``fit`` tracks → path library; ``match`` a partial track.
 
 Parameters are stored in ``__init__`` only; what is learnt lives in attributes with a trailing
-underscore (``distance_matrix_``, ``clustering_``, ``labels_``, ``medoids_``, ``library_``).
+underscore (``distance_matrix_``, ``clustering_``, ``labels_``, ``medoids_``, ``time_model_``,
+``library_``). ``fit`` learns the time-to-go model as :func:`radar_analysis.build.learn_library`
+does and stores it in ``library_.clustering["time_model"]``, so ``match`` on the estimator and on
+the saved library (the service's ``POST .../match``) give the same answers.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from radar_analysis.fixes import FixTable
 from radar_analysis.match import MatchResult, match_track
 from radar_analysis.prepare import PreparedTracks
 from radar_analysis.segment import Track
+from radar_analysis.time_to_go import TimeToGoModel, fit_time_model
 
 FloatArray = NDArray[np.float64]
 
@@ -31,7 +35,10 @@ class PathLearner:
     ``n_clusters``: number of Ward clusters, or None to choose it by silhouette in ``k_range``;
     ``min_cluster_size``: smaller clusters are outliers; ``dtw_window_fraction``: Sakoe–Chiba
     half-width as a fraction of the resampled length (None: no window); ``fixes``: named points
-    to snap waypoints to (None: no snapping).
+    to snap waypoints to (None: no snapping); ``time_model``: how a matched flight's state
+    conditions its time to go (None: the default :class:`TimeToGoModel`), its decay, altitude
+    term and speed window learnt from the member tracks when ``learn_time_model``
+    (:func:`fit_time_model`; its ``ratio_limits`` are kept).
     """
 
     def __init__(
@@ -45,6 +52,8 @@ class PathLearner:
         extraction: ExtractionParams | None = None,
         fixes: FixTable | None = None,
         runway: str | None = None,
+        time_model: TimeToGoModel | None = None,
+        learn_time_model: bool = True,
     ) -> None:
         self.airport_icao = airport_icao
         self.n_clusters = n_clusters
@@ -55,9 +64,11 @@ class PathLearner:
         self.extraction = extraction
         self.fixes = fixes
         self.runway = runway
+        self.time_model = time_model
+        self.learn_time_model = learn_time_model
 
     def fit(self, tracks: PreparedTracks, progress: ProgressCallback | None = None) -> Self:
-        """Cluster the prepared tracks and extract one path per cluster.
+        """Cluster the prepared tracks, extract one path per cluster and learn the time model.
 
         ``progress`` is called with the fraction of DTW pairs done.
         """
@@ -80,11 +91,16 @@ class PathLearner:
         self.medoids_ = tuple(medoids)
         self.center_ = (tracks.projection.lat0, tracks.projection.lon0)
         self.n_points_ = tracks.features.shape[1]
+        base = self.time_model or TimeToGoModel()
+        self.time_model_ = fit_time_model(tracks, paths, base) if self.learn_time_model else base
         self.library_ = PathLibrary(
             airport_icao=self.airport_icao,
             paths=tuple(paths),
             runway=self.runway,
-            clustering=self._clustering_summary(tracks, clus),
+            clustering={
+                **self._clustering_summary(tracks, clus),
+                "time_model": self.time_model_.to_dict(),
+            },
         )
         return self
 
@@ -106,9 +122,20 @@ class PathLearner:
         }
 
     def match(self, track: Track) -> MatchResult:
-        """Match a partial track (the flight so far) to the learnt paths (open-end DTW)."""
+        """Match a partial track (the flight so far) to the learnt paths (open-end DTW).
+
+        The time to go is conditioned on the flight's speed over its last ``speed_window``
+        seconds (its own times and positions) and altitude with the learnt ``time_model_``.
+        """
         return match_track(
-            self.library_, track.lat, track.lon, track.altitude, self.center_, self.n_points_
+            self.library_,
+            track.lat,
+            track.lon,
+            track.altitude,
+            self.center_,
+            self.n_points_,
+            time=track.time,
+            model=self.time_model_,
         )
 
     def predict(self, tracks: Sequence[Track]) -> list[str]:

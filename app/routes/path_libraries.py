@@ -46,6 +46,7 @@ from radar_analysis.io import read_tracks
 from radar_analysis.library_io import library_from_dict, library_to_dict
 from radar_analysis.match import match_track
 from radar_analysis.segment import airport_position
+from radar_analysis.time_to_go import TimeToGoModel
 
 router = APIRouter(prefix="/v1/path-libraries", tags=["radar analysis"])
 
@@ -346,21 +347,39 @@ def get_path_library_geojson(
 
 @router.post(
     "/{library_id}/match",
-    summary="Which flow a live flight is on, and its nominal time to go",
+    summary="Which flow a live flight is on, and its time to go",
     responses=responses(401, 403, 404, 422),
 )
 def match_path(
     library_id: str, body: MatchIn, session: SessionDep, state: StateDep, _: ViewerDep
 ) -> MatchOut:
     """Open-end DTW of the track so far against the beginning of each path; the best path
-    gives the distance to go (the last point projected on it) and the nominal time to go on
-    its speed profile. Compute-only: nothing is stored."""
+    gives the distance to go (the last point projected on it), the nominal time to go on its
+    speed profile (the members' median time from there) and the time to go conditioned on the
+    flight's own speed (from its positions and times over the model's speed window) and
+    altitude by the library's time model (`clustering.time_model`, learnt when the library
+    was built); `eta_path_end` is the last point's time plus that conditioned time. Every
+    candidate carries the same fields. Compute-only: nothing is stored."""
     lib = load_library(session, state, library_id)
     center = _center(lib)
     n_points = int(lib.clustering.get("resample_points") or 100)
+    model = _time_model(lib)
     lat, lon, alt = body.arrays()
+    t = body.times()
+    # Points all in the same second carry no speed: the last ground speed, if any, stands in.
+    time = t if t[-1] - t[0] > 1.0 else None
     try:
-        m = match_track(lib, lat, lon, alt, center, n_points)
+        m = match_track(
+            lib,
+            lat,
+            lon,
+            alt,
+            center,
+            n_points,
+            time=time,
+            groundspeed=body.groundspeeds(),
+            model=model,
+        )
     except EmptyLibraryError as exc:
         exc.loc = ("path", "library_id")
         raise
@@ -368,6 +387,20 @@ def match_path(
         exc.loc = ("body", *(exc.loc or ()))
         raise
     return MatchOut.from_domain(m, body.points[-1].time)
+
+
+def _time_model(lib: PathLibrary) -> TimeToGoModel:
+    """The library's stored time model (``clustering["time_model"]``), else the default one
+    (a hand-made library without it; a PUT validates a given one)."""
+    stored = lib.clustering.get("time_model")
+    if not isinstance(stored, dict):
+        return TimeToGoModel()
+    try:
+        return TimeToGoModel.from_dict(stored)
+    except (TypeError, ValueError) as exc:  # a document stored before PUT validated it
+        raise Unprocessable(
+            f"the library's time model is malformed: {exc}", loc=("path", "library_id")
+        ) from exc
 
 
 def _center(lib: PathLibrary) -> tuple[float, float]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from datetime import datetime
+from datetime import UTC, datetime
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -25,8 +25,9 @@ from pydantic import (
 from pyproj import Geod
 
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range, SpeedProfile
-from planner.units import FT, KT, NM, from_posix
+from planner.units import FT, KT, NM, from_posix, to_posix
 from radar_analysis.match import MatchCandidate, MatchResult
+from radar_analysis.time_to_go import TimeToGoModel
 
 _GEOD = Geod(ellps="WGS84")
 
@@ -418,6 +419,64 @@ class PathOut(BaseModel):
         )
 
 
+_DEFAULT_TIME_MODEL = TimeToGoModel()
+
+
+class TimeModelDoc(BaseModel):
+    """How a matched flight's state conditions its time to go (``radar_analysis.time_to_go``):
+    each remaining leg's nominal time is divided by ``1 + (rho - 1) exp(-s / speed_decay)``
+    (``rho`` the flight's speed over the flow's, ``s`` the distance from the flight to the
+    leg), and ``altitude_time_s_per_ft`` is added per foot above the path's median altitude.
+    Learnt from the member tracks when a library is built; the defaults are the unfitted
+    model's."""
+
+    speed_decay_nm: float = Field(
+        _DEFAULT_TIME_MODEL.speed_decay / NM,
+        ge=0,
+        le=1000,
+        description="Distance over which a speed deviation decays [NM] (0: speed ignored)",
+    )
+    altitude_time_s_per_ft: float = Field(
+        _DEFAULT_TIME_MODEL.altitude_time * FT,
+        ge=-1,
+        le=1,
+        description="Time added per foot above the path's median altitude [s/ft]",
+    )
+    speed_window_s: float = Field(
+        _DEFAULT_TIME_MODEL.speed_window,
+        gt=0,
+        le=3600,
+        description="The track's last stretch the speed ratio is measured over [s]",
+    )
+    ratio_min: float = Field(
+        _DEFAULT_TIME_MODEL.ratio_limits[0],
+        ge=0.1,
+        le=1,
+        description="The speed ratio is clipped to [ratio_min, ratio_max]",
+    )
+    ratio_max: float = Field(_DEFAULT_TIME_MODEL.ratio_limits[1], ge=1, le=10)
+
+    def to_domain(self) -> TimeToGoModel:
+        """The SI model."""
+        return TimeToGoModel(
+            speed_decay=self.speed_decay_nm * NM,
+            altitude_time=self.altitude_time_s_per_ft / FT,
+            speed_window=self.speed_window_s,
+            ratio_limits=(self.ratio_min, self.ratio_max),
+        )
+
+    @classmethod
+    def from_domain(cls, m: TimeToGoModel) -> TimeModelDoc:
+        """From the SI model."""
+        return cls(
+            speed_decay_nm=m.speed_decay / NM,
+            altitude_time_s_per_ft=m.altitude_time * FT,
+            speed_window_s=m.speed_window,
+            ratio_min=m.ratio_limits[0],
+            ratio_max=m.ratio_limits[1],
+        )
+
+
 class Clustering(BaseModel):
     """How the paths were learnt (``method`` "dtw-ward") or "manual" for a hand-made library;
     further keys (silhouettes per k, outlier ids, radius_nm, ...) are kept as given."""
@@ -425,17 +484,24 @@ class Clustering(BaseModel):
     method: str = "manual"
     n_clusters: int | None = None
     silhouette: float | None = None
+    time_model: TimeModelDoc | None = Field(
+        None,
+        description="Conditions a matched flight's time to go on its speed and altitude "
+        "(POST .../match); omitted: the unfitted defaults",
+    )
 
     model_config = {"extra": "allow"}
 
     def to_domain(self, n_paths: int) -> dict[str, Any]:
         """The SI clustering dict of the library document."""
-        out: dict[str, Any] = _finite(self.model_dump())
+        out: dict[str, Any] = _finite(self.model_dump(exclude={"time_model"}))
         if out.get("n_clusters") is None:
             out["n_clusters"] = n_paths
         for si_key, (http_key, factor) in _CLUSTERING_UNITS.items():
             if out.get(http_key) is not None:
                 out[si_key] = float(out.pop(http_key)) * factor
+        if self.time_model is not None:
+            out["time_model"] = self.time_model.to_domain().to_dict()
         return out
 
     @classmethod
@@ -445,6 +511,8 @@ class Clustering(BaseModel):
         for si_key, (http_key, factor) in _CLUSTERING_UNITS.items():
             if out.get(si_key) is not None:
                 out[http_key] = float(out.pop(si_key)) / factor
+        if isinstance(out.get("time_model"), dict):
+            out["time_model"] = TimeModelDoc.from_domain(TimeToGoModel.from_dict(out["time_model"]))
         return cls(**out)
 
 
@@ -630,16 +698,30 @@ class PathFeatureCollection(BaseModel):
 # Matching a live flight
 
 
+# Instants a live track may carry: its ETA must stay a representable instant.
+TRACK_TIME_RANGE = (datetime(1970, 1, 1, tzinfo=UTC), datetime(3000, 1, 1, tzinfo=UTC))
+
+
 class TrackPoint(BaseModel):
     """One surveillance point of the flight so far."""
 
-    time: AwareDatetime
+    time: AwareDatetime = Field(description="UTC instant, from 1970 to 2999")
     lat_deg: LatDeg
     lon_deg: LonDeg
     altitude_ft: AltitudeFt
     groundspeed_kt: GroundspeedKt | None = Field(
-        None, description="Accepted for completeness; the matcher uses position and altitude"
+        None,
+        description="Optional. The flight's speed is measured from its positions and times over "
+        "the library's speed window; the last point's ground speed is used instead only when "
+        "the points span no time",
     )
+
+    @field_validator("time")
+    @classmethod
+    def _in_range(cls, v: datetime) -> datetime:
+        if not TRACK_TIME_RANGE[0] <= v < TRACK_TIME_RANGE[1]:
+            raise ValueError("time must lie between 1970 and 2999")
+        return v
 
 
 _EXAMPLE_POINTS = [
@@ -694,14 +776,42 @@ class MatchIn(BaseModel):
         alt = np.array([p.altitude_ft for p in self.points], dtype=np.float64) * FT
         return lat, lon, alt
 
+    def times(self) -> np.ndarray:
+        """POSIX times [s] of the points."""
+        return np.array([to_posix(p.time) for p in self.points], dtype=np.float64)
+
+    def groundspeeds(self) -> np.ndarray | None:
+        """Ground speeds [m/s] (NaN where a point has none), or None if no point has one."""
+        if all(p.groundspeed_kt is None for p in self.points):
+            return None
+        gs = [np.nan if p.groundspeed_kt is None else p.groundspeed_kt for p in self.points]
+        return np.array(gs, dtype=np.float64) * KT
+
+
+_DISTANCE_DOC = "DTW match distance, RMS per query point [NM]"
+_DTG_DOC = "From the flight's last point to the path end [NM]"
+_NOMINAL_DOC = "The path's nominal profile alone (members' median time from there) [s]"
+_TTG_DOC = (
+    "Conditioned on the flight's speed ratio and altitude excess by the library's time model "
+    "(clustering.time_model) [s]; equals the nominal time on a path without a profile"
+)
+_RATIO_DOC = (
+    "The flight's calibrated airspeed over the flow's at the same place, over the track's last "
+    "speed_window_s (1 when unknown), clipped to the model's limits"
+)
+_EXCESS_DOC = "The last point's altitude above the path's median altitude there [ft]"
+
 
 class MatchCandidateOut(BaseModel):
     """One path's match."""
 
     path_id: str
-    distance_nm: float = Field(description="DTW match distance, RMS per query point [NM]")
-    distance_to_go_nm: float = Field(description="From the flight's last point to the path end")
-    nominal_time_to_go_s: float = Field(description="On the path's nominal speed profile [s]")
+    distance_nm: float = Field(description=_DISTANCE_DOC)
+    distance_to_go_nm: float = Field(description=_DTG_DOC)
+    nominal_time_to_go_s: float = Field(description=_NOMINAL_DOC)
+    time_to_go_s: float = Field(description=_TTG_DOC)
+    speed_ratio: float = Field(description=_RATIO_DOC)
+    altitude_excess_ft: float = Field(description=_EXCESS_DOC)
 
     @classmethod
     def from_domain(cls, c: MatchCandidate) -> MatchCandidateOut:
@@ -711,6 +821,9 @@ class MatchCandidateOut(BaseModel):
             distance_nm=c.distance / NM,
             distance_to_go_nm=c.distance_to_go / NM,
             nominal_time_to_go_s=c.nominal_time_to_go,
+            time_to_go_s=c.time_to_go,
+            speed_ratio=c.speed_ratio,
+            altitude_excess_ft=c.altitude_excess / FT,
         )
 
 
@@ -718,12 +831,15 @@ class MatchOut(BaseModel):
     """The flow the flight is on (best candidate) and every candidate, best first."""
 
     path_id: str
-    distance_nm: float = Field(description="DTW match distance, RMS per query point [NM]")
-    distance_to_go_nm: float = Field(description="From the flight's last point to the path end")
-    nominal_time_to_go_s: float = Field(description="On the path's nominal speed profile [s]")
+    distance_nm: float = Field(description=_DISTANCE_DOC)
+    distance_to_go_nm: float = Field(description=_DTG_DOC)
+    nominal_time_to_go_s: float = Field(description=_NOMINAL_DOC)
+    time_to_go_s: float = Field(description=_TTG_DOC)
     eta_path_end: datetime = Field(
-        description="Last point's time plus the nominal time to go: arrival at the path's end"
+        description="Last point's time plus time_to_go_s: arrival at the path's end (UTC)"
     )
+    speed_ratio: float = Field(description=_RATIO_DOC)
+    altitude_excess_ft: float = Field(description=_EXCESS_DOC)
     candidates: list[MatchCandidateOut]
 
     @classmethod
@@ -734,7 +850,10 @@ class MatchOut(BaseModel):
             distance_nm=m.distance / NM,
             distance_to_go_nm=m.distance_to_go / NM,
             nominal_time_to_go_s=m.nominal_time_to_go,
-            eta_path_end=from_posix(last_time.timestamp() + m.nominal_time_to_go),
+            time_to_go_s=m.time_to_go,
+            eta_path_end=from_posix(to_posix(last_time) + m.time_to_go),
+            speed_ratio=m.speed_ratio,
+            altitude_excess_ft=m.altitude_excess / FT,
             candidates=[MatchCandidateOut.from_domain(c) for c in m.candidates],
         )
 

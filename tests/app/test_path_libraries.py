@@ -8,6 +8,7 @@ import copy
 import csv
 import time
 from collections.abc import Iterator
+from datetime import datetime
 from pathlib import Path
 from typing import Any, cast
 
@@ -210,6 +211,21 @@ def _query(flight: dict[str, np.ndarray], keep: np.ndarray) -> dict[str, Any]:
     }
 
 
+def _posix(iso: str) -> float:
+    return datetime.fromisoformat(iso.replace("Z", "+00:00")).timestamp()
+
+
+MATCH_FIELDS = {
+    "path_id",
+    "distance_nm",
+    "distance_to_go_nm",
+    "nominal_time_to_go_s",
+    "time_to_go_s",
+    "speed_ratio",
+    "altitude_excess_ft",
+}
+
+
 def test_match_real_arrival_up_to_40_nm(built: Built) -> None:
     lib = built.library
     lat0, lon0 = lib["clustering"]["airport_lat_deg"], lib["clustering"]["airport_lon_deg"]
@@ -245,7 +261,85 @@ def test_match_real_arrival_up_to_40_nm(built: Built) -> None:
     # An in-sample flow member: nominal time and distance to go within 10% of its own.
     assert m["nominal_time_to_go_s"] == pytest.approx(actual_time, rel=0.10)
     assert m["distance_to_go_nm"] == pytest.approx(actual_dtg, rel=0.10)
+    # The time to go conditioned on the flight's speed and altitude (the library's learnt time
+    # model) within 60 s of the file's: the anchor is that a flow-median predictor is
+    # off by about a minute, which the matcher must beat. In sample, over the 31 members that
+    # begin beyond 45 NM (cut at 40 NM as here), the conditioned error has sigma 36 s and
+    # median |error| 23 s (nominal alone: 43 s and 32 s); this flight (BLX9015 when written,
+    # 752 s to go) is at -36 s conditioned, -62 s nominal.
+    assert m["time_to_go_s"] == pytest.approx(actual_time, abs=60.0)
+    # It came in slower than its flow (ratio < 1), so it is predicted later than the nominal.
+    if m["speed_ratio"] < 0.98:
+        assert m["time_to_go_s"] > m["nominal_time_to_go_s"]
+    model = lib["clustering"]["time_model"]
+    assert model["ratio_min"] <= m["speed_ratio"] <= model["ratio_max"]
+    # The last point's altitude against the path's waypoint medians (flows descend through
+    # 2,000-40,000 ft): a member is within the spread of its flow, not thousands of feet off.
+    assert abs(m["altitude_excess_ft"]) < 5000
+    # ETA at the path's end = last point's time + conditioned time to go.
+    last_iso = _query(fl, keep)["points"][-1]["time"]
     assert m["eta_path_end"].endswith("Z")
+    assert _posix(m["eta_path_end"]) == pytest.approx(_posix(last_iso) + m["time_to_go_s"])
+    for c in m["candidates"]:
+        assert set(c) >= MATCH_FIELDS
+    assert {k: m["candidates"][0][k] for k in MATCH_FIELDS} == {k: m[k] for k in MATCH_FIELDS}
+
+
+def test_learnt_time_model_in_aviation_units(built: Built) -> None:
+    model = built.library["clustering"]["time_model"]
+    with built.client.app.state.aman.sessions() as s:  # type: ignore[attr-defined]
+        si = s.get(PathLibraryRow, built.library_id).document["clustering"]["time_model"]
+    assert model["speed_decay_nm"] == pytest.approx(si["speed_decay"] / NM_M, rel=1e-12)
+    assert model["altitude_time_s_per_ft"] == pytest.approx(si["altitude_time"] * FT_M, rel=1e-12)
+    assert model["speed_window_s"] == si["speed_window"] in (30.0, 60.0, 120.0)
+    assert [model["ratio_min"], model["ratio_max"]] == list(si["ratio_limits"])
+    assert 0.0 <= model["speed_decay_nm"] <= 120.0  # fit_time_model's candidates
+
+
+def test_match_uses_the_stored_time_model(built: Built) -> None:
+    c = built.client
+    drop = ("id", "created_at", "updated_at", "source_job_id")
+    body = copy.deepcopy({k: v for k, v in built.library.items() if k not in drop})
+    # Speed and altitude ignored: the conditioned time is the nominal one.
+    body["clustering"]["time_model"] = {"speed_decay_nm": 0, "altitude_time_s_per_ft": 0}
+    assert c.put("/v1/path-libraries/tm-off", json=body, headers=PLANNER).status_code == 201
+    # A deviation that never decays: the whole remaining time scales with the speed ratio.
+    body["clustering"]["time_model"] = {"speed_decay_nm": 1000, "altitude_time_s_per_ft": 0}
+    assert c.put("/v1/path-libraries/tm-long", json=body, headers=PLANNER).status_code == 201
+    q = example(MatchIn)  # TAY143K from 62 to 40 NM out, 35 s apart
+    off = c.post("/v1/path-libraries/tm-off/match", json=q, headers=VIEWER).json()
+    assert off["time_to_go_s"] == pytest.approx(off["nominal_time_to_go_s"], rel=1e-9)
+    long = c.post("/v1/path-libraries/tm-long/match", json=q, headers=VIEWER).json()
+    assert long["speed_ratio"] == off["speed_ratio"] != 1.0
+    assert long["time_to_go_s"] == pytest.approx(
+        long["nominal_time_to_go_s"] / long["speed_ratio"], rel=0.01
+    )
+    learnt = c.post(f"/v1/path-libraries/{built.library_id}/match", json=q, headers=VIEWER).json()
+    assert learnt["nominal_time_to_go_s"] == pytest.approx(off["nominal_time_to_go_s"])
+    # Refused on PUT: a negative decay, limits that exclude 1, unknown units.
+    for bad in ({"speed_decay_nm": -1}, {"ratio_min": 1.2}, {"speed_window_s": 0}):
+        body["clustering"]["time_model"] = bad
+        r = c.put("/v1/path-libraries/tm-bad", json=body, headers=PLANNER)
+        assert problem(r, 422)["errors"][0]["loc"][:2] == ["clustering", "time_model"]
+
+
+def test_match_speed_from_times_else_ground_speed(built: Built) -> None:
+    url = f"/v1/path-libraries/{built.library_id}/match"
+    q = example(MatchIn)
+    timed = built.client.post(url, json=q, headers=VIEWER).json()
+    # Every point in the same second: no speed from the times; the last ground speed stands in.
+    for p in q["points"]:
+        p["time"] = q["points"][-1]["time"]
+    by_gs = built.client.post(url, json=q, headers=VIEWER).json()
+    assert by_gs["path_id"] == timed["path_id"]
+    assert by_gs["speed_ratio"] != 1.0
+    # Both estimates put the example flight (TAY143K, 362 kt over the ground at 22,000 ft) on
+    # the same side of its flow (slower, ~0.9 on the demo library).
+    assert (by_gs["speed_ratio"] - 1.0) * (timed["speed_ratio"] - 1.0) > 0
+    for p in q["points"]:
+        p.pop("groundspeed_kt")
+    none = built.client.post(url, json=q, headers=VIEWER).json()
+    assert none["speed_ratio"] == 1.0
 
 
 def test_match_bad_input(built: Built) -> None:
@@ -265,6 +359,13 @@ def test_match_bad_input(built: Built) -> None:
     high = copy.deepcopy(ex)
     high["points"][2]["altitude_ft"] = 90000
     problem(built.client.post(url, json=high, headers=VIEWER), 422)
+    # An instant whose ETA would not be representable (or before POSIX time) is refused.
+    for when in ("9999-12-31T23:59:00Z", "1969-12-31T23:59:00Z"):
+        late = copy.deepcopy(ex)
+        for p in late["points"]:
+            p["time"] = when
+        body = problem(built.client.post(url, json=late, headers=VIEWER), 422)
+        assert body["errors"][0]["loc"][:3] == ["points", 0, "time"]
     problem(built.client.post("/v1/path-libraries/nope/match", json=ex, headers=VIEWER), 404)
 
 
