@@ -28,7 +28,9 @@ from planner.scheduling.solve import solve  # noqa: E402
 from planner.units import KT, NM  # noqa: E402
 
 DATA = ROOT / "tests" / "data" / "airland"
-# KNOWN_OPTIMA.md: proven (1-8) and MR_README m=1 / m=2 (9-13, not certified)
+# tests/data/airland/KNOWN_OPTIMA.md: proven optima (1-8, Beasley et al. 2000) and the
+# MR_README m=1 / m=2 columns (9-13: not certified; m=1 is the issue's upper bound, m=2 is a
+# heuristic best-known value)
 REFERENCE = {
     1: (700, 90),
     2: (1480, 210),
@@ -85,25 +87,43 @@ def traffic(n, seed=0, mean_gap=75.0):
 
 
 def orlib_table(instances, runways, limit_small, limit_large):
-    print("instance runways fcfs cps(k=2) optimal proven gap reference time_s")
+    """One row per instance and runway count; a markdown table at the end."""
+    rows = []
+    print(
+        "instance runways fcfs cps(k=2) optimal proven gap reference within_ref wall_s cpu_s",
+        flush=True,
+    )
     for k in instances:
         inst = read_airland(DATA / f"airland{k}.txt")
         for r in runways:
             p = inst.with_runways(r)
             f, c = fcfs(p), cps(p, 2)
-            t0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.process_time()
             o = solve(p, "optimal", time_limit=limit_small if k <= 8 else limit_large)
-            dt = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - w0, time.process_time() - c0
             ref = REFERENCE[k][r - 1] if r <= 2 else float("nan")
+            ok = bool(o.feasible and o.cost <= ref + 1e-6)
             gap = "-" if o.gap is None else f"{o.gap:.3f}"
             print(
                 f"airland{k} {r} {f.cost:.2f} {c.cost:.2f} {o.cost:.2f} {o.optimal} {gap} "
-                f"{ref} {dt:.2f}",
+                f"{ref} {ok} {wall:.2f} {cpu:.2f}",
                 flush=True,
             )
             print(f"airland{k}_r{r}_optimal_cost: {o.cost:.2f} cost")
-            print(f"airland{k}_r{r}_optimal_time: {dt:.2f} s")
-            print(f"airland{k}_r{r}_within_reference: {o.cost <= ref + 1e-6}")
+            print(f"airland{k}_r{r}_optimal_time: {wall:.2f} s")
+            print(f"airland{k}_r{r}_within_reference: {ok}")
+            rows.append((k, r, f.cost, c.cost, o.cost, o.optimal, gap, ref, ok, wall, cpu))
+    print()
+    print(
+        "| instance | R | FCFS | CPS k=2 | optimal / best | proven | gap | reference | <= ref "
+        "| wall [s] | CPU [s] |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for k, r, fc, cc, oc, pr, gap, ref, ok, wall, cpu in rows:
+        print(
+            f"| airland{k} | {r} | {fc:.2f} | {cc:.2f} | {oc:.2f} | {'yes' if pr else 'no'} "
+            f"| {gap} | {ref} | {'yes' if ok else 'NO'} | {wall:.2f} | {cpu:.2f} |"
+        )
 
 
 def live_timings():

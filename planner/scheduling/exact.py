@@ -22,9 +22,15 @@ import math
 import time
 from collections.abc import Sequence
 
+import highspy
 import numpy as np
 
-from planner.scheduling.bounds import cost_granularity, independent_blocks, tightened_windows
+from planner.scheduling.bounds import (
+    cost_granularity,
+    independent_blocks,
+    interacting_pairs,
+    tightened_windows,
+)
 from planner.scheduling.milp import SubsetBound, solve_milp_bound
 from planner.scheduling.problem import (
     IntArray,
@@ -38,6 +44,11 @@ from planner.scheduling.problem import (
 # root gap on airland1-8; larger runs cost more sub-MILPs than they save.
 DEFAULT_SUBSET_SIZES = (6,)
 _SUBSET_TIME = 0.5  # HiGHS limit per subset sub-problem [s]
+# Blocks with more interacting pairs than this do not go to the full MILP: HiGHS' root cut
+# rounds there ignore the time limit (airland13, two runways, 8500 pairs: 13 s for a 2 s
+# limit) and the bound it reaches is far from the incumbent anyway. Such a block keeps the
+# local searches' schedule and gets the subset-bound LP as its lower bound.
+MAX_MILP_PAIRS = 4000
 
 
 def restrict(problem: LandingProblem, members: IntArray) -> LandingProblem:
@@ -100,9 +111,14 @@ def subset_bounds(
             sub_start = build_schedule(
                 sub, start.times[members], start.runway[members], method="optimal"
             )
+            if sub_start.feasible and sub_start.cost <= 0.0:
+                continue  # the start lands the whole run on target: its bound is 0
+            limit = (
+                _SUBSET_TIME if deadline is None else min(_SUBSET_TIME, deadline - time.monotonic())
+            )
             res = solve_milp_bound(
                 sub,
-                time_limit=_SUBSET_TIME,
+                time_limit=max(limit, 0.01),
                 start=sub_start if sub_start.feasible else None,
                 heuristics=False,
             )
@@ -115,6 +131,40 @@ def subset_bounds(
             if lb > 0:
                 out.append((members, lb))
     return out
+
+
+def packing_bound(n: int, bounds: Sequence[SubsetBound]) -> float:
+    """Lower bound on the total cost implied by subset bounds alone [cost].
+
+    The LP ``min sum_i c_i`` s.t. ``sum_{i in G} c_i >= LB_G`` for every subset, ``c >= 0``:
+    every schedule's per-aircraft costs satisfy the rows, so the LP optimum bounds its total.
+    (The dual is a fractional packing of the subsets.)
+    """
+    if not bounds:
+        return 0.0
+    h = highspy.Highs()  # type: ignore[no-untyped-call]  # highspy ships no stubs
+    h.setOptionValue("output_flag", False)
+    h.addVars(n, np.zeros(n), np.full(n, highspy.kHighsInf))
+    h.changeColsCost(n, np.arange(n, dtype=np.int32), np.ones(n))
+    starts: list[int] = []
+    index: list[int] = []
+    for members, _ in bounds:
+        starts.append(len(index))
+        index.extend(members.tolist())
+    m = len(bounds)
+    h.addRows(
+        m,
+        np.array([b for _, b in bounds]),
+        np.full(m, highspy.kHighsInf),
+        len(index),
+        np.asarray(starts, dtype=np.int32),
+        np.asarray(index, dtype=np.int32),
+        np.ones(len(index)),
+    )
+    h.run()
+    if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+        return 0.0
+    return max(float(h.getInfo().objective_function_value), 0.0)
 
 
 def solve_exact(
@@ -156,10 +206,26 @@ def solve_exact(
             if b.shape[0] == 1:
                 times[b] = problem.target[b]
             continue
+        if left <= 0.0:
+            # out of time: the block keeps its incumbent, unproven, with the trivial bound 0
+            proven = False
+            messages.append("time limit reached before this block")
+            continue
         block_deadline = time.monotonic() + max(share, 0.05)
+        e, lt = tightened_windows(sub, sub_start.cost)
+        v_lead, _, ui, _ = interacting_pairs(sub, e, lt)
+        too_big = v_lead.shape[0] + ui.shape[0] > MAX_MILP_PAIRS
         cuts = subset_bounds(
-            sub, sub_start, sizes=sizes, deadline=time.monotonic() + 0.5 * max(share, 0.05)
+            sub,
+            sub_start,
+            sizes=sizes,
+            deadline=time.monotonic() + (1.0 if too_big else 0.5) * max(share, 0.05),
         )
+        if too_big:
+            lower += packing_bound(sub.n, cuts)
+            proven = False
+            messages.append(f"block of {sub.n} aircraft too large for the MILP")
+            continue
         res = solve_milp_bound(
             sub,
             time_limit=max(block_deadline - time.monotonic(), 0.05),

@@ -29,10 +29,17 @@ from planner.scheduling.shift_dp import improve_by_shifts
 
 METHODS = ("fcfs", "cps", "optimal")
 
-# Shares of the time limit for the local searches; the exact phase gets the rest. The DP and
-# the LNS usually stop early (no improving move left), leaving more for the proof.
-_DP_SHARE = 0.4
-_LNS_SHARE = 0.3
+# Shares of the time limit [-]. Round 1 is cheap (small shifts and windows, then a proof attempt
+# for small instances, which usually succeeds); round 2 searches deeper and the exact phase
+# gets whatever is left. The searches stop early when no improving move is left.
+_ROUND1_DP = 0.15
+_ROUND1_LNS = 0.2
+_ROUND1_EXACT = 0.25
+_ROUND2_DP = 0.35
+_ROUND2_LNS = 0.35
+# Above this many aircraft a proof is out of reach in seconds (airland9: the MILP's bound
+# stays ~30 % below after a minute), so round 1 skips the proof attempt.
+_PROOF_ATTEMPT_MAX_N = 60
 
 
 def solve(
@@ -61,31 +68,45 @@ def solve(
 def solve_optimal(problem: LandingProblem, *, time_limit: float = 10.0) -> LandingSchedule:
     """The ``optimal`` pipeline of the module docstring within ``time_limit`` [s]."""
     t0 = time.monotonic()
-    deadline = t0 + time_limit
+    # keep a margin for the work after the last HiGHS run (re-timing LP, result assembly)
+    deadline = t0 + max(0.95 * time_limit - 0.05, 0.1)
 
-    def left() -> float:
-        return max(deadline - time.monotonic(), 0.0)
+    def budget(share: float) -> float:
+        return min(share * time_limit, max(deadline - time.monotonic(), 0.0))
 
     candidates = [cps(problem, kk) for kk in range(4)]
     feasible = [c for c in candidates if c.feasible]
     if not feasible:
         # no heuristic schedule fits the windows: let the MILP search from scratch
-        return solve_milp(problem, time_limit=max(left(), 0.5))
-    start = min(feasible, key=lambda c: c.cost)
-    start = _integral(problem, start)
-    if start.cost > 0.0:
-        start = improve_by_shifts(problem, start, time_limit=_DP_SHARE * time_limit)
-    # the DP is exact in its neighbourhood only for one runway and consecutive separations
+        return solve_milp(problem, time_limit=max(budget(1.0), 0.5))
+    start = _integral(problem, min(feasible, key=lambda c: c.cost))
+    # the DP is exact in its neighbourhood only for one runway and consecutive separations;
+    # otherwise the MILP windows (which also move aircraft between runways) are needed
     dp_complete = (
         problem.n_runways == 1
         and integral_times(problem)
         and satisfies_triangle(problem.separation)
     )
-    if start.cost > 0.0 and not dp_complete:
-        start = improve_windows(problem, start, time_limit=min(_LNS_SHARE * time_limit, left()))
-        start = improve_by_shifts(problem, start, time_limit=min(0.1 * time_limit, left()))
-    start = _integral(problem, start)
-    res = solve_exact(problem, start, time_limit=max(left(), 0.5))
+    res: LandingSchedule | None = None
+    for dp_shifts, windows, dp_share, lns_share in (
+        ((2, 3), (6, 10), _ROUND1_DP, _ROUND1_LNS),
+        ((4, 5), (16, 24), _ROUND2_DP, _ROUND2_LNS),
+    ):
+        if start.cost <= 0.0:
+            break
+        start = improve_by_shifts(problem, start, shifts=dp_shifts, time_limit=budget(dp_share))
+        if not dp_complete:
+            sizes = tuple(w for w in windows if 2 * w <= problem.n) or (max(problem.n // 2, 2),)
+            start = improve_windows(problem, start, window=sizes, time_limit=budget(lns_share))
+            start = improve_by_shifts(problem, start, shifts=(2, 3), time_limit=budget(0.05))
+        start = _integral(problem, start)
+        if res is None and problem.n <= _PROOF_ATTEMPT_MAX_N:
+            res = solve_exact(problem, start, time_limit=max(budget(_ROUND1_EXACT), 0.2))
+            if res.optimal:
+                break
+            start = res if res.cost < start.cost else start
+    if res is None or not res.optimal:
+        res = solve_exact(problem, start, time_limit=max(budget(1.0), 0.2))
     elapsed = time.monotonic() - t0
     return build_schedule(
         problem,
