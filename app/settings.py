@@ -48,6 +48,9 @@ class Settings(BaseSettings):
     )
     log_level: str = Field(default="INFO")
     weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
+    schedule_versions_kept: int = Field(
+        default=500, ge=1, description="Schedule versions kept per airport (older are deleted)."
+    )
 
     @field_validator("api_keys", mode="before")
     @classmethod

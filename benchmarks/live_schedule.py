@@ -41,7 +41,7 @@ from fastapi.testclient import TestClient
 import weather
 from app.demo import DEMO_DIR
 from app.main import create_app
-from app.routes import schedule as schedule_routes
+from app.services import flight_plans, flight_windows, live_schedule
 from app.settings import Role, Settings
 from planner.plan import field_elevation
 from planner.scheduling.live import (
@@ -105,12 +105,12 @@ def _sequence(c: TestClient) -> list[dict[str, Any]]:
 
 
 class _Counted:
-    """Counts and times the calls of one of the schedule route's planner functions."""
+    """Counts and times the calls of one of the live schedule's planner functions."""
 
-    def __init__(self, name: str) -> None:
-        self.name, self.real = name, getattr(schedule_routes, name)
+    def __init__(self, module: Any, name: str) -> None:
+        self.name, self.real = name, getattr(module, name)
         self.calls, self.seconds = 0, 0.0
-        setattr(schedule_routes, name, self)
+        setattr(module, name, self)
 
     def __call__(self, *args: Any, **kw: Any) -> Any:
         t = time.perf_counter()
@@ -124,8 +124,8 @@ class _Counted:
         self.calls, self.seconds = 0, 0.0
 
 
-PLANS = _Counted("plan_to_meet")
-WINDOWS = _Counted("planned_window")
+PLANS = _Counted(flight_plans, "plan_to_meet")
+WINDOWS = _Counted(flight_windows, "planned_window")
 
 
 def _eta_update(c: TestClient, i: int, name: str) -> None:
@@ -165,12 +165,12 @@ def app_figures() -> list[dict[str, Any]]:
         job_workers=0,
         log_level="warning",
     )
-    real_now = schedule_routes._now
-    schedule_routes._now = lambda: NOW.timestamp()  # replay the demo day
+    real_now = live_schedule.clock
+    live_schedule.clock = lambda: NOW.timestamp()  # replay the demo day
     try:
         return _app_figures(settings, tmp)
     finally:
-        schedule_routes._now = real_now
+        live_schedule.clock = real_now
 
 
 def _app_figures(settings: Settings, tmp: Path) -> list[dict[str, Any]]:

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 from datetime import UTC, datetime
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
+import numpy as np
+from numpy.typing import NDArray
 from pydantic import AwareDatetime, BaseModel, Field, model_validator
+
+from app.errors import Unprocessable
+from planner.scheduling.problem import LandingProblem, LandingSchedule, make_problem
+from planner.scheduling.separation import SeparationRules, final_groundspeed, runway_separation
+from planner.units import KT
 
 Seconds = Annotated[float, Field(description="Time [s]")]
 # Problem times on any origin: OR-Library instants are small, POSIX ones about 1.8e9 s.
@@ -64,6 +71,45 @@ class SolveIn(BaseModel):
         }
     }
 
+    def to_domain(self) -> LandingProblem:
+        """The landing problem: times as given [s], separations in seconds.
+
+        ``separation_s`` as given (422 unless n x n), else the ``separation`` scheme's
+        runway separations between the aircraft's wake categories at their final-approach
+        ground speeds (422 for a category the scheme does not know).
+        """
+        return make_problem(
+            [a.earliest_s for a in self.aircraft],
+            [a.target_s for a in self.aircraft],
+            [a.latest_s for a in self.aircraft],
+            self._separation(),
+            cost_early=[a.cost_early_per_s for a in self.aircraft],
+            cost_late=[a.cost_late_per_s for a in self.aircraft],
+            n_runways=self.runways,
+            ids=[a.id for a in self.aircraft],
+        )
+
+    def _separation(self) -> NDArray[np.float64]:
+        """``S_ij`` [s], row = leader, column = follower."""
+        n = len(self.aircraft)
+        if self.separation_s is not None:
+            if len(self.separation_s) != n or any(len(row) != n for row in self.separation_s):
+                raise Unprocessable(f"separation_s must be {n}x{n}", loc=("body", "separation_s"))
+            return np.asarray(self.separation_s, dtype=np.float64)
+        rules = SeparationRules(scheme=self.separation or "icao")
+        cats = []
+        for i, a in enumerate(self.aircraft):
+            if a.wake_category not in rules.categories:
+                raise Unprocessable(
+                    f"wake_category must be one of {rules.categories} without separation_s",
+                    loc=("body", "aircraft", i, "wake_category"),
+                )
+            cats.append(a.wake_category)
+        gs = final_groundspeed(cats, rules)
+        given = [a.groundspeed_kt for a in self.aircraft]
+        gs = np.array([g * KT if g is not None else d for g, d in zip(given, gs, strict=True)])
+        return runway_separation(cats, rules, gs)
+
 
 class Landing(BaseModel):
     """Assigned landing."""
@@ -84,6 +130,25 @@ class SolveOut(BaseModel):
     feasible: bool
     message: str
     elapsed_s: float
+
+    @classmethod
+    def from_domain(cls, problem: LandingProblem, res: LandingSchedule, elapsed: float) -> SolveOut:
+        """The landings in landing order (runways numbered from 1); ``elapsed`` [s]."""
+        return cls(
+            landings=[
+                Landing(
+                    id=problem.ids[i], runway=int(res.runway[i]) + 1, time_s=float(res.times[i])
+                )
+                for i in res.order()
+            ],
+            cost=res.cost,
+            method=res.method,
+            optimal=res.optimal,
+            gap=res.gap,
+            feasible=res.feasible,
+            message=res.message,
+            elapsed_s=elapsed,
+        )
 
 
 class RunwayConfig(BaseModel):
@@ -300,3 +365,16 @@ class ScheduleOut(BaseModel):
     generated_at: AwareDatetime
     freeze_horizon_s: float
     sequence: list[SequenceEntry]
+
+    @classmethod
+    def from_document(cls, icao: str, version: int, doc: dict[str, Any]) -> ScheduleOut:
+        """A stored version's document without its private (``_``) keys."""
+        return cls(
+            airport_icao=icao,
+            version=version,
+            generated_at=doc["generated_at"],
+            freeze_horizon_s=doc["freeze_horizon_s"],
+            sequence=[
+                {k: v for k, v in e.items() if not k.startswith("_")} for e in doc["sequence"]
+            ],
+        )

@@ -23,7 +23,7 @@ from fastapi.testclient import TestClient
 
 import weather
 from app.main import create_app
-from app.routes import schedule as schedule_routes
+from app.services import flight_plans, flight_windows, live_schedule
 from planner.plan import eta_window
 from planner.wind import CALM
 from radar_analysis.library_io import library_from_dict
@@ -66,7 +66,7 @@ def _schedule(client: TestClient) -> dict[str, dict[str, Any]]:
 
 
 def _clock(monkeypatch: pytest.MonkeyPatch, t: datetime) -> None:
-    monkeypatch.setattr(schedule_routes, "_now", lambda: t.timestamp())
+    monkeypatch.setattr(live_schedule, "clock", lambda: t.timestamp())
 
 
 def test_windows_are_the_planners(demo: TestClient, era5: weather.WindField) -> None:
@@ -203,7 +203,7 @@ def test_an_update_replans_only_the_flights_it_moves(
     _clock(monkeypatch, datetime(2019, 4, 10, 7, 0, tzinfo=UTC))  # nothing frozen
     calls: collections.Counter[str] = collections.Counter()
     windows: collections.Counter[str] = collections.Counter()
-    real_plan, real_window = schedule_routes.plan_to_meet, schedule_routes.planned_window
+    real_plan, real_window = flight_plans.plan_to_meet, flight_windows.planned_window
 
     def plan(*args: Any, **kw: Any) -> Any:
         calls[args[1]] += 1
@@ -213,8 +213,8 @@ def test_an_update_replans_only_the_flights_it_moves(
         windows[args[0].id] += 1
         return real_window(*args, **kw)
 
-    monkeypatch.setattr(schedule_routes, "plan_to_meet", plan)
-    monkeypatch.setattr(schedule_routes, "planned_window", window)
+    monkeypatch.setattr(flight_plans, "plan_to_meet", plan)
+    monkeypatch.setattr(flight_windows, "planned_window", window)
     before = _schedule(demo)
     # the same data again: nothing to fly
     body = FLIGHTS["DEMO07"]

@@ -1,5 +1,5 @@
 """Scheduling over HTTP: acceptance 1 (OR-Library optima through /v1/schedule/solve), the live
-schedule (airport, flights, versions, freeze) and the diagram endpoints."""
+schedule (airport, flights, versions and their retention, freeze) and the diagram endpoints."""
 
 import xml.etree.ElementTree as ET
 from datetime import datetime
@@ -7,8 +7,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fastapi.testclient import TestClient
+from pydantic import ValidationError
+from sqlalchemy import select
 
+from app.main import create_app
+from app.settings import Settings
+from app.store.models import ScheduleVersion
 from planner.scheduling.orlib import read_airland
+from tests.conftest import make_settings
 
 AIRLAND = Path(__file__).resolve().parents[1] / "data" / "airland"
 # Proven optima, Beasley et al. (2000), listed in tests/data/airland/KNOWN_OPTIMA.md
@@ -168,3 +175,43 @@ def test_live_schedule_flow(client, admin_headers, planner_headers):
         ).status_code
         == 404
     )
+
+
+def test_only_the_newest_schedule_versions_are_kept(tmp_path, monkeypatch):
+    """AMAN_SCHEDULE_VERSIONS_KEPT: storing a version deletes the airport's older ones (and
+    no other airport's); numbering goes on from the latest."""
+    monkeypatch.setenv("AMAN_SCHEDULE_VERSIONS_KEPT", "7")
+    assert Settings().schedule_versions_kept == 7
+    with pytest.raises(ValidationError):
+        Settings(schedule_versions_kept=0)
+
+    admin = {"Authorization": "Bearer admin-key"}
+    planner = {"Authorization": "Bearer planner-key"}
+    airport = {
+        "runways": [
+            {"id": "03", "threshold_lat_deg": 57.6, "threshold_lon_deg": 12.3, "heading_deg": 30}
+        ]
+    }
+    with TestClient(create_app(make_settings(tmp_path, schedule_versions_kept=3))) as c:
+        assert c.put("/v1/airports/AAAA", json=airport, headers=admin).status_code == 200
+        assert c.put("/v1/airports/BBBB", json=airport, headers=admin).status_code == 200
+        for i in range(5):  # AAAA versions 2..6
+            body = {
+                "airport_icao": "AAAA",
+                "aircraft_type": "A320",
+                "eta_feeder": f"2030-01-01T08:0{i}:00Z",
+            }
+            assert c.put(f"/v1/flights/F{i}", json=body, headers=planner).status_code == 200
+        s = c.get("/v1/airports/AAAA/schedule").json()
+        assert s["version"] == 6 and len(s["sequence"]) == 5
+
+        def versions(icao):
+            with c.app.state.aman.sessions() as session:
+                q = select(ScheduleVersion.version).where(ScheduleVersion.airport_icao == icao)
+                return sorted(session.scalars(q))
+
+        assert versions("AAAA") == [4, 5, 6]
+        assert versions("BBBB") == [1]  # another airport's versions are not touched
+        assert c.delete("/v1/flights/F0", headers=planner).status_code == 204
+        assert versions("AAAA") == [5, 6, 7]
+        assert c.get("/v1/airports/AAAA/schedule").json()["version"] == 7

@@ -1,0 +1,227 @@
+"""The 4-D plan of each scheduled flight: planned with its entry, flown again on request.
+
+A sequence entry keeps a summary of the plan meeting its STA (``plan``), why there is none
+(``plan_note``), its reuse key and the inputs that fly it again (``_plan_inputs``): GET
+/v1/flights/{callsign}/plan replays those through planner.plan.plan_flight, not a stored
+trajectory.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import OrderedDict
+from typing import Any
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from app.deps import AppState
+from app.errors import Conflict, NotFound
+from app.routes import path_libraries
+from app.routes import weather as weather_routes
+from app.schemas.plans import PlanIn, PlanOut
+from app.services import schedule_store
+from app.services.encoding import iso, key, utc
+from app.services.flight_windows import FlightWindow
+from app.services.planning_inputs import PlanningInputs
+from app.store.models import Flight, GribFile, PathLibraryRow
+from planner.errors import PlannerError
+from planner.performance import performance
+from planner.plan import plan_flight
+from planner.scheduling.live import plan_to_meet
+from planner.units import from_posix, to_posix
+from planner.wind import CALM, WindProvider
+from weather.errors import WeatherError
+
+_NO_PLAN = {"_plan_key": None, "_plan_inputs": None}
+_PLAN_CACHE = "schedule.plans"  # state.caches: the replayed plans (a PlanCache)
+
+
+def entry_plan(
+    inputs: PlanningInputs,
+    w: FlightWindow,
+    aircraft_type: str,
+    sta_gate: float,
+    sta_runway: float,
+    upstream: float,
+    tolerance: float,
+    prev: dict[str, Any] | None,
+) -> dict[str, Any]:
+    """The entry's ``plan``, ``plan_note`` and what GET .../plan needs to fly it again.
+
+    ``sta_gate``/``sta_runway`` are the STAs [POSIX s], ``upstream`` the delay absorbed before
+    the path (stretch + holding) [s], ``tolerance`` the |ETA - STA| to reach [s]. Reused from
+    the previous version's entry ``prev`` when neither its inputs nor its STA changed; else
+    planner.scheduling.live.plan_to_meet (path + SAP meeting the STA at the threshold).
+    """
+    if w.planned is None or inputs.library is None:
+        return {"plan": None, "plan_note": "not on a path of the airport's library", **_NO_PLAN}
+    plan_key = key(w.key, round(sta_runway, 3), round(upstream, 3), tolerance)
+    if prev is not None and prev.get("_plan_key") == plan_key:
+        return {k: prev.get(k) for k in ("plan", "plan_note", "_plan_key", "_plan_inputs")}
+    source = w.public["wind_source"]
+    entry = from_posix(w.planned.eta_feeder)
+    try:
+        fp = plan_to_meet(
+            inputs.library,
+            w.planned.path_id,
+            aircraft_type,
+            entry,
+            inputs.wind(w.grib_id),
+            sta_runway=from_posix(sta_runway),
+            upstream_delay=upstream,
+            tolerance=tolerance,
+            elevation=inputs.elevation,
+        )
+    except (PlannerError, WeatherError) as exc:
+        return {"plan": None, "plan_note": f"no plan meets the STA: {exc.message}", **_NO_PLAN}
+    eta_r, eta_g = to_posix(fp.eta_runway), to_posix(fp.eta_gate)
+    entered = utc(to_posix(entry) + upstream)
+    plan = {
+        "path_id": fp.path_id,
+        "sap": fp.sap.sap,
+        "iterations": fp.sap.nit,
+        "converged": fp.sap.success,
+        "entry_time": entered,
+        "eta_gate": utc(eta_g),
+        "eta_runway": utc(eta_r),
+        "time_error_s": eta_r - sta_runway,
+        "gate_time_error_s": eta_g - sta_gate,
+        "fuel_kg": fp.fuel,
+        "wind_source": source,
+    }
+    replay = {
+        "library_id": inputs.library_id,
+        "library_version": inputs.library_version,
+        "grib_id": w.grib_id,
+        "wind_source": source,
+        "aircraft_type": aircraft_type,
+        "path_id": fp.path_id,
+        "entry_time": entered,
+        "sta": utc(sta_runway),
+        "tolerance_s": tolerance,
+    }
+    return {"plan": plan, "plan_note": None, "_plan_key": plan_key, "_plan_inputs": replay}
+
+
+class PlanCache:
+    """Serialised plans by plan key, least recently used evicted beyond ``size``."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self._items: OrderedDict[str, PlanOut] = OrderedDict()
+        self._lock = threading.Lock()  # handlers run in FastAPI's thread pool
+
+    def get(self, key: str) -> PlanOut | None:
+        """The plan of ``key``, if cached (it becomes the most recently used)."""
+        with self._lock:
+            out = self._items.get(key)
+            if out is not None:
+                self._items.move_to_end(key)
+            return out
+
+    def put(self, key: str, out: PlanOut) -> None:
+        """Cache ``out``, evicting the least recently used beyond ``size``."""
+        with self._lock:
+            self._items[key] = out
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+
+
+def _plan_cache(state: AppState) -> PlanCache:
+    cache = state.caches.get(_PLAN_CACHE)
+    if cache is None:
+        cache = state.caches.setdefault(_PLAN_CACHE, PlanCache(256))
+    assert isinstance(cache, PlanCache)
+    return cache
+
+
+def flight_plan(session: Session, state: AppState, callsign: str) -> PlanOut:
+    """The plan of the flight's entry in the latest version, flown again from its inputs.
+
+    404 when the flight is unknown, not scheduled yet or has no plan (the entry's
+    ``plan_note`` says why); 409 when its library or forecast changed since the version was
+    stored, or the plan cannot be flown again.
+    """
+    version, entry, p = _plan_inputs(session, callsign)
+    _check_current(session, p, version)
+    cache, cache_key = _plan_cache(state), f"{callsign}:{entry['_plan_key']}"
+    out = cache.get(cache_key)  # the plan key covers the library version and the forecasts
+    if out is None:
+        out = _replay(session, state, callsign, p)
+        cache.put(cache_key, out)
+    return out
+
+
+def _plan_inputs(session: Session, callsign: str) -> tuple[int, dict[str, Any], dict[str, Any]]:
+    """(version, entry, its ``_plan_inputs``) of the flight in its airport's latest version."""
+    row = session.get(Flight, callsign)
+    if row is None:
+        raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
+    last = schedule_store.last_version(session, row.airport_icao)
+    entry = None
+    if last is not None:
+        entry = next((e for e in last.document["sequence"] if e["callsign"] == callsign), None)
+    if last is None or entry is None:
+        raise NotFound(f"flight {callsign} is not scheduled yet", loc=("path", "callsign"))
+    p = entry.get("_plan_inputs")
+    if p is None:
+        why = entry.get("plan_note") or "no plan"
+        raise NotFound(
+            f"flight {callsign} has no plan in schedule version {last.version}: {why}",
+            loc=("path", "callsign"),
+        )
+    return last.version, entry, p
+
+
+def _check_current(session: Session, p: dict[str, Any], version: int) -> None:
+    """409 unless the library version and the forecast of the plan are still stored."""
+    updated = session.scalar(
+        select(PathLibraryRow.updated_at).where(PathLibraryRow.id == p["library_id"])
+    )
+    if updated is None or updated.isoformat() != p["library_version"]:
+        raise Conflict(
+            f"path library {p['library_id']} changed since schedule version {version}; "
+            "the next flight update replans"
+        )
+    if p["grib_id"] is not None and session.get(GribFile, p["grib_id"]) is None:
+        raise Conflict(
+            f"forecast {p['grib_id']} was deleted since schedule version {version}; "
+            "the next flight update replans"
+        )
+
+
+def _replay(session: Session, state: AppState, callsign: str, p: dict[str, Any]) -> PlanOut:
+    """``POST /v1/plans`` with the stored inputs: path, delayed entry, STA, forecast."""
+    library = path_libraries.load_library(session, state, p["library_id"])
+    body = PlanIn.model_construct(
+        callsign=callsign,
+        aircraft_type=p["aircraft_type"],
+        path_library_id=p["library_id"],
+        path_id=p["path_id"],
+        entry_time=iso(p["entry_time"]),
+        sta=iso(p["sta"]),
+        sta_gate=None,
+        grib_id=p["grib_id"],
+        tolerance_s=p["tolerance_s"],
+        max_iterations=20,
+        mass_kg=None,
+        no_go_areas=None,
+        fly_around=None,
+    )
+    field: WindProvider = CALM
+    if p["grib_id"] is not None:
+        field = weather_routes.load_wind(session, state, p["grib_id"])
+    try:
+        plan = plan_flight(
+            library,
+            body.aircraft_type,
+            body.entry_time,
+            field,
+            sta=body.sta,
+            path_id=body.path_id,
+            tolerance=body.tolerance_s,
+        )
+    except (KeyError, PlannerError) as exc:  # the library changed under the same version
+        raise Conflict(f"the stored plan cannot be flown again: {exc}") from exc
+    return PlanOut.from_domain(body, plan, performance(body.aircraft_type), p["wind_source"])
