@@ -40,7 +40,7 @@ from planner.kinematics import SampledPath, Trajectory, fly, sample_path, stack_
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint
 from planner.performance import AircraftPerformance, performance
 from planner.sap import SapResult, solve_sap
-from planner.units import FT, from_posix, to_posix
+from planner.units import FT, NM, from_posix, to_posix
 from planner.wind import WindProvider
 
 FloatArray = NDArray[np.float64]
@@ -100,6 +100,23 @@ def field_elevation(airport_icao: str) -> float:
     return float(ap["alt"]) * FT if ap and "alt" in ap else 0.0
 
 
+MAX_AIM_DISTANCE = 30.0 * NM  # a gate farther from the airport than this is not on final
+
+
+@lru_cache(maxsize=256)
+def field_position(airport_icao: str) -> tuple[float, float] | None:
+    """Airport reference point (lat, lon) [deg] from openap's airport table, or ``None``."""
+    from openap import nav
+
+    try:
+        ap = nav.airport(airport_icao)
+    except Exception:  # openap raises bare exceptions for unknown codes
+        return None
+    if not ap or "lat" not in ap or "lon" not in ap:
+        return None
+    return float(ap["lat"]), float(ap["lon"])
+
+
 def _cas_limit(perf: AircraftPerformance, altitude: FloatArray) -> FloatArray:
     # the lower of VMO and the CAS of MMO at this altitude (ISA)
     mmo_cas = tas_to_cas(mach_to_tas(perf.envelope.mmo, altitude), altitude)
@@ -112,17 +129,20 @@ def prepare_path(
     *,
     elevation: float = 0.0,
     spacing: float = 1000.0,
+    aim: tuple[float, float] | None = None,
 ) -> PreparedPath:
     """Sample ``path`` every ``spacing`` [m] and build its speed schedule for ``perf``.
 
-    ``elevation`` [m] is the runway threshold's elevation (for the final-approach extension).
+    ``elevation`` [m] is the runway threshold's elevation (for the final-approach extension);
+    ``aim`` (lat, lon) [deg] the airport the final heads for (else it continues the last leg,
+    which need not be aligned with the runway when the path ends before the turn to final).
     Nominal and bounding speeds per waypoint follow the module docstring (Ma §4.2, eq. 6);
     between waypoints altitude and CAS are linear in distance. The result is cached (its
     arrays are read-only): a live AMAN plans the same few paths for every arrival.
     """
     if len(path.waypoints) < 2:
         raise PlannerError(f"path {path.id!r} has fewer than two waypoints", loc=("path_id",))
-    return _prepare(path.id, path.waypoints, perf, elevation, spacing)
+    return _prepare(path.id, path.waypoints, perf, elevation, spacing, aim)
 
 
 @lru_cache(maxsize=1024)
@@ -132,6 +152,7 @@ def _prepare(
     perf: AircraftPerformance,
     elevation: float,
     spacing: float,
+    aim: tuple[float, float] | None = None,
 ) -> PreparedPath:
     lat = np.array([w.lat for w in wps])
     lon = np.array([w.lon for w in wps])
@@ -148,7 +169,16 @@ def _prepare(
     has_final = alt_wp[-1] - elevation > MIN_FINAL_HEIGHT
     if has_final:
         final_len = (alt_wp[-1] - threshold) / math.tan(GLIDE_SLOPE)
-        course = _GEOD.inv(lon[-2], lat[-2], lon[-1], lat[-1])[1]
+        course, _, to_airport = (
+            _GEOD.inv(lon[-1], lat[-1], aim[1], aim[0]) if aim is not None else (0.0, 0.0, 1e12)
+        )
+        if to_airport <= MAX_AIM_DISTANCE:
+            # Head for the airport: learnt paths end on final but their last simplified leg
+            # may still be the base leg. Never fly past the reference point.
+            final_len = min(final_len, max(to_airport, 1.0))
+        else:
+            # Continue along the last leg: the back azimuth at the gate, turned round.
+            course = (_GEOD.inv(lon[-2], lat[-2], lon[-1], lat[-1])[1] + 180.0) % 360.0
         lon_t, lat_t, _ = _GEOD.fwd(lon[-1], lat[-1], course, final_len)
         lat = np.append(lat, lat_t)
         lon = np.append(lon, lon_t)
@@ -304,7 +334,8 @@ def eta_window(
     per flight (or :func:`eta_windows` for all paths of a library at once).
     """
     elev = _elevation(elevation, airport_icao)
-    prepared = prepare_path(path, performance(aircraft_type), elevation=elev)
+    aim = field_position(airport_icao) if airport_icao else None
+    prepared = prepare_path(path, performance(aircraft_type), elevation=elev, aim=aim)
     return _window(prepared, to_posix(entry_time), wind)[0]
 
 
@@ -321,8 +352,9 @@ def eta_windows(
     ``elevation`` [m] defaults to the library airport's (openap's airport table).
     """
     elev = _elevation(elevation, library.airport_icao)
+    aim = field_position(library.airport_icao)
     perf = performance(aircraft_type)
-    prepared = [prepare_path(p, perf, elevation=elev) for p in library.paths]
+    prepared = [prepare_path(p, perf, elevation=elev, aim=aim) for p in library.paths]
     return [w for w, _ in _windows(prepared, to_posix(entry_time), wind)]
 
 
@@ -464,7 +496,8 @@ def plan_flight(
         if not pool:
             raise KeyError(path_id)
     entry = to_posix(entry_time)
-    prepared = [prepare_path(p, perf, elevation=elev) for p in pool]
+    aim = field_position(library.airport_icao)
+    prepared = [prepare_path(p, perf, elevation=elev, aim=aim) for p in pool]
     flown = _windows(prepared, entry, wind)
     windows = [w for w, _ in flown]
     idx, cands = select_path(windows, goal, target, tolerance)

@@ -18,7 +18,7 @@ from planner.errors import InfeasibleTimeError, OutOfEnvelopeError
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range
 from planner.performance import performance
 from planner.plan import eta_window, eta_windows, plan_flight, prepare_path
-from planner.units import KT, to_posix
+from planner.units import KT, NM, to_posix
 from planner.wind import CALM, SteadyWind
 from radar_analysis.library_io import library_from_dict
 
@@ -209,7 +209,7 @@ def test_esgg_convergence_across_windows(
     entry = datetime(2019, 4, 10, 13, 0, tzinfo=UTC)
     nits = []
     for p in esgg_library.paths:
-        w = eta_window(p, "A320", entry, era5, elevation=506 * 0.3048)
+        w = eta_window(p, "A320", entry, era5, airport_icao="ESGG")
         span = w.runway_latest - w.runway_earliest
         assert span.total_seconds() > 30.0
         for frac in np.linspace(0.0, 1.0, 11):
@@ -218,6 +218,9 @@ def test_esgg_convergence_across_windows(
             assert plan.sap.success, (p.id, frac, plan.sap)
             assert abs(plan.sap.time_error) <= 1.0
             nits.append(plan.sap.nit)
+            # the final heads for the airport: it ends near the runway 03 threshold
+            end = plan.trajectory.lat[-1], plan.trajectory.lon[-1]
+            assert GEOD.inv(12.2538, 57.6366, end[1], end[0])[2] < 2.0 * NM
         for sta in (
             w.runway_earliest - timedelta(seconds=30),
             w.runway_latest + timedelta(seconds=30),
@@ -230,7 +233,7 @@ def test_esgg_convergence_across_windows(
 
 def test_esgg_gate_target_and_selection(esgg_library: PathLibrary, era5: weather.WindField) -> None:
     entry = datetime(2019, 4, 10, 9, 30, tzinfo=UTC)
-    w = eta_window(esgg_library.path("P2"), "A320", entry, era5, elevation=506 * 0.3048)
+    w = eta_window(esgg_library.path("P2"), "A320", entry, era5, airport_icao="ESGG")
     plan = plan_flight(
         esgg_library, "A320", entry, era5, sta_gate=w.gate_nominal + timedelta(seconds=20)
     )
