@@ -211,7 +211,10 @@ def _planned(
         w = prev["_window"]
         pw = PlannedWindow.from_json(w)
         return _Planned(pw, window_key, w.get("grib_id"), str(w["wind_source"]), True)
-    still = planned_window(tie.path, d.aircraft_type, entry, CALM, elevation=inputs.elevation)
+    elev, icao = inputs.elevation, inputs.airport_icao
+    still = planned_window(
+        tie.path, d.aircraft_type, entry, CALM, elevation=elev, airport_icao=icao
+    )
     t1 = still.runway_latest + FORECAST_MARGIN_S
     row = inputs.covering(tie.path, to_posix(entry), t1)
     if row is None:
@@ -219,7 +222,9 @@ def _planned(
         return _Planned(still, window_key, None, source, False)
     try:
         wind = inputs.wind(row.id)
-        pw = planned_window(tie.path, d.aircraft_type, entry, wind, elevation=inputs.elevation)
+        pw = planned_window(
+            tie.path, d.aircraft_type, entry, wind, elevation=elev, airport_icao=icao
+        )
     except (WeatherError, NotFound) as exc:
         reason = getattr(exc, "message", None) or getattr(exc, "detail", str(exc))
         source = f"calm air, ISA: forecast {row.id} unusable ({reason})"

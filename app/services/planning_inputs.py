@@ -36,6 +36,7 @@ class PlanningInputs:
         self.library_version = ""
         self.note: str | None = None
         self.elevation = 0.0  # of the library's airport [m]
+        self.airport_icao: str | None = None  # the library's airport (where finals head)
         self._fingerprint: str | None = None
         self._fields: dict[str, WindProvider] = {}
         self._ties: dict[tuple[str | None, tuple[float, float] | None], PathTie | None] = {}
@@ -51,6 +52,7 @@ class PlanningInputs:
         self.library_version = updated.isoformat()
         self.library = self._load_library(self.library_id)
         self.elevation = field_elevation(self.library.airport_icao)
+        self.airport_icao = self.library.airport_icao
 
     def _load_library(self, library_id: str) -> PathLibrary:
         if self.state is not None:

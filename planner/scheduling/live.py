@@ -27,7 +27,7 @@ from pyproj import Geod
 
 from planner.paths import ApproachPath, PathLibrary
 from planner.performance import performance
-from planner.plan import FlightPlan, eta_window, plan_flight, prepare_path
+from planner.plan import FlightPlan, eta_window, field_position, plan_flight, prepare_path
 from planner.scheduling.blocking import Arrivals, BlockingSchedule, schedule_blocking
 from planner.scheduling.separation import (
     SeparationRules,
@@ -350,6 +350,7 @@ def planned_window(
     wind: WindProvider,
     *,
     elevation: float,
+    airport_icao: str | None = None,
 ) -> PlannedWindow:
     """:func:`planner.plan.eta_window` of ``path`` with the distances the schedule needs.
 
@@ -359,9 +360,13 @@ def planned_window(
         entry_time: time at the path's first waypoint (UTC).
         wind: the forecast (or calm air).
         elevation: runway threshold elevation [m] (as for :func:`planner.plan.plan_flight`).
+        airport_icao: the airport the final heads for (the library's, as in ``plan_flight``).
     """
-    w = eta_window(path, aircraft_type, entry_time, wind, elevation=elevation)
-    prepared = prepare_path(path, performance(aircraft_type), elevation=elevation)
+    w = eta_window(
+        path, aircraft_type, entry_time, wind, elevation=elevation, airport_icao=airport_icao
+    )
+    aim = field_position(airport_icao) if airport_icao else None
+    prepared = prepare_path(path, performance(aircraft_type), elevation=elevation, aim=aim)
     s = prepared.sampled.distance
     return PlannedWindow(
         path_id=path.id,
