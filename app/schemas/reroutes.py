@@ -232,6 +232,10 @@ class RouteOut(BaseModel):
     )
     n_turns: int
     max_turn_deg: float
+    method: Literal["tangents", "visibility"] = Field(
+        description="How it was found: the paper's tangent/pseudo-waypoint generation "
+        "(Grevtsov §5.2) or the shortest-path safety net over the safety-distance contours"
+    )
 
 
 class RerouteOut(BaseModel):
@@ -265,6 +269,7 @@ class RerouteOut(BaseModel):
                     else None,
                     n_turns=r.n_turns,
                     max_turn_deg=r.max_turn / DEG,
+                    method=r.method,
                 )
             )
             features.append(

@@ -120,3 +120,15 @@ def test_wind_not_slower_than_the_airspeed_is_a_422(
     r = client.post("/v1/reroutes", json=req, headers=viewer_headers)
     assert r.status_code == 422
     assert [e["loc"] for e in r.json()["errors"]] == [["wind"]]
+
+
+def test_each_route_says_how_it_was_found(
+    client: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    # Every route carries its generator; the shortest-path safety net is offered beside the
+    # paper's tangent routes when an area blocks the direct line.
+    body = copy.deepcopy(EXAMPLE)
+    r = client.post("/v1/reroutes", json=body, headers=viewer_headers)
+    assert r.status_code == 200, r.text
+    methods = {route["method"] for route in r.json()["routes"]}
+    assert methods <= {"tangents", "visibility"} and "tangents" in methods
