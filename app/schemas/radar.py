@@ -467,14 +467,26 @@ class TimeModelDoc(BaseModel):
 
     @classmethod
     def from_domain(cls, m: TimeToGoModel) -> TimeModelDoc:
-        """From the SI model."""
-        return cls(
+        """From the SI model, as stored: not re-validated (a fit outside the PUT ranges is
+        still shown as it is applied)."""
+        return cls.model_construct(
             speed_decay_nm=m.speed_decay / NM,
             altitude_time_s_per_ft=m.altitude_time * FT,
             speed_window_s=m.speed_window,
             ratio_min=m.ratio_limits[0],
             ratio_max=m.ratio_limits[1],
         )
+
+    @classmethod
+    def from_stored(cls, stored: Any) -> TimeModelDoc | None:
+        """From the document's ``clustering["time_model"]`` (SI); None if absent or not a
+        model (``POST .../match`` then says why)."""
+        if not isinstance(stored, dict):
+            return None
+        try:
+            return cls.from_domain(TimeToGoModel.from_dict(stored))
+        except (TypeError, ValueError):
+            return None
 
 
 class Clustering(BaseModel):
@@ -511,8 +523,8 @@ class Clustering(BaseModel):
         for si_key, (http_key, factor) in _CLUSTERING_UNITS.items():
             if out.get(si_key) is not None:
                 out[http_key] = float(out.pop(si_key)) / factor
-        if isinstance(out.get("time_model"), dict):
-            out["time_model"] = TimeModelDoc.from_domain(TimeToGoModel.from_dict(out["time_model"]))
+        if "time_model" in out:
+            out["time_model"] = TimeModelDoc.from_stored(out["time_model"])
         return cls(**out)
 
 

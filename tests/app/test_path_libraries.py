@@ -8,7 +8,7 @@ import copy
 import csv
 import time
 from collections.abc import Iterator
-from datetime import datetime
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, cast
 
@@ -321,6 +321,31 @@ def test_match_uses_the_stored_time_model(built: Built) -> None:
         body["clustering"]["time_model"] = bad
         r = c.put("/v1/path-libraries/tm-bad", json=body, headers=PLANNER)
         assert problem(r, 422)["errors"][0]["loc"][:2] == ["clustering", "time_model"]
+
+
+def test_stored_time_model_outside_the_put_ranges_or_malformed(built: Built) -> None:
+    c = built.client
+    state = c.app.state.aman  # type: ignore[attr-defined]
+    assert c.put("/v1/path-libraries/tm-raw", json=_example(), headers=PLANNER).status_code == 201
+    q = example(MatchIn)
+
+    def store(model: Any) -> None:
+        with state.sessions() as s:
+            row = s.get(PathLibraryRow, "tm-raw")
+            row.document = {**row.document, "clustering": {"method": "manual", "time_model": model}}
+            row.updated_at = datetime.now(UTC)  # a new version: the parsed cache is not reused
+            s.commit()
+
+    # A fit may land outside the ranges a PUT accepts: shown and applied as stored.
+    store({"speed_decay": 5.0 * NM_M, "altitude_time": 5.0, "speed_window": 60.0})
+    got = c.get("/v1/path-libraries/tm-raw").json()["clustering"]["time_model"]
+    assert got["altitude_time_s_per_ft"] == pytest.approx(5.0 * FT_M)
+    assert c.post("/v1/path-libraries/tm-raw/match", json=q, headers=VIEWER).status_code == 200
+    # Not a model at all: GET leaves it out, match says what is wrong.
+    store({"ratio_limits": "wide"})
+    assert c.get("/v1/path-libraries/tm-raw").json()["clustering"]["time_model"] is None
+    r = c.post("/v1/path-libraries/tm-raw/match", json=q, headers=VIEWER)
+    assert "time model" in problem(r, 422)["detail"]
 
 
 def test_match_speed_from_times_else_ground_speed(built: Built) -> None:

@@ -32,6 +32,7 @@ def test_partial_tracks_match_their_flow() -> None:
         assert 0.2 * path.distance < res.distance_to_go < 0.8 * path.distance
         assert res.candidates[0].distance <= res.candidates[-1].distance
         # The nominal time to go is from the path's own speed profile.
+        assert path.speed_profile is not None
         assert res.nominal_time_to_go == pytest.approx(
             float(
                 np.interp(
