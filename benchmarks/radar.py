@@ -61,7 +61,11 @@ def _one(n: int, repeats: int, out: Any) -> None:
         bare.append(time.perf_counter() - t0)
         bare_cpu.append(time.process_time() - c0)
         t0, c0 = time.perf_counter(), time.process_time()
-        PathLearner("ESGG", dtw_window_fraction=0.1).fit(prepared, progress=lambda f: None)
+        # DTW + Ward + extraction only (issue 4 acceptance 5); the time-to-go model fit that a
+        # library build adds is timed separately below.
+        PathLearner("ESGG", dtw_window_fraction=0.1, learn_time_model=False).fit(
+            prepared, progress=lambda f: None
+        )
         whole.append(time.perf_counter() - t0)
         whole_cpu.append(time.process_time() - c0)
     t0 = time.perf_counter()

@@ -20,7 +20,7 @@ from radar_analysis.segment import (
     segment_flights,
     select_arrivals,
 )
-from radar_analysis.time_to_go import TimeToGoModel, fit_time_model
+from radar_analysis.time_to_go import TimeToGoModel
 
 
 @dataclass(frozen=True)
@@ -81,14 +81,12 @@ def learn_library(
         extraction=p.extraction,
         fixes=fixes,
         runway=runway,
+        time_model=p.time_model,
+        learn_time_model=p.learn_time_model,
     ).fit(prepared, progress)
-    time_model = (
-        fit_time_model(prepared, learner.library_.paths, p.time_model)
-        if p.learn_time_model
-        else p.time_model
-    )
-    clustering = {**learner.library_.clustering, "time_model": time_model.to_dict()}
-    return replace(learner.library_, clustering=clustering), learner
+    # The learner fits (or keeps) the time-to-go model itself, so the library it holds and the
+    # one returned are the same object: estimator and service answer alike.
+    return learner.library_, learner
 
 
 def build_path_library(
