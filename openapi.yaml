@@ -4596,6 +4596,15 @@ components:
         max_turn_deg:
           type: number
           title: Max Turn Deg
+        method:
+          type: string
+          enum:
+          - tangents
+          - visibility
+          title: Method
+          description: 'How it was found: the paper''s tangent/pseudo-waypoint generation
+            (Grevtsov §5.2) or the shortest-path safety net over the safety-distance
+            contours'
       type: object
       required:
       - waypoints
@@ -4604,6 +4613,7 @@ components:
       - min_clearance_nm
       - n_turns
       - max_turn_deg
+      - method
       title: RouteOut
       description: One fly-around route.
     RunwayConfig:
