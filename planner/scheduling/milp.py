@@ -324,7 +324,8 @@ def solve_milp_bound(
     h.setOptionValue("threads", int(threads))
     h.setOptionValue("mip_rel_gap", 0.0)
     # every integral schedule costs a multiple of q, so closing the gap to below q proves it
-    h.setOptionValue("mip_abs_gap", max(0.999 * q, 1e-6))
+    abs_gap = max(0.999 * q, 1e-6)
+    h.setOptionValue("mip_abs_gap", abs_gap)
     if not heuristics:
         h.setOptionValue("mip_heuristic_effort", 0.0)
         for name in _SUB_MIP_HEURISTICS:
@@ -335,7 +336,7 @@ def solve_milp_bound(
         hs.value_valid = True
         h.setSolution(hs)
     h.run()
-    return _outcome(problem, h, lay, e, lt, start, integral, q)
+    return _outcome(problem, h, lay, e, lt, start, integral, q, abs_gap)
 
 
 def _integral_start(
@@ -592,6 +593,7 @@ def _outcome(
     start: LandingSchedule | None,
     integral: bool,
     q: float,
+    abs_gap: float,
 ) -> MilpOutcome:
     """Read HiGHS' answer, re-time it exactly, compare with the start, state what is proven."""
     n = problem.n
@@ -631,12 +633,15 @@ def _outcome(
         return MilpOutcome(fallback, dual)
     lower = max(dual, 0.0)
     if finished:
-        # HiGHS closed the gap to its tolerance; with granularity q the optimum is the lattice
-        # value above the bound, which the (integral) incumbent attains
-        on_lattice = q > 0 and _on_lattice(best.cost, q)
-        if on_lattice or best.cost - lower <= 1e-6 * max(1.0, abs(best.cost)):
+        # HiGHS stops with "optimal" once its incumbent is within mip_abs_gap of its bound
+        # (the reported dual bound is 0 when presolve alone solved the model, so use the gap)
+        primal = float(info.objective_function_value)
+        lower = max(lower, primal - abs_gap)
+        # with granularity q the optimum is the lattice value above that bound, which the
+        # (integral) incumbent attains
+        if q > 0 and _on_lattice(best.cost, q) and best.cost <= primal + 1e-6:
             lower = best.cost
-    proven = best.cost - lower <= 1e-6 * max(1.0, abs(best.cost))
+    proven = best.cost - lower <= 2e-6 * max(1.0, abs(best.cost))
     gap = 0.0 if proven else (best.cost - lower) / max(abs(best.cost), 1e-9)
     out = build_schedule(
         problem,
