@@ -637,9 +637,9 @@ def _outcome(
         # (the reported dual bound is 0 when presolve alone solved the model, so use the gap)
         primal = float(info.objective_function_value)
         lower = max(lower, primal - abs_gap)
-        # with granularity q the optimum is the lattice value above that bound, which the
-        # (integral) incumbent attains
-        if q > 0 and _on_lattice(best.cost, q) and best.cost <= primal + 1e-6:
+        # with granularity q the optimum lies on the lattice; if the (integral) incumbent is the
+        # only lattice value between the bound and itself, it is the optimum
+        if q > 0 and _on_lattice(best.cost, q) and best.cost - lower < q * (1.0 - 1e-6):
             lower = best.cost
     proven = best.cost - lower <= 2e-6 * max(1.0, abs(best.cost))
     gap = 0.0 if proven else (best.cost - lower) / max(abs(best.cost), 1e-9)
