@@ -49,21 +49,22 @@ TYPE = "A320"
 
 
 def table2_library() -> PathLibrary:
-    """Ma's six paths as zig-zags from 57.1 N 11.0 E at 3000 m (inside the ERA5 box)."""
+    """Ma's six paths as zig-zags southwards from 58.97 N 11.0 E at 1000 m, so that each path
+    and its 3 deg final stay inside the ERA5 box (57..59 N)."""
     paths = []
     for i, (km, secs) in enumerate(TABLE2):
         length, n = km * 1000.0, 6
         gs = length / secs
-        lon, lat = 11.0, 57.1
+        lon, lat = 11.0, 58.97
         pts = [(lat, lon)]
         for k in range(n):
-            lon, lat, _ = GEOD.fwd(lon, lat, 20.0 if k % 2 else -20.0, length / n)
+            lon, lat, _ = GEOD.fwd(lon, lat, 160.0 if k % 2 else 200.0, length / n)
             pts.append((lat, lon))
         wps = tuple(
             PathWaypoint(
                 lat=a,
                 lon=b,
-                altitude=Range(3000.0, 3000.0, 3000.0),
+                altitude=Range(1000.0, 1000.0, 1000.0),
                 groundspeed=Range(0.85 * gs, gs, 1.15 * gs),
                 distance_to_go=length * (1 - k / n),
             )
@@ -74,7 +75,7 @@ def table2_library() -> PathLibrary:
 
 
 def _latency(lib: PathLibrary, wind: weather.WindField, entry: datetime, label: str) -> None:
-    windows = [eta_window(p, TYPE, entry, wind) for p in lib.paths]
+    windows = [eta_window(p, TYPE, entry, wind, airport_icao=lib.airport_icao) for p in lib.paths]
     early = min(w.runway_earliest for w in windows)
     late = max(w.runway_latest for w in windows)
     stas = [early + (late - early) * f for f in np.linspace(0.05, 0.95, 100)]
@@ -107,7 +108,7 @@ def _latency(lib: PathLibrary, wind: weather.WindField, entry: datetime, label: 
 def _convergence(lib: PathLibrary, wind: weather.WindField, entry: datetime) -> None:
     nits, fails = [], 0
     for p in lib.paths:
-        w = eta_window(p, TYPE, entry, wind, elevation=field_elevation(lib.airport_icao))
+        w = eta_window(p, TYPE, entry, wind, airport_icao=lib.airport_icao)
         for f in np.linspace(0.0, 1.0, 21):
             sta = w.runway_earliest + f * (w.runway_latest - w.runway_earliest)
             plan = plan_flight(lib, TYPE, entry, wind, sta=sta, path_id=p.id, tolerance=1.0)
