@@ -11,8 +11,12 @@ from __future__ import annotations
 from typing import Any
 
 
-class PlannerError(Exception):
-    """Base class of every planner error."""
+class DomainError(Exception):
+    """Base of the errors of every domain package (planner, weather, radar_analysis).
+
+    ``message`` says what is wrong in words a user understands; ``loc`` and ``extra`` as in the
+    module docstring.
+    """
 
     def __init__(
         self,
@@ -25,6 +29,10 @@ class PlannerError(Exception):
         self.message = message
         self.loc = loc
         self.extra = extra or {}
+
+
+class PlannerError(DomainError):
+    """Base class of every planner error."""
 
 
 class PathGeometryError(PlannerError):

@@ -2,23 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
+from planner.errors import DomainError
 
 
-class RadarAnalysisError(Exception):
+class RadarAnalysisError(DomainError):
     """Base class of every radar-analysis error."""
-
-    def __init__(
-        self,
-        message: str,
-        *,
-        loc: tuple[str | int, ...] | None = None,
-        extra: dict[str, Any] | None = None,
-    ) -> None:
-        super().__init__(message)
-        self.message = message
-        self.loc = loc
-        self.extra = extra or {}
 
 
 class TrackFormatError(RadarAnalysisError):
