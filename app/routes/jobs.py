@@ -10,8 +10,9 @@ from pydantic import BaseModel, Field
 
 from app.auth import ReaderDep
 from app.deps import SessionDep
-from app.errors import NotFound, responses
+from app.errors import responses
 from app.store.models import Job
+from app.store.repo import get_or_404
 
 router = APIRouter(prefix="/v1/jobs", tags=["jobs"])
 
@@ -52,7 +53,5 @@ def job_out(job: Job) -> JobOut:
 )
 def get_job(job_id: str, session: SessionDep, _: ReaderDep) -> JobOut:
     """Status, progress and result (or error) of a job."""
-    job = session.get(Job, job_id)
-    if job is None:
-        raise NotFound(f"no job {job_id}", loc=("path", "job_id"))
+    job = get_or_404(session, Job, job_id, what="job", loc=("path", "job_id"))
     return job_out(job)

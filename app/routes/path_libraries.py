@@ -38,6 +38,7 @@ from app.schemas.radar import (
 )
 from app.store.blobs import get_blob
 from app.store.models import Airport, PathLibraryRow, TrackSet, new_id, utcnow
+from app.store.repo import get_or_404
 from planner.paths import PathLibrary
 from planner.units import NM
 from radar_analysis.build import BuildParams, build_path_library
@@ -141,9 +142,9 @@ def load_library(session: Session, state: AppState, library_id: str) -> PathLibr
 
 
 def _row(session: Session, library_id: str) -> PathLibraryRow:
-    row = session.get(PathLibraryRow, library_id)
-    if row is None:
-        raise NotFound(f"no path library {library_id}", loc=("path", "library_id"))
+    row = get_or_404(
+        session, PathLibraryRow, library_id, what="path library", loc=("path", "library_id")
+    )
     return row
 
 

@@ -19,7 +19,7 @@ from sqlalchemy.orm import Session
 
 from app.auth import AdminDep, PlannerDep, ReaderDep, ViewerDep
 from app.deps import SessionDep, StateDep
-from app.errors import NotFound, responses
+from app.errors import responses
 from app.schemas.plans import PlanOut
 from app.schemas.schedule import (
     AirportIn,
@@ -34,6 +34,7 @@ from app.schemas.schedule import (
 from app.services import flight_plans, schedule_store, schedule_updates
 from app.services.time_distance import time_distance
 from app.store.models import Flight
+from app.store.repo import get_or_404
 from planner.scheduling.solve import solve
 
 router = APIRouter(tags=["scheduling"])
@@ -111,9 +112,7 @@ def list_flights(session: SessionDep, _: ReaderDep, airport_icao: str | None = N
 @router.get("/v1/flights/{callsign}", summary="One flight", responses=responses(404))
 def get_flight(callsign: CallsignPath, session: SessionDep, _: ReaderDep) -> FlightOut:
     """The stored flight."""
-    row = session.get(Flight, callsign)
-    if row is None:
-        raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
+    row = get_or_404(session, Flight, callsign, what="flight", loc=("path", "callsign"))
     return _flight_out(row)
 
 

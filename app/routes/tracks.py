@@ -17,15 +17,15 @@ from typing import Annotated
 from fastapi import APIRouter, File, Form, UploadFile
 from fastapi.responses import Response
 from sqlalchemy import select
-from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from app.auth import PlannerDep, ReaderDep
 from app.deps import SessionDep
-from app.errors import NotFound, Unprocessable, UnsupportedMediaType, responses
+from app.errors import Unprocessable, UnsupportedMediaType, responses
 from app.schemas.radar import PresetName, TrackSetList, TrackSetOut, track_meta
 from app.store.blobs import delete_blob_if_unused, put_blob, sha256_of
 from app.store.models import TrackSet
+from app.store.repo import commit_or_existing, get_or_404
 from radar_analysis.errors import RadarAnalysisError
 from radar_analysis.io import TrackTable, read_tracks
 from radar_analysis.presets import PRESETS, Preset
@@ -165,14 +165,7 @@ def upload_tracks(
     data = file.file.read()
     name = Path(file.filename or "tracks").name
     row = store_track_set(session, data, name, preset)
-    try:
-        session.commit()
-    except IntegrityError:  # the same content stored concurrently: answer that one
-        session.rollback()
-        found = _find(session, sha256_of(data), preset)
-        if found is None:
-            raise
-        row = found
+    row = commit_or_existing(session, row, lambda: _find(session, sha256_of(data), preset))
     return track_set_out(row)
 
 
@@ -186,9 +179,9 @@ def list_tracks(session: SessionDep, _: ReaderDep) -> TrackSetList:
 @router.get("/{track_set_id}", summary="A track set", responses=responses(401, 404))
 def get_tracks(track_set_id: str, session: SessionDep, _: ReaderDep) -> TrackSetOut:
     """A track set's contents summary and ingestion report."""
-    row = session.get(TrackSet, track_set_id)
-    if row is None:
-        raise NotFound(f"no track set {track_set_id}", loc=("path", "track_set_id"))
+    row = get_or_404(
+        session, TrackSet, track_set_id, what="track set", loc=("path", "track_set_id")
+    )
     return track_set_out(row)
 
 
@@ -201,9 +194,9 @@ def get_tracks(track_set_id: str, session: SessionDep, _: ReaderDep) -> TrackSet
 def delete_tracks(track_set_id: str, session: SessionDep, _: PlannerDep) -> Response:
     """Delete the track set (and its bytes when no other track set uses them). Path libraries
     learnt from it are kept."""
-    row = session.get(TrackSet, track_set_id)
-    if row is None:
-        raise NotFound(f"no track set {track_set_id}", loc=("path", "track_set_id"))
+    row = get_or_404(
+        session, TrackSet, track_set_id, what="track set", loc=("path", "track_set_id")
+    )
     digest = row.sha256
     session.delete(row)
     session.flush()

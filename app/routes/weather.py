@@ -19,7 +19,6 @@ from fastapi import APIRouter, File, UploadFile
 from fastapi.responses import Response
 from numpy.typing import NDArray
 from sqlalchemy import select
-from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 import weather
@@ -29,6 +28,7 @@ from app.errors import NotFound, Unprocessable, UnsupportedMediaType, responses
 from app.schemas.weather import GribList, GribOut, WindOut, WindQuery, grib_out, meta_to_json
 from app.store.blobs import delete_blob_if_unused, get_blob, put_blob, sha256_of
 from app.store.models import GribFile
+from app.store.repo import commit_or_existing, get_or_404
 from planner.units import from_posix, m_to_ft
 
 router = APIRouter(prefix="/v1/weather", tags=["weather"])
@@ -121,9 +121,7 @@ def wind_field(session: Session, state: AppState, row: GribFile) -> weather.Wind
 
 def load_wind(session: Session, state: AppState, grib_id: str) -> weather.WindField:
     """The decoded field of file ``grib_id`` (404 naming ``body.grib_id`` if unknown)."""
-    row = session.get(GribFile, grib_id)
-    if row is None:
-        raise NotFound(f"no GRIB file {grib_id}", loc=("body", "grib_id"))
+    row = get_or_404(session, GribFile, grib_id, what="GRIB file", loc=("body", "grib_id"))
     return wind_field(session, state, row)
 
 
@@ -249,14 +247,7 @@ def upload_grib(
     data = file.file.read()
     name = Path(file.filename or "forecast").name
     row = store_grib(session, state, data, name)
-    try:
-        session.commit()
-    except IntegrityError:  # the same content stored concurrently: answer that one
-        session.rollback()
-        found = _find(session, sha256_of(data))
-        if found is None:
-            raise
-        row = found
+    row = commit_or_existing(session, row, lambda: _find(session, sha256_of(data)))
     return row_out(row)
 
 
@@ -270,9 +261,7 @@ def list_grib(session: SessionDep, _: ReaderDep) -> GribList:
 @router.get("/grib/{grib_id}", summary="A forecast file", responses=responses(401, 404))
 def get_grib(grib_id: str, session: SessionDep, _: ReaderDep) -> GribOut:
     """What a stored file holds: variables, levels, valid times, grid, bounding box, notes."""
-    row = session.get(GribFile, grib_id)
-    if row is None:
-        raise NotFound(f"no GRIB file {grib_id}", loc=("path", "grib_id"))
+    row = get_or_404(session, GribFile, grib_id, what="GRIB file", loc=("path", "grib_id"))
     return row_out(row)
 
 
@@ -284,9 +273,7 @@ def get_grib(grib_id: str, session: SessionDep, _: ReaderDep) -> GribOut:
 )
 def delete_grib(grib_id: str, session: SessionDep, state: StateDep, _: PlannerDep) -> Response:
     """Delete the file's row, its bytes when no other row uses them, and its cached field."""
-    row = session.get(GribFile, grib_id)
-    if row is None:
-        raise NotFound(f"no GRIB file {grib_id}", loc=("path", "grib_id"))
+    row = get_or_404(session, GribFile, grib_id, what="GRIB file", loc=("path", "grib_id"))
     digest = row.sha256
     session.delete(row)
     session.flush()
@@ -310,9 +297,7 @@ def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerD
     index (`errors[0].loc` = `["body", "points", i, field]`)."""
     lat, lon, alt, t = body.to_domain()
     if body.grib_id is not None:
-        row = session.get(GribFile, body.grib_id)
-        if row is None:
-            raise NotFound(f"no GRIB file {body.grib_id}", loc=("body", "grib_id"))
+        row = get_or_404(session, GribFile, body.grib_id, what="GRIB file", loc=("body", "grib_id"))
     else:
         row = latest_covering(session, lat, lon, t)
     field = wind_field(session, state, row)

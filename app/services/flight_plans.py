@@ -25,6 +25,7 @@ from app.services.encoding import iso, key, utc
 from app.services.flight_windows import FlightWindow
 from app.services.planning_inputs import PlanningInputs
 from app.store.models import Flight, GribFile, PathLibraryRow
+from app.store.repo import get_or_404
 from planner.errors import PlannerError
 from planner.performance import performance
 from planner.plan import plan_flight
@@ -155,9 +156,7 @@ def flight_plan(session: Session, state: AppState, callsign: str) -> PlanOut:
 
 def _plan_inputs(session: Session, callsign: str) -> tuple[int, dict[str, Any], dict[str, Any]]:
     """(version, entry, its ``_plan_inputs``) of the flight in its airport's latest version."""
-    row = session.get(Flight, callsign)
-    if row is None:
-        raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
+    row = get_or_404(session, Flight, callsign, what="flight", loc=("path", "callsign"))
     last = schedule_store.last_version(session, row.airport_icao)
     entry = None
     if last is not None:

@@ -18,6 +18,7 @@ from app.deps import AppState
 from app.errors import Conflict, NotFound
 from app.schemas.schedule import AirportIn
 from app.store.models import Airport, Flight, ScheduleVersion
+from app.store.repo import get_or_404
 
 # (icao, version, document) of a version stored in the current transaction
 Stored = tuple[str, int, dict[str, Any]]
@@ -72,9 +73,7 @@ def locked_flight(session: Session, callsign: str, also: str | None = None) -> F
 
 def airport_config(session: Session, icao: str) -> AirportIn:
     """The stored configuration of ``icao`` (404 naming ``path.icao`` if there is none)."""
-    row = session.get(Airport, icao.upper())
-    if row is None:
-        raise NotFound(f"no airport {icao.upper()}", loc=("path", "icao"))
+    row = get_or_404(session, Airport, icao.upper(), what="airport", loc=("path", "icao"))
     return AirportIn.model_validate(row.config)
 
 
