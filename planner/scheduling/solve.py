@@ -4,14 +4,17 @@
 their MILP, each stage seeded with the best schedule so far:
 
 1. the best constrained-position-shifting schedule (Balakrishnan & Chandran 2010) for
-   k = 0..3;
-2. the position-shift DP local search with exact landing times
-   (:mod:`planner.scheduling.shift_dp`), runway by runway;
-3. with several runways (or when the DP stalls), the sliding-window MILP neighbourhood search
-   (:mod:`planner.scheduling.lns`), which can move aircraft between runways;
+   k = 0..3, re-timed by the fixed-sequence LP;
+2. round 1: the position-shift DP local search with exact landing times
+   (:mod:`planner.scheduling.shift_dp`, shifts 2-3), runway by runway; where the DP alone is
+   not enough (several runways, triangle inequality violated, fractional data) also the
+   sliding-window MILP neighbourhood search (:mod:`planner.scheduling.lns`, windows of 6 and
+   10), which moves aircraft between runways; then, for up to 60 aircraft, a proof attempt
+   by the exact phase, which usually succeeds;
+3. round 2, if unproven: the same with shifts 4-5 and windows of 16 and 24;
 4. the exact phase (:mod:`planner.scheduling.exact`): independent blocks, subset lower bounds
    and the MILP seeded with the incumbent, whose cost shrinks the model (Beasley 2000 §3.2),
-   for the time left; the result says whether optimality was proven.
+   for the time left; the result says whether optimality was proven, else the gap.
 """
 
 from __future__ import annotations
