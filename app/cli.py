@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import os
 import pkgutil
 import sys
@@ -16,6 +17,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import app.commands
+
+LOOPBACK = {"127.0.0.1", "localhost", "::1"}
+DEMO_KEY = "demo"
 
 
 def _serve(args: argparse.Namespace) -> int:
@@ -25,6 +29,16 @@ def _serve(args: argparse.Namespace) -> int:
     os.environ.setdefault("AMAN_LOAD_DEMO", "true" if not args.no_demo else "false")
     if args.no_demo:
         os.environ["AMAN_LOAD_DEMO"] = "false"
+    if "AMAN_API_KEYS" not in os.environ and args.host in LOOPBACK and not args.no_demo:
+        # A newcomer's first start must let every endpoint be tried from /docs; on loopback
+        # only, and never when the operator configured keys.
+        os.environ["AMAN_API_KEYS"] = json.dumps({DEMO_KEY: "admin"})
+        print(
+            f"AMAN_API_KEYS is not set: the demo key '{DEMO_KEY}' (admin) is accepted on this "
+            "loopback address. Press Authorize in /docs and enter it. Set AMAN_API_KEYS for "
+            "any real deployment.",
+            file=sys.stderr,
+        )
     uvicorn.run(
         "app.main:app",
         host=args.host,
