@@ -28,6 +28,9 @@ def main(argv: list[str]) -> int:
             return 2
         print(f"# {name}")
         t0 = time.perf_counter()
+        # Scripts with options of their own parse sys.argv: give them their defaults here
+        # (run ``python benchmarks/NAME.py --help`` for the options).
+        sys.argv = [f"benchmarks/{name}.py"]
         importlib.import_module(f"benchmarks.{name}").main()
         print(f"{name}.wall: {time.perf_counter() - t0:.2f} s")
     return 0
