@@ -42,8 +42,10 @@ def test_round_trip(lat0, lon0, hdg, x, y):
     frame = RunwayFrame(lat0, lon0, hdg * DEG)
     lat, lon = frame.to_latlon(x, y)
     xb, yb = frame.to_xy(lat, lon)
-    assert float(xb) == pytest.approx(x, abs=1e-4)
-    assert float(yb) == pytest.approx(y, abs=1e-4)
+    # 1 mm: PROJ's azimuthal-equidistant projection snaps points within ~0.5 mm of its centre
+    # to the centre (hypothesis found x = 0.4 mm -> 0); far below anything a path needs.
+    assert float(xb) == pytest.approx(x, abs=1e-3)
+    assert float(yb) == pytest.approx(y, abs=1e-3)
     # Distance from the origin is preserved (azimuthal equidistant).
     _, _, dist = GEOD.inv(lon0, lat0, float(lon), float(lat))
     assert dist == pytest.approx(math.hypot(x, y), abs=1e-3)
