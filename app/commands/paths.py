@@ -49,7 +49,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def _store(library: PathLibrary, library_id: str | None) -> str:
     """Write ``library`` into the service database (settings from the environment)."""
-    from app.routes.path_libraries import save_library
+    from app.services.path_library_store import save_library
     from app.settings import get_settings
     from app.store.db import make_engine, make_sessionmaker, upgrade
 

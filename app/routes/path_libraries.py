@@ -1,17 +1,14 @@
 """Path libraries: learn (job), read, put, delete, GeoJSON, and match a live flight.
 
-Documents are stored in SI (``radar_analysis.library_io`` layout) and served in aviation units
-(``app.schemas.radar``). A parsed library is cached per process under
-``path_library:<id>:<updated_at>`` in ``state.caches`` (the key ``app.routes.plans`` uses too),
-so repeated matches and plans do not re-parse it; a PUT changes ``updated_at`` and so the key.
+Documents are stored in SI and served in aviation units (``app.schemas.radar``); storage, the
+per-process parse cache and the learning job are in ``app.services.path_library_store``.
 """
 
 from __future__ import annotations
 
 import json
-from datetime import datetime
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 from fastapi import APIRouter, Response
 from fastapi import Path as PathParam
@@ -20,10 +17,8 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app.auth import PlannerDep, ReaderDep, ViewerDep
-from app.deps import AppState, SessionDep, StateDep
+from app.deps import SessionDep, StateDep
 from app.errors import Conflict, NotFound, Unprocessable, responses
-from app.jobs import JobContext, register_job_kind
-from app.routes.tracks import preset_for
 from app.schemas.radar import (
     JobAccepted,
     MatchIn,
@@ -34,20 +29,22 @@ from app.schemas.radar import (
     PathLibraryList,
     PathLibraryOut,
     PathLibrarySummary,
-    json_safe,
 )
-from app.store.blobs import get_blob
-from app.store.models import Airport, PathLibraryRow, TrackSet, new_id, utcnow
-from app.store.repo import get_or_404
-from planner.paths import PathLibrary
-from planner.units import NM
-from radar_analysis.build import BuildParams, build_path_library
+from app.services.path_library_store import (
+    JOB_KIND,
+    forget_library,
+    library_center,
+    library_out,
+    library_row,
+    load_library,
+    save_library,
+    time_model,
+)
+from app.store.models import Airport, PathLibraryRow, TrackSet
 from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError, UnknownAirportError
-from radar_analysis.io import read_tracks
-from radar_analysis.library_io import library_from_dict, library_to_dict
+from radar_analysis.library_io import library_from_dict
 from radar_analysis.match import match_track
 from radar_analysis.segment import airport_position
-from radar_analysis.time_to_go import TimeToGoModel
 
 router = APIRouter(prefix="/v1/path-libraries", tags=["radar analysis"])
 
@@ -61,7 +58,6 @@ NewLibraryId = Annotated[
     ),
 ]
 
-JOB_KIND = "path_library"
 DEMO_LIBRARY_ID = "demo-esgg"
 DEMO_LIBRARY_FILE = "radar/esgg_path_library.json"
 GEOJSON = "application/geo+json"
@@ -71,136 +67,6 @@ class GeoJSONResponse(JSONResponse):
     """JSON with the GeoJSON media type (RFC 7946)."""
 
     media_type = GEOJSON
-
-
-# --------------------------------------------------------------------------------------------
-# Storage and the per-process cache
-
-
-def _cache_key(library_id: str, updated_at: datetime) -> str:
-    return f"path_library:{library_id}:{updated_at.isoformat()}"
-
-
-def _forget(state: AppState, library_id: str) -> None:
-    prefix = f"path_library:{library_id}:"
-    for key in [k for k in state.caches if k.startswith(prefix)]:
-        state.caches.pop(key, None)
-
-
-def save_library(
-    session: Session,
-    library: PathLibrary,
-    *,
-    library_id: str | None = None,
-    source_job_id: str | None = None,
-    provenance: dict[str, Any] | None = None,
-) -> tuple[PathLibraryRow, bool]:
-    """Create or replace the row holding ``library`` (the caller commits).
-
-    Returns the row and whether it was created. ``provenance`` is merged into the document's
-    ``clustering`` (e.g. the track set it was learnt from).
-    """
-    document = library_to_dict(library)
-    if provenance:
-        document["clustering"] = {**document["clustering"], **provenance}
-    document = json_safe(document)
-    now = utcnow()
-    row = session.get(PathLibraryRow, library_id) if library_id else None
-    created = row is None
-    if row is None:
-        row = PathLibraryRow(id=library_id or new_id(), created_at=now)
-        session.add(row)
-    row.airport_icao = library.airport_icao
-    row.runway = library.runway
-    row.document = document
-    row.source_job_id = source_job_id
-    row.updated_at = now
-    session.flush()
-    return row, created
-
-
-def load_library(session: Session, state: AppState, library_id: str) -> PathLibrary:
-    """The stored library ``library_id``, parsed once per version (404 if there is none).
-
-    Only the id and version are read on a cache hit, not the document.
-    """
-    updated = session.scalar(
-        select(PathLibraryRow.updated_at).where(PathLibraryRow.id == library_id)
-    )
-    if updated is None:
-        raise NotFound(f"no path library {library_id}", loc=("path", "library_id"))
-    key = _cache_key(library_id, updated)
-    lib = state.caches.get(key)
-    if not isinstance(lib, PathLibrary):
-        row = session.get(PathLibraryRow, library_id)
-        if row is None:  # deleted in between
-            raise NotFound(f"no path library {library_id}", loc=("path", "library_id"))
-        lib = library_from_dict(row.document)
-        _forget(state, library_id)
-        state.caches[_cache_key(library_id, row.updated_at)] = lib
-    return lib
-
-
-def _row(session: Session, library_id: str) -> PathLibraryRow:
-    row = get_or_404(
-        session, PathLibraryRow, library_id, what="path library", loc=("path", "library_id")
-    )
-    return row
-
-
-def library_out(row: PathLibraryRow, lib: PathLibrary) -> PathLibraryOut:
-    """Serialise a stored library."""
-    return PathLibraryOut.from_domain(
-        lib,
-        id=row.id,
-        source_job_id=row.source_job_id,
-        created_at=row.created_at,
-        updated_at=row.updated_at,
-    )
-
-
-# --------------------------------------------------------------------------------------------
-# The learning job
-
-
-def run_path_library_job(ctx: JobContext) -> dict[str, Any]:
-    """Job ``path_library``: read the stored tracks, learn the library, add its row.
-
-    Progress is the fraction of DTW pairs done. A build that fails (no arrival into the
-    airport, too few tracks for the clusters asked) fails the job and writes nothing.
-    """
-    p = ctx.params
-    ts = ctx.session.get(TrackSet, p["track_set_id"])
-    if ts is None:
-        raise RadarAnalysisError(f"track set {p['track_set_id']} no longer exists")
-    data = get_blob(ctx.session, ts.sha256)
-    if data is None:
-        raise RadarAnalysisError(f"the content of track set {ts.id} is missing")
-    table = read_tracks(data, preset_for(ts.options_key or "opensky"))
-    params = BuildParams(
-        radius=float(p["radius_nm"]) * NM,
-        n_clusters=p.get("n_clusters"),
-        min_cluster_size=int(p["min_cluster_size"]),
-        dtw_window_fraction=p.get("dtw_window_fraction"),
-        resample_points=int(p["resample_points"]),
-    )
-    res = build_path_library(
-        table, p["airport_icao"], params, runway=p.get("runway"), progress=ctx.progress
-    )
-    row, _ = save_library(
-        ctx.session,
-        res.library,
-        source_job_id=ctx.job_id,
-        provenance={"track_set_id": ts.id},
-    )
-    return {"path_library_id": row.id}
-
-
-register_job_kind(JOB_KIND, run_path_library_job)
-
-
-# --------------------------------------------------------------------------------------------
-# Routes
 
 
 @router.post(
@@ -262,7 +128,7 @@ def get_path_library(
     """The library in aviation units: per path its waypoints with altitude [ft] and ground
     speed [kt] ranges, distance [NM], nominal time [s] and nominal speed profile."""
     lib = load_library(session, state, library_id)
-    return library_out(_row(session, library_id), lib)
+    return library_out(library_row(session, library_id), lib)
 
 
 @router.put(
@@ -299,7 +165,7 @@ def put_path_library(
         raise Unprocessable(str(exc), loc=("body", "paths")) from exc
     row, created = save_library(session, lib, library_id=library_id)
     session.commit()
-    _forget(state, library_id)
+    forget_library(state, library_id)
     response.status_code = 201 if created else 200
     return library_out(row, library_from_dict(row.document))
 
@@ -314,7 +180,7 @@ def delete_path_library(
     library_id: str, session: SessionDep, state: StateDep, _: PlannerDep
 ) -> Response:
     """Delete the library; 409 while an airport's configuration names it."""
-    row = _row(session, library_id)
+    row = library_row(session, library_id)
     users = [
         a.icao
         for a in session.scalars(select(Airport))
@@ -327,7 +193,7 @@ def delete_path_library(
         )
     session.delete(row)
     session.commit()
-    _forget(state, library_id)
+    forget_library(state, library_id)
     return Response(status_code=204)
 
 
@@ -362,9 +228,9 @@ def match_path(
     was built); `eta_path_end` is the last point's time plus that conditioned time. Every
     candidate carries the same fields. Compute-only: nothing is stored."""
     lib = load_library(session, state, library_id)
-    center = _center(lib)
+    center = library_center(lib)
     n_points = int(lib.clustering.get("resample_points") or 100)
-    model = _time_model(lib)
+    model = time_model(lib)
     lat, lon, alt = body.arrays()
     t = body.times()
     # Points all in the same second carry no speed: the last ground speed, if any, stands in.
@@ -388,29 +254,6 @@ def match_path(
         exc.loc = ("body", *(exc.loc or ()))
         raise
     return MatchOut.from_domain(m, body.points[-1].time)
-
-
-def _time_model(lib: PathLibrary) -> TimeToGoModel:
-    """The library's stored time model (``clustering["time_model"]``), else the default one
-    (a hand-made library without it; a PUT validates a given one)."""
-    stored = lib.clustering.get("time_model")
-    if not isinstance(stored, dict):
-        return TimeToGoModel()
-    try:
-        return TimeToGoModel.from_dict(stored)
-    except (TypeError, ValueError) as exc:  # a document stored before PUT validated it
-        raise Unprocessable(
-            f"the library's time model is malformed: {exc}", loc=("path", "library_id")
-        ) from exc
-
-
-def _center(lib: PathLibrary) -> tuple[float, float]:
-    """The point the library's local plane is centred on (the airport)."""
-    c = lib.clustering
-    if c.get("airport_lat") is not None and c.get("airport_lon") is not None:
-        return float(c["airport_lat"]), float(c["airport_lon"])
-    ap = airport_position(lib.airport_icao)
-    return ap.lat, ap.lon
 
 
 def load_demo(session: Session, demo_dir: Path) -> None:

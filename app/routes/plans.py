@@ -8,9 +8,8 @@ from sqlalchemy.orm import Session
 from app.auth import ViewerDep
 from app.deps import AppState, SessionDep, StateDep
 from app.errors import NotFound, responses
-from app.routes import path_libraries
-from app.routes import weather as weather_routes
 from app.schemas.plans import FlyAroundIn, PlanIn, PlanOut, geo_areas
+from app.services import path_library_store, weather_store
 from planner.errors import FlyAroundError, PlannerError
 from planner.flyaround.splice import splice_path
 from planner.paths import ApproachPath, PathLibrary
@@ -23,18 +22,18 @@ router = APIRouter(prefix="/v1/plans", tags=["planning"])
 
 
 def _library(session: Session, state: AppState, library_id: str) -> PathLibrary:
-    # the radar-analysis routes own the store and the parse cache; the id is a body field here
+    # path_library_store owns the store and the parse cache; the id is a body field here
     try:
-        return path_libraries.load_library(session, state, library_id)
+        return path_library_store.load_library(session, state, library_id)
     except NotFound as exc:
         raise NotFound(exc.detail, loc=("body", "path_library_id")) from None
 
 
 def _wind(session: Session, state: AppState, grib_id: str | None) -> tuple[WindProvider, str]:
-    # the weather routes own the decoded-field cache (LRU by size)
+    # weather_store owns the decoded-field cache (LRU by size)
     if grib_id is None:
         return CALM, "still air, ISA (no grib_id)"
-    return weather_routes.load_wind(session, state, grib_id), f"grib:{grib_id}"
+    return weather_store.load_wind(session, state, grib_id), f"grib:{grib_id}"
 
 
 def body_loc(exc: PlannerError) -> PlannerError:

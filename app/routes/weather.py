@@ -3,230 +3,42 @@
 Files are stored content-addressed (sha256): a re-upload of the same bytes answers the existing
 row (201, same id). A refused file (not GRIB/NetCDF: 415; empty, truncated, no wind, u without
 v: 422) stores nothing. Decoded fields are cached per process in an LRU bounded by their size
-(``AMAN_WEATHER_CACHE_MB``), keyed by content hash, so repeated queries do not decode again.
+(``AMAN_WEATHER_CACHE_MB``), keyed by content hash, so repeated queries do not decode again
+(storage and cache: ``app.services.weather_store``).
 """
 
 from __future__ import annotations
 
-import tempfile
-import threading
-from collections import OrderedDict
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 from fastapi import APIRouter, File, UploadFile
 from fastapi.responses import Response
-from numpy.typing import NDArray
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 import weather
 from app.auth import PlannerDep, ReaderDep, ViewerDep
-from app.deps import AppState, SessionDep, StateDep
-from app.errors import NotFound, Unprocessable, UnsupportedMediaType, responses
-from app.schemas.weather import GribList, GribOut, WindOut, WindQuery, grib_out, meta_to_json
-from app.store.blobs import delete_blob_if_unused, get_blob, put_blob, sha256_of
+from app.deps import SessionDep, StateDep
+from app.errors import responses
+from app.schemas.weather import GribList, GribOut, WindOut, WindQuery
+from app.services.weather_store import (
+    field_cache,
+    find_grib,
+    in_body,
+    latest_covering,
+    row_out,
+    store_grib,
+    wind_field,
+)
+from app.store.blobs import delete_blob_if_unused, sha256_of
 from app.store.models import GribFile
 from app.store.repo import commit_or_existing, get_or_404
-from planner.units import from_posix, m_to_ft
 
 router = APIRouter(prefix="/v1/weather", tags=["weather"])
 
 DEMO_GRIB_ID = "demo-esgg-era5"
 DEMO_FILE = "weather/esgg_weather_190410.nc"
-_CACHE_KEY = "weather.fields"
-_HTTP_FIELD = {"lat": "lat_deg", "lon": "lon_deg", "altitude": "altitude_ft", "time": "time"}
-
-
-class FieldCache:
-    """Decoded wind fields by content hash, least recently used evicted beyond ``max_bytes``."""
-
-    def __init__(self, max_bytes: int) -> None:
-        self.max_bytes = max_bytes
-        self._items: OrderedDict[str, weather.WindField] = OrderedDict()
-        self._lock = threading.Lock()  # handlers run in FastAPI's thread pool
-
-    def get(self, key: str) -> weather.WindField | None:
-        with self._lock:
-            field = self._items.get(key)
-            if field is not None:
-                self._items.move_to_end(key)
-            return field
-
-    def put(self, key: str, field: weather.WindField) -> None:
-        with self._lock:
-            self._items[key] = field
-            self._items.move_to_end(key)
-            # keep at least the newest field even if it alone exceeds the budget
-            while len(self._items) > 1 and self.nbytes > self.max_bytes:
-                self._items.popitem(last=False)
-
-    def discard(self, key: str) -> None:
-        with self._lock:
-            self._items.pop(key, None)
-
-    @property
-    def nbytes(self) -> int:
-        return sum(f.nbytes for f in self._items.values())
-
-
-def field_cache(state: AppState) -> FieldCache:
-    """The process's decoded-field cache (created on first use)."""
-    cache = state.caches.get(_CACHE_KEY)
-    if cache is None:
-        cache = state.caches.setdefault(
-            _CACHE_KEY, FieldCache(int(state.settings.weather_cache_mb * 1e6))
-        )
-    assert isinstance(cache, FieldCache)
-    return cache
-
-
-def decode(data: bytes) -> weather.WindField:
-    """Decode uploaded bytes; 415 for content that is not GRIB/NetCDF, 422 for the rest."""
-    if not data:
-        raise Unprocessable("the uploaded file is empty", loc=("body", "file"))
-    # cfgrib and h5netcdf read paths: decode from a private temporary copy
-    with tempfile.TemporaryDirectory(prefix="aman-weather-") as tmp:
-        path = Path(tmp) / "forecast"
-        path.write_bytes(data)
-        try:
-            return weather.load(path)
-        except weather.GribDecodeError as exc:
-            if exc.extra.get("reason") == "not_grib":
-                raise UnsupportedMediaType(
-                    f"{exc.message}: send GRIB1, GRIB2 or NetCDF",
-                    loc=("body", "file"),
-                    extra=exc.extra,
-                ) from exc
-            exc.loc = ("body", "file")
-            raise
-        except weather.WeatherError as exc:
-            exc.loc = ("body", "file")
-            raise
-
-
-def wind_field(session: Session, state: AppState, row: GribFile) -> weather.WindField:
-    """The decoded field of a stored file, from the cache or decoded once."""
-    cache = field_cache(state)
-    field = cache.get(row.sha256)
-    if field is None:
-        data = get_blob(session, row.sha256)
-        if data is None:
-            raise NotFound(f"the content of GRIB file {row.id} is missing")
-        field = decode(data)
-        cache.put(row.sha256, field)
-    return field
-
-
-def load_wind(session: Session, state: AppState, grib_id: str) -> weather.WindField:
-    """The decoded field of file ``grib_id`` (404 naming ``body.grib_id`` if unknown)."""
-    row = get_or_404(session, GribFile, grib_id, what="GRIB file", loc=("body", "grib_id"))
-    return wind_field(session, state, row)
-
-
-def _find(session: Session, digest: str) -> GribFile | None:
-    return session.scalar(select(GribFile).where(GribFile.sha256 == digest))
-
-
-def store_grib(
-    session: Session,
-    state: AppState | None,
-    data: bytes,
-    filename: str,
-    grib_id: str | None = None,
-) -> GribFile:
-    """Decode and store ``data`` (the caller commits); the existing row for the same bytes."""
-    digest = sha256_of(data)
-    existing = _find(session, digest)
-    if existing is not None:
-        return existing
-    field = decode(data)
-    put_blob(session, data)
-    lo, hi = field.metadata.time_range
-    row = GribFile(
-        sha256=digest,
-        filename=filename[-255:] or "forecast",
-        meta=meta_to_json(field.metadata),
-        time_start=from_posix(lo),
-        time_end=from_posix(hi),
-    )
-    if grib_id is not None:
-        row.id = grib_id
-    session.add(row)
-    session.flush()
-    if state is not None:
-        field_cache(state).put(digest, field)
-    return row
-
-
-def row_out(row: GribFile) -> GribOut:
-    """Serialise a stored file's row."""
-    return grib_out(
-        id=row.id,
-        sha256=row.sha256,
-        filename=row.filename,
-        meta=row.meta,
-        created_at=row.created_at,
-    )
-
-
-def _covers(meta: dict[str, object], lat: NDArray[np.float64], lon: NDArray[np.float64]) -> bool:
-    box = meta["bbox"]
-    assert isinstance(box, dict)
-    if not (np.all(lat >= box["lat_min_deg"]) and np.all(lat <= box["lat_max_deg"])):
-        return False
-    west, east = float(box["lon_min_deg"]), float(box["lon_max_deg"])
-    if east - west >= 360.0:
-        return True
-    span = (east - west) % 360.0
-    return bool(np.all((lon - west) % 360.0 <= span + 1e-9))
-
-
-def latest_covering(
-    session: Session, lat: NDArray[np.float64], lon: NDArray[np.float64], t: NDArray[np.float64]
-) -> GribFile:
-    """The newest stored file whose time range and bounding box cover every point."""
-    t0, t1 = from_posix(float(np.min(t))), from_posix(float(np.max(t)))
-    rows = session.scalars(
-        select(GribFile)
-        .where(GribFile.time_start <= t0, GribFile.time_end >= t1)
-        .order_by(GribFile.created_at.desc())
-    ).all()
-    for row in rows:
-        if _covers(row.meta, lat, lon):
-            return row
-    raise Unprocessable(
-        f"no stored forecast covers these points ({t0.isoformat()} .. {t1.isoformat()}): "
-        "upload one or name grib_id",
-        loc=("body", "grib_id"),
-    )
-
-
-def _in_body(exc: weather.OutsideGridError) -> weather.OutsideGridError:
-    """The library's bounds error in request terms: ``body.points.<i>.<field>``, HTTP units."""
-    i = int(exc.extra["index"])
-    coord = str(exc.extra["coordinate"])
-    name = _HTTP_FIELD.get(coord, coord)
-    value = exc.extra["value"]
-    lo, hi = exc.extra["valid_range"]
-    if coord == "altitude":
-        value, hi = round(m_to_ft(float(value)), 1), round(m_to_ft(float(hi)), 1)
-        what = f"altitude_ft {value} is above the forecast's top level ({hi} ft here)"
-    elif coord == "time":
-        value = from_posix(float(value)).isoformat()
-        lo, hi = from_posix(float(lo)).isoformat(), from_posix(float(hi)).isoformat()
-        what = f"time {value} is outside the forecast's time range {lo} .. {hi}"
-    else:
-        what = f"{name} {value} is outside the grid ({lo} .. {hi})"
-    return weather.OutsideGridError(
-        f"point {i}: {what}",
-        loc=("body", "points", i, name),
-        extra={"index": i, "field": name, "value": value, "valid_range": [lo, hi]},
-    )
-
-
-# --------------------------------------------------------------------------- routes
 
 
 @router.post(
@@ -247,7 +59,7 @@ def upload_grib(
     data = file.file.read()
     name = Path(file.filename or "forecast").name
     row = store_grib(session, state, data, name)
-    row = commit_or_existing(session, row, lambda: _find(session, sha256_of(data)))
+    row = commit_or_existing(session, row, lambda: find_grib(session, sha256_of(data)))
     return row_out(row)
 
 
@@ -304,7 +116,7 @@ def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerD
     try:
         sample = field.sample(lat, lon, alt, t)
     except weather.OutsideGridError as exc:
-        raise _in_body(exc) from exc
+        raise in_body(exc) from exc
     return Response(
         WindOut.json_bytes(row.id, field.vertical, sample), media_type="application/json"
     )

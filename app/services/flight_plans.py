@@ -17,10 +17,8 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import Conflict, NotFound
-from app.routes import path_libraries
-from app.routes import weather as weather_routes
 from app.schemas.plans import PlanIn, PlanOut
-from app.services import schedule_store
+from app.services import path_library_store, schedule_store, weather_store
 from app.services.encoding import iso, key, utc
 from app.services.flight_windows import FlightWindow
 from app.services.planning_inputs import PlanningInputs
@@ -192,7 +190,7 @@ def _check_current(session: Session, p: dict[str, Any], version: int) -> None:
 
 def _replay(session: Session, state: AppState, callsign: str, p: dict[str, Any]) -> PlanOut:
     """``POST /v1/plans`` with the stored inputs: path, delayed entry, STA, forecast."""
-    library = path_libraries.load_library(session, state, p["library_id"])
+    library = path_library_store.load_library(session, state, p["library_id"])
     body = PlanIn.model_construct(
         callsign=callsign,
         aircraft_type=p["aircraft_type"],
@@ -210,7 +208,7 @@ def _replay(session: Session, state: AppState, callsign: str, p: dict[str, Any])
     )
     field: WindProvider = CALM
     if p["grib_id"] is not None:
-        field = weather_routes.load_wind(session, state, p["grib_id"])
+        field = weather_store.load_wind(session, state, p["grib_id"])
     try:
         plan = plan_flight(
             library,

@@ -8,9 +8,8 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
-from app.routes import path_libraries
-from app.routes import weather as weather_routes
 from app.schemas.schedule import AirportIn
+from app.services import path_library_store, weather_store
 from app.services.encoding import key
 from app.store.blobs import get_blob
 from app.store.models import GribFile, PathLibraryRow
@@ -24,8 +23,8 @@ from radar_analysis.library_io import library_from_dict
 class PlanningInputs:
     """The airport's path library, the stored forecasts and their decoded fields.
 
-    The library comes from the radar-analysis routes' store and parse cache, forecasts and
-    decoded fields from the weather routes' (``state`` None: the demo loader, parsed directly).
+    The library comes from ``path_library_store`` (store and parse cache), forecasts and
+    decoded fields from ``weather_store`` (``state`` None: the demo loader, parsed directly).
     ``library`` is None when the airport has none (or it is gone); ``note`` then says why.
     """
 
@@ -56,7 +55,7 @@ class PlanningInputs:
 
     def _load_library(self, library_id: str) -> PathLibrary:
         if self.state is not None:
-            return path_libraries.load_library(self.session, self.state, library_id)
+            return path_library_store.load_library(self.session, self.state, library_id)
         row = self.session.get(PathLibraryRow, library_id)
         assert row is not None
         return library_from_dict(row.document)
@@ -82,7 +81,7 @@ class PlanningInputs:
         lat = np.array([w.lat for w in path.waypoints])
         lon = np.array([w.lon for w in path.waypoints])
         try:
-            return weather_routes.latest_covering(self.session, lat, lon, np.array([t0, t1]))
+            return weather_store.latest_covering(self.session, lat, lon, np.array([t0, t1]))
         except Unprocessable:
             return None
 
@@ -101,8 +100,8 @@ class PlanningInputs:
         if row is None:
             raise NotFound(f"no GRIB file {grib_id}")
         if self.state is not None:
-            return weather_routes.wind_field(self.session, self.state, row)
+            return weather_store.wind_field(self.session, self.state, row)
         data = get_blob(self.session, row.sha256)
         if data is None:
             raise NotFound(f"the content of GRIB file {grib_id} is missing")
-        return weather_routes.decode(data)
+        return weather_store.decode(data)

@@ -15,9 +15,8 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
-from app.routes import path_libraries
 from app.schemas.schedule import AirportIn, FlightIn
-from app.services import schedule_store
+from app.services import path_library_store, schedule_store
 from app.services.live_schedule import store_schedule
 from app.store.models import Airport, Flight, PathLibraryRow
 from planner.errors import UnknownAircraftError
@@ -107,7 +106,7 @@ def _check_path(session: Session, state: AppState, airport: AirportIn, path_id: 
             "path_id needs an airport with a path_library_id", loc=("body", "path_id")
         )
     try:
-        library = path_libraries.load_library(session, state, airport.path_library_id)
+        library = path_library_store.load_library(session, state, airport.path_library_id)
     except NotFound:
         return  # the library is gone: the schedule falls back to the record and says so
     if path_id not in {p.id for p in library.paths}:

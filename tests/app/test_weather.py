@@ -211,7 +211,7 @@ def test_demo_forecast_is_loaded_and_queryable(tmp_path: Path) -> None:
 def test_repeated_queries_use_the_cache(
     client: TestClient, planner_headers: dict[str, str], nc_id: str
 ) -> None:
-    from app.routes.weather import field_cache
+    from app.services.weather_store import field_cache
 
     state = client.app.state.aman  # type: ignore[attr-defined]
     cache = field_cache(state)
@@ -225,7 +225,7 @@ def test_repeated_queries_use_the_cache(
 
 
 def test_field_cache_evicts_least_recently_used_beyond_its_size() -> None:
-    from app.routes.weather import FieldCache
+    from app.services.weather_store import FieldCache
 
     a = weather.load(NC)
     b = weather.load(DATA / "uv_on_different_levels.grib")
