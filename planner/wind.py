@@ -17,6 +17,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from planner.atmosphere import isa_temperature
+
 FloatArray = NDArray[np.float64]
 
 
@@ -35,12 +37,6 @@ class WindProvider(Protocol):
     ) -> FloatArray:
         """Static air temperature [K] at the given points."""
         ...
-
-
-def _isa_temperature(altitude: FloatArray) -> FloatArray:
-    # ISA troposphere/tropopause; kept here (tiny) so the planner's protocol module has no
-    # dependency on openap for the trivial calm/steady providers.
-    return np.where(altitude < 11000.0, 288.15 - 0.0065 * altitude, 216.65)
 
 
 @dataclass(frozen=True)
@@ -69,7 +65,7 @@ class SteadyWind:
                 np.asarray(lat), np.asarray(lon), np.asarray(altitude), np.asarray(time)
             ).shape,
         )
-        return _isa_temperature(alt)
+        return isa_temperature(alt)
 
 
 CALM = SteadyWind()

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from shapely import LineString
 
 from planner.paths import ApproachPath, PathWaypoint, Range, SpeedProfile
+from planner.units import NM
 from radar_analysis.along_path import (
     member_time_to_go,
     nanmedian_columns,
@@ -38,11 +39,11 @@ class ExtractionParams:
     (and around a member point where its projection on the path is); ``start_tolerance`` [m]
     by which a member beginning after the path's entry still votes for the time to go there."""
 
-    rdp_tolerance: float = 0.5 * 1852.0
-    snap_tolerance: float = 1.0 * 1852.0
+    rdp_tolerance: float = 0.5 * NM
+    snap_tolerance: float = 1.0 * NM
     percentiles: tuple[float, float] = (2.5, 97.5)
     search_fraction: float = 0.25
-    start_tolerance: float = 1.0 * 1852.0
+    start_tolerance: float = 1.0 * NM
 
 
 def rdp_indices(x: FloatArray, y: FloatArray, tolerance: float) -> IntArray:
@@ -94,7 +95,7 @@ def speed_profile(
     dtg: FloatArray,
     n_points: int,
     search_fraction: float = 0.25,
-    start_tolerance: float = 1.0 * 1852.0,
+    start_tolerance: float = 1.0 * NM,
 ) -> SpeedProfile:
     """Nominal profile of a path (Ma §4.3, Table 2): members' median time to go and ground speed.
 

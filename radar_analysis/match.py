@@ -221,7 +221,7 @@ def match_track(
     cands: list[MatchCandidate] = []
     for path in library.paths:
         ref = _reference(path, proj, n_points)
-        rmax = float(np.hypot(ref.xyz[:, 0], ref.xyz[:, 1]).max()) + 2.0 * 1852.0
+        rmax = float(np.hypot(ref.xyz[:, 0], ref.xyz[:, 1]).max()) + 2.0 * NM
         outside = np.flatnonzero(r > rmax)
         first = int(outside[-1]) + 1 if outside.size else 0
         if qx.size - first < 2:

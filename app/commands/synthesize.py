@@ -11,8 +11,9 @@ from pathlib import Path
 
 from app.schemas.trajectories import EXAMPLE, SynthesisIn, SynthesisOut
 from planner.synthesis import synthesize
+from planner.units import FT_S, KT
 
-_FT_S_PER_KT = 1852.0 / 3600.0 / 0.3048
+_FT_S_PER_KT = KT / FT_S  # kt -> ft/s
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

@@ -14,9 +14,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from planner.synthesis.geometry import G0, position, wrap_pi
+from planner.synthesis.geometry import position, wrap_pi
 from planner.synthesis.model import Command, Piece, Segment
 from planner.synthesis.speed import Kin, arc_airspeed, arc_wind_angle
+from planner.units import G0
 
 
 @dataclass(frozen=True, slots=True)

@@ -10,7 +10,7 @@ from planner.errors import PlannerError
 from planner.synthesis.altitude import altitude_profile
 from planner.synthesis.commands import command_table
 from planner.synthesis.frames import RunwayFrame
-from planner.synthesis.geometry import G0, TWO_PI, build_path, min_turn_radius, position
+from planner.synthesis.geometry import TWO_PI, build_path, min_turn_radius, position
 from planner.synthesis.model import (
     ACCEL_MAX,
     ACCEL_MIN,
@@ -28,6 +28,7 @@ from planner.synthesis.model import (
 from planner.synthesis.speed import Kin, kinematics
 from planner.synthesis.timing import Profile, intervals, solve_level
 from planner.synthesis.winds import frame_winds
+from planner.units import G0
 from planner.wind import CALM, WindProvider
 
 

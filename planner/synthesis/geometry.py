@@ -20,12 +20,11 @@ import math
 from dataclasses import dataclass
 
 from planner.synthesis.model import Diagnostic, Segment, Waypoint, WaypointKind
+from planner.units import G0
 
 TWO_PI = 2.0 * math.pi
 _EPS_ANGLE = 1e-12  # [rad] turns smaller than this are no turn (round-off of aligned waypoints)
 _EPS_LEN = 1e-6  # [m] straights shorter than this are dropped; overlaps beyond it are errors
-
-G0 = 9.80665  # [m/s²]
 
 
 def wrap_pi(a: float) -> float:
