@@ -1,34 +1,56 @@
-"""The whole learning pipeline: track table → arrivals → prepared tracks → path library."""
+"""The whole learning pipeline: track table → arrivals landing here, per runway → prepared tracks
+→ per-runway paths → time models.
+
+Arrivals are the flights that land on a runway of the airport (:mod:`radar_analysis.landing`);
+each runway's arrivals are clustered on their own (paths are learnt per landing runway, not per
+runway direction: parallel runways get their own paths, since a flow's final differs by runway
+and matching is conditioned on the runways in use), path ids run P1, P2, ... over the runways in
+order, and every path carries its runway. The conditioned nominal's time model is fitted on all
+paths together, then the learnt quantile model (:mod:`radar_analysis.eta_model`) on its residual.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
-from planner.paths import PathLibrary
+import numpy as np
+
+from planner.aerodromes import SOURCE, RunwayEnd
+from planner.paths import ApproachPath, PathLibrary
 from planner.units import NM
+from planner.wind import WindProvider
 from radar_analysis.dtw import ProgressCallback
-from radar_analysis.errors import NoArrivalsError
+from radar_analysis.errors import ClusteringError, NoArrivalsError
 from radar_analysis.estimator import PathLearner
+from radar_analysis.eta_model import (
+    VERSION as ETA_VERSION,
+)
+from radar_analysis.eta_model import (
+    EtaParams,
+    fit_eta_model,
+    residual_quantiles,
+    training_samples,
+)
 from radar_analysis.extract import ExtractionParams
 from radar_analysis.fixes import FixTable, openap_fixes
 from radar_analysis.io import TrackTable
+from radar_analysis.landing import ArrivalSelection, LandingCriteria, select_arrivals
 from radar_analysis.prepare import PreparedTracks, prepare_tracks
-from radar_analysis.segment import (
-    ArrivalCriteria,
-    ArrivalSelection,
-    airport_position,
-    segment_flights,
-    select_arrivals,
-)
-from radar_analysis.time_to_go import TimeToGoModel
+from radar_analysis.segment import airport_position, segment_flights
+from radar_analysis.time_to_go import TimeToGoModel, fit_time_model
 
 
 @dataclass(frozen=True)
 class BuildParams:
     """Parameters of :func:`build_path_library`: ``radius`` [m] of the crop around the airport,
-    ``max_gap`` [s] splitting flights, the clustering and extraction settings; ``time_model``
-    conditions matched flights' time to go on their state and, with ``learn_time_model``, its
-    decay and altitude term are learnt from the arrivals (``fit_time_model``)."""
+    ``max_gap`` [s] splitting flights, the clustering (per runway; ``n_clusters`` too) and
+    extraction settings; ``landing`` the arrival-detection tolerances and where the data's
+    tracks end (:class:`~radar_analysis.landing.LandingCriteria`); ``include_go_arounds`` learns
+    from flagged go-arounds too; ``time_model`` conditions matched flights' time to go on their
+    state and, with ``learn_time_model``, its decay and altitude term are learnt from the
+    arrivals (``fit_time_model``); ``learn_eta_model`` fits the quantile model with ``eta``."""
 
     radius: float = 60.0 * NM
     n_clusters: int | None = None
@@ -39,21 +61,26 @@ class BuildParams:
     resample_points: int = 100
     max_gap: float = 300.0
     min_points: int = 10
-    criteria: ArrivalCriteria = field(default_factory=ArrivalCriteria)
+    landing: LandingCriteria = field(default_factory=LandingCriteria)
+    include_go_arounds: bool = False
     extraction: ExtractionParams = field(default_factory=ExtractionParams)
     snap_to_fixes: bool = True
     time_model: TimeToGoModel = field(default_factory=TimeToGoModel)
     learn_time_model: bool = True
+    learn_eta_model: bool = True
+    eta: EtaParams = field(default_factory=EtaParams)
 
 
 @dataclass(frozen=True)
 class BuildResult:
-    """The library, the fitted estimator and the arrivals it was learnt from."""
+    """The library, the fitted estimator of the last runway, the arrivals it was learnt from
+    (``prepared``, all runways) and each arrival's landing runway."""
 
     library: PathLibrary
     learner: PathLearner
     selection: ArrivalSelection
     prepared: PreparedTracks
+    runway_of: dict[str, str]
 
 
 def learn_library(
@@ -64,11 +91,12 @@ def learn_library(
     fixes: FixTable | None = None,
     progress: ProgressCallback | None = None,
 ) -> tuple[PathLibrary, PathLearner]:
-    """The library of already prepared arrivals: DTW + Ward + extraction (Ma §4.1–4.3), then the
-    time-to-go model learnt from the same tracks, in ``clustering["time_model"]``.
+    """The library of already prepared arrivals of one runway: DTW + Ward + extraction (Ma
+    §4.1–4.3), then the time-to-go model learnt from the same tracks, in
+    ``clustering["time_model"]``; every path carries ``runway``.
 
-    ``fixes`` is used as given (None: no snapping). :func:`build_path_library` calls it after
-    reading, selecting and preparing; a leave-one-out evaluation calls it on subsets.
+    ``fixes`` is used as given (None: no snapping). :func:`build_path_library` calls it per
+    runway after reading, selecting and preparing; a leave-one-out evaluation calls it on subsets.
     """
     p = params or BuildParams()
     learner = PathLearner(
@@ -86,7 +114,123 @@ def learn_library(
     ).fit(prepared, progress)
     # The learner fits (or keeps) the time-to-go model itself, so the library it holds and the
     # one returned are the same object: estimator and service answer alike.
-    return learner.library_, learner
+    lib = learner.library_
+    if runway is not None:
+        lib = replace(lib, paths=tuple(replace(q, runway=runway) for q in lib.paths))
+        learner.library_ = lib
+    return lib, learner
+
+
+def _scaled(progress: ProgressCallback | None, lo: float, hi: float) -> ProgressCallback | None:
+    if progress is None:
+        return None
+    cb = progress
+    return lambda f: cb(lo + (hi - lo) * f)
+
+
+def learn_per_runway(
+    prepared: PreparedTracks,
+    runway_of: dict[str, str],
+    airport_icao: str,
+    params: BuildParams,
+    fixes: FixTable | None,
+    progress: ProgressCallback | None = None,
+) -> tuple[PathLibrary, PathLearner, dict[str, Any]]:
+    """One :func:`learn_library` per landing runway, joined into one library (paths P1, P2, ...
+    in runway order), with the per-runway clustering summaries and the runways' shares. A runway
+    with fewer arrivals than ``min_cluster_size`` gets no path (its arrivals are outliers)."""
+    runways = sorted({runway_of[k] for k in prepared.ids})
+    paths: list[ApproachPath] = []
+    per_runway: dict[str, Any] = {}
+    learner: PathLearner | None = None
+    outliers: list[str] = []
+    n_total = len(prepared)
+    shares = []
+    for i, rwy in enumerate(runways):
+        idx = np.array(
+            [j for j, k in enumerate(prepared.ids) if runway_of[k] == rwy], dtype=np.intp
+        )
+        sub = prepared.subset(idx)
+        cb = _scaled(progress, i / len(runways), (i + 1) / len(runways))
+        try:
+            if len(sub) < max(params.min_cluster_size, 2):
+                raise ClusteringError(f"{len(sub)} arrivals")
+            lib, learner = learn_library(sub, airport_icao, params, rwy, fixes, cb)
+        except ClusteringError as exc:
+            per_runway[rwy] = {"n_tracks": len(sub), "n_clusters": 0, "note": exc.message}
+            outliers.extend(sub.ids)
+            shares.append(
+                {"runway": rwy, "n_arrivals": len(sub), "share": len(sub) / n_total, "path_ids": []}
+            )
+            continue
+        ids = []
+        for q in lib.paths:
+            new_id = f"P{len(paths) + 1}"
+            ids.append(new_id)
+            paths.append(replace(q, id=new_id))
+        summary = {k: v for k, v in lib.clustering.items() if k != "time_model"}
+        per_runway[rwy] = summary
+        outliers.extend(summary.get("outlier_ids", []))
+        shares.append(
+            {"runway": rwy, "n_arrivals": len(sub), "share": len(sub) / n_total, "path_ids": ids}
+        )
+    if learner is None or not paths:
+        counts = ", ".join(f"{r}: {v['n_tracks']}" for r, v in per_runway.items())
+        raise ClusteringError(
+            f"too few arrivals per runway to learn a path ({counts})",
+            loc=("min_cluster_size",),
+        )
+    single = per_runway[runways[0]] if len(runways) == 1 else {}
+    clustering: dict[str, Any] = {
+        "method": "dtw-ward",
+        "per_runway_clustering": True,
+        "n_clusters": len(paths),
+        "silhouette": single.get("silhouette"),
+        "k_selection": "given" if params.n_clusters is not None else "per-cluster silhouette",
+        "dtw_window_fraction": params.dtw_window_fraction,
+        "resample_points": int(prepared.features.shape[1]),
+        "min_cluster_size": params.min_cluster_size,
+        "n_tracks": n_total,
+        "n_outliers": len(outliers),
+        "outlier_ids": outliers,
+        "runways": shares,
+        "per_runway": per_runway,
+    }
+    if single:
+        clustering["silhouettes"] = single.get("silhouettes", {})
+    library = PathLibrary(
+        airport_icao=airport_icao,
+        paths=tuple(paths),
+        runway=runways[0] if len(runways) == 1 else None,
+        clustering=clustering,
+    )
+    return library, learner, clustering
+
+
+def fit_time_models(
+    library: PathLibrary,
+    prepared: PreparedTracks,
+    runway_of: dict[str, str],
+    params: BuildParams,
+    wind: WindProvider | None = None,
+) -> PathLibrary:
+    """The conditioned nominal's time model fitted on all paths together (with its residual
+    quantiles) and, with ``params.learn_eta_model``, the learnt quantile model; both stored in
+    the library's clustering (``time_model``, ``eta_model``)."""
+    base = params.time_model
+    tm = fit_time_model(prepared, library.paths, base) if params.learn_time_model else base
+    clustering = dict(library.clustering)
+    clustering["time_model"] = tm.to_dict()
+    lib = replace(library, clustering=clustering)
+    samples = training_samples(lib, prepared, runway_of, wind, params.eta.step, tm)
+    clustering["time_model"]["residual_quantiles"] = list(residual_quantiles(samples))
+    if params.learn_eta_model:
+        model = fit_eta_model(lib, samples, params.eta)
+        if model is not None:
+            clustering["eta_model"] = model.to_dict()
+        else:
+            clustering["eta_model_note"] = f"too few samples ({len(samples)}) to learn"
+    return replace(library, clustering=clustering)
 
 
 def build_path_library(
@@ -96,40 +240,68 @@ def build_path_library(
     runway: str | None = None,
     fixes: FixTable | None = None,
     progress: ProgressCallback | None = None,
+    wind: WindProvider | None = None,
+    runway_ends: Sequence[RunwayEnd] | None = None,
 ) -> BuildResult:
-    """Learn the approach paths of ``airport_icao`` from a track table (Ma §4.1–4.3).
+    """Learn the approach paths of ``airport_icao`` from a track table (Ma §4.1–4.3), per
+    landing runway, with the time models (module doc).
 
-    Raises :class:`NoArrivalsError` when no track is an arrival into the airport. ``fixes``
-    defaults to openap's fix database when ``params.snap_to_fixes``. The library's
-    ``clustering["time_model"]`` holds the time-to-go model that matching applies
-    (:mod:`radar_analysis.time_to_go`).
+    Raises :class:`NoArrivalsError` when no track lands on a runway of the airport (its
+    ``extra["excluded_by_reason"]`` counts why). ``runway`` keeps only the arrivals that landed
+    on it; ``fixes`` defaults to openap's fix database when ``params.snap_to_fixes``; ``wind`` is a
+    forecast covering the tracks (the headwind feature; None: unknown); ``runway_ends`` the
+    airport configuration's runway ends when it overrides the data set's.
     """
     p = params or BuildParams()
     airport = airport_position(airport_icao)
     segments = segment_flights(table, p.max_gap, p.min_points)
-    sel = select_arrivals(segments, airport, p.radius, p.criteria, p.min_points)
-    if not sel.arrivals:
+    landing = p.landing
+    if landing.track_end is None:
+        end = "final" if table.track_end == "final" else "runway"
+        landing = replace(landing, track_end=end)  # type: ignore[arg-type]
+    sel = select_arrivals(
+        segments, airport, p.radius, landing, p.min_points, p.include_go_arounds, runway_ends
+    )
+    arrivals = [
+        (t, x)
+        for t, x in zip(sel.arrivals, sel.landings, strict=True)
+        if runway is None or x.runway == runway.upper()
+    ]
+    if not arrivals:
+        counts = {k: v for k, v in sel.counts.items() if v}
+        why = ", ".join(f"{k}: {v}" for k, v in counts.items()) or "no flight segments"
+        rwy = f" runway {runway}" if runway else ""
         raise NoArrivalsError(
-            f"no arrival into {airport.icao} among {sel.n_segments} flight segments "
-            f"(an arrival ends within {p.criteria.end_distance / NM:.0f} NM, low, "
-            "after descending)",
+            f"no arrival into {airport.icao}{rwy} among {sel.n_segments} flight segments "
+            f"(an arrival lands on one of its runways; not kept: {why})",
             loc=("airport_icao",),
-            extra={"n_segments": sel.n_segments},
+            extra={"n_segments": sel.n_segments, "excluded_by_reason": sel.counts},
         )
-    prepared = prepare_tracks(sel.arrivals, airport, p.resample_points)
+    prepared = prepare_tracks([t for t, _ in arrivals], airport, p.resample_points)
+    runway_of = {t.id: x.runway for t, x in arrivals}
     if fixes is None and p.snap_to_fixes:
         fixes = openap_fixes()
-    library, learner = learn_library(prepared, airport.icao, p, runway, fixes, progress)
+    library, learner, _ = learn_per_runway(prepared, runway_of, airport.icao, p, fixes, progress)
     clustering = dict(library.clustering)
     clustering.update(
         {
             "radius_m": p.radius,
             "n_segments": sel.n_segments,
-            "n_not_arrivals": sel.n_not_arrivals,
-            "n_too_short": sel.n_too_short,
+            "n_arrivals": len(arrivals),
+            "excluded_by_reason": sel.counts,
+            "excluded_ids": sel.excluded,
+            "flagged": sel.flagged,
+            "other_airports": sel.other_airports,
+            "track_end": landing.track_end,
+            "runway_data": SOURCE,
+            "eta_model_version": ETA_VERSION,
             "airport_lat": airport.lat,
             "airport_lon": airport.lon,
         }
     )
     library = replace(library, clustering=clustering)
-    return BuildResult(library=library, learner=learner, selection=sel, prepared=prepared)
+    library = fit_time_models(library, prepared, runway_of, p, wind)
+    learner.library_ = library
+    return BuildResult(
+        library=library, learner=learner, selection=sel, prepared=prepared, runway_of=runway_of
+    )

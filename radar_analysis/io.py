@@ -77,6 +77,9 @@ class TrackTable:
 
     frame: pd.DataFrame
     report: IngestReport
+    # Where the data set declares its tracks end ("runway" | "final"; None: not declared), from
+    # its preset or upload parameters (radar_analysis.landing).
+    track_end: str | None = None
 
 
 def _decompress(data: bytes) -> bytes:
@@ -197,7 +200,9 @@ def tracks_from_frame(raw: pd.DataFrame, preset: Preset | None = None) -> TrackT
         start=float(frame["time"].min()) if len(frame) else float("nan"),
         end=float(frame["time"].max()) if len(frame) else float("nan"),
     )
-    return TrackTable(frame=frame, report=report)
+    return TrackTable(
+        frame=frame, report=report, track_end=preset.track_end if preset is not None else None
+    )
 
 
 def read_tracks(source: bytes | str | Path, preset: Preset | None = None) -> TrackTable:

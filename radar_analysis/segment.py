@@ -1,11 +1,8 @@
-"""Segmentation of a track table into flights and selection of an airport's arrivals.
+"""Segmentation of a track table into flights, and the airport reference point.
 
 A flight is one ``flight_id`` (icao24 + callsign, or a preset's flight key) split wherever the
-time between two points exceeds a gap. An arrival into an airport ends near it (within
-``end_distance`` of the aerodrome reference point), low (below ``end_max_height`` above the
-aerodrome) and after descending (by at least ``min_descent``): this accepts files that stop on
-final approach (ESGG ends at 3,400-4,400 ft about 11 NM out), not only at touchdown; departures
-(which end high and far) and overflights (which never get low) are dropped.
+time between two points exceeds a gap. Which flights are arrivals, and on which runway, is
+:mod:`radar_analysis.landing`'s business.
 """
 
 from __future__ import annotations
@@ -18,7 +15,7 @@ from numpy.typing import NDArray
 from openap import nav
 from pyproj import Geod
 
-from planner.units import FT, NM
+from planner.units import FT
 from radar_analysis.errors import UnknownAirportError
 from radar_analysis.io import TrackTable
 
@@ -68,17 +65,6 @@ class Track:
     def __len__(self) -> int:
         """Number of points."""
         return int(self.time.size)
-
-
-@dataclass(frozen=True)
-class ArrivalCriteria:
-    """When a track counts as an arrival: ``end_distance`` [m] from the airport at its last
-    point, ``end_max_height`` [m] above the airport there, ``min_descent`` [m] from its
-    highest point to its last."""
-
-    end_distance: float = 15.0 * NM
-    end_max_height: float = 6000.0 * FT
-    min_descent: float = 1500.0 * FT
 
 
 def derived_groundspeed(time: FloatArray, lat: FloatArray, lon: FloatArray) -> FloatArray:
@@ -143,20 +129,6 @@ def distance_from(airport: Airport, lat: FloatArray, lon: FloatArray) -> FloatAr
     return np.asarray(d, dtype=np.float64)
 
 
-def is_arrival(track: Track, airport: Airport, criteria: ArrivalCriteria) -> bool:
-    """Whether the track ends near the airport, low, after descending (see the module doc)."""
-    if len(track) < 2:
-        return False
-    end = distance_from(airport, track.lat[-1:], track.lon[-1:])[0]
-    height = track.altitude[-1] - airport.elevation
-    descent = float(np.max(track.altitude) - track.altitude[-1])
-    return bool(
-        end <= criteria.end_distance
-        and height <= criteria.end_max_height
-        and descent >= criteria.min_descent
-    )
-
-
 def crop_to_radius(track: Track, airport: Airport, radius: float) -> Track | None:
     """The part of the track inside ``radius`` [m] of the airport down to its last point.
 
@@ -176,36 +148,3 @@ def crop_to_radius(track: Track, airport: Airport, radius: float) -> Track | Non
         altitude=track.altitude[sl],
         groundspeed=track.groundspeed[sl],
     )
-
-
-@dataclass(frozen=True)
-class ArrivalSelection:
-    """The arrivals kept, cropped to the radius, with the counts of segments dropped."""
-
-    arrivals: tuple[Track, ...]
-    n_segments: int
-    n_not_arrivals: int
-    n_too_short: int
-
-
-def select_arrivals(
-    tracks: list[Track],
-    airport: Airport,
-    radius: float,
-    criteria: ArrivalCriteria | None = None,
-    min_points: int = 10,
-) -> ArrivalSelection:
-    """Keep the arrivals into ``airport`` and crop each to ``radius`` [m] (see module doc)."""
-    crit = criteria or ArrivalCriteria()
-    kept: list[Track] = []
-    not_arr = short = 0
-    for t in tracks:
-        if not is_arrival(t, airport, crit):
-            not_arr += 1
-            continue
-        c = crop_to_radius(t, airport, radius)
-        if c is None or len(c) < min_points:
-            short += 1
-            continue
-        kept.append(c)
-    return ArrivalSelection(tuple(kept), len(tracks), not_arr, short)

@@ -86,11 +86,16 @@ def test_library_json_round_trip(esgg: BuildResult) -> None:
 def test_eidw_builds() -> None:
     table = read_tracks(DATA / "EIDW_PM_WEST_dataset_week2.csv.gz", PRESETS["eidw"])
     res = build_path_library(table, "EIDW", BuildParams(radius=55 * 1852.0))
-    # PROVENANCE.md: 24 arrivals that flew the western point-merge system.
-    assert len(res.selection.arrivals) == 24
+    # PROVENANCE.md: 24 arrivals that flew the western point-merge system; two of them flew a
+    # missed approach first (down to ~1,100 ft near 28L, a circuit, then the landing): flagged
+    # and left out of learning by default.
+    assert len(res.selection.arrivals) == 22
+    assert set(res.selection.flagged) == {"220709UAL980", "220711EIN4XH"}
+    assert res.selection.counts["go_around"] == 2
+    assert {x.runway for x in res.selection.landings} == {"28L"}
     assert len(res.library.paths) >= 1
     n_members = sum(p.n_tracks for p in res.library.paths)
-    assert n_members + res.library.clustering["n_outliers"] == 24
+    assert n_members + res.library.clustering["n_outliers"] == 22
 
 
 def test_no_arrival_for_airport() -> None:
