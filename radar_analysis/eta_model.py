@@ -20,6 +20,7 @@ run its code; a test checks the evaluation equals scikit-learn's ``predict``.
 
 from __future__ import annotations
 
+import base64
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -141,46 +142,61 @@ class TreeEnsemble:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready arrays."""
+        """JSON-ready: the (T, N) arrays as base64 of little-endian bytes (:data:`_CODEC`), a
+        few hundred kB less than number lists, exact."""
         return {
             "baseline": self.baseline,
-            "feature": self.feature.tolist(),
-            "threshold": self.threshold.tolist(),
-            "missing_left": self.missing_left.astype(int).tolist(),
-            "left": self.left.tolist(),
-            "right": self.right.tolist(),
-            "is_leaf": self.is_leaf.astype(int).tolist(),
-            "value": self.value.tolist(),
+            "shape": list(self.feature.shape),
+            **{
+                name: base64.b64encode(
+                    np.ascontiguousarray(getattr(self, name), dtype=dt).tobytes()
+                ).decode("ascii")
+                for name, dt in _CODEC.items()
+            },
         }
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> TreeEnsemble:
-        """From :meth:`to_dict`; ``ValueError`` when the arrays disagree or point outside."""
-        feature = np.asarray(d["feature"], dtype=np.intp).reshape(-1, *np.shape(d["feature"])[1:])
-        shape = feature.shape if feature.ndim == 2 else (0, 1)
-        feature = feature.reshape(shape)
-
-        def arr(name: str, dtype: Any) -> Any:
-            a = np.asarray(d[name], dtype=dtype).reshape(shape)
-            return a
-
+        """From :meth:`to_dict`; ``ValueError`` when an array has the wrong size or a child or
+        feature index points outside."""
+        n_trees, width = (int(v) for v in d["shape"])
+        if n_trees < 0 or width < 1:
+            raise ValueError(f"bad tree ensemble shape {d['shape']!r}")
+        arrays: dict[str, Any] = {}
+        for name, dt in _CODEC.items():
+            raw = base64.b64decode(str(d[name]), validate=True)
+            a = np.frombuffer(raw, dtype=dt)
+            if a.size != n_trees * width:
+                raise ValueError(f"tree array {name} has {a.size} entries, not {n_trees * width}")
+            arrays[name] = a.reshape(n_trees, width)
         ens = cls(
             baseline=float(d["baseline"]),
-            feature=feature,
-            threshold=arr("threshold", np.float64),
-            missing_left=arr("missing_left", np.bool_),
-            left=arr("left", np.intp),
-            right=arr("right", np.intp),
-            is_leaf=arr("is_leaf", np.bool_),
-            value=arr("value", np.float64),
+            feature=arrays["feature"].astype(np.intp),
+            threshold=arrays["threshold"].astype(np.float64),
+            missing_left=arrays["missing_left"].astype(np.bool_),
+            left=arrays["left"].astype(np.intp),
+            right=arrays["right"].astype(np.intp),
+            is_leaf=arrays["is_leaf"].astype(np.bool_),
+            value=arrays["value"].astype(np.float64),
         )
-        width = shape[1]
         for a in (ens.left, ens.right):
             if a.size and (a.min() < 0 or a.max() >= width):
                 raise ValueError("tree child index out of range")
         if ens.feature.size and (ens.feature.min() < 0 or ens.feature.max() >= len(FEATURES)):
             raise ValueError("tree feature index out of range")
         return ens
+
+
+#: How each tree array is stored (numpy dtypes, little-endian).
+_CODEC: dict[str, str] = {
+    "feature": "<i2",
+    "threshold": "<f8",
+    "missing_left": "u1",
+    "left": "<i4",
+    "right": "<i4",
+    "is_leaf": "u1",
+    "value": "<f8",
+}
 
 
 @dataclass(frozen=True)

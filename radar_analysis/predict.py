@@ -11,10 +11,14 @@ what probability, and its time to go to the threshold as P10 / P50 / P90.
    carries) times a Gaussian likelihood of its RMS DTW distance, ``exp(-(d / s)^2 / 2)``, with the
    scale ``s`` the larger of the best distance and ``match_scale`` (1 NM): paths the track
    matches about as well as the best share the probability, worse ones get little;
-3. the time to go of the best candidate is the library's learnt quantile model
+3. each candidate's time to go is the library's learnt quantile model
    (:mod:`radar_analysis.eta_model`, P10/P50/P90) when the library carries one, else the
    conditioned nominal (:mod:`radar_analysis.time_to_go`) with an interval from the nominal's
-   residual quantiles measured at build time (or +-10 % when the library has none).
+   residual quantiles measured at build time (or +-10 % when the library has none);
+4. times run to the runway threshold: a library learnt from tracks that end on final (a data
+   set's declared ``track_end="final"``) has paths ending short of it, and the rest of the final
+   (the path end to the threshold, :func:`final_leg`) is added, flown at the path end's median
+   ground speed.
 """
 
 from __future__ import annotations
@@ -24,16 +28,19 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
+from pyproj import Geod
 
-from planner.aerodromes import RunwayEnd, runway_end, runway_ends
-from planner.paths import PathLibrary
+from planner.aerodromes import RunwayEnd, UnknownRunwayError, runway_end, runway_ends
+from planner.paths import ApproachPath, PathLibrary
 from planner.units import NM
 from planner.wind import WindProvider
 from radar_analysis.errors import RadarAnalysisError
 from radar_analysis.match import MatchCandidate, MatchResult, match_track
 from radar_analysis.segment import airport_position
+from radar_analysis.time_to_go import TimeToGoModel
 
 FloatArray = NDArray[np.float64]
+_GEOD = Geod(ellps="WGS84")
 
 #: Method names reported with a prediction.
 LEARNT = "learnt-quantiles"
@@ -84,7 +91,8 @@ class TimeToGo:
 @dataclass(frozen=True)
 class Candidate:
     """One candidate path: ``probability`` in 0..1 (the candidates' sum to 1), ``runway``,
-    RMS DTW ``distance`` [m], ``distance_to_go`` [m] along the path and ``time_to_go``."""
+    RMS DTW ``distance`` [m], ``distance_to_go`` [m] along the path, ``time_to_go`` to the
+    runway threshold and ``nominal_time_to_go`` [s] to the path's end on its profile."""
 
     path_id: str
     runway: str | None
@@ -166,6 +174,23 @@ def candidate_probabilities(
     return np.asarray(p / p.sum(), dtype=np.float64)
 
 
+def final_leg(path: ApproachPath, ends: Iterable[RunwayEnd]) -> float:
+    """Time [s] from the path's end to its runway's threshold (among ``ends``) at the end's
+    median ground speed; 0 when the path reaches the threshold (within 0.5 NM) or its runway is
+    not known."""
+    if not path.runway or not path.waypoints:
+        return 0.0
+    try:
+        end = runway_end("", path.runway, ends)
+    except UnknownRunwayError:
+        return 0.0
+    last = path.waypoints[-1]
+    _, _, d = _GEOD.inv(last.lon, last.lat, end.lon, end.lat)
+    if d <= 0.5 * NM:
+        return 0.0
+    return float(d) / max(last.groundspeed.median, 30.0)
+
+
 def _nominal_interval(library: PathLibrary, t: float) -> TimeToGo:
     """The conditioned nominal ``t`` [s] with the relative residual quantiles stored at build
     time (``clustering["time_model"]["residual_quantiles"]``: q10, q90 of actual/predicted)."""
@@ -184,6 +209,7 @@ def predict(
     traffic_load: TrafficLoad | None = None,
     wind: WindProvider | None = None,
     runway_ends_override: Iterable[RunwayEnd] | None = None,
+    time_model: TimeToGoModel | None = None,
 ) -> Prediction:
     """Predict the path, runway and time to go of a flight from its track so far (module doc).
 
@@ -191,7 +217,8 @@ def predict(
     ``traffic_load``: other arrivals due per runway (features of the learnt model; unknown when
     None); ``wind``: a covering forecast for the headwind along the remaining path (unknown when
     None); ``runway_ends_override``: the airport configuration's runway ends, if it overrides
-    the data set's.
+    the data set's; ``time_model`` the conditioned nominal's model (default: the library's).
+    Raises ``ValueError`` when the library's stored learnt model is malformed.
     """
     if track.lat.size < 2:
         raise RadarAnalysisError("a track to predict needs at least two points", loc=("points",))
@@ -216,9 +243,15 @@ def predict(
         n_points,
         time=time,
         groundspeed=track.groundspeed,
+        model=time_model,
     )
     probs = candidate_probabilities(lib, m.candidates)
     model = eta_model.stored_model(library)
+    ends = (
+        tuple(runway_ends_override)
+        if runway_ends_override is not None
+        else runway_ends(library.airport_icao)
+    )
     cands: list[Candidate] = []
     for c, p in zip(m.candidates, probs, strict=True):
         path = lib.path(c.path_id)
@@ -226,6 +259,9 @@ def predict(
             ttg = model.predict_one(lib, path, c, track, traffic_load, wind)
         else:
             ttg = _nominal_interval(library, c.time_to_go)
+        leg = final_leg(path, ends)
+        if leg > 0.0:
+            ttg = TimeToGo(p10=ttg.p10 + leg, p50=ttg.p50 + leg, p90=ttg.p90 + leg)
         cands.append(
             Candidate(
                 path_id=c.path_id,

@@ -33,7 +33,6 @@ from app.schemas.radar import (
 from app.services.path_library_store import (
     JOB_KIND,
     forget_library,
-    library_center,
     library_out,
     library_row,
     load_library,
@@ -41,9 +40,10 @@ from app.services.path_library_store import (
     time_model,
 )
 from app.store.models import Airport, PathLibraryRow, TrackSet
+from planner.aerodromes import UnknownRunwayError
 from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError, UnknownAirportError
 from radar_analysis.library_io import library_from_dict
-from radar_analysis.match import match_track
+from radar_analysis.predict import NoPathForRunwayError, TrackPoints, predict
 from radar_analysis.segment import airport_position
 
 router = APIRouter(prefix="/v1/path-libraries", tags=["radar analysis"])
@@ -112,6 +112,7 @@ def list_path_libraries(
                 method=(doc.get("clustering") or {}).get("method"),
                 n_paths=len(paths),
                 path_ids=[str(p.get("id")) for p in paths],
+                runways=sorted({str(p["runway"]) for p in paths if p.get("runway")}),
                 n_tracks=sum(int(p.get("n_tracks") or 0) for p in paths),
                 source_job_id=row.source_job_id,
                 created_at=row.created_at,
@@ -220,40 +221,37 @@ def get_path_library_geojson(
 def match_path(
     library_id: str, body: MatchIn, session: SessionDep, state: StateDep, _: ViewerDep
 ) -> MatchOut:
-    """Open-end DTW of the track so far against the beginning of each path; the best path
-    gives the distance to go (the last point projected on it), the nominal time to go on its
-    speed profile (the members' median time from there) and the time to go conditioned on the
-    flight's own speed (from its positions and times over the model's speed window) and
-    altitude by the library's time model (`clustering.time_model`, learnt when the library
-    was built); `eta_path_end` is the last point's time plus that conditioned time. Every
-    candidate carries the same fields. Compute-only: nothing is stored."""
+    """Only the paths of `runways_in_use` are candidates (all when omitted; an unknown runway
+    is a 422 naming it). Open-end DTW of the track so far against the beginning of each
+    candidate path gives its distance to go (the last point projected on it), the nominal time
+    to go on its speed profile (the members' median time from there) and the time to go
+    conditioned on the flight's own speed and altitude by the library's time model
+    (`clustering.time_model`); each candidate's `probability` is its share of the library's
+    arrivals times a Gaussian likelihood of its DTW distance. `time_to_go_p10_s` / `_p50_s` /
+    `_p90_s` (to the runway threshold) come from the library's learnt quantile model
+    (`clustering.eta_model`, `method` "learnt-quantiles") or, without one, from the conditioned
+    nominal and its build-time residual quantiles. The most probable candidate gives the
+    top-level fields. Compute-only: nothing is stored."""
     lib = load_library(session, state, library_id)
-    center = library_center(lib)
-    n_points = int(lib.clustering.get("resample_points") or 100)
     model = time_model(lib)
     lat, lon, alt = body.arrays()
     t = body.times()
-    # Points all in the same second carry no speed: the last ground speed, if any, stands in.
-    time = t if t[-1] - t[0] > 1.0 else None
+    track = TrackPoints(time=t, lat=lat, lon=lon, altitude=alt, groundspeed=body.groundspeeds())
     try:
-        m = match_track(
-            lib,
-            lat,
-            lon,
-            alt,
-            center,
-            n_points,
-            time=time,
-            groundspeed=body.groundspeeds(),
-            model=model,
-        )
+        pred = predict(lib, track, body.runways_in_use, time_model=model)
+    except (UnknownRunwayError, NoPathForRunwayError) as exc:
+        raise Unprocessable(exc.message, loc=("body", "runways_in_use"), extra=exc.extra) from exc
     except EmptyLibraryError as exc:
         exc.loc = ("path", "library_id")
         raise
     except RadarAnalysisError as exc:
         exc.loc = ("body", *(exc.loc or ()))
         raise
-    return MatchOut.from_domain(m, body.points[-1].time)
+    except ValueError as exc:  # a stored learnt model that does not parse
+        raise Unprocessable(
+            f"the library's learnt time model is malformed: {exc}", loc=("path", "library_id")
+        ) from exc
+    return MatchOut.from_domain(pred, body.points[-1].time)
 
 
 def load_demo(session: Session, demo_dir: Path) -> None:

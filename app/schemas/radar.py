@@ -26,7 +26,7 @@ from pyproj import Geod
 
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range, SpeedProfile
 from planner.units import FT, KT, NM, from_posix, to_posix
-from radar_analysis.match import MatchCandidate, MatchResult
+from radar_analysis.predict import Candidate, Prediction
 from radar_analysis.time_to_go import TimeToGoModel
 
 _GEOD = Geod(ellps="WGS84")
@@ -47,7 +47,7 @@ LibraryId = Annotated[
 PathId = Annotated[str, Field(min_length=1, max_length=64, description="Path id, e.g. 'P1'")]
 Icao = Annotated[str, Field(pattern=r"^[A-Za-z]{4}$", description="ICAO airport code, e.g. ESGG")]
 RunwayId = Annotated[str, Field(min_length=1, max_length=8, description="Runway, e.g. '21'")]
-PresetName = Literal["opensky", "esgg", "eidw"]
+PresetName = Literal["opensky", "esgg", "eidw", "osn"]
 
 # Clustering keys stored in SI in the library document and shown in aviation units here.
 _CLUSTERING_UNITS: dict[str, tuple[str, float]] = {
@@ -158,7 +158,23 @@ class PathLibraryBuildIn(BaseModel):
 
     track_set_id: str = Field(description="A track set from POST /v1/tracks")
     airport_icao: Icao
-    runway: RunwayId | None = Field(None, description="Recorded on the library and its paths")
+    runway: RunwayId | None = Field(
+        None,
+        description="Learn only from the arrivals that landed on this runway (omitted: every "
+        "runway; each path carries the runway its members landed on)",
+    )
+    track_end: Literal["runway", "final"] | None = Field(
+        None,
+        description="Where the data's tracks end: 'runway' (touchdown) or 'final' (cut on final "
+        "approach by construction; the runway is found from the final course and the threshold "
+        "ahead). Omitted: as the track set's preset declares (esgg: final), else runway",
+    )
+    include_go_arounds: bool = Field(
+        False, description="Learn from flights flagged as go-arounds too (their final landing)"
+    )
+    learn_eta_model: bool = Field(
+        True, description="Fit the learnt P10/P50/P90 time-to-go model (clustering.eta_model)"
+    )
     radius_nm: float = Field(
         60.0, gt=0, le=300, description="Crop each arrival to this distance from the airport [NM]"
     )
@@ -502,11 +518,20 @@ class Clustering(BaseModel):
         "(POST .../match); omitted: the unfitted defaults",
     )
 
+    eta_model: dict[str, Any] | None = Field(
+        None,
+        description="The learnt P10/P50/P90 time-to-go model (radar_analysis.eta_model): GET "
+        "shows its format, version, features, quantiles and training report, not its trees; a "
+        "PUT keeps a whole model given (with its 'ensembles') and drops a summary",
+    )
+
     model_config = {"extra": "allow"}
 
     def to_domain(self, n_paths: int) -> dict[str, Any]:
         """The SI clustering dict of the library document."""
-        out: dict[str, Any] = _finite(self.model_dump(exclude={"time_model"}))
+        out: dict[str, Any] = _finite(self.model_dump(exclude={"time_model", "eta_model"}))
+        if isinstance(self.eta_model, dict) and "ensembles" in self.eta_model:
+            out["eta_model"] = self.eta_model
         if out.get("n_clusters") is None:
             out["n_clusters"] = n_paths
         for si_key, (http_key, factor) in _CLUSTERING_UNITS.items():
@@ -525,6 +550,8 @@ class Clustering(BaseModel):
                 out[http_key] = float(out.pop(si_key)) / factor
         if "time_model" in out:
             out["time_model"] = TimeModelDoc.from_stored(out["time_model"])
+        if isinstance(out.get("eta_model"), dict):
+            out["eta_model"] = {k: v for k, v in out["eta_model"].items() if k != "ensembles"}
         return cls(**out)
 
 
@@ -597,12 +624,49 @@ class PathLibraryIn(BaseModel):
         )
 
 
+class RunwayShare(BaseModel):
+    """One landing runway of a library's arrivals."""
+
+    runway: str
+    n_arrivals: int = Field(description="Arrivals that landed on it")
+    share: float = Field(description="Their share of the library's arrivals (0..1)")
+    path_ids: list[str] = Field(description="The paths learnt from them")
+
+
+def runway_shares(lib: PathLibrary) -> list[RunwayShare]:
+    """The runways and shares stored at build time; for a hand-made library, from its paths'
+    runways and member counts."""
+    stored = lib.clustering.get("runways")
+    if isinstance(stored, list):
+        try:
+            return [RunwayShare.model_validate(r) for r in stored]
+        except ValueError:
+            pass
+    counts: dict[str, list[ApproachPath]] = {}
+    for p in lib.paths:
+        if p.runway:
+            counts.setdefault(p.runway, []).append(p)
+    total = sum(p.n_tracks for p in lib.paths) or 1
+    return [
+        RunwayShare(
+            runway=r,
+            n_arrivals=sum(p.n_tracks for p in ps),
+            share=sum(p.n_tracks for p in ps) / total,
+            path_ids=[p.id for p in ps],
+        )
+        for r, ps in sorted(counts.items())
+    ]
+
+
 class PathLibraryOut(BaseModel):
     """A stored path library in aviation units."""
 
     id: str
     airport_icao: str
-    runway: str | None = None
+    runway: str | None = Field(None, description="Set when all the library's paths share one")
+    runways: list[RunwayShare] = Field(
+        description="The runways the library's arrivals landed on, with their share"
+    )
     clustering: Clustering
     paths: list[PathOut]
     source_job_id: str | None = Field(None, description="The job that learnt it, if any")
@@ -624,6 +688,7 @@ class PathLibraryOut(BaseModel):
             id=id,
             airport_icao=lib.airport_icao,
             runway=lib.runway,
+            runways=runway_shares(lib),
             clustering=Clustering.from_domain(lib.clustering),
             paths=[PathOut.from_domain(p) for p in lib.paths],
             source_job_id=source_job_id,
@@ -638,6 +703,7 @@ class PathLibrarySummary(BaseModel):
     id: str
     airport_icao: str
     runway: str | None = None
+    runways: list[str] = Field(default_factory=list, description="Runways its paths land on")
     method: str | None = None
     n_paths: int
     path_ids: list[str]
@@ -751,6 +817,12 @@ class MatchIn(BaseModel):
     """A live flight's track so far, in time order (at least two points)."""
 
     points: list[TrackPoint] = Field(min_length=2, max_length=20000)
+    runways_in_use: list[RunwayId] | None = Field(
+        None,
+        max_length=20,
+        description="Only paths landing on these runways are candidates (e.g. ['03']); an "
+        "unknown runway is a 422 naming it. Omitted or empty: every path",
+    )
 
     model_config = {
         "json_schema_extra": {
@@ -814,35 +886,54 @@ _RATIO_DOC = (
 _EXCESS_DOC = "The last point's altitude above the path's median altitude there [ft]"
 
 
+_P_DOC = "Probability the flight is on this path (the candidates' sum to 1)"
+_P10_DOC = "10th percentile of the time to go to the runway threshold [s]"
+_P50_DOC = "Median (P50) time to go to the runway threshold [s]"
+_P90_DOC = "90th percentile of the time to go to the runway threshold [s]"
+
+
 class MatchCandidateOut(BaseModel):
     """One path's match."""
 
     path_id: str
+    runway: str | None = Field(description="The runway the path's members landed on")
+    probability: float = Field(description=_P_DOC)
     distance_nm: float = Field(description=_DISTANCE_DOC)
     distance_to_go_nm: float = Field(description=_DTG_DOC)
     nominal_time_to_go_s: float = Field(description=_NOMINAL_DOC)
     time_to_go_s: float = Field(description=_TTG_DOC)
+    time_to_go_p10_s: float = Field(description=_P10_DOC)
+    time_to_go_p50_s: float = Field(description=_P50_DOC)
+    time_to_go_p90_s: float = Field(description=_P90_DOC)
     speed_ratio: float = Field(description=_RATIO_DOC)
     altitude_excess_ft: float = Field(description=_EXCESS_DOC)
 
     @classmethod
-    def from_domain(cls, c: MatchCandidate) -> MatchCandidateOut:
-        """From the SI candidate."""
+    def from_domain(cls, c: Candidate, pred: Prediction) -> MatchCandidateOut:
+        """From the SI candidate (and its DTW match in the prediction)."""
+        m = next(x for x in pred.match.candidates if x.path_id == c.path_id)
         return cls(
             path_id=c.path_id,
+            runway=c.runway,
+            probability=c.probability,
             distance_nm=c.distance / NM,
             distance_to_go_nm=c.distance_to_go / NM,
             nominal_time_to_go_s=c.nominal_time_to_go,
-            time_to_go_s=c.time_to_go,
-            speed_ratio=c.speed_ratio,
-            altitude_excess_ft=c.altitude_excess / FT,
+            time_to_go_s=m.time_to_go,
+            time_to_go_p10_s=c.time_to_go.p10,
+            time_to_go_p50_s=c.time_to_go.p50,
+            time_to_go_p90_s=c.time_to_go.p90,
+            speed_ratio=m.speed_ratio,
+            altitude_excess_ft=m.altitude_excess / FT,
         )
 
 
 class MatchOut(BaseModel):
-    """The flow the flight is on (best candidate) and every candidate, best first."""
+    """The most probable path (and its runway) and every candidate, most probable first."""
 
     path_id: str
+    runway: str | None = Field(description="The runway the path's members landed on")
+    probability: float = Field(description=_P_DOC)
     distance_nm: float = Field(description=_DISTANCE_DOC)
     distance_to_go_nm: float = Field(description=_DTG_DOC)
     nominal_time_to_go_s: float = Field(description=_NOMINAL_DOC)
@@ -850,23 +941,49 @@ class MatchOut(BaseModel):
     eta_path_end: datetime = Field(
         description="Last point's time plus time_to_go_s: arrival at the path's end (UTC)"
     )
+    time_to_go_p10_s: float = Field(description=_P10_DOC)
+    time_to_go_p50_s: float = Field(description=_P50_DOC)
+    time_to_go_p90_s: float = Field(description=_P90_DOC)
+    eta_p10: datetime = Field(description="Last point's time plus time_to_go_p10_s (UTC)")
+    eta_p50: datetime = Field(description="Last point's time plus time_to_go_p50_s (UTC)")
+    eta_p90: datetime = Field(description="Last point's time plus time_to_go_p90_s (UTC)")
+    method: Literal["learnt-quantiles", "conditioned-nominal"] = Field(
+        description="learnt-quantiles: the library's learnt model (clustering.eta_model) gave "
+        "P10/P50/P90; conditioned-nominal: the library has none, the conditioned nominal with "
+        "its build-time residual quantiles did"
+    )
+    runways_considered: list[str] = Field(
+        description="Runways whose paths were candidates (the runways in use, else all)"
+    )
     speed_ratio: float = Field(description=_RATIO_DOC)
     altitude_excess_ft: float = Field(description=_EXCESS_DOC)
     candidates: list[MatchCandidateOut]
 
     @classmethod
-    def from_domain(cls, m: MatchResult, last_time: datetime) -> MatchOut:
-        """From the SI match result."""
+    def from_domain(cls, pred: Prediction, last_time: datetime) -> MatchOut:
+        """From the SI prediction."""
+        best = MatchCandidateOut.from_domain(pred.candidates[0], pred)
+        t0 = to_posix(last_time)
         return cls(
-            path_id=m.path_id,
-            distance_nm=m.distance / NM,
-            distance_to_go_nm=m.distance_to_go / NM,
-            nominal_time_to_go_s=m.nominal_time_to_go,
-            time_to_go_s=m.time_to_go,
-            eta_path_end=from_posix(to_posix(last_time) + m.time_to_go),
-            speed_ratio=m.speed_ratio,
-            altitude_excess_ft=m.altitude_excess / FT,
-            candidates=[MatchCandidateOut.from_domain(c) for c in m.candidates],
+            path_id=best.path_id,
+            runway=best.runway,
+            probability=best.probability,
+            distance_nm=best.distance_nm,
+            distance_to_go_nm=best.distance_to_go_nm,
+            nominal_time_to_go_s=best.nominal_time_to_go_s,
+            time_to_go_s=best.time_to_go_s,
+            eta_path_end=from_posix(t0 + best.time_to_go_s),
+            time_to_go_p10_s=best.time_to_go_p10_s,
+            time_to_go_p50_s=best.time_to_go_p50_s,
+            time_to_go_p90_s=best.time_to_go_p90_s,
+            eta_p10=from_posix(t0 + best.time_to_go_p10_s),
+            eta_p50=from_posix(t0 + best.time_to_go_p50_s),
+            eta_p90=from_posix(t0 + best.time_to_go_p90_s),
+            method=pred.method,
+            runways_considered=list(pred.runways_considered),
+            speed_ratio=best.speed_ratio,
+            altitude_excess_ft=best.altitude_excess_ft,
+            candidates=[MatchCandidateOut.from_domain(c, pred) for c in pred.candidates],
         )
 
 

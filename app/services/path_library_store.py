@@ -26,6 +26,7 @@ from planner.units import NM
 from radar_analysis.build import BuildParams, build_path_library
 from radar_analysis.errors import RadarAnalysisError
 from radar_analysis.io import read_tracks
+from radar_analysis.landing import LandingCriteria
 from radar_analysis.library_io import library_from_dict, library_to_dict
 from radar_analysis.segment import airport_position
 from radar_analysis.time_to_go import TimeToGoModel
@@ -143,6 +144,9 @@ def run_path_library_job(ctx: JobContext) -> dict[str, Any]:
         min_cluster_size=int(p["min_cluster_size"]),
         dtw_window_fraction=p.get("dtw_window_fraction"),
         resample_points=int(p["resample_points"]),
+        landing=LandingCriteria(track_end=p.get("track_end")),
+        include_go_arounds=bool(p.get("include_go_arounds", False)),
+        learn_eta_model=bool(p.get("learn_eta_model", True)),
     )
     res = build_path_library(
         table, p["airport_icao"], params, runway=p.get("runway"), progress=ctx.progress
