@@ -1088,25 +1088,37 @@ paths:
       tags:
       - radar analysis
       summary: Which flow a live flight is on, and its time to go
-      description: 'Open-end DTW of the track so far against the beginning of each
-        path; the best path
+      description: 'Only the paths of `runways_in_use` are candidates (all when omitted;
+        an unknown runway
 
-        gives the distance to go (the last point projected on it), the nominal time
-        to go on its
+        is a 422 naming it). Open-end DTW of the track so far against the beginning
+        of each
 
-        speed profile (the members'' median time from there) and the time to go conditioned
-        on the
+        candidate path gives its distance to go (the last point projected on it),
+        the nominal time
 
-        flight''s own speed (from its positions and times over the model''s speed
-        window) and
+        to go on its speed profile (the members'' median time from there) and the
+        time to go
 
-        altitude by the library''s time model (`clustering.time_model`, learnt when
-        the library
+        conditioned on the flight''s own speed and altitude by the library''s time
+        model
 
-        was built); `eta_path_end` is the last point''s time plus that conditioned
-        time. Every
+        (`clustering.time_model`); each candidate''s `probability` is its share of
+        the library''s
 
-        candidate carries the same fields. Compute-only: nothing is stored.'
+        arrivals times a Gaussian likelihood of its DTW distance. `time_to_go_p10_s`
+        / `_p50_s` /
+
+        `_p90_s` (to the runway threshold) come from the library''s learnt quantile
+        model
+
+        (`clustering.eta_model`, `method` "learnt-quantiles") or, without one, from
+        the conditioned
+
+        nominal and its build-time residual quantiles. The most probable candidate
+        gives the
+
+        top-level fields. Compute-only: nothing is stored.'
       operationId: match_path
       security:
       - HTTPBearer: []
@@ -2351,6 +2363,7 @@ components:
           - opensky
           - esgg
           - eidw
+          - osn
           title: Preset
           description: 'Column layout: `opensky` (the contract''s columns: icao24,
             callsign, timestamp, latitude, longitude, altitude [ft], groundspeed [kt],
@@ -2406,6 +2419,16 @@ components:
           - type: 'null'
           description: 'Conditions a matched flight''s time to go on its speed and
             altitude (POST .../match); omitted: the unfitted defaults'
+        eta_model:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Eta Model
+          description: 'The learnt P10/P50/P90 time-to-go model (radar_analysis.eta_model,
+            SI): format, version, features, quantiles, path ids, training report and
+            its boosted trees (''ensembles'', base64 arrays), so a GET document PUT
+            back keeps it; a model without its trees is dropped'
       additionalProperties: true
       type: object
       title: Clustering
@@ -3450,6 +3473,17 @@ components:
         path_id:
           type: string
           title: Path Id
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+          description: The runway the path's members landed on
+        probability:
+          type: number
+          title: Probability
+          description: Probability the flight is on this path (the candidates' sum
+            to 1)
         distance_nm:
           type: number
           title: Distance Nm
@@ -3469,6 +3503,18 @@ components:
           description: Conditioned on the flight's speed ratio and altitude excess
             by the library's time model (clustering.time_model) [s]; equals the nominal
             time on a path without a profile
+        time_to_go_p10_s:
+          type: number
+          title: Time To Go P10 S
+          description: 10th percentile of the time to go to the runway threshold [s]
+        time_to_go_p50_s:
+          type: number
+          title: Time To Go P50 S
+          description: Median (P50) time to go to the runway threshold [s]
+        time_to_go_p90_s:
+          type: number
+          title: Time To Go P90 S
+          description: 90th percentile of the time to go to the runway threshold [s]
         speed_ratio:
           type: number
           title: Speed Ratio
@@ -3483,10 +3529,15 @@ components:
       type: object
       required:
       - path_id
+      - runway
+      - probability
       - distance_nm
       - distance_to_go_nm
       - nominal_time_to_go_s
       - time_to_go_s
+      - time_to_go_p10_s
+      - time_to_go_p50_s
+      - time_to_go_p90_s
       - speed_ratio
       - altitude_excess_ft
       title: MatchCandidateOut
@@ -3500,6 +3551,19 @@ components:
           maxItems: 20000
           minItems: 2
           title: Points
+        runways_in_use:
+          anyOf:
+          - items:
+              type: string
+              maxLength: 8
+              minLength: 1
+              description: Runway, e.g. '21'
+            type: array
+            maxItems: 20
+          - type: 'null'
+          title: Runways In Use
+          description: 'Only paths landing on these runways are candidates (e.g. [''03'']);
+            an unknown runway is a 422 naming it. Omitted or empty: every path'
       type: object
       required:
       - points
@@ -3547,6 +3611,17 @@ components:
         path_id:
           type: string
           title: Path Id
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+          description: The runway the path's members landed on
+        probability:
+          type: number
+          title: Probability
+          description: Probability the flight is on this path (the candidates' sum
+            to 1)
         distance_nm:
           type: number
           title: Distance Nm
@@ -3572,6 +3647,49 @@ components:
           title: Eta Path End
           description: 'Last point''s time plus time_to_go_s: arrival at the path''s
             end (UTC)'
+        time_to_go_p10_s:
+          type: number
+          title: Time To Go P10 S
+          description: 10th percentile of the time to go to the runway threshold [s]
+        time_to_go_p50_s:
+          type: number
+          title: Time To Go P50 S
+          description: Median (P50) time to go to the runway threshold [s]
+        time_to_go_p90_s:
+          type: number
+          title: Time To Go P90 S
+          description: 90th percentile of the time to go to the runway threshold [s]
+        eta_p10:
+          type: string
+          format: date-time
+          title: Eta P10
+          description: Last point's time plus time_to_go_p10_s (UTC)
+        eta_p50:
+          type: string
+          format: date-time
+          title: Eta P50
+          description: Last point's time plus time_to_go_p50_s (UTC)
+        eta_p90:
+          type: string
+          format: date-time
+          title: Eta P90
+          description: Last point's time plus time_to_go_p90_s (UTC)
+        method:
+          type: string
+          enum:
+          - learnt-quantiles
+          - conditioned-nominal
+          title: Method
+          description: 'learnt-quantiles: the library''s learnt model (clustering.eta_model)
+            gave P10/P50/P90; conditioned-nominal: the library has none, the conditioned
+            nominal with its build-time residual quantiles did'
+        runways_considered:
+          items:
+            type: string
+          type: array
+          title: Runways Considered
+          description: Runways whose paths were candidates (the runways in use, else
+            all)
         speed_ratio:
           type: number
           title: Speed Ratio
@@ -3591,17 +3709,27 @@ components:
       type: object
       required:
       - path_id
+      - runway
+      - probability
       - distance_nm
       - distance_to_go_nm
       - nominal_time_to_go_s
       - time_to_go_s
       - eta_path_end
+      - time_to_go_p10_s
+      - time_to_go_p50_s
+      - time_to_go_p90_s
+      - eta_p10
+      - eta_p50
+      - eta_p90
+      - method
+      - runways_considered
       - speed_ratio
       - altitude_excess_ft
       - candidates
       title: MatchOut
-      description: The flow the flight is on (best candidate) and every candidate,
-        best first.
+      description: The most probable path (and its runway) and every candidate, most
+        probable first.
     PathFeature:
       properties:
         type:
@@ -3727,7 +3855,30 @@ components:
             description: Runway, e.g. '21'
           - type: 'null'
           title: Runway
-          description: Recorded on the library and its paths
+          description: 'Learn only from the arrivals that landed on this runway (omitted:
+            every runway; each path carries the runway its members landed on)'
+        track_end:
+          anyOf:
+          - type: string
+            enum:
+            - runway
+            - final
+          - type: 'null'
+          title: Track End
+          description: 'Where the data''s tracks end: ''runway'' (touchdown) or ''final''
+            (cut on final approach by construction; the runway is found from the final
+            course and the threshold ahead). Omitted: as the track set''s preset declares
+            (esgg: final), else runway'
+        include_go_arounds:
+          type: boolean
+          title: Include Go Arounds
+          description: Learn from flights flagged as go-arounds too (their final landing)
+          default: false
+        learn_eta_model:
+          type: boolean
+          title: Learn Eta Model
+          description: Fit the learnt P10/P50/P90 time-to-go model (clustering.eta_model)
+          default: true
         radius_nm:
           type: number
           maximum: 300.0
@@ -3880,6 +4031,13 @@ components:
           - type: string
           - type: 'null'
           title: Runway
+          description: Set when all the library's paths share one
+        runways:
+          items:
+            $ref: '#/components/schemas/RunwayShare'
+          type: array
+          title: Runways
+          description: The runways the library's arrivals landed on, with their share
         clustering:
           $ref: '#/components/schemas/Clustering'
         paths:
@@ -3905,6 +4063,7 @@ components:
       required:
       - id
       - airport_icao
+      - runways
       - clustering
       - paths
       - created_at
@@ -3924,6 +4083,12 @@ components:
           - type: string
           - type: 'null'
           title: Runway
+        runways:
+          items:
+            type: string
+          type: array
+          title: Runways
+          description: Runways its paths land on
         method:
           anyOf:
           - type: string
@@ -4678,6 +4843,33 @@ components:
       title: RunwayIn
       description: The runway frame's origin (threshold/touchdown) and true landing
         heading.
+    RunwayShare:
+      properties:
+        runway:
+          type: string
+          title: Runway
+        n_arrivals:
+          type: integer
+          title: N Arrivals
+          description: Arrivals that landed on it
+        share:
+          type: number
+          title: Share
+          description: Their share of the library's arrivals (0..1)
+        path_ids:
+          items:
+            type: string
+          type: array
+          title: Path Ids
+          description: The paths learnt from them
+      type: object
+      required:
+      - runway
+      - n_arrivals
+      - share
+      - path_ids
+      title: RunwayShare
+      description: One landing runway of a library's arrivals.
     SampleOut:
       properties:
         t_s:
@@ -5423,6 +5615,7 @@ components:
           - opensky
           - esgg
           - eidw
+          - osn
           title: Preset
           description: Column layout the file was read with
         n_points:

@@ -520,9 +520,10 @@ class Clustering(BaseModel):
 
     eta_model: dict[str, Any] | None = Field(
         None,
-        description="The learnt P10/P50/P90 time-to-go model (radar_analysis.eta_model): GET "
-        "shows its format, version, features, quantiles and training report, not its trees; a "
-        "PUT keeps a whole model given (with its 'ensembles') and drops a summary",
+        description="The learnt P10/P50/P90 time-to-go model (radar_analysis.eta_model, SI): "
+        "format, version, features, quantiles, path ids, training report and its boosted trees "
+        "('ensembles', base64 arrays), so a GET document PUT back keeps it; a model without "
+        "its trees is dropped",
     )
 
     model_config = {"extra": "allow"}
@@ -550,8 +551,6 @@ class Clustering(BaseModel):
                 out[http_key] = float(out.pop(si_key)) / factor
         if "time_model" in out:
             out["time_model"] = TimeModelDoc.from_stored(out["time_model"])
-        if isinstance(out.get("eta_model"), dict):
-            out["eta_model"] = {k: v for k, v in out["eta_model"].items() if k != "ensembles"}
         return cls(**out)
 
 

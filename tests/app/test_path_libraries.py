@@ -392,6 +392,31 @@ def test_match_bad_input(built: Built) -> None:
         body = problem(built.client.post(url, json=late, headers=VIEWER), 422)
         assert body["errors"][0]["loc"][:3] == ["points", 0, "time"]
     problem(built.client.post("/v1/path-libraries/nope/match", json=ex, headers=VIEWER), 404)
+    # A runway ESGG does not have is a 422 naming it; a real one without a path too.
+    for rwy, said in (("09", "unknown runway '09'"), ("21", "no path for runway(s) 21")):
+        body = problem(
+            built.client.post(url, json={**ex, "runways_in_use": [rwy]}, headers=VIEWER), 422
+        )
+        assert said in body["detail"], body
+        assert body["errors"][0]["loc"] == ["body", "runways_in_use"]
+
+
+def test_match_conditioned_on_the_runway_in_use(built: Built) -> None:
+    url = f"/v1/path-libraries/{built.library_id}/match"
+    ex = example(MatchIn)
+    r = built.client.post(url, json={**ex, "runways_in_use": ["03"]}, headers=VIEWER)
+    assert r.status_code == 200, r.text
+    m = r.json()
+    assert m["runways_considered"] == ["03"] and m["runway"] == "03"
+    assert {c["runway"] for c in m["candidates"]} == {"03"}
+    assert sum(c["probability"] for c in m["candidates"]) == pytest.approx(1.0)
+    probs = [c["probability"] for c in m["candidates"]]
+    assert probs == sorted(probs, reverse=True) and m["probability"] == probs[0]
+    assert m["time_to_go_p10_s"] <= m["time_to_go_p50_s"] <= m["time_to_go_p90_s"]
+    assert m["method"] in ("learnt-quantiles", "conditioned-nominal")
+    assert _posix(m["eta_p50"]) == pytest.approx(
+        _posix(ex["points"][-1]["time"]) + m["time_to_go_p50_s"]
+    )
 
 
 # ------------------------------------------------------------------------------------------
@@ -656,6 +681,10 @@ def test_cli_build_into_database(
     with TestClient(create_app(make_settings(tmp_path))) as c:
         lib = c.get("/v1/path-libraries/cli-eidw").json()
         assert lib["airport_icao"] == "EIDW" and lib["source_job_id"] is None
-        # PROVENANCE.md: 24 point-merge arrivals into EIDW.
-        assert sum(p["n_tracks"] for p in lib["paths"]) + lib["clustering"]["n_outliers"] == 24
+        # PROVENANCE.md: 24 point-merge arrivals into EIDW, two of them go-arounds (flagged,
+        # not learnt by default).
+        assert sum(p["n_tracks"] for p in lib["paths"]) + lib["clustering"]["n_outliers"] == 22
+        assert lib["clustering"]["excluded_by_reason"]["go_around"] == 2
+        assert [(r["runway"], r["n_arrivals"]) for r in lib["runways"]] == [("28L", 22)]
+        assert {p["runway"] for p in lib["paths"]} == {"28L"}
     assert aman([*argv[:-1], "--id", "x"]) == 2  # --id without --db
