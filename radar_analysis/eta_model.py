@@ -70,13 +70,18 @@ QUANTILES: tuple[float, ...] = (0.1, 0.5, 0.9)
 class EtaParams:
     """Training settings: ``step`` [m] between samples along a member; the boosted trees'
     ``max_iter``, ``learning_rate``, ``max_leaf_nodes``, ``min_samples_leaf``,
-    ``l2_regularization``; ``random_state`` for reproducibility."""
+    ``l2_regularization``; ``random_state`` for reproducibility.
+
+    ``min_samples_leaf`` is large (250, about a dozen flights' samples at 2 NM steps): the
+    samples of one flight are strongly correlated, and a leaf that holds only one or two flights
+    learns those flights, which made the 80 % interval far too narrow out of sample (ESGG,
+    development airport: 42 % coverage at 40 NM with 100, 61 % with 250)."""
 
     step: float = 2.0 * NM
-    max_iter: int = 150
+    max_iter: int = 100
     learning_rate: float = 0.05
     max_leaf_nodes: int = 8
-    min_samples_leaf: int = 20
+    min_samples_leaf: int = 250
     l2_regularization: float = 1.0
     random_state: int = 0
 

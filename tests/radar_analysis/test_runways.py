@@ -123,7 +123,9 @@ def test_go_arounds_are_flagged_and_keep_their_final_landing(eidw: BuildResult) 
         _eidw(), "EIDW", replace(SMALL, include_go_arounds=True, learn_eta_model=False)
     )
     assert len(withga.selection.arrivals) == 24
-    landed = dict(zip([t.id for t in withga.selection.arrivals], withga.selection.landings))
+    landed = dict(
+        zip([t.id for t in withga.selection.arrivals], withga.selection.landings, strict=True)
+    )
     assert landed["220709UAL980"].go_around and landed["220709UAL980"].runway == "28L"
 
 
@@ -168,7 +170,9 @@ def _partial(res: BuildResult, flight: str, radius: float) -> TrackPoints:
 
     r = distance_from(ap, seg.lat, seg.lon)
     k = max(int(np.argmax(r <= radius)) + 1, 10)
-    return TrackPoints(seg.time[:k], seg.lat[:k], seg.lon[:k], seg.altitude[:k], seg.groundspeed[:k])
+    return TrackPoints(
+        seg.time[:k], seg.lat[:k], seg.lon[:k], seg.altitude[:k], seg.groundspeed[:k]
+    )
 
 
 def test_match_with_runway_in_use_returns_only_its_paths(esgg: BuildResult) -> None:
