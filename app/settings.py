@@ -48,6 +48,13 @@ class Settings(BaseSettings):
     )
     log_level: str = Field(default="INFO")
     weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
+    surveillance_match_budget_ms: float = Field(
+        default=100.0,
+        gt=0,
+        le=60000,
+        description="Time a surveillance batch may spend predicting paths and ETAs [ms]; "
+        "flights beyond it keep their ETA until a later batch (at least one is predicted).",
+    )
     schedule_versions_kept: int = Field(
         default=500, ge=1, description="Schedule versions kept per airport (older are deleted)."
     )

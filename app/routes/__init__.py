@@ -13,5 +13,6 @@ ROUTER_MODULES = [
     "plans",
     "descents",
     "schedule",
+    "surveillance",
     "reroutes",
 ]

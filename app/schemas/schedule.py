@@ -191,6 +191,79 @@ class AirportIn(BaseModel):
     plan_tolerance_s: float = Field(
         1.0, gt=0, le=30, description="|ETA - STA| the plans of scheduled flights reach [s]"
     )
+    runways_in_use: list[str] | None = Field(
+        None,
+        max_length=20,
+        description="Ids of the runways arrivals land on now (null: every runway). A planner "
+        "changes it with PUT /v1/airports/{icao}/runways-in-use; each change is a new schedule "
+        "version. Surveillance-tracked flights are matched only to paths of these runways",
+    )
+    surveillance_radius_nm: float = Field(
+        100.0,
+        gt=0,
+        le=300,
+        description="Surveillance reports farther than this from the airport (the mean of its "
+        "thresholds) are dropped; an inbound flight inside it joins the schedule [NM]",
+    )
+    track_timeout_s: float = Field(
+        300.0,
+        gt=0,
+        le=3600,
+        description="A surveillance-tracked flight without a report for this long (of the "
+        "feed's time) leaves the schedule as lost [s]",
+    )
+
+    @model_validator(mode="after")
+    def _runways_in_use_known(self) -> AirportIn:
+        if self.runways_in_use is not None:
+            unknown_runway(self.runways, self.runways_in_use, ("body", "runways_in_use"))
+        return self
+
+    def runways_active(self) -> list[RunwayConfig]:
+        """The runways in use (every runway when none is set), in configuration order."""
+        if not self.runways_in_use:
+            return list(self.runways)
+        return [r for r in self.runways if r.id in self.runways_in_use]
+
+
+def unknown_runway(runways: list[RunwayConfig], ids: list[str], loc: tuple[str | int, ...]) -> None:
+    """422 naming the first id of ``ids`` that is no runway of ``runways`` (and the known ones)."""
+    known = [r.id for r in runways]
+    for i, rid in enumerate(ids):
+        if rid not in known:
+            raise Unprocessable(
+                f"unknown runway {rid!r}; the airport's runways are {', '.join(known)}",
+                loc=(*loc, i),
+            )
+
+
+class RunwaysInUseIn(BaseModel):
+    """The runways arrivals land on now (a planner's change of the runway configuration)."""
+
+    runways: list[str] = Field(
+        min_length=1, max_length=20, description="Runway ids of the airport configuration"
+    )
+    time: AwareDatetime | None = Field(
+        None,
+        description="When the change is made (default: the server's clock); the new schedule's "
+        "freeze horizon counts from it (a replay gives its own time)",
+    )
+
+    model_config = {"json_schema_extra": {"examples": [{"runways": ["03"]}]}}
+
+    @model_validator(mode="after")
+    def _plausible(self) -> RunwaysInUseIn:
+        if self.time is not None and not _EPOCH <= self.time < _END:
+            raise ValueError("time must lie in 1970 .. 2200")
+        return self
+
+
+class RunwaysInUseOut(BaseModel):
+    """The runways in use and the schedule version that applied them."""
+
+    airport_icao: str
+    runways_in_use: list[str]
+    version: int = Field(description="The schedule version stored by this change")
 
 
 class AirportOut(AirportIn):
@@ -296,9 +369,10 @@ class Absorption(BaseModel):
 class EtaWindowOut(BaseModel):
     """The window the scheduler used for a flight, and where it came from."""
 
-    source: Literal["planner", "flight_record"] = Field(
+    source: Literal["planner", "flight_record", "surveillance"] = Field(
         description="planner: planner.plan.eta_window on the flight's path in the forecast "
-        "wind; flight_record: the record's explicit or default window"
+        "wind; flight_record: the record's explicit or default window; surveillance: margins "
+        "around the predicted ETA from the flight's newest position (see `prediction`)"
     )
     path_id: str | None = None
     path_match: Literal["path_id", "nearest_entry"] | None = Field(
@@ -337,6 +411,25 @@ class PlanSummary(BaseModel):
     wind_source: str
 
 
+class EtaPrediction(BaseModel):
+    """The learnt prediction of a surveillance-tracked flight's landing (its latest match)."""
+
+    path_id: str = Field(description="The matched path of the airport's library")
+    runway: str | None = Field(description="The path's runway, when the library labels it")
+    eta_runway_p50: AwareDatetime = Field(description="Median predicted time at the threshold")
+    eta_runway_p10: AwareDatetime | None = Field(
+        description="Lower end of the 80% interval (null when the model gives none)"
+    )
+    eta_runway_p90: AwareDatetime | None = Field(
+        description="Upper end of the 80% interval (null when the model gives none)"
+    )
+    time_to_go_s: float = Field(description="P50 time to the threshold from `at` [s]")
+    distance_to_go_nm: float = Field(description="Along the path to the threshold [NM]")
+    probability: float | None = Field(description="The path's probability among the candidates")
+    at: AwareDatetime = Field(description="Time of the report the prediction was made from")
+    model: str = Field(description="What predicted it")
+
+
 class SequenceEntry(BaseModel):
     """One flight of the schedule."""
 
@@ -355,6 +448,11 @@ class SequenceEntry(BaseModel):
         None, description="The 4-D plan meeting the STAs, for flights on a library path"
     )
     plan_note: str | None = Field(None, description="Why the flight has no plan, if so")
+    prediction: EtaPrediction | None = Field(
+        None,
+        description="P50 and 80% interval of the ETA at the threshold from the flight's track "
+        "(surveillance-tracked flights on a library path; null otherwise)",
+    )
 
 
 class ScheduleOut(BaseModel):

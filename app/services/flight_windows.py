@@ -58,6 +58,7 @@ class FlightWindow:
     key: str | None = None
     grib_id: str | None = None
     path_id: str | None = None
+    prediction: dict[str, Any] | None = None  # the entry's ``prediction`` (surveillance)
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,8 @@ def flight_window(
     """
     d = FlightIn.model_validate(data)
     category = str(data["wake_category"])
+    if data.get("_surveillance") is not None:
+        return surveillance_window(airport, callsign, category, d, data.get("_prediction"))
     tie, note = _path_tie(inputs, airport, d)
     if tie is not None:
         try:
@@ -96,10 +99,11 @@ def flight_window(
 
 
 def runway_of(airport: AirportIn, d: FlightIn) -> tuple[int, RunwayConfig, FeederFix | None]:
-    """(runway index, runway, feeder fix): the flight's, else its fix's, else the first."""
+    """(runway index, runway, feeder fix): the flight's, else its fix's, else the first in use."""
     rw_ids = [r.id for r in airport.runways]
     fix = next((f for f in airport.feeder_fixes if f.name == d.feeder_fix), None)
-    rw_id = d.runway or (fix.runway if fix and fix.runway else None) or rw_ids[0]
+    first = airport.runways_active()[0].id  # the first runway in use
+    rw_id = d.runway or (fix.runway if fix and fix.runway else None) or first
     k = rw_ids.index(rw_id) if rw_id in rw_ids else 0
     return k, airport.runways[k], fix
 
@@ -293,3 +297,48 @@ def _record_feeder_distance(d: FlightIn, runway: RunwayConfig, fix: FeederFix | 
         )
         return max(float(dist), 1.0)
     return (fix.distance_to_threshold_nm if fix else DEFAULT_FEEDER_NM) * NM
+
+
+def surveillance_window(
+    airport: AirportIn,
+    callsign: str,
+    category: str,
+    d: FlightIn,
+    prediction: dict[str, Any] | None,
+) -> FlightWindow:
+    """The window of a flight tracked by surveillance: from its newest position and its ETA.
+
+    The record (app/services/surveillance.py) holds the newest report as ``position``/``time``
+    and, when the path library predicted it, the P50 ETA at the threshold as ``eta_runway``
+    and the predicted runway: :func:`record_window`'s controllability margins around them.
+    Without a prediction the ETA is the record's default (straight to the threshold).
+    """
+    note = None if prediction is not None else "no prediction (no path library or match)"
+    flight, runway_id, public = record_window(airport, callsign, category, d, note)
+    public = {**public, "source": "surveillance"}
+    entry = None
+    if prediction is not None:
+        public["path_id"] = prediction["path_id"]
+        entry = prediction_entry(prediction)
+    return FlightWindow(flight, runway_id, public, prediction=entry)
+
+
+def prediction_entry(p: dict[str, Any]) -> dict[str, Any]:
+    """The schedule entry's ``prediction`` from a stored one (SI, POSIX s)."""
+    at = float(p["at_s"])
+
+    def eta(ttg: float | None) -> str | None:
+        return None if ttg is None else utc(at + ttg)
+
+    return {
+        "path_id": p["path_id"],
+        "runway": p["runway"],
+        "eta_runway_p50": eta(p["time_to_go_s"]),
+        "eta_runway_p10": eta(p["time_to_go_low_s"]),
+        "eta_runway_p90": eta(p["time_to_go_high_s"]),
+        "time_to_go_s": p["time_to_go_s"],
+        "distance_to_go_nm": round(float(p["distance_to_go_m"]) / NM, 3),
+        "probability": p["probability"],
+        "at": utc(at),
+        "model": p["model"],
+    }

@@ -44,7 +44,7 @@ def clock() -> float:
 
 
 def store_schedule(
-    session: Session, icao: str, state: AppState | None = None
+    session: Session, icao: str, state: AppState | None = None, now: float | None = None
 ) -> schedule_store.Stored:
     """Reschedule every flight of ``icao`` and store the result as a new version.
 
@@ -52,7 +52,9 @@ def store_schedule(
     loader (``state`` None: no caches, every version kept). Each flight's window and plan are
     carried over from the previous version when their inputs (flight data, library version,
     stored forecasts, STA) are unchanged, so an update only flies the flights it touched.
-    Returns (icao, version, document) for :func:`schedule_store.commit`.
+    ``now`` [POSIX s] is the time the freeze horizon counts from: the clock's unless given
+    (a surveillance batch gives its feed's time). Returns (icao, version, document) for
+    :func:`schedule_store.commit`.
     """
     airport = schedule_store.airport_config(session, icao)
     rows = session.execute(
@@ -65,7 +67,7 @@ def store_schedule(
     inputs = PlanningInputs(session, state, airport)
     rules = SeparationRules(airport.separation, gate_spacing=airport.gate_spacing_nm * NM)
     windows = [flight_window(inputs, airport, cs, data, before.get(cs)) for cs, data in rows]
-    now = clock()
+    now = clock() if now is None else now
     live = reschedule(
         [w.flight for w in windows],
         rules,
@@ -152,6 +154,7 @@ class _Entries:
             f.gate_groundspeed,
             f.final_groundspeed,
             f.wake_category,
+            sorted((w.prediction or {}).items()),
         )
 
     def _times(self, i: int, w: FlightWindow) -> dict[str, Any]:
@@ -173,6 +176,7 @@ class _Entries:
             },
             "frozen": bool(r.frozen[i]),
             "eta_window": w.public,
+            "prediction": w.prediction,
         }
 
     def _private(self, w: FlightWindow, sig: str) -> dict[str, Any]:

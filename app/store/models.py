@@ -11,6 +11,7 @@ from sqlalchemy import (
     JSON,
     Float,
     ForeignKey,
+    Index,
     Integer,
     LargeBinary,
     String,
@@ -166,3 +167,29 @@ class ScheduleVersion(Base):
     document: Mapped[dict[str, Any]] = mapped_column(JsonType)
     generated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     __table_args__ = (UniqueConstraint("airport_icao", "version", name="uq_schedule_version"),)
+
+
+class LiveTrackPoint(Base):
+    """One accepted surveillance report of a flight near an airport (its live track).
+
+    SI with the unit in the column name; ``time_s`` is POSIX seconds. ``(airport, callsign,
+    time)`` is unique: a report is never stored twice.
+    """
+
+    __tablename__ = "live_track_points"
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    airport_icao: Mapped[str] = mapped_column(String(4))
+    callsign: Mapped[str] = mapped_column(String(16))
+    icao24: Mapped[str | None] = mapped_column(String(6))
+    time_s: Mapped[float] = mapped_column(Float)
+    lat_deg: Mapped[float] = mapped_column(Float)
+    lon_deg: Mapped[float] = mapped_column(Float)
+    altitude_m: Mapped[float] = mapped_column(Float)
+    groundspeed_m_s: Mapped[float | None] = mapped_column(Float)
+    track_deg: Mapped[float | None] = mapped_column(Float)
+    aircraft_type: Mapped[str | None] = mapped_column(String(4))
+    __table_args__ = (
+        UniqueConstraint("airport_icao", "callsign", "time_s", name="uq_live_track_point"),
+        Index("ix_live_track_points_airport_time", "airport_icao", "time_s"),
+        Index("ix_live_track_points_airport_id", "airport_icao", "id"),
+    )

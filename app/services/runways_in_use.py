@@ -1,0 +1,49 @@
+"""The runways in use of an airport: a planner's change of the runway configuration."""
+
+from __future__ import annotations
+
+from sqlalchemy.orm import Session
+
+from app.deps import AppState
+from app.errors import NotFound
+from app.schemas.schedule import AirportIn, RunwaysInUseIn, RunwaysInUseOut, unknown_runway
+from app.services import schedule_store
+from app.services.live_schedule import store_schedule
+from app.store.models import Airport
+from planner.units import to_posix
+
+
+def set_runways_in_use(
+    session: Session, state: AppState, icao: str, body: RunwaysInUseIn
+) -> RunwaysInUseOut:
+    """Store the runways in use (422 naming an unknown one) and commit a new schedule version.
+
+    Flights without a runway of their own go to the first runway in use; surveillance-tracked
+    flights are matched again against the paths of these runways at their next report.
+    """
+    code = icao.upper()
+    if code not in schedule_store.lock_airports(session, [code]):
+        raise NotFound(f"no airport {code}", loc=("path", "icao"))
+    row = session.get(Airport, code)
+    assert row is not None  # locked above
+    config = AirportIn.model_validate(row.config)
+    unknown_runway(config.runways, body.runways, ("body", "runways"))
+    wanted = list(dict.fromkeys(body.runways))  # each once, in the order given
+    row.config = {**row.config, "runways_in_use": wanted}
+    session.flush()
+    now = None if body.time is None else to_posix(body.time)
+    stored = store_schedule(session, code, state, now=now)
+    schedule_store.commit(session, state, [stored])
+    return RunwaysInUseOut(airport_icao=code, runways_in_use=wanted, version=stored[1])
+
+
+def runways_in_use(session: Session, icao: str) -> RunwaysInUseOut:
+    """The runways in use (every runway when none was set) and the latest schedule version."""
+    code = icao.upper()
+    config = schedule_store.airport_config(session, code)
+    last = schedule_store.last_version(session, code)
+    return RunwaysInUseOut(
+        airport_icao=code,
+        runways_in_use=[r.id for r in config.runways_active()],
+        version=0 if last is None else last.version,
+    )

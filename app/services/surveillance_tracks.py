@@ -1,0 +1,219 @@
+"""The live tracks of an airport: stored report by report, read back from a per-process cache.
+
+Every accepted report is a row of ``live_track_points`` (durable before the response). What a
+batch needs of the tracks - each flight's newest fix and its last minutes for matching and for
+the landed/left tests - is kept in ``state.caches`` per airport, tagged with the airport's
+newest point id: while no other process (worker, replica) stored points for the airport, the
+cache is current and the batch reads nothing back; otherwise the recent points are read again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from sqlalchemy import delete, func, insert, select
+from sqlalchemy.orm import Session
+
+from app.deps import AppState
+from app.store.models import Flight, LiveTrackPoint
+from planner.surveillance import Fix, Reports
+
+FloatArray = NDArray[np.float64]
+HISTORY_S = 1200.0  # the track kept for matching and the state tests [s of feed time]
+RETENTION_S = 3600.0  # points of flights no longer scheduled are deleted after this [s]
+_CACHE = "surveillance.tracks"  # state.caches: {icao: (newest point id, {callsign: LiveTrack})}
+
+
+@dataclass(frozen=True)
+class LiveTrack:
+    """A flight's recent accepted reports, time order (SI; NaN speed/track when not reported).
+
+    Attributes:
+        time: [POSIX s]; lat, lon: [deg]; altitude: [m]; groundspeed: [m/s]; track: [deg].
+    """
+
+    time: FloatArray
+    lat: FloatArray
+    lon: FloatArray
+    altitude: FloatArray
+    groundspeed: FloatArray
+    track: FloatArray
+
+    def last_fix(self) -> Fix:
+        """The newest report."""
+        return Fix(
+            float(self.time[-1]),
+            float(self.lat[-1]),
+            float(self.lon[-1]),
+            float(self.altitude[-1]),
+        )
+
+    def appended(self, other: LiveTrack, history: float = HISTORY_S) -> LiveTrack:
+        """This track followed by ``other`` (later), trimmed to the last ``history`` [s]."""
+        cols = [np.concatenate([a, b]) for a, b in zip(self._cols(), other._cols(), strict=True)]
+        k = int(np.searchsorted(cols[0], cols[0][-1] - history, side="left"))
+        return LiveTrack(*(c[k:] for c in cols))
+
+    def _cols(self) -> tuple[FloatArray, ...]:
+        return (self.time, self.lat, self.lon, self.altitude, self.groundspeed, self.track)
+
+
+def of_reports(reports: Reports, idx: NDArray[np.int64]) -> LiveTrack:
+    """The reports ``idx`` (one flight's, in time order) as a track."""
+    return LiveTrack(
+        reports.time[idx],
+        reports.lat[idx],
+        reports.lon[idx],
+        reports.altitude[idx],
+        reports.groundspeed[idx],
+        reports.track[idx],
+    )
+
+
+def _head(session: Session, icao: str) -> int:
+    """The airport's newest point id (0 without any)."""
+    return int(
+        session.scalar(
+            select(func.max(LiveTrackPoint.id)).where(LiveTrackPoint.airport_icao == icao)
+        )
+        or 0
+    )
+
+
+def recent_tracks(
+    session: Session, state: AppState, icao: str, since: float
+) -> dict[str, LiveTrack]:
+    """Every callsign's track of the airport from ``since`` [POSIX s] (cache when current).
+
+    Call with the airport locked. The cached tracks may reach further back than ``since``.
+    """
+    head = _head(session, icao)
+    cached = state.caches.get(_CACHE, {}).get(icao)
+    if cached is not None and cached[0] == head:
+        return dict(cached[1])
+    rows = session.execute(
+        select(
+            LiveTrackPoint.callsign,
+            LiveTrackPoint.time_s,
+            LiveTrackPoint.lat_deg,
+            LiveTrackPoint.lon_deg,
+            LiveTrackPoint.altitude_m,
+            LiveTrackPoint.groundspeed_m_s,
+            LiveTrackPoint.track_deg,
+        )
+        .where(LiveTrackPoint.airport_icao == icao, LiveTrackPoint.time_s >= since)
+        .order_by(LiveTrackPoint.callsign, LiveTrackPoint.time_s)
+    ).all()
+    # the newest fix of every callsign, however old, for the out-of-order test
+    last = session.execute(
+        select(LiveTrackPoint.callsign, func.max(LiveTrackPoint.time_s))
+        .where(LiveTrackPoint.airport_icao == icao, LiveTrackPoint.time_s < since)
+        .group_by(LiveTrackPoint.callsign)
+    ).all()
+    tracks = _group(rows)
+    older = {cs: t for cs, t in last if cs not in tracks}
+    if older:
+        tracks.update(_newest(session, icao, older))
+    return tracks
+
+
+def _group(rows: Iterable[Any]) -> dict[str, LiveTrack]:
+    """Rows (callsign, time, lat, lon, alt, gs, track), sorted by callsign, as tracks."""
+    out: dict[str, LiveTrack] = {}
+    data = list(rows)
+    if not data:
+        return out
+    cs = np.array([r[0] for r in data], dtype=np.str_)
+    vals = np.array([r[1:] for r in data], dtype=np.float64)  # None -> NaN
+    cuts = np.flatnonzero(cs[1:] != cs[:-1]) + 1
+    for chunk, block in zip(np.split(np.arange(cs.size), cuts), np.split(vals, cuts), strict=True):
+        out[str(cs[chunk[0]])] = LiveTrack(*(block[:, j].copy() for j in range(6)))
+    return out
+
+
+def _newest(session: Session, icao: str, times: Mapping[str, float]) -> dict[str, LiveTrack]:
+    """The single newest point of each callsign of ``times`` (callsign -> its newest time)."""
+    rows = session.execute(
+        select(
+            LiveTrackPoint.callsign,
+            LiveTrackPoint.time_s,
+            LiveTrackPoint.lat_deg,
+            LiveTrackPoint.lon_deg,
+            LiveTrackPoint.altitude_m,
+            LiveTrackPoint.groundspeed_m_s,
+            LiveTrackPoint.track_deg,
+        )
+        .where(
+            LiveTrackPoint.airport_icao == icao,
+            LiveTrackPoint.callsign.in_(list(times)),
+        )
+        .order_by(LiveTrackPoint.callsign, LiveTrackPoint.time_s)
+    ).all()
+    return {cs: LiveTrack(*(a[-1:] for a in t._cols())) for cs, t in _group(rows).items()}
+
+
+def store_points(
+    session: Session,
+    icao: str,
+    reports: Reports,
+    idx: NDArray[np.int64],
+    icao24: list[str | None],
+    aircraft_type: list[str | None],
+) -> None:
+    """Insert the reports ``idx`` (``icao24``/``aircraft_type`` per report of the batch)."""
+    if idx.size == 0:
+        return
+
+    def opt(x: float) -> float | None:
+        return None if np.isnan(x) else float(x)
+
+    rows = [
+        {
+            "airport_icao": icao,
+            "callsign": str(reports.callsign[i]),
+            "icao24": icao24[i],
+            "time_s": float(reports.time[i]),
+            "lat_deg": float(reports.lat[i]),
+            "lon_deg": float(reports.lon[i]),
+            "altitude_m": float(reports.altitude[i]),
+            "groundspeed_m_s": opt(reports.groundspeed[i]),
+            "track_deg": opt(reports.track[i]),
+            "aircraft_type": aircraft_type[i],
+        }
+        for i in idx.tolist()
+    ]
+    session.execute(insert(LiveTrackPoint), rows)
+
+
+def prune(session: Session, icao: str, before: float) -> None:
+    """Delete the points older than ``before`` [POSIX s] of callsigns no longer scheduled."""
+    scheduled = select(Flight.callsign).where(Flight.airport_icao == icao)
+    session.execute(
+        delete(LiveTrackPoint)
+        .where(
+            LiveTrackPoint.airport_icao == icao,
+            LiveTrackPoint.time_s < before,
+            LiveTrackPoint.callsign.not_in(scheduled),
+        )
+        .execution_options(synchronize_session=False)
+    )
+
+
+def head(session: Session, icao: str) -> int:
+    """The airport's newest point id (0 without any): the cache tag of :func:`remember`."""
+    return _head(session, icao)
+
+
+def remember(state: AppState, icao: str, tag: int, tracks: dict[str, LiveTrack]) -> None:
+    """Cache the tracks as of point id ``tag`` (read with the airport locked, before the
+    commit: after it another process may already have stored newer points)."""
+    state.caches.setdefault(_CACHE, {})[icao] = (tag, tracks)
+
+
+def forget(state: AppState, icao: str) -> None:
+    """Drop the cached tracks of the airport (a failed batch)."""
+    state.caches.get(_CACHE, {}).pop(icao, None)
