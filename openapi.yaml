@@ -2046,6 +2046,248 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /v1/airports/{icao}/surveillance:
+    post:
+      tags:
+      - scheduling
+      summary: Take a batch of position reports (live tracks, flights, ETAs, schedule)
+      description: 'Screen the reports (future, outside the radius, out of order,
+        duplicate, impossible
+
+        jump: dropped and counted), append the others to the flights'' live tracks,
+        add the
+
+        inbound flights inside the radius, update the others and remove those that
+        landed, left
+
+        or went silent; predict path, runway and ETA (P50 and 80% interval) from the
+        library''s
+
+        paths of the runways in use, and store a new schedule version (freeze rules
+        unchanged,
+
+        the batch''s newest report time as "now"). One transaction: a failed batch
+        stores nothing.'
+      operationId: post_surveillance
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
+          title: Icao
+        description: ICAO code
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SurveillanceIn'
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SurveillanceOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/airports/{icao}/runways-in-use:
+    put:
+      tags:
+      - scheduling
+      summary: Change the runways in use (a new schedule version)
+      description: The runways arrivals land on from now; an unknown runway is a 422
+        naming it.
+      operationId: put_runways_in_use
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
+          title: Icao
+        description: ICAO code
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/RunwaysInUseIn'
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/RunwaysInUseOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    get:
+      tags:
+      - scheduling
+      summary: The runways in use
+      description: The runways in use (every runway when none was set) and the latest
+        schedule version.
+      operationId: get_runways_in_use
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
+          title: Icao
+        description: ICAO code
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/RunwaysInUseOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
   /v1/reroutes:
     post:
       tags:
@@ -2202,6 +2444,35 @@ components:
           title: Plan Tolerance S
           description: '|ETA - STA| the plans of scheduled flights reach [s]'
           default: 1.0
+        runways_in_use:
+          anyOf:
+          - items:
+              type: string
+            type: array
+            maxItems: 20
+          - type: 'null'
+          title: Runways In Use
+          description: 'Ids of the runways arrivals land on now (null: every runway).
+            A planner changes it with PUT /v1/airports/{icao}/runways-in-use; each
+            change is a new schedule version. Surveillance-tracked flights are matched
+            only to paths of these runways'
+        surveillance_radius_nm:
+          type: number
+          maximum: 300.0
+          exclusiveMinimum: 0.0
+          title: Surveillance Radius Nm
+          description: Surveillance reports farther than this from the airport (the
+            mean of its thresholds) are dropped; an inbound flight inside it joins
+            the schedule [NM]
+          default: 100.0
+        track_timeout_s:
+          type: number
+          maximum: 3600.0
+          exclusiveMinimum: 0.0
+          title: Track Timeout S
+          description: A surveillance-tracked flight without a report for this long
+            (of the feed's time) leaves the schedule as lost [s]
+          default: 300.0
       type: object
       required:
       - runways
@@ -2266,6 +2537,35 @@ components:
           title: Plan Tolerance S
           description: '|ETA - STA| the plans of scheduled flights reach [s]'
           default: 1.0
+        runways_in_use:
+          anyOf:
+          - items:
+              type: string
+            type: array
+            maxItems: 20
+          - type: 'null'
+          title: Runways In Use
+          description: 'Ids of the runways arrivals land on now (null: every runway).
+            A planner changes it with PUT /v1/airports/{icao}/runways-in-use; each
+            change is a new schedule version. Surveillance-tracked flights are matched
+            only to paths of these runways'
+        surveillance_radius_nm:
+          type: number
+          maximum: 300.0
+          exclusiveMinimum: 0.0
+          title: Surveillance Radius Nm
+          description: Surveillance reports farther than this from the airport (the
+            mean of its thresholds) are dropped; an inbound flight inside it joins
+            the schedule [NM]
+          default: 100.0
+        track_timeout_s:
+          type: number
+          maximum: 3600.0
+          exclusiveMinimum: 0.0
+          title: Track Timeout S
+          description: A surveillance-tracked flight without a report for this long
+            (of the feed's time) leaves the schedule as lost [s]
+          default: 300.0
         icao:
           type: string
           title: Icao
@@ -2733,6 +3033,107 @@ components:
       title: DiagnosticOut
       description: Why the synthesis is not feasible; waypoint indices are 0-based
         into the request.
+    DroppedCounts:
+      properties:
+        future:
+          type: integer
+          title: Future
+          description: Time more than 60 s ahead of the server's clock
+        outside_radius:
+          type: integer
+          title: Outside Radius
+          description: Farther than the airport's surveillance radius
+        out_of_order:
+          type: integer
+          title: Out Of Order
+          description: Older than the flight's newest report
+        duplicate:
+          type: integer
+          title: Duplicate
+          description: Same time as a report of the flight already taken
+        impossible_jump:
+          type: integer
+          title: Impossible Jump
+          description: A ground speed or climb/descent rate no aircraft has since
+            its previous report
+      type: object
+      required:
+      - future
+      - outside_radius
+      - out_of_order
+      - duplicate
+      - impossible_jump
+      title: DroppedCounts
+      description: Reports not taken, by reason.
+    EtaPrediction:
+      properties:
+        path_id:
+          type: string
+          title: Path Id
+          description: The matched path of the airport's library
+        runway:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Runway
+          description: The path's runway, when the library labels it
+        eta_runway_p50:
+          type: string
+          format: date-time
+          title: Eta Runway P50
+          description: Median predicted time at the threshold
+        eta_runway_p10:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Runway P10
+          description: Lower end of the 80% interval (null when the model gives none)
+        eta_runway_p90:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Runway P90
+          description: Upper end of the 80% interval (null when the model gives none)
+        time_to_go_s:
+          type: number
+          title: Time To Go S
+          description: P50 time to the threshold from `at` [s]
+        distance_to_go_nm:
+          type: number
+          title: Distance To Go Nm
+          description: Along the path to the threshold [NM]
+        probability:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Probability
+          description: The path's probability among the candidates
+        at:
+          type: string
+          format: date-time
+          title: At
+          description: Time of the report the prediction was made from
+        model:
+          type: string
+          title: Model
+          description: What predicted it
+      type: object
+      required:
+      - path_id
+      - runway
+      - eta_runway_p50
+      - eta_runway_p10
+      - eta_runway_p90
+      - time_to_go_s
+      - distance_to_go_nm
+      - probability
+      - at
+      - model
+      title: EtaPrediction
+      description: The learnt prediction of a surveillance-tracked flight's landing
+        (its latest match).
     EtaWindowOut:
       properties:
         source:
@@ -2740,9 +3141,12 @@ components:
           enum:
           - planner
           - flight_record
+          - surveillance
           title: Source
           description: 'planner: planner.plan.eta_window on the flight''s path in
-            the forecast wind; flight_record: the record''s explicit or default window'
+            the forecast wind; flight_record: the record''s explicit or default window;
+            surveillance: margins around the predicted ETA from the flight''s newest
+            position (see `prediction`)'
         path_id:
           anyOf:
           - type: string
@@ -4341,6 +4745,75 @@ components:
       - lon_deg
       title: Position
       description: A flight's position (WGS-84).
+    PositionReport:
+      properties:
+        callsign:
+          type: string
+          pattern: ^[A-Z0-9]{2,8}$
+          title: Callsign
+          description: 'Aircraft identification (ICAO Doc 4444 item 7: up to 7 letters
+            and digits)'
+        icao24:
+          anyOf:
+          - type: string
+            pattern: ^[0-9a-fA-F]{6}$
+          - type: 'null'
+          title: Icao24
+          description: 24-bit ICAO address, hex (null when the feed has none)
+        time:
+          type: string
+          format: date-time
+          title: Time
+          description: Time of the position (ISO-8601 UTC)
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+        altitude_ft:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Altitude Ft
+          description: Pressure altitude [ft]
+        groundspeed_kt:
+          anyOf:
+          - type: number
+            maximum: 800.0
+            minimum: 0.0
+          - type: 'null'
+          title: Groundspeed Kt
+          description: Ground speed [kt]
+        track_deg:
+          anyOf:
+          - type: number
+            maximum: 360.0
+            minimum: 0.0
+          - type: 'null'
+          title: Track Deg
+          description: True track [deg]
+        aircraft_type:
+          anyOf:
+          - type: string
+            pattern: ^[A-Z0-9]{2,4}$
+          - type: 'null'
+          title: Aircraft Type
+          description: ICAO type designator (e.g. A320)
+      type: object
+      required:
+      - callsign
+      - time
+      - lat_deg
+      - lon_deg
+      - altitude_ft
+      title: PositionReport
+      description: One position report of an aircraft, as an ASTERIX / ADS-B feed
+        adapter sends it.
     Problem:
       properties:
         type:
@@ -4428,6 +4901,23 @@ components:
       title: Ready
       description: 'Readiness answer: database reachable and schema at the code''s
         migration head.'
+    RemovedFlight:
+      properties:
+        callsign:
+          type: string
+          title: Callsign
+        reason:
+          type: string
+          title: Reason
+          description: landed (low over a threshold, or slow on the ground), left
+            (outside the radius, or flying away), or lost (no report for the airport's
+            track_timeout_s)
+      type: object
+      required:
+      - callsign
+      - reason
+      title: RemovedFlight
+      description: A flight the batch took out of the schedule.
     RerouteIn:
       properties:
         origin:
@@ -4678,6 +5168,55 @@ components:
       title: RunwayIn
       description: The runway frame's origin (threshold/touchdown) and true landing
         heading.
+    RunwaysInUseIn:
+      properties:
+        runways:
+          items:
+            type: string
+          type: array
+          maxItems: 20
+          minItems: 1
+          title: Runways
+          description: Runway ids of the airport configuration
+        time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Time
+          description: 'When the change is made (default: the server''s clock); the
+            new schedule''s freeze horizon counts from it (a replay gives its own
+            time)'
+      type: object
+      required:
+      - runways
+      title: RunwaysInUseIn
+      description: The runways arrivals land on now (a planner's change of the runway
+        configuration).
+      examples:
+      - runways:
+        - '03'
+    RunwaysInUseOut:
+      properties:
+        airport_icao:
+          type: string
+          title: Airport Icao
+        runways_in_use:
+          items:
+            type: string
+          type: array
+          title: Runways In Use
+        version:
+          type: integer
+          title: Version
+          description: The schedule version stored by this change
+      type: object
+      required:
+      - airport_icao
+      - runways_in_use
+      - version
+      title: RunwaysInUseOut
+      description: The runways in use and the schedule version that applied them.
     SampleOut:
       properties:
         t_s:
@@ -4828,6 +5367,12 @@ components:
           - type: 'null'
           title: Plan Note
           description: Why the flight has no plan, if so
+        prediction:
+          anyOf:
+          - $ref: '#/components/schemas/EtaPrediction'
+          - type: 'null'
+          description: P50 and 80% interval of the ETA at the threshold from the flight's
+            track (surveillance-tracked flights on a library path; null otherwise)
       type: object
       required:
       - callsign
@@ -5048,6 +5593,99 @@ components:
       - time_to_go_s
       title: SpeedProfilePoint
       description: One sample of a path's nominal speed profile (median over its members).
+    SurveillanceIn:
+      properties:
+        reports:
+          items:
+            $ref: '#/components/schemas/PositionReport'
+          type: array
+          maxItems: 2000
+          minItems: 1
+          title: Reports
+      type: object
+      required:
+      - reports
+      title: SurveillanceIn
+      description: A batch of position reports for one airport.
+      examples:
+      - reports:
+        - aircraft_type: A320
+          altitude_ft: 14000
+          callsign: SAS123
+          groundspeed_kt: 320
+          icao24: 4ca7b5
+          lat_deg: 57.95
+          lon_deg: 11.62
+          time: '2019-04-10T07:50:00Z'
+          track_deg: 120
+    SurveillanceOut:
+      properties:
+        airport_icao:
+          type: string
+          title: Airport Icao
+        received:
+          type: integer
+          title: Received
+          description: Reports in the batch
+        accepted:
+          type: integer
+          title: Accepted
+          description: Reports appended to the flights' live tracks
+        dropped:
+          $ref: '#/components/schemas/DroppedCounts'
+        created:
+          items:
+            type: string
+          type: array
+          title: Created
+          description: Inbound flights that joined the schedule
+        updated:
+          items:
+            type: string
+          type: array
+          title: Updated
+          description: Scheduled flights whose position was updated
+        removed:
+          items:
+            $ref: '#/components/schemas/RemovedFlight'
+          type: array
+          title: Removed
+        matched:
+          type: integer
+          title: Matched
+          description: Flights whose path, runway and ETA were predicted again
+        feed_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Feed Time
+          description: 'Newest report time taken: the schedule''s ''now'' for the
+            freeze horizon'
+        version:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Version
+          description: The schedule version after the batch (a new one when flights
+            changed)
+        schedule_changed:
+          type: boolean
+          title: Schedule Changed
+      type: object
+      required:
+      - airport_icao
+      - received
+      - accepted
+      - dropped
+      - created
+      - updated
+      - removed
+      - matched
+      - version
+      - schedule_changed
+      title: SurveillanceOut
+      description: What the batch changed.
     SynthesisIn:
       properties:
         waypoints:

@@ -13,8 +13,8 @@ Everything is SI (m, m/s, s, deg for lat/lon/track) and POSIX seconds; the thres
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -68,6 +68,9 @@ class SurveillanceLimits:
             closest approach has left (an overflight that passed, a missed approach flown
             away) [m]; longer than a go-around's or a downwind leg's outbound stretch.
         climbing: a new flight climbing faster than this is not an arrival (a departure) [m/s].
+        reanchor: this many consecutive dropped jumps that agree with each other replace the
+            flight's reference (25 s of a 5-s feed; longer than the 4-report altitude spike
+            of an ESGG arrival of 2019-04-10, which must stay dropped).
     """
 
     max_groundspeed: float = 750.0 * KT
@@ -83,6 +86,7 @@ class SurveillanceLimits:
     heading_tolerance: float = 90.0
     leaving: float = 15.0 * NM
     climbing: float = 1_000.0 * FPM
+    reanchor: int = 5
 
 
 @dataclass(frozen=True)
@@ -127,10 +131,13 @@ class Screening:
     Attributes:
         reason: per report (input order), ``""`` when taken, else its :data:`DropReason`.
         order: the taken reports' indices, sorted by callsign then time.
+        pending: per callsign, its current run of consistent dropped jumps (for the next
+            batch's ``pending``).
     """
 
     reason: NDArray[np.str_]
     order: NDArray[np.int64]
+    pending: dict[str, tuple[Fix, ...]] = field(default_factory=dict)
 
     @property
     def accepted(self) -> NDArray[np.bool_]:
@@ -156,17 +163,28 @@ def screen_reports(
     radius: float,
     *,
     received: float,
+    pending: Mapping[str, Sequence[Fix]] | None = None,
+    seen: Mapping[str, FloatArray] | None = None,
     limits: SurveillanceLimits | None = None,
 ) -> Screening:
     """Decide for each report whether it is taken, else why not (:data:`DROP_REASONS`).
 
     In order: later than ``received + max_future`` (``future``); farther than ``radius`` [m]
-    from ``center`` (lat, lon) [deg] (``outside_radius``); older than the flight's newest
-    accepted report, stored (``last``) or earlier in the batch (``out_of_order``); at the same
-    time as one (``duplicate``: never stored twice); implying a ground speed or a vertical rate
-    no aircraft has since the previous taken report, beyond the noise allowance
-    (``impossible_jump``). A dropped report is never a reference for the next one, so a single
+    from ``center`` (lat, lon) [deg] (``outside_radius``); then, per flight in time order,
+    against its newest taken report (stored: ``last``, or earlier in the batch): older
+    (``out_of_order``), at the same time (``duplicate``: never stored twice), or implying a
+    ground speed or vertical rate no aircraft has, beyond the noise allowance
+    (``impossible_jump``). A dropped report is never the reference of the next one, so a
     glitch drops only itself.
+
+    When it is the reference that was wrong (real feeds hold stale altitudes that then snap to
+    the true one, e.g. an ESGG arrival of 2019-04-10 reported 36,971 ft for a minute and then
+    15,072 ft), every later report would be a jump. So ``reanchor`` consecutive dropped jumps
+    that agree with each other (none a jump from its predecessor) replace the reference: the
+    ones of this batch among them are taken. The flights' current runs of such reports are
+    ``pending`` (from earlier batches, time order) and come back in :attr:`Screening.pending`.
+    A report older than the newest at the time of one already stored (``seen``) or taken
+    earlier in the batch is a ``duplicate`` too (a resend), not ``out_of_order``.
 
     Args:
         reports: the batch.
@@ -174,39 +192,73 @@ def screen_reports(
         center: airport reference (lat, lon) [deg].
         radius: surveillance radius [m].
         received: the receiving clock [POSIX s].
+        pending: per callsign, its run of consistent dropped jumps so far.
+        seen: per callsign, times of its stored reports [POSIX s] (its recent track).
         limits: thresholds (defaults: :class:`SurveillanceLimits`).
     """
     lim = limits or SurveillanceLimits()
+    pend: dict[str, tuple[Fix, ...]] = {c: tuple(v) for c, v in (pending or {}).items()}
     n = len(reports)
     reason = np.full(n, "", dtype="<U16")
     reason[reports.time > received + lim.max_future] = "future"
     far = distance_from(center[0], center[1], reports.lat, reports.lon) > radius
     reason[(reason == "") & far] = "outside_radius"
     order = np.lexsort((reports.time, reports.callsign))
-    # Reference fix of each report: the stored newest, or the previous taken one of its flight.
-    # Dropping a report changes the reference of the next, so repeat until nothing new drops
-    # (each round drops at least one report or ends: at most n rounds, in practice one or two).
-    while True:
-        keep = order[reason[order] == ""]
-        if keep.size == 0:
-            break
-        dropped = _screen_sorted(reports, keep, last, lim)
-        if not dropped:
-            break
-        for i, r in dropped.items():
-            reason[i] = r
-    return Screening(reason, order[reason[order] == ""].astype(np.int64))
+    keep = order[reason[order] == ""]
+    if keep.size:
+        # Vectorised first pass: each report against its predecessor (or the stored fix). Only
+        # the flights where something fails (or with a pending run) need the exact sequential
+        # pass, in which the reference is the newest *taken* report.
+        cs = reports.callsign[keep]
+        bad = ~_follows(reports, keep, last, lim)
+        suspect = set(cs[bad].tolist()) | (set(pend) & set(cs.tolist()))
+        for c in suspect:
+            idx = keep[cs == c]
+            run, out = _sequential(reports, idx, last.get(c), pend.get(c, ()), lim)
+            reason[idx] = out
+            if run:
+                pend[c] = run
+            else:
+                pend.pop(c, None)
+    late = np.flatnonzero(reason == "out_of_order")
+    if late.size:
+        taken_t = {
+            c: reports.time[(reports.callsign == c) & (reason == "")]
+            for c in set(reports.callsign[late].tolist())
+        }
+        for i in late.tolist():
+            c = str(reports.callsign[i])
+            known = np.concatenate([(seen or {}).get(c, np.empty(0)), taken_t[c]])
+            if np.any(known == reports.time[i]):
+                reason[i] = "duplicate"
+    taken = order[reason[order] == ""]
+    return Screening(reason, taken.astype(np.int64), pend)
 
 
-def _screen_sorted(
+def _fix(r: Reports, i: int) -> Fix:
+    return Fix(float(r.time[i]), float(r.lat[i]), float(r.lon[i]), float(r.altitude[i]))
+
+
+def _possible(a: Fix, b: Fix, lim: SurveillanceLimits) -> bool:
+    """``b`` can follow ``a`` (later): its distance and height change are reachable."""
+    dt = b.time - a.time
+    _, _, d = _GEOD.inv(a.lon, a.lat, b.lon, b.lat)
+    return bool(
+        dt > 0
+        and d <= lim.max_groundspeed * dt + lim.position_noise
+        and abs(b.altitude - a.altitude) <= lim.max_vertical_rate * dt + lim.altitude_noise
+    )
+
+
+def _follows(
     reports: Reports, keep: NDArray[np.intp], last: Mapping[str, Fix], lim: SurveillanceLimits
-) -> dict[int, str]:
-    """Reports of ``keep`` (sorted by callsign, time) that their previous fix disqualifies."""
+) -> NDArray[np.bool_]:
+    """Per report of ``keep`` (sorted by callsign, time): later than its predecessor (the
+    previous report of its flight, else its stored fix) and reachable from it."""
     cs = reports.callsign[keep]
     t, lat, lon, alt = (a[keep] for a in (reports.time, reports.lat, reports.lon, reports.altitude))
     first = np.ones(keep.size, dtype=bool)
     first[1:] = cs[1:] != cs[:-1]
-    # previous fix: the previous report of the same flight, or the stored one for the first
     pt, plat, plon, palt = (np.roll(a, 1) for a in (t, lat, lon, alt))
     has_prev = ~first
     for j in np.flatnonzero(first):
@@ -216,31 +268,73 @@ def _screen_sorted(
             has_prev[j] = True
     dt = t - pt
     _, _, dist = _GEOD.inv(plon, plat, lon, lat)
-    jump = (np.asarray(dist) > lim.max_groundspeed * np.maximum(dt, 0.0) + lim.position_noise) | (
-        np.abs(alt - palt) > lim.max_vertical_rate * np.maximum(dt, 0.0) + lim.altitude_noise
+    reach = (np.asarray(dist) <= lim.max_groundspeed * np.maximum(dt, 0.0) + lim.position_noise) & (
+        np.abs(alt - palt) <= lim.max_vertical_rate * np.maximum(dt, 0.0) + lim.altitude_noise
     )
-    out: dict[int, str] = {}
-    for mask, why in ((dt < 0, "out_of_order"), (dt == 0, "duplicate"), (dt > 0, "")):
-        hit = has_prev & mask & (jump if why == "" else True)
-        for j in np.flatnonzero(hit):
-            out[int(keep[j])] = why or "impossible_jump"
-    return out
+    return np.asarray(~has_prev | ((dt > 0) & reach), dtype=np.bool_)
 
 
-def flight_state(
-    time: FloatArray,
-    lat: FloatArray,
-    lon: FloatArray,
-    altitude: FloatArray,
-    groundspeed: FloatArray,
-    track: FloatArray,
+def _sequential(
+    reports: Reports,
+    idx: NDArray[np.intp],
+    ref: Fix | None,
+    run: Sequence[Fix],
+    lim: SurveillanceLimits,
+) -> tuple[tuple[Fix, ...], list[str]]:
+    """One flight's reports ``idx`` (time order) against its newest taken one: the reasons
+    and the run of consistent dropped jumps left pending (see :func:`screen_reports`)."""
+    out: list[str] = []
+    chain: list[tuple[Fix, int | None]] = [(f, None) for f in run]  # (fix, batch position)
+    for pos, i in enumerate(idx.tolist()):
+        f = _fix(reports, i)
+        if ref is not None and f.time < ref.time:
+            out.append("out_of_order")
+            continue
+        if ref is not None and f.time == ref.time:
+            out.append("duplicate")
+            continue
+        if ref is None or _possible(ref, f, lim):
+            out.append("")
+            ref, chain = f, []
+            continue
+        out.append("impossible_jump")
+        if chain and not _possible(chain[-1][0], f, lim):
+            chain = []
+        chain.append((f, pos))
+        if len(chain) >= lim.reanchor:
+            for _, p in chain:
+                if p is not None:
+                    out[p] = ""
+            ref, chain = f, []
+    return tuple(c[0] for c in chain), out
+
+
+@dataclass(frozen=True)
+class Track:
+    """A flight's recent track, time order, newest last (SI).
+
+    Attributes:
+        time: [POSIX s]; lat, lon: [deg]; altitude: [m]; groundspeed: [m/s] (NaN unknown);
+        track: [deg] (NaN unknown).
+    """
+
+    time: FloatArray
+    lat: FloatArray
+    lon: FloatArray
+    altitude: FloatArray
+    groundspeed: FloatArray
+    track: FloatArray
+
+
+def flight_states(
+    tracks: Sequence[Track],
+    tracked: Sequence[bool],
     *,
     center: tuple[float, float],
     thresholds: FloatArray,
-    tracked: bool,
     limits: SurveillanceLimits | None = None,
-) -> FlightState:
-    """What a flight's recent track (time order, newest last) says about it.
+) -> list[FlightState]:
+    """What each flight's recent track says about it (all flights at once).
 
     - ``landed``: its newest point lies within ``landed_distance`` of a runway threshold and
       less than ``landed_height`` above it, or it moves slower than ``taxi_speed`` within
@@ -249,52 +343,71 @@ def flight_state(
       its closest point of the track (an overflight that passed, a missed approach flown away).
     - ``inbound`` (a new flight): not climbing faster than ``climbing`` and either its distance
       to the airport shrank by ``closing`` over the track or, with a single point, its reported
-      track points to within ``heading_tolerance`` of the airport.
+      track points to within ``heading_tolerance`` of the airport. A tracked flight that is
+      neither landed nor left stays ``inbound``.
     - ``not_inbound``: a new flight moving away or climbing out; ``undetermined``: a single
       point without a track (the next report decides).
 
     Args:
-        time: [POSIX s]; lat, lon: [deg]; altitude: [m]; groundspeed: [m/s] (NaN unknown);
-        track: [deg] (NaN unknown).
+        tracks: one non-empty track per flight.
+        tracked: per flight, whether it is in the schedule already (tests ``left``, not
+            ``inbound``).
         center: airport reference (lat, lon) [deg].
         thresholds: (k, 3) runway thresholds: lat [deg], lon [deg], elevation [m].
-        tracked: the flight is in the schedule already (tests ``left``, not ``inbound``).
         limits: thresholds (defaults: :class:`SurveillanceLimits`).
     """
     lim = limits or SurveillanceLimits()
-    if _landed(lat[-1], lon[-1], altitude[-1], groundspeed[-1], center, thresholds, lim):
-        return "landed"
+    if not tracks:
+        return []
+    size = np.array([t.time.size for t in tracks])
+    start = np.concatenate([[0], np.cumsum(size)[:-1]])
+    end = start + size - 1
+    lat = np.concatenate([t.lat for t in tracks])
+    lon = np.concatenate([t.lon for t in tracks])
+    alt = np.concatenate([t.altitude for t in tracks])
+    time = np.concatenate([t.time for t in tracks])
     dist = distance_from(center[0], center[1], lat, lon)
-    if tracked:
-        return "left" if dist[-1] - dist.min() > lim.leaving else "inbound"
-    if time.size >= 2:
-        span = time[-1] - time[0]
-        if span > 0 and (altitude[-1] - altitude[0]) / span > lim.climbing:
-            return "not_inbound"
-        return "inbound" if dist.max() - dist[-1] >= lim.closing else "not_inbound"
-    if not np.isfinite(track[-1]):
-        return "undetermined"
-    bearing, _, _ = _GEOD.inv(lon[-1], lat[-1], center[1], center[0])
-    off = abs((float(bearing) - float(track[-1]) + 180.0) % 360.0 - 180.0)
-    return "inbound" if off <= lim.heading_tolerance else "not_inbound"
+    landed = _landed(lat[end], lon[end], alt[end], dist[end], tracks, thresholds, lim)
+    d_min = np.minimum.reduceat(dist, start)
+    d_max = np.maximum.reduceat(dist, start)
+    span = time[end] - time[start]
+    climb = np.where(span > 0, (alt[end] - alt[start]) / np.where(span > 0, span, 1.0), 0.0)
+    heading = np.array([t.track[-1] for t in tracks])
+    bearing, _, _ = _GEOD.inv(
+        lon[end], lat[end], np.full(end.size, center[1]), np.full(end.size, center[0])
+    )
+    off = np.abs((np.asarray(bearing) - heading + 180.0) % 360.0 - 180.0)
+    out: list[FlightState] = []
+    for i, is_tracked in enumerate(tracked):
+        if landed[i]:
+            out.append("landed")
+        elif is_tracked:
+            out.append("left" if dist[end[i]] - d_min[i] > lim.leaving else "inbound")
+        elif size[i] >= 2:
+            closing = d_max[i] - dist[end[i]] >= lim.closing
+            out.append("inbound" if closing and climb[i] <= lim.climbing else "not_inbound")
+        elif not np.isfinite(heading[i]):
+            out.append("undetermined")
+        else:
+            out.append("inbound" if off[i] <= lim.heading_tolerance else "not_inbound")
+    return out
 
 
 def _landed(
-    lat: float,
-    lon: float,
-    altitude: float,
-    groundspeed: float,
-    center: tuple[float, float],
+    lat: FloatArray,
+    lon: FloatArray,
+    altitude: FloatArray,
+    dist: FloatArray,
+    tracks: Sequence[Track],
     thresholds: FloatArray,
     lim: SurveillanceLimits,
-) -> bool:
-    """The point is low over a threshold, or slow near the airport (module doc)."""
-    if thresholds.size:
-        d = distance_from(lat, lon, thresholds[:, 0], thresholds[:, 1])
-        near = d <= lim.landed_distance
-        if np.any(near & (altitude - thresholds[:, 2] <= lim.landed_height)):
-            return True
-    if np.isfinite(groundspeed) and groundspeed < lim.taxi_speed:
-        (d0,) = distance_from(center[0], center[1], np.array([lat]), np.array([lon]))
-        return bool(d0 <= lim.ground_radius)
-    return False
+) -> NDArray[np.bool_]:
+    """Per flight: its newest point is low over a threshold, or slow near the airport."""
+    n = lat.size
+    low = np.zeros(n, dtype=bool)
+    for t_lat, t_lon, t_elev in thresholds.reshape(-1, 3):
+        d = distance_from(float(t_lat), float(t_lon), lat, lon)
+        low |= (d <= lim.landed_distance) & (altitude - t_elev <= lim.landed_height)
+    gs = np.array([t.groundspeed[-1] for t in tracks])
+    slow = np.isfinite(gs) & (np.nan_to_num(gs, nan=np.inf) < lim.taxi_speed)
+    return np.asarray(low | (slow & (dist <= lim.ground_radius)), dtype=np.bool_)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,6 +19,17 @@ from pyproj import Transformer
 from radar_analysis.segment import Airport, Track
 
 FloatArray = NDArray[np.float64]
+
+
+@lru_cache(maxsize=64)
+def _aeqd(lat0: float, lon0: float) -> Transformer:
+    """WGS-84 -> the azimuthal-equidistant plane at (lat0, lon0), built once per centre.
+
+    Building a PROJ transformer costs milliseconds, more than projecting a track: a live
+    feed matches every flight against the same airport's plane again and again.
+    """
+    crs = f"+proj=aeqd +lat_0={lat0} +lon_0={lon0} +datum=WGS84 +units=m"
+    return Transformer.from_crs("EPSG:4326", crs, always_xy=True)
 
 
 @dataclass(frozen=True)
@@ -30,8 +41,7 @@ class LocalProjection:
 
     @cached_property
     def _forward(self) -> Transformer:
-        crs = f"+proj=aeqd +lat_0={self.lat0} +lon_0={self.lon0} +datum=WGS84 +units=m"
-        return Transformer.from_crs("EPSG:4326", crs, always_xy=True)
+        return _aeqd(self.lat0, self.lon0)
 
     def to_xy(self, lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Plane coordinates x, y [m] of points lat, lon [deg]."""

@@ -48,7 +48,7 @@ from app.store.models import Flight, ScheduleVersion
 from planner.errors import UnknownAircraftError
 from planner.plan import field_elevation
 from planner.scheduling.separation import SeparationRules, wake_category
-from planner.surveillance import Reports, flight_state, screen_reports
+from planner.surveillance import Reports, flight_states, screen_reports
 from planner.units import KT, NM, from_posix
 
 REMATCH_S = 30.0  # a flight's path and ETA are predicted again after this [s of feed time]
@@ -84,12 +84,18 @@ def ingest(session: Session, state: AppState, icao: str, body: SurveillanceIn) -
     received = time.time()
     center = airport_center(airport)
     newest = float(reports.time.max())
-    tracks = surveillance_tracks.recent_tracks(
+    tracks, pending = surveillance_tracks.recent_tracks(
         session, state, code, min(newest, received) - surveillance_tracks.HISTORY_S
     )
     last = {cs: tr.last_fix() for cs, tr in tracks.items()}
     screening = screen_reports(
-        reports, last, center, airport.surveillance_radius_nm * NM, received=received
+        reports,
+        last,
+        center,
+        airport.surveillance_radius_nm * NM,
+        received=received,
+        pending=pending,
+        seen={cs: tr.time for cs, tr in tracks.items()},
     )
     counts = DroppedCounts(**screening.counts())
     taken = screening.order
@@ -118,7 +124,7 @@ def ingest(session: Session, state: AppState, icao: str, body: SurveillanceIn) -
     tag = surveillance_tracks.head(session, code)
     version = stored[0][1] if stored else _version(session, code)
     schedule_store.commit(session, state, stored)
-    surveillance_tracks.remember(state, code, tag, tracks)
+    surveillance_tracks.remember(state, code, tag, tracks, screening.pending)
     return SurveillanceOut(
         airport_icao=code,
         received=len(reports),
@@ -181,30 +187,24 @@ def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
         )
     }
     live: dict[str, dict[str, Any]] = {}  # created or updated: callsign -> new record
-    for cs, idx in b.groups.items():
-        row = rows.get(cs)
-        if row is not None and row.airport_icao != code:
-            continue  # a flight of another airport: its reports are stored, it is left alone
-        tr = b.tracks[cs]
-        st = flight_state(
-            tr.time,
-            tr.lat,
-            tr.lon,
-            tr.altitude,
-            tr.groundspeed,
-            tr.track,
-            center=center,
-            thresholds=thresholds,
-            tracked=row is not None,
-        )
+    mine = [cs for cs in b.groups if cs not in rows or rows[cs].airport_icao == code]
+    # (a flight of another airport: its reports are stored, the flight is left alone)
+    states = flight_states(
+        [b.tracks[cs] for cs in mine],
+        [cs in rows for cs in mine],
+        center=center,
+        thresholds=thresholds,
+    )
+    for cs, st in zip(mine, states, strict=True):
+        row, i = rows.get(cs), int(b.groups[cs][-1])
         if row is not None and st in ("landed", "left"):
             session.delete(row)
             out.removed.append(RemovedFlight(callsign=cs, reason=st))
         elif row is not None:
-            live[cs] = _record(airport, row.data, b, cs, int(idx[-1]))
+            live[cs] = _record(airport, row.data, b, cs, i)
             out.updated.append(cs)
         elif st == "inbound":
-            live[cs] = _record(airport, None, b, cs, int(idx[-1]))
+            live[cs] = _record(airport, None, b, cs, i)
             out.created.append(cs)
     gone = {r.callsign for r in out.removed}
     for cs, why in _silent_or_outside(b, rows, set(live) | gone):

@@ -20,28 +20,18 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.store.models import Flight, LiveTrackPoint
-from planner.surveillance import Fix, Reports
+from planner.surveillance import Fix, Reports, Track
 
 FloatArray = NDArray[np.float64]
 HISTORY_S = 1200.0  # the track kept for matching and the state tests [s of feed time]
 RETENTION_S = 3600.0  # points of flights no longer scheduled are deleted after this [s]
-_CACHE = "surveillance.tracks"  # state.caches: {icao: (newest point id, {callsign: LiveTrack})}
+# state.caches: {icao: (newest point id, {callsign: LiveTrack}, {callsign: pending jumps})}
+_CACHE = "surveillance.tracks"
 
 
 @dataclass(frozen=True)
-class LiveTrack:
-    """A flight's recent accepted reports, time order (SI; NaN speed/track when not reported).
-
-    Attributes:
-        time: [POSIX s]; lat, lon: [deg]; altitude: [m]; groundspeed: [m/s]; track: [deg].
-    """
-
-    time: FloatArray
-    lat: FloatArray
-    lon: FloatArray
-    altitude: FloatArray
-    groundspeed: FloatArray
-    track: FloatArray
+class LiveTrack(Track):
+    """A flight's recent accepted reports (planner.surveillance.Track) as the batch keeps it."""
 
     def last_fix(self) -> Fix:
         """The newest report."""
@@ -84,17 +74,22 @@ def _head(session: Session, icao: str) -> int:
     )
 
 
+Pending = dict[str, tuple[Fix, ...]]
+
+
 def recent_tracks(
     session: Session, state: AppState, icao: str, since: float
-) -> dict[str, LiveTrack]:
-    """Every callsign's track of the airport from ``since`` [POSIX s] (cache when current).
+) -> tuple[dict[str, LiveTrack], Pending]:
+    """Every callsign's track of the airport from ``since`` [POSIX s] (cache when current),
+    and the runs of dropped jumps pending per callsign (planner.surveillance.screen_reports;
+    kept by this process only: after a restart a run starts again).
 
     Call with the airport locked. The cached tracks may reach further back than ``since``.
     """
     head = _head(session, icao)
     cached = state.caches.get(_CACHE, {}).get(icao)
     if cached is not None and cached[0] == head:
-        return dict(cached[1])
+        return dict(cached[1]), dict(cached[2])
     rows = session.execute(
         select(
             LiveTrackPoint.callsign,
@@ -118,7 +113,8 @@ def recent_tracks(
     older = {cs: t for cs, t in last if cs not in tracks}
     if older:
         tracks.update(_newest(session, icao, older))
-    return tracks
+    pending = cached[2] if cached is not None else {}
+    return tracks, dict(pending)
 
 
 def _group(rows: Iterable[Any]) -> dict[str, LiveTrack]:
@@ -208,10 +204,12 @@ def head(session: Session, icao: str) -> int:
     return _head(session, icao)
 
 
-def remember(state: AppState, icao: str, tag: int, tracks: dict[str, LiveTrack]) -> None:
+def remember(
+    state: AppState, icao: str, tag: int, tracks: dict[str, LiveTrack], pending: Pending
+) -> None:
     """Cache the tracks as of point id ``tag`` (read with the airport locked, before the
     commit: after it another process may already have stored newer points)."""
-    state.caches.setdefault(_CACHE, {})[icao] = (tag, tracks)
+    state.caches.setdefault(_CACHE, {})[icao] = (tag, tracks, pending)
 
 
 def forget(state: AppState, icao: str) -> None:

@@ -177,6 +177,27 @@ def _fit(
     return min(max(nominal, lo), hi), d
 
 
+def _clear_of_wake(
+    cands: FloatArray, lane_r: FloatArray, ks: IntArray, j: int, sr: FloatArray
+) -> list[float]:
+    """The candidate touchdown times [s] (ascending) that no wake separation at the threshold
+    rules out, in order: those :func:`_fit` would refuse at once for a leader ``k`` (``r_k <= r
+    < r_k + S_kj``) or a follower (``r < r_k < r + S_jk``).
+
+    The same test as _fit's scans, for every candidate at once: a prefix maximum of the
+    leaders' ``r_k + S_kj`` and a suffix minimum of the followers' ``r_k - S_jk`` (lane sorted
+    by touchdown time). In a dense lane most candidates fall there, and testing each with
+    _fit made one schedule of n flights cost O(n^3).
+    """
+    n = lane_r.size
+    pos = np.searchsorted(lane_r, cands, side="right")  # leaders of r: lane[:pos]
+    lead_end = np.maximum.accumulate(lane_r + sr[ks, j])
+    fol_start = np.minimum.accumulate((lane_r - sr[j, ks])[::-1])[::-1]
+    bad = (pos > 0) & (cands < lead_end[np.maximum(pos - 1, 0)])
+    bad |= (pos < n) & (fol_start[np.minimum(pos, n - 1)] < cands)
+    return [float(x) for x in cands[~bad]]
+
+
 def schedule_blocking(arrivals: Arrivals) -> BlockingSchedule:
     """Gate and touchdown times by time-distance blocking, FCFS at the feeder fix.
 
@@ -233,10 +254,11 @@ def schedule_blocking(arrivals: Arrivals) -> BlockingSchedule:
         cands = [base]
         if lane.k:
             ks = np.asarray(lane.k)
-            after_r = np.asarray(lane.r) + sr[ks, j]
+            lr = np.asarray(lane.r)
+            after_r = lr + sr[ks, j]
             after_g = np.asarray(lane.g) + sg[ks, j] + a.final_min[j]
             c = np.concatenate([after_r, after_g])
-            cands.extend(np.unique(c[c > base]).tolist())
+            cands = _clear_of_wake(np.concatenate([[base], np.unique(c[c > base])]), lr, ks, j, sr)
         smax_in = (float(sr_in[j]), float(sg_in[j]))
         smax_out = (float(sr_out[j]), float(sg_out[j]))
         placed = False

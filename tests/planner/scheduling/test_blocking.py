@@ -191,3 +191,30 @@ def test_window_too_short_goes_to_path_stretch_then_holding():
     assert np.allclose(gaps, 3 * NM / (135 * KT), atol=1e-6)
     assert r.holding.max() > 0.0 and r.path_stretch.max() == pytest.approx(180.0)
     assert np.all((r.holding == 0) | np.isclose(r.path_stretch, 180.0))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(1, 30))
+def test_wake_prefilter_keeps_exactly_what_fit_does_not_refuse_at_the_threshold(seed, n):
+    """blocking._clear_of_wake drops a candidate touchdown time exactly when one of _fit's
+    two threshold tests refuses it (a leader r_k <= r < r_k + S_kj, a follower r < r_k <
+    r + S_jk), keeping the ascending order: the scheduler's result is that of trying every
+    candidate, at a fraction of the cost in a dense lane."""
+    from planner.scheduling.blocking import _clear_of_wake
+
+    rng = np.random.default_rng(seed)
+    lane_r = np.sort(rng.uniform(0, 600, n))
+    ks = rng.permutation(n + 1)[:n]
+    j = int(np.setdiff1d(np.arange(n + 1), ks)[0])
+    sr = rng.choice([60.0, 90.0, 120.0, 180.0], size=(n + 1, n + 1))
+    # candidates as the scheduler makes them: the base and the times after each leader
+    cands = np.unique(np.concatenate([[float(rng.uniform(0, 600))], lane_r + sr[ks, j]]))
+    cands = np.concatenate([cands, lane_r[:3]])  # and some exactly on a lane time
+    cands.sort()
+
+    def refused(r: float) -> bool:
+        lead = any(rk <= r < rk + sr[k, j] for rk, k in zip(lane_r, ks, strict=True))
+        follow = any(r < rk < r + sr[j, k] for rk, k in zip(lane_r, ks, strict=True))
+        return lead or follow
+
+    assert _clear_of_wake(cands, lane_r, ks, j, sr) == [float(r) for r in cands if not refused(r)]
