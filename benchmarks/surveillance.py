@@ -1,8 +1,9 @@
 """Surveillance throughput (issue 12 acceptance 5), through the app in process, on real tracks.
 
 Positions: the 90 real ESGG arrivals of 2019-04-10 (tests/data/tracks, one point every 5 s,
-OpenSky ADS-B) replayed as the feed of an airport configured like the demo's ESGG (runway 03,
-the demo library ``demo-esgg`` learnt from the same day, the ERA5 day). To have more flights
+OpenSky ADS-B) replayed as the feed of an airport ESGB configured like the demo's ESGG (runway
+03, the demo library ``demo-esgg`` learnt from the same day, the ERA5 day) but without its
+hand-made flights, so that only surveillance flights are scheduled. To have more flights
 airborne at once than the day had (at most 9 in any half hour), flight ``k`` flies track
 ``k mod 90`` shifted in time so that every flight is well inside its track during the measured
 window; positions repeat for k >= 90 (the tracks are real, the density is not).
@@ -48,6 +49,8 @@ ESGG_FILE = TRACKS / "ESGG_190410_actual_trajectories_with_IDs.csv"
 T0 = 1554883200.0  # 2019-04-10T08:00:00Z: the measured window starts here [POSIX s]
 STEP_S = 5.0
 PLANNER = {"Authorization": "Bearer planner-key"}
+ADMIN = {"Authorization": "Bearer admin-key"}
+URL = "/v1/airports/ESGB/surveillance"
 
 
 def load_tracks() -> list[pd.DataFrame]:
@@ -102,16 +105,24 @@ class Feed:
 def _app(tmp: Path) -> TestClient:
     settings = Settings(
         data_dir=tmp,
-        api_keys={"planner-key": Role.planner},
+        api_keys={"planner-key": Role.planner, "admin-key": Role.admin},
         load_demo=True,
         job_workers=0,
     )
     return TestClient(create_app(settings))
 
 
+def _airport(c: TestClient) -> None:
+    """ESGB: the demo ESGG configuration, no flights."""
+    config = c.get("/v1/airports/ESGG").json()
+    config.pop("icao")
+    r = c.put("/v1/airports/ESGB", json=config, headers=ADMIN)
+    assert r.status_code == 200, r.text
+
+
 def _post(c: TestClient, reports: list[dict[str, Any]]) -> tuple[float, float, dict[str, Any]]:
     w0, c0 = time.perf_counter(), time.process_time()
-    r = c.post("/v1/airports/ESGG/surveillance", json={"reports": reports}, headers=PLANNER)
+    r = c.post(URL, json={"reports": reports}, headers=PLANNER)
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     if r.status_code != 200:
         raise SystemExit(f"surveillance batch failed: {r.status_code} {r.text[:500]}")
@@ -128,6 +139,7 @@ def scenario(
     """Feed ``n`` flights from T0 - warmup_s; measure the batches from T0 to T0 + window_s."""
     feed = Feed(tracks, n, window_s)
     with tempfile.TemporaryDirectory() as tmp, _app(Path(tmp)) as c:
+        _airport(c)
         t = T0 - warmup_s
         first = None
         while t < T0:
@@ -143,7 +155,7 @@ def scenario(
             moved.append(len(body["updated"]))
             matched.append(body["matched"])
             t += STEP_S
-        scheduled = len(c.get("/v1/airports/ESGG/schedule").json()["sequence"])
+        scheduled = len(c.get("/v1/airports/ESGB/schedule").json()["sequence"])
         put = _put_one(c, feed) if n >= 200 else None
     print(f"{label}_scheduled: {scheduled} flights")
     print(f"{label}_batches: {len(walls)}")
@@ -164,7 +176,7 @@ def _put_one(c: TestClient, feed: Feed) -> float:
     times = []
     for i in range(5):
         body = {
-            "airport_icao": "ESGG",
+            "airport_icao": "ESGB",
             "aircraft_type": "A320",
             "feeder_fix": "ENTRY-SW",
             "eta_feeder": pd.Timestamp(T0 + 1800 + 60 * i, unit="s", tz="UTC").isoformat(),

@@ -45,6 +45,12 @@ class PositionReport(BaseModel):
         None, pattern=r"^[A-Z0-9]{2,4}$", description="ICAO type designator (e.g. A320)"
     )
 
+    @field_validator("icao24", mode="before")
+    @classmethod
+    def _blank_is_none(cls, v: object) -> object:
+        # feeds without the address (the ESGG data set) send an empty string
+        return None if isinstance(v, str) and not v.strip() else v
+
     @field_validator("time")
     @classmethod
     def _plausible(cls, v: datetime) -> datetime:
