@@ -1,17 +1,14 @@
 """Where a surveillance-tracked flight will land and when: path, runway and its ETA (P50, 80%).
 
-THIN ADAPTER over the path library's matching (``radar_analysis.match.match_track``, the same
-call as ``POST /v1/path-libraries/{id}/match``), to be swapped for issue 12's prediction API
-(runway-conditioned match with candidate probabilities and a learnt P10/P50/P90 time to go)
-when it lands on main. What it does today:
+An adapter over issue 12's prediction API (``radar_analysis.predict.predict``, the same call as
+``POST /v1/path-libraries/{id}/match``):
 
 - candidates: the library's paths of the runways in use (every path when no path carries a
-  runway: the libraries learnt before issue 12 are unlabelled);
-- time to go: the matched path's time to its end, conditioned on the flight's speed and
-  altitude (the library's time model), plus the rest of the way from the path's end to the
-  runway threshold at the final-approach ground speed (the ESGG tracks, and so its paths, end
-  on final at 3,400-4,400 ft, about 10 NM out);
-- interval: the match's P10/P90 when the library's model gives them, else none (``None``).
+  runway: the libraries learnt before issue 12 are unlabelled), each with its probability;
+- time to go: P10/P50/P90 from the library's learnt quantile model (the conditioned nominal and
+  its residual quantiles for a library without one) to the path's end, plus the rest of the way
+  from the path's end to the configured runway threshold at the final-approach ground speed
+  (the ESGG tracks, and so its paths, end on final at 3,400-4,400 ft, about 10 NM out).
 """
 
 from __future__ import annotations
@@ -22,12 +19,14 @@ import numpy as np
 
 from app.services.path_library_store import library_center, time_model
 from app.services.surveillance_tracks import LiveTrack
+from planner.aerodromes import runway_ends
 from planner.paths import PathLibrary
 from planner.surveillance import distance_from
 from radar_analysis.errors import RadarAnalysisError
-from radar_analysis.match import match_track
+from radar_analysis.predict import TrackPoints, final_leg
+from radar_analysis.predict import predict as predict_eta
 
-MODEL = "match_track+final"  # names the prediction in the schedule entries
+MODEL = "radar_analysis.predict+final"  # names the prediction in the schedule entries
 
 
 @dataclass(frozen=True)
@@ -71,9 +70,11 @@ class Predictor:
     ) -> None:
         labelled = [p for p in library.paths if p.runway is not None]
         paths = library.paths
-        if labelled and runways_in_use:
-            paths = tuple(p for p in labelled if p.runway in runways_in_use)
+        self.runways = list(runways_in_use) if labelled and runways_in_use else None
+        if self.runways:
+            paths = tuple(p for p in labelled if p.runway in self.runways)
         self.library = replace(library, paths=paths)
+        self.ends = runway_ends(library.airport_icao)
         self.center = library_center(library)
         self.n_points = int(library.clustering.get("resample_points") or 100)
         self.model = time_model(library)
@@ -98,34 +99,33 @@ class Predictor:
         the track is too short to match (a single point)."""
         if not self.library.paths or track.time.size < 2:
             return None
-        span = float(track.time[-1] - track.time[0])
         gs = track.groundspeed if np.isfinite(track.groundspeed[-1]) else None
         try:
-            m = match_track(
+            pred = predict_eta(
                 self.library,
-                track.lat,
-                track.lon,
-                track.altitude,
-                self.center,
-                self.n_points,
-                time=track.time if span > 1.0 else None,
-                groundspeed=gs,
-                model=self.model,
+                TrackPoints(
+                    time=track.time,
+                    lat=track.lat,
+                    lon=track.lon,
+                    altitude=track.altitude,
+                    groundspeed=gs,
+                ),
+                time_model=self.model,
             )
-        except RadarAnalysisError:
+        except (RadarAnalysisError, ValueError):
             return None
-        ttg = m.time_to_go if np.isfinite(m.time_to_go) else m.nominal_time_to_go
-        final = self._final.get(m.path_id, 0.0)
-        extra = final / final_groundspeed
-        low = getattr(m, "time_to_go_p10", None)
-        high = getattr(m, "time_to_go_p90", None)
+        best = pred.candidates[0]
+        path = self.library.path(best.path_id)
+        # The configured threshold and final-approach speed replace the data set's estimate.
+        extra = self._final.get(best.path_id, 0.0) / final_groundspeed - final_leg(path, self.ends)
+        t = best.time_to_go
         return Prediction(
-            path_id=m.path_id,
-            runway=self._runway.get(m.path_id),
-            distance_to_go=float(m.distance_to_go + final),
-            time_to_go=float(ttg + extra),
-            time_to_go_low=None if low is None else float(low + extra),
-            time_to_go_high=None if high is None else float(high + extra),
-            probability=getattr(m, "probability", None),
+            path_id=best.path_id,
+            runway=self._runway.get(best.path_id),
+            distance_to_go=float(best.distance_to_go + self._final.get(best.path_id, 0.0)),
+            time_to_go=float(t.p50 + extra),
+            time_to_go_low=float(t.p10 + extra),
+            time_to_go_high=float(t.p90 + extra),
+            probability=best.probability,
             at=float(track.time[-1]),
         )
