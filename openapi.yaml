@@ -2123,6 +2123,60 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - HTTPBearer: []
+  /v1/airports/{icao}/positions:
+    get:
+      tags:
+      - scheduling
+      summary: The latest known position of each flight of an airport
+      description: 'Each flight''s latest position report, else where its record puts
+        it (its `position`,
+
+        feeder fix or path entry at its entry time); `source` says which.'
+      operationId: get_positions
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: icao
+        in: path
+        required: true
+        schema:
+          type: string
+          minLength: 4
+          maxLength: 4
+          description: ICAO code
+          title: Icao
+        description: ICAO code
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PositionList'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
 components:
   schemas:
     Absorption:
@@ -3117,6 +3171,57 @@ components:
         airport_icao: ESGG
         eta_feeder: '2019-04-10T08:00:00Z'
         feeder_fix: ENTRY-SW
+    FlightPosition:
+      properties:
+        callsign:
+          type: string
+          title: Callsign
+        lat_deg:
+          type: number
+          title: Lat Deg
+        lon_deg:
+          type: number
+          title: Lon Deg
+        time:
+          type: string
+          format: date-time
+          title: Time
+          description: When it was there
+        altitude_ft:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Altitude Ft
+        groundspeed_kt:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Groundspeed Kt
+        track_deg:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Track Deg
+        source:
+          type: string
+          enum:
+          - surveillance
+          - flight_record
+          - feeder_fix
+          - path_entry
+          title: Source
+          description: 'surveillance: the latest position report; flight_record: the
+            `position` of its PUT; feeder_fix: its feeder fix at `eta_feeder`; path_entry:
+            the first waypoint of its `path_id` at `eta_feeder`'
+      type: object
+      required:
+      - callsign
+      - lat_deg
+      - lon_deg
+      - time
+      - source
+      title: FlightPosition
+      description: Where a flight of the airport was last known to be.
     FlyAroundIn:
       properties:
         safety_distance_nm:
@@ -4341,6 +4446,31 @@ components:
       - lon_deg
       title: Position
       description: A flight's position (WGS-84).
+    PositionList:
+      properties:
+        airport_icao:
+          type: string
+          title: Airport Icao
+        items:
+          items:
+            $ref: '#/components/schemas/FlightPosition'
+          type: array
+          title: Items
+      type: object
+      required:
+      - airport_icao
+      - items
+      title: PositionList
+      description: The latest known position of every flight of an airport that has
+        one.
+      examples:
+      - airport_icao: ESGG
+        items:
+        - callsign: DEMO06
+          lat_deg: 58.3
+          lon_deg: 13.28
+          source: flight_record
+          time: '2019-04-10T08:03:30Z'
     Problem:
       properties:
         type:

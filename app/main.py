@@ -88,6 +88,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         openapi_tags=TAGS,
         lifespan=lifespan,
+        # /docs and /redoc are app/routes/pages.py's: local assets only, no inline script
+        docs_url=None,
+        redoc_url=None,
         generate_unique_id_function=_operation_id,
         responses=errors.responses(500),
     )

@@ -14,4 +14,6 @@ ROUTER_MODULES = [
     "descents",
     "schedule",
     "reroutes",
+    "timeline",
+    "pages",
 ]

@@ -25,9 +25,10 @@ def free_port() -> int:
 class Server:
     """``aman serve`` on a free port against ``database_url``."""
 
-    def __init__(self, database_url: str, data_dir: Path) -> None:
+    def __init__(self, database_url: str, data_dir: Path, *, demo: bool = False) -> None:
         self.database_url = database_url
         self.data_dir = data_dir
+        self.demo = demo
         self.port = free_port()
         self.proc: subprocess.Popen[bytes] | None = None
 
@@ -35,20 +36,22 @@ class Server:
     def url(self) -> str:
         return f"http://127.0.0.1:{self.port}"
 
-    def start(self, timeout: float = 60.0) -> None:
+    def start(self, timeout: float = 120.0) -> None:
         env = dict(os.environ)
         env.update(
             {
                 "AMAN_DATABASE_URL": self.database_url,
                 "AMAN_DATA_DIR": str(self.data_dir),
                 "AMAN_API_KEYS": json.dumps({k: v.value for k, v in KEYS.items()}),
-                "AMAN_LOAD_DEMO": "false",
+                "AMAN_LOAD_DEMO": "true" if self.demo else "false",
                 "AMAN_JOB_WORKERS": "0",
                 "AMAN_LOG_LEVEL": "WARNING",
             }
         )
         exe = str(Path(sys.executable).parent / "aman")
-        cmd = [exe, "serve", "--no-demo", "--port", str(self.port), "--log-level", "warning"]
+        cmd = [exe, "serve", "--port", str(self.port), "--log-level", "warning"]
+        if not self.demo:
+            cmd.append("--no-demo")
         # stderr to a file, not a pipe: a chatty server must never block on a full pipe.
         self.log_path = self.data_dir / f"server-{self.port}.log"
         with self.log_path.open("wb") as log:
