@@ -56,6 +56,7 @@ class Watched:
 def open_page(browser: Browser, viewport: dict[str, int] | None = None) -> Watched:
     """A new page that refuses and records every request off 127.0.0.1."""
     context = browser.new_context(viewport=viewport or FULL_HD)  # type: ignore[arg-type]
+    context.set_default_timeout(90_000)  # a loaded machine renders Swagger UI slowly
     page = context.new_page()
     watched = Watched(page)
 

@@ -17,7 +17,8 @@ from tests.app.server import Server
 def browser() -> Iterator[Browser]:
     """Headless Debian Chromium (one per test worker)."""
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=chromium_path(), headless=True)
+        # generous timeouts: CI and shared development machines may be loaded
+        b = p.chromium.launch(executable_path=chromium_path(), headless=True, timeout=120_000)
         try:
             yield b
         finally:

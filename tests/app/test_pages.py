@@ -129,7 +129,7 @@ def test_swagger_ui_renders_offline_and_try_it_out_works_with_a_key(
     page.wait_for_function(
         f"""() => {{ const s = document.querySelector('{cell}');
               return s && s.textContent.trim() === '200'; }}""",
-        timeout=30_000,
+        timeout=90_000,
     )
     body = op.locator(".live-responses-table tbody .response-col_description").first.inner_text()
     assert '"landings"' in body

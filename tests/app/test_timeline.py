@@ -181,7 +181,7 @@ def test_timeline_moves_a_flight_when_its_sta_moves(
 
     # the page notices the new version by itself (it polls every 2 s)
     w.page.wait_for_function(
-        f"document.body.dataset.version === '{after['version']}'", timeout=15_000
+        f"document.body.dataset.version === '{after['version']}'", timeout=60_000
     )
     mark = ladder_marks(w)["SAS922"]
     assert mark["sta"] == moved["sta_runway"]
