@@ -13,6 +13,7 @@ ROUTER_MODULES = [
     "plans",
     "descents",
     "schedule",
+    "surveillance",
     "reroutes",
     "timeline",
     "pages",
