@@ -27,6 +27,7 @@ def _serve(args: argparse.Namespace) -> int:
 
     # The embedded default: demo data on an empty database unless the operator says otherwise.
     os.environ.setdefault("AMAN_LOAD_DEMO", "true" if not args.no_demo else "false")
+    os.environ.setdefault("AMAN_DEMO_TRAFFIC", "true" if not args.no_demo else "false")
     if args.no_demo:
         os.environ["AMAN_LOAD_DEMO"] = "false"
     if "AMAN_API_KEYS" not in os.environ and args.host in LOOPBACK and not args.no_demo:

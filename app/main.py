@@ -16,6 +16,7 @@ from app.deps import AppState
 from app.jobs import JobRunner, recover_interrupted
 from app.middleware import RequestLogMiddleware, UploadLimitMiddleware
 from app.routes import ROUTER_MODULES
+from app.services import demo_traffic
 from app.settings import Settings, get_settings
 from app.store.db import make_engine, make_sessionmaker, upgrade
 
@@ -74,7 +75,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         state = build_state(s)
         app.state.aman = state
         if s.load_demo:
-            demo.load(state.sessions, _router_modules())
+            loaded = demo.load(state.sessions, _router_modules())
+            if s.demo_traffic and "schedule" in loaded:
+                # then the real traffic of the demo day's morning, through surveillance
+                demo_traffic.feed(state, demo.DEMO_DIR)
         log.info('{"event": "startup", "database": "%s"}', state.engine.dialect.name)
         try:
             yield

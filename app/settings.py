@@ -41,6 +41,11 @@ class Settings(BaseSettings):
     )
     max_upload_mb: float = Field(default=100.0, gt=0, description="Largest accepted body [MB].")
     load_demo: bool = Field(default=False, description="Load app/demo/ when the DB is empty.")
+    demo_traffic: bool = Field(
+        default=False,
+        description="With the demo: feed the real ESGG morning traffic through surveillance "
+        "(app/services/demo_traffic.py), so /timeline/ESGG opens on a real sequence.",
+    )
     read_requires_key: bool = Field(default=False, description="GETs under /v1 need a key too.")
     job_workers: int = Field(default=1, ge=0, description="Processes for jobs (0 = in-thread).")
     job_stale_s: float = Field(

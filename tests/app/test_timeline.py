@@ -256,3 +256,39 @@ def test_timeline_page_is_served_for_a_valid_code_only(client: TestClient) -> No
     assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
     assert "timeline.js" in r.text
     assert client.get("/timeline/not-an-icao").status_code == 404
+
+
+@pytest.fixture(scope="module")
+def demo_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    """``aman serve`` with the demo, as ``make serve`` starts it (the real ESGG morning)."""
+    data_dir = tmp_path_factory.mktemp("demo")
+    server = Server(f"sqlite:///{data_dir / 'aman.db'}", data_dir, demo=True)
+    server.start(timeout=300)
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+def test_demo_timeline_shows_the_real_esgg_morning(browser: Browser, demo_server: Server) -> None:
+    url = demo_server.url
+    api = httpx.get(f"{url}/v1/airports/ESGG/schedule", timeout=60).json()
+    w = open_page(browser, FULL_HD)
+    w.page.goto(f"{url}/timeline/ESGG")
+    w.page.wait_for_selector("body[data-version]")
+    # a replayed moment: now is the feed's time, not the wall clock
+    assert w.page.inner_text("#status") == "REPLAY"
+    assert w.page.inner_text("#now") == hms(api["generated_at"]) + "Z"
+    assert w.page.locator(".ladder .now-line").count() == 1
+    rows = page_rows(w)
+    assert {r["callsign"] for r in rows} == {e["callsign"] for e in api["sequence"]}
+    frozen = {e["callsign"] for e in api["sequence"] if e["frozen"]}
+    assert frozen and {r["callsign"] for r in rows if r["frozen"] == "true"} == frozen
+    # the plan view: the library's paths and every flight with a known position
+    geo = httpx.get(f"{url}/v1/path-libraries/demo-esgg/paths.geojson", timeout=60).json()
+    assert w.page.locator("#plan polyline.path").count() == len(geo["features"])
+    positions = httpx.get(f"{url}/v1/airports/ESGG/positions", timeout=60).json()["items"]
+    assert w.page.locator("#plan g.ac-pos").count() == len(positions)
+    screenshot(w.page, "timeline-esgg-demo")
+    assert w.problems() == []
+    w.page.context.close()
