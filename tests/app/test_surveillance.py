@@ -350,3 +350,29 @@ def test_runways_in_use(demo: TestClient) -> None:
     r = demo.put("/v1/airports/ESGG", json=config, headers=ADMIN)
     assert r.status_code == 422
     assert r.json()["errors"][0]["loc"] == ["body", "runways_in_use", 1]
+
+
+def test_a_flight_put_by_hand_is_taken_over_by_its_reports(
+    demo: TestClient, tracks: pd.DataFrame
+) -> None:
+    """A flight PUT by hand is scheduled from its record until reports of its callsign come:
+    then it is updated (not created twice), keeps its hand-given type and wake category, and
+    its ETA comes from surveillance."""
+    batch = next(batches(tracks, T_START, T_START + 60, 60.0))
+    cs = batch[0]["callsign"]
+    body = {
+        "airport_icao": "ESGG",
+        "aircraft_type": "B744",
+        "feeder_fix": "ENTRY-SW",
+        "eta_feeder": "2019-04-10T07:05:00Z",
+    }
+    assert demo.put(f"/v1/flights/{cs}", json=body, headers=PLANNER).status_code == 200
+    hand = {e["callsign"]: e for e in _schedule(demo)["sequence"]}[cs]
+    assert hand["eta_window"]["source"] != "surveillance"
+    out = demo.post(URL, json={"reports": batch}, headers=PLANNER).json()
+    assert cs in out["updated"] and cs not in out["created"]
+    entry = {e["callsign"]: e for e in _schedule(demo)["sequence"]}[cs]
+    assert entry["eta_window"]["source"] == "surveillance"
+    f = demo.get(f"/v1/flights/{cs}").json()
+    assert f["aircraft_type"] == "B744" and f["wake_category"] == "H"
+    assert f["feeder_fix"] is None and f["position"] is not None
