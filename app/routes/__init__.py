@@ -15,4 +15,6 @@ ROUTER_MODULES = [
     "schedule",
     "surveillance",
     "reroutes",
+    "timeline",
+    "pages",
 ]
