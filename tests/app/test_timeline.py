@@ -191,6 +191,56 @@ def test_timeline_moves_a_flight_when_its_sta_moves(
     assert w.problems() == []
 
 
+def test_timeline_moves_a_flight_when_a_surveillance_batch_moves_its_sta(
+    timeline: Watched, traffic: tuple[str, datetime]
+) -> None:
+    url, _ = traffic
+    w = timeline
+    before = next(e for e in schedule(url)["sequence"] if e["callsign"] == "FIN5TE")
+    assert not before["frozen"]
+    y0 = float(ladder_marks(w)["FIN5TE"]["y"])
+
+    # radar contact: FIN5TE is already 25 NM north of the field, far earlier than its flight
+    # plan said; its reports take the hand-registered flight over
+    now = datetime.now(UTC).replace(microsecond=0)
+    reports = [
+        {
+            "callsign": "FIN5TE",
+            "time": iso(now - timedelta(seconds=10 - 5 * k)),
+            "lat_deg": 58.08 - 0.004 * k,
+            "lon_deg": 12.45,
+            "altitude_ft": 9000 - 100 * k,
+            "groundspeed_kt": 250,
+            "track_deg": 200,
+            "aircraft_type": "AT76",
+        }
+        for k in range(2)
+    ]
+    r = httpx.post(
+        f"{url}/v1/airports/{ICAO}/surveillance",
+        json={"reports": reports},
+        headers=PLANNER,
+        timeout=60,
+    )
+    assert r.status_code == 200, r.text
+    assert r.json()["accepted"] == 2
+    after = schedule(url)
+    moved = next(e for e in after["sequence"] if e["callsign"] == "FIN5TE")
+    assert moved["sta_runway"] < before["sta_runway"]
+
+    w.page.wait_for_function(
+        f"document.body.dataset.version === '{after['version']}'", timeout=60_000
+    )
+    mark = ladder_marks(w)["FIN5TE"]
+    assert mark["sta"] == moved["sta_runway"]
+    assert float(mark["y"]) > y0  # earlier: further down
+    pos = {
+        p["callsign"]: p for p in httpx.get(f"{url}/v1/airports/{ICAO}/positions").json()["items"]
+    }
+    assert pos["FIN5TE"]["source"] == "surveillance"
+    assert w.problems() == []
+
+
 def test_timeline_on_a_laptop_screen(browser: Browser, traffic: tuple[str, datetime]) -> None:
     w = open_page(browser, LAPTOP)
     w.page.goto(f"{traffic[0]}/timeline/{ICAO}")
