@@ -318,6 +318,7 @@
     svg.appendChild(el("line", { x1: axL, y1: top, x2: axL, y2: bottom, class: "tick" }));
     svg.appendChild(el("line", { x1: axR, y1: top, x2: axR, y2: bottom, class: "tick" }));
     const minutes = (span.t1 - span.t0) / 60;
+    const axisLabels = [];
     const labelEvery = minutes > 100 ? 10 : 5;
     for (let m = Math.ceil(span.t0 / 60); m * 60 <= span.t1; m++) {
       const yy = y(m * 60);
@@ -327,7 +328,8 @@
       if (major) {
         svg.appendChild(el("line", { x1: 0, y1: yy, x2: axL, y2: yy, class: "grid", "stroke-opacity": 0.5 }));
         svg.appendChild(el("line", { x1: axR, y1: yy, x2: W, y2: yy, class: "grid", "stroke-opacity": 0.5 }));
-        svg.appendChild(el("text", { x: axisX, y: yy + 4, class: "axis-time", "text-anchor": "middle" }, hm(m * 60)));
+        // on top of the ETA-STA links (drawn after them), on the axis' own background
+        axisLabels.push([yy, hm(m * 60)]);
       }
     }
 
@@ -358,6 +360,12 @@
     const etaLayer = el("g");
     const staLayer = el("g");
     svg.append(links, etaLayer, staLayer);
+    const axisLayer = el("g");
+    svg.appendChild(axisLayer);
+    for (const [yy, text] of axisLabels) {
+      axisLayer.appendChild(el("rect", { x: axisX - 22, y: yy - 9, width: 44, height: 16, fill: "#0a1220" }));
+      axisLayer.appendChild(el("text", { x: axisX, y: yy + 4, class: "axis-time", "text-anchor": "middle" }, text));
+    }
     const labelL = axL - 34;
     const labelR = axR + 34;
     for (const e of shown) {
