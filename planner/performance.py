@@ -113,6 +113,11 @@ class AircraftPerformance:
         d = _drag(self.model).clean(mass, _kt(tas), _ft(altitude))
         return np.asarray(d, dtype=np.float64)
 
+    def landing_drag(self, mass: ArrayLike, tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
+        """Drag [N] in the landing configuration (flaps 30 deg, gear down; openap nonclean)."""
+        d = _drag(self.model).nonclean(mass, _kt(tas), _ft(altitude), 30.0, landing_gear=True)
+        return np.asarray(d, dtype=np.float64)
+
     def idle_thrust(self, tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
         """Total idle (descent) thrust [N] at ``tas`` [m/s] and ``altitude`` [m]."""
         t = _thrust(self.model).descent_idle(_kt(tas), _ft(altitude))
@@ -134,6 +139,15 @@ class AircraftPerformance:
         drag = np.asarray(_drag(self.model).clean(m, _kt(v), _ft(altitude), w / FPM))
         thrust = drag + m * G0 * np.sin(np.arctan2(w, v))
         return self._fuel_at_thrust(thrust)
+
+    def max_thrust(self, tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
+        """Total maximum climb thrust [N] at ``tas`` [m/s] and ``altitude`` [m] (openap)."""
+        t = _thrust(self.model).climb(_kt(tas), _ft(altitude), 0.0)
+        return np.asarray(t, dtype=np.float64)
+
+    def fuel_flow_at_thrust(self, thrust: ArrayLike) -> FloatArray:
+        """Fuel flow [kg/s] at total net thrust ``thrust`` [N] (openap, capped as fuel_flow)."""
+        return self._fuel_at_thrust(np.asarray(thrust, dtype=np.float64))
 
     def _fuel_at_thrust(self, thrust: FloatArray) -> FloatArray:
         capped = np.minimum(thrust, _thrust_cap(self.model))
