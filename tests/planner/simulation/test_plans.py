@@ -1,0 +1,75 @@
+"""4-D plans flown closed loop: Ma's example (Table 2 paths, STA 1410 s) through the ERA5 field
+of 2019-04-10, planned in that field plus a random error, and the reference built from a plan."""
+
+from __future__ import annotations
+
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import weather
+from benchmarks.plans import table2_library
+from planner.plan import plan_flight
+from planner.simulation import (
+    CorrelatedWindError,
+    SimulationConfig,
+    WindErrorSpec,
+    check_flyable,
+    from_trajectory,
+    from_types,
+    simulate,
+    stack,
+    violations,
+)
+from planner.units import DEG
+
+DATA = Path(__file__).resolve().parents[2] / "data"
+ENTRY = datetime(2019, 4, 10, 13, 0, tzinfo=UTC)
+
+
+@pytest.fixture(scope="module")
+def era5() -> weather.WindField:
+    return weather.load(DATA / "weather" / "esgg_weather_190410.nc")
+
+
+@pytest.fixture(scope="module")
+def case(era5):  # type: ignore[no-untyped-def]
+    forecast = CorrelatedWindError(era5, WindErrorSpec(sigma=3.0, seed=1, lat0=58.5, lon0=11.5))
+    plan = plan_flight(
+        table2_library(), "A320", ENTRY, forecast, sta=ENTRY + timedelta(seconds=1410)
+    )
+    return forecast, plan, from_trajectory(plan.trajectory, gate_index=plan.gate_index)
+
+
+def test_reference_keeps_the_plans_times_and_is_flyable(case) -> None:  # type: ignore[no-untyped-def]
+    _, plan, ref = case
+    t0 = plan.trajectory.time[0]
+    assert ref.end_time[0] == pytest.approx(plan.trajectory.time[-1] - t0, abs=0.01)
+    assert ref.gate_time[0] == pytest.approx(plan.trajectory.time[plan.gate_index] - t0, abs=0.01)
+    # rounded corners at 20 deg of bank (< 25 deg with the re-timing), within the 30 deg limit
+    assert np.degrees(np.abs(ref.bank()).max()) < 25.0
+    check_flyable(ref, np.array([30.0 * DEG]))
+
+
+def test_time_control_meets_the_sta_in_the_truth_wind(era5, case) -> None:  # type: ignore[no-untyped-def]
+    forecast, _, ref = case
+    cfg = SimulationConfig(time_control=(True, False), wind_estimator=False)
+    res = simulate(stack([ref, ref]), from_types(["A320", "A320"]), era5, forecast, cfg)
+    closed, open_ = res.end_time_error
+    assert abs(closed) < 3.0
+    assert abs(open_) > 2 * abs(closed)  # the speed schedule alone drifts with the wind error
+    assert np.abs(res.cross_error).max() < 300.0
+    assert np.abs(res.altitude_error).max() < 60.0
+    assert np.all((res.fuel > 300.0) & (res.fuel < 2000.0))  # an A320 over ~190 km at 1 km
+    assert np.isfinite(res.throttle).all() and (res.throttle >= 0).all()
+
+
+def test_violations_name_time_and_quantity(case) -> None:  # type: ignore[no-untyped-def]
+    _, _, ref = case
+    bad = violations(ref, np.array([10.0 * DEG]), tas_max=np.array([100.0]))
+    kinds = {v.quantity for v in bad}
+    assert kinds == {"bank", "airspeed"}
+    assert all(0.0 <= v.time <= ref.end_time[0] for v in bad)
+    assert "deg of bank" in next(v for v in bad if v.quantity == "bank").message()
