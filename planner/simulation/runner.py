@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from planner.atmosphere import R_AIR
 from planner.errors import PlannerError
 from planner.kinematics import radii_of_curvature
-from planner.simulation.aircraft import DECEL_DEVICES, AircraftModel, drag, fuel_burnt
+from planner.simulation.aircraft import DECEL_DEVICES, AircraftModel, fuel_burnt
 from planner.simulation.autopilot import E72_AUTOPILOT, Autopilot
 from planner.simulation.guidance import E72_GAINS, Gains, control_law
 from planner.simulation.reference import (
@@ -208,6 +208,29 @@ def _errors(
     return d_n * cn + d_e * ce, d_e * cn - d_n * ce
 
 
+def _winds(
+    truth: WindProvider,
+    forecast: WindProvider,
+    lat: FloatArray,
+    lon: FloatArray,
+    h: FloatArray,
+    t: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Truth (u, v) and forecast (u, v) [m/s] at the aircraft. When one is the other plus an
+    error (planner.simulation.winds), the field is asked once and the error added: a wind
+    field look-up costs far more than the error's few cosines."""
+    for a, b, swap in ((forecast, truth, False), (truth, forecast, True)):
+        if getattr(a, "base", None) is b and hasattr(a, "error"):
+            u, v = (np.asarray(x, float) for x in b.wind(lat, lon, h, t))
+            du, dv = a.error(lat, lon, h, t)
+            if swap:
+                return u + du, v + dv, u, v
+            return u, v, u + du, v + dv
+    tu, tv = (np.asarray(x, float) for x in truth.wind(lat, lon, h, t))
+    fu, fv = (np.asarray(x, float) for x in forecast.wind(lat, lon, h, t))
+    return tu, tv, fu, fv
+
+
 def _density(h: FloatArray) -> FloatArray:
     """ISA density [kg/m^3] at pressure altitude ``h`` [m] (troposphere and the isothermal
     layer above; drag's dependence on the forecast temperature is second order)."""
@@ -263,8 +286,7 @@ def simulate(
     lat = r[:, LAT] + np.degrees(d_n / (r_m + h))
     lon = r[:, LON] + np.degrees(d_e / ((r_t + h) * np.cos(np.radians(r[:, LAT]))))
     t_abs0 = ref.start_time
-    wf_u, wf_v = (np.asarray(a, float) for a in forecast.wind(lat, lon, h, t_abs0))
-    wt_u, wt_v = (np.asarray(a, float) for a in truth.wind(lat, lon, h, t_abs0))
+    wt_u, wt_v, wf_u, wf_v = _winds(truth, forecast, lat, lon, h, t_abs0)
     van, vae = r[:, VN] - wf_v, r[:, VE] - wf_u
     vh0 = np.maximum(np.hypot(van, vae), 1.0)
     gamma = np.arctan2(r[:, VZ], vh0)
@@ -290,6 +312,7 @@ def simulate(
     max_bank = np.abs(phi)
     forces = aircraft.has_forces
     any_forces = bool(forces.any())
+    all_forces = bool(forces.all())
     all_tc, no_tc = bool(tc.all()), bool(not tc.any())
     any_est = bool(est.any())
     k_h = config.altitude_gain
@@ -310,8 +333,7 @@ def simulate(
         if k % wind_every == 0:
             t_abs = t_abs0 + t
             if k:
-                wf_u, wf_v = (np.asarray(a, float) for a in forecast.wind(lat, lon, h, t_abs))
-                wt_u, wt_v = (np.asarray(a, float) for a in truth.wind(lat, lon, h, t_abs))
+                wt_u, wt_v, wf_u, wf_v = _winds(truth, forecast, lat, lon, h, t_abs)
             # quantities that change over kilometres, refreshed with the winds
             r_m, r_t = radii_of_curvature(lat)
             r_mh, r_th = r_m + h, (r_t + h) * np.cos(np.radians(lat))
@@ -319,6 +341,12 @@ def simulate(
             tas_lo, tas_hi = aircraft.tas_limits(h)
             if any_forces:
                 t_idle, t_max = aircraft.thrust_limits(tas, h)
+                # configuration (flaps/gear below flap_cas) and the polar it selects
+                landing = tas * np.sqrt(rho / 1.225) < aircraft.flap_cas
+                cd0 = np.where(landing, aircraft.cd0_landing, aircraft.cd0)
+                k_ind = np.where(landing, aircraft.k_landing, aircraft.k)
+                half_rho_s = 0.5 * rho * aircraft.wing_area
+                weight = mass * G0
         if any_est:
             # wind estimate: forecast + filtered (truth - forecast) where the estimator is on
             bias_u = np.where(est, bias_u + alpha * (wt_u - wf_u - bias_u), 0.0)
@@ -395,20 +423,29 @@ def simulate(
         a_hi = aircraft.accel_max
         a_lo = -a_hi
         if any_forces:
-            d = drag(aircraft, tas, rho, load, tas * np.sqrt(rho / 1.225) < aircraft.flap_cas)
-            a_hi = np.where(forces, np.minimum(a_hi, (t_max - d) / mass - G0 * sin_g), a_hi)
-            a_idle = np.minimum((t_idle - d) / mass - G0 * sin_g, -DECEL_DEVICES)
-            a_lo = np.where(forces, np.maximum(a_lo, a_idle), a_lo)
-            a_lo = np.minimum(a_lo, a_hi)
+            # drag of the polar (planner.simulation.aircraft.drag, inlined for speed)
+            q_s = half_rho_s * tas * tas
+            cl = load * weight / q_s
+            d = q_s * (cd0 + k_ind * cl * cl)
+            g_sin = G0 * sin_g
+            a_max = np.minimum(a_hi, (t_max - d) / mass - g_sin)
+            a_idle = np.maximum(a_lo, np.minimum((t_idle - d) / mass - g_sin, -DECEL_DEVICES))
+            if all_forces:
+                a_hi, a_lo = a_max, np.minimum(a_idle, a_max)
+            else:
+                d = np.where(forces, d, 0.0)
+                a_hi = np.where(forces, a_max, a_hi)
+                a_lo = np.minimum(np.where(forces, a_idle, a_lo), a_hi)
         a = np.minimum(np.maximum((v_free - tas) / dt, a_lo), a_hi)
         tas_new = tas + a * dt
         vdot = np.minimum(np.maximum(vd_free, a_lo), a_hi)
         if any_forces:
-            thrust = np.where(forces, d + mass * (a + G0 * sin_g), 0.0)
+            thrust = d + mass * (a + g_sin)
             span = np.maximum(t_max - t_idle, 1.0)
-            throttle = np.where(
-                forces, np.minimum(np.maximum((thrust - t_idle) / span, 0.0), 1.0), 0.0
-            )
+            throttle = np.minimum(np.maximum((thrust - t_idle) / span, 0.0), 1.0)
+            if not all_forces:
+                thrust = np.where(forces, thrust, 0.0)
+                throttle = np.where(forces, throttle, 0.0)
         else:
             thrust = throttle = zeros
 

@@ -37,6 +37,13 @@ class UniformWindError:
     du: float
     dv: float
 
+    def error(
+        self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """The offset (east, north) [m/s] broadcast to the points."""
+        shape = np.broadcast(*(np.asarray(a) for a in (lat, lon, altitude, time))).shape
+        return np.full(shape, self.du), np.full(shape, self.dv)
+
     def wind(
         self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
     ) -> tuple[FloatArray, FloatArray]:

@@ -1,0 +1,342 @@
+"""Closed-loop 4-D guidance in fast time (planner.simulation): the figures of issue 14.
+
+Prints ``name: value unit`` lines:
+
+1. E72 Fig. 9: the 360 deg circle (R = 1220 ft, 135 ft/s, 56.7 s) from two initial offsets;
+   position error at 30 s and its maximum afterwards; with an unestimated 8.45 ft/s (5 kt)
+   wind error from 8 directions, the final error (the paper: 180 ft). Draws
+   ``benchmarks/output/fig9_circle.png`` (the two tracks and the wind-error track against
+   the reference, marks every 10 s as in the paper).
+2. E72 worked example (Table 1/2) closed loop: gate (WP6) and touchdown time errors in the
+   known 25 ft/s wind; with a 10 kt wind-estimate error (4 directions) with and without time
+   control, and with the wind estimator.
+3. Ma's example: the Table 2 paths laid out near ESGG, STA 1410 s, planned in the ERA5 field
+   of 2019-04-10 plus a random error (sigma 3 m/s per component, 150 km, seed 1), flown
+   through the ERA5 field: time errors at gate and runway, with/without time control and
+   estimator.
+4. Statistics over 200 ESGG plans (real 5-path library, A320/B738/E190/A21N rotating, entries
+   every ~7 min over 2019-04-10 06-20 UTC, STAs uniform in each window), each planned in ERA5
+   plus its own random error (sigma 2 m/s per component, i.e. ~2.8 m/s vector RMS, 150 km,
+   2 km, 3 h: short-range forecast errors of the lower troposphere) and flown through ERA5:
+   sigma and P95 of |arrival-time error| at the gate and the threshold, open loop (speed
+   schedule only) and closed loop (E72 time control), against the anchors: Descent Advisor
+   field test sigma 14.3 s at the metering fix; FMS RTA +-10 s.
+5. Speed: 100 aircraft x 30 min at 1 s steps (ERA5 truth + correlated-error forecast), wall
+   and process time, side by side with a bare numpy loop of the same length that only
+   integrates positions (the floor any vectorised Python loop pays).
+
+Usage: ``.venv/bin/python -m benchmarks simulation`` (``--quick`` runs 40 plans in 4).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+
+import numpy as np
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import weather
+from benchmarks.plans import table2_library
+from planner.errors import PlannerError
+from planner.plan import eta_windows, plan_flight
+from planner.simulation import (
+    CorrelatedWindError,
+    InitialOffset,
+    Reference,
+    SimulationConfig,
+    UniformWindError,
+    WindErrorSpec,
+    circle,
+    from_synthesis,
+    from_trajectory,
+    from_types,
+    simulate,
+    stack,
+    stol,
+)
+from planner.synthesis import SynthesisParams, Waypoint, WaypointKind, synthesize
+from planner.units import DEG, FT, KT, uv_from_wind
+from planner.wind import CALM, SteadyWind
+from radar_analysis.library_io import library_from_dict
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data"
+OUT = Path(__file__).resolve().parent / "output"
+K = WaypointKind
+TABLE1 = [
+    (K.INITIAL, 1000, 0, 0, 4000, 135, 135, None),
+    (K.ORDINARY, 5000, 0, 600, 4000, 203, 304, None),
+    (K.FINAL_HEADING, 15000, 0, 2000, 4000, 203, 304, None),
+    (K.ORDINARY, 3000, -3000, 1500, 4000, 135, 203, None),
+    (K.ORDINARY, -1500, 4000, 1000, 3000, 110, 135, None),
+    (K.FINAL_HEADING, -4500, 0, 590, 1500, 110, 135, 300.0),
+    (K.FINAL_HEADING, 0, 0, 0, 1500, 110, 110, 350.0),
+]
+FIG9_OFFSETS = InitialOffset(
+    along=np.array([0.0, -200.0, 0.0]) * FT,
+    cross=np.array([-250.0, 250.0, 0.0]) * FT,
+    heading=np.array([10.0, -10.0, 0.0]) * DEG,
+)
+TYPES = ("A320", "B738", "E190", "A21N")
+
+
+def _fig9() -> None:
+    dt = 0.1
+    ref1 = circle(1220 * FT, 135 * FT, dt=dt)
+    cfg = SimulationConfig(dt=dt, duration=float(ref1.end_time[0]))
+    res = simulate(stack([ref1] * 3), stol(3), CALM, CALM, cfg, FIG9_OFFSETS)
+    err = res.position_error() / FT
+    after = res.time >= 30.0
+    i30 = int(np.argmax(after))
+    for i, name in ((0, "outside"), (1, "behind_inside")):
+        print(f"fig9_{name}_initial_error: {err[i, 0]:.0f} ft")
+        print(f"fig9_{name}_error_at_30s: {err[i, i30]:.1f} ft")
+        print(f"fig9_{name}_max_error_after_30s: {err[i, after].max():.1f} ft")
+        print(f"fig9_{name}_bank_limited: {res.bank_limited[i]:.1f} s")
+        print(f"fig9_{name}_max_bank: {math.degrees(res.max_bank[i]):.1f} deg")
+    finals = []
+    wind_res = None
+    for d in range(0, 360, 45):
+        u, v = uv_from_wind(8.45 * FT, float(d))
+        r = simulate(ref1, stol(1), SteadyWind(u, v), CALM, cfg)
+        finals.append(r.position_error()[0, -1] / FT)
+        if d == 0:
+            wind_res = r
+    print(f"fig9_wind_error_5kt_final_error_min: {min(finals):.0f} ft")
+    print(f"fig9_wind_error_5kt_final_error_max: {max(finals):.0f} ft")
+    print(f"fig9_wind_error_5kt_final_error_mean: {np.mean(finals):.0f} ft (paper: 180 ft)")
+    est = simulate(
+        ref1,
+        stol(1),
+        SteadyWind(*uv_from_wind(8.45 * FT, 0.0)),
+        CALM,
+        SimulationConfig(dt=dt, duration=float(ref1.end_time[0]), wind_estimator=True),
+    )
+    print(f"fig9_wind_error_5kt_with_estimator_final: {est.position_error()[0, -1] / FT:.0f} ft")
+    assert wind_res is not None
+    _plot_fig9(ref1, res, wind_res, dt)
+
+
+def _plot_fig9(ref: Reference, res, wind_res, dt: float) -> None:  # type: ignore[no-untyped-def]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    lat0, lon0 = ref.table[0, 0, 0], ref.table[0, 0, 1]
+    k_n = 111_320.0 / FT
+    k_e = k_n * math.cos(math.radians(lat0))
+
+    def xy(lat: np.ndarray, lon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return (lon - lon0) * k_e, (lat - lat0) * k_n
+
+    m = res.lat.shape[1]
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    e, n = xy(ref.table[0, :m, 0], ref.table[0, :m, 1])
+    ax.plot(e, n, "k-", lw=1.2, label="reference (R 1220 ft, 135 ft/s)")
+    every = round(10.0 / dt)
+    ax.plot(e[::every], n[::every], "ko", ms=4)
+    styles = (("C0", "initial offset 1"), ("C1", "initial offset 2"))
+    for i, (c, label) in enumerate(styles):
+        ea, na = xy(res.lat[i], res.lon[i])
+        ax.plot(ea, na, color=c, lw=1.0, label=label)
+        ax.plot(ea[::every], na[::every], "s", color=c, ms=4)
+    ew, nw = xy(wind_res.lat[0], wind_res.lon[0])
+    ax.plot(ew, nw, "C3--", lw=1.0, label="5 kt wind-estimate error (from 0 deg)")
+    ax.plot(ew[::every], nw[::every], "^", color="C3", ms=4)
+    ax.set_aspect("equal")
+    ax.set_xlabel("east [ft]")
+    ax.set_ylabel("north [ft]")
+    ax.set_title("E72 Fig. 9 reproduced: marks every 10 s")
+    ax.legend(loc="lower left", fontsize=8)
+    ax.grid(alpha=0.3)
+    OUT.mkdir(exist_ok=True)
+    fig.savefig(OUT / "fig9_circle.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    print(f"fig9_png: {(OUT / 'fig9_circle.png').relative_to(ROOT)}")
+
+
+def _e72() -> None:
+    wps = [
+        Waypoint(x * FT, y * FT, h * FT, k, a * FT, b * FT, r * FT, t)
+        for k, x, y, h, r, a, b, t in TABLE1
+    ]
+    fc = SteadyWind(*uv_from_wind(25 * FT, 0.0))
+    result = synthesize(
+        wps,
+        initial_heading=0.0,
+        final_heading=0.0,
+        initial_airspeed=135 * FT,
+        params=SynthesisParams(accel=1.5 * FT),
+        wind=fc,
+    )
+    ref = from_synthesis(result, dt=0.1)
+    cfg = SimulationConfig(dt=0.1, time_control=(True, False))
+    calm = simulate(stack([ref, ref]), stol(2), fc, fc, cfg)
+    print(f"e72_known_wind_gate_time_error: {calm.gate_time_error[0]:+.2f} s")
+    print(f"e72_known_wind_touchdown_time_error: {calm.end_time_error[0]:+.2f} s")
+    print(f"e72_known_wind_touchdown_time_error_no_time_control: {calm.end_time_error[1]:+.2f} s")
+    print(f"e72_known_wind_max_cross_track_error: {np.abs(calm.cross_error[0]).max() / FT:.0f} ft")
+    cfg3 = SimulationConfig(
+        dt=0.1, time_control=(True, False, True), wind_estimator=(False, False, True)
+    )
+    for d in (0, 90, 180, 270):
+        truth = UniformWindError(fc, *uv_from_wind(10 * KT, float(d)))
+        r = simulate(stack([ref] * 3), stol(3), truth, fc, cfg3)
+        tc, ol, es = r.end_time_error
+        print(
+            f"e72_10kt_error_from_{d:03d}_touchdown_time_error: time control {tc:+.2f} s, "
+            f"no time control {ol:+.2f} s, time control + estimator {es:+.2f} s"
+        )
+
+
+def _ma(era5: weather.WindField) -> None:
+    entry = datetime(2019, 4, 10, 13, 0, tzinfo=UTC)
+    fc = CorrelatedWindError(era5, WindErrorSpec(sigma=3.0, seed=1, lat0=58.5, lon0=11.5))
+    plan = plan_flight(table2_library(), "A320", entry, fc, sta=entry + timedelta(seconds=1410))
+    ref = from_trajectory(plan.trajectory, gate_index=plan.gate_index)
+    cfg = SimulationConfig(
+        time_control=(True, False, True, False), wind_estimator=(False, False, True, True)
+    )
+    r = simulate(stack([ref] * 4), from_types(["A320"] * 4), era5, fc, cfg)
+    print(f"ma_path: {plan.path_id} (sap {plan.sap.sap:+.3f}, planned fuel {plan.fuel:.0f} kg)")
+    for i, label in enumerate(("time_control", "open_loop", "time_control_estimator",
+                               "open_loop_estimator")):  # fmt: skip
+        print(
+            f"ma_{label}: gate {r.gate_time_error[i]:+.2f} s, runway {r.end_time_error[i]:+.2f} s, "
+            f"fuel {r.fuel[i]:.0f} kg, max cross-track {np.abs(r.cross_error[i]).max():.0f} m"
+        )
+
+
+def _esgg_plans(era5: weather.WindField, n: int) -> tuple[list[Reference], list[object], list[str]]:
+    with (DATA / "planner" / "esgg_path_library.json").open() as f:
+        lib = library_from_dict(json.load(f))
+    rng = np.random.default_rng(14)
+    refs, forecasts, types = [], [], []
+    start = datetime(2019, 4, 10, 6, 0, tzinfo=UTC)
+    i = 0
+    while len(refs) < n and i < 3 * n:
+        entry = start + timedelta(seconds=float(i) * 14 * 3600 / n)
+        ac = TYPES[i % len(TYPES)]
+        fc = CorrelatedWindError(
+            era5, WindErrorSpec(sigma=2.0, seed=1000 + i, lat0=57.7, lon0=12.3)
+        )
+        i += 1
+        try:
+            windows = eta_windows(lib, ac, entry, fc)
+            w = windows[int(rng.integers(len(windows)))]
+            f = rng.uniform(0.0, 1.0)
+            sta = w.runway_earliest + (w.runway_latest - w.runway_earliest) * f
+            plan = plan_flight(lib, ac, entry, fc, sta=sta, path_id=w.path_id)
+            refs.append(from_trajectory(plan.trajectory, gate_index=plan.gate_index))
+        except PlannerError:
+            continue
+        forecasts.append(fc)
+        types.append(ac)
+    return refs, forecasts, types
+
+
+class _PerRow:
+    """A WindProvider answering row i of every query from provider i (the 200 forecasts)."""
+
+    def __init__(self, providers: list[object]) -> None:
+        self.p = providers
+
+    def _each(self, name: str, *args: np.ndarray) -> list[np.ndarray]:
+        return [getattr(p, name)(*(a[i : i + 1] for a in args)) for i, p in enumerate(self.p)]
+
+    def wind(self, lat, lon, alt, t):  # type: ignore[no-untyped-def]
+        args = np.broadcast_arrays(*(np.asarray(a, float) for a in (lat, lon, alt, t)))
+        # one field query for all rows, the per-row errors added on top
+        base = self.p[0].base  # type: ignore[attr-defined]
+        u, v = base.wind(*args)
+        du = np.empty_like(u)
+        dv = np.empty_like(v)
+        for i, p in enumerate(self.p):
+            e = p.error(*(a[i : i + 1] for a in args))  # type: ignore[attr-defined]
+            du[i], dv[i] = e[0][0], e[1][0]
+        return u + du, v + dv
+
+    def temperature(self, lat, lon, alt, t):  # type: ignore[no-untyped-def]
+        return self.p[0].base.temperature(lat, lon, alt, t)  # type: ignore[attr-defined]
+
+
+def _stats(era5: weather.WindField, n: int) -> list[Reference]:
+    t0 = time.perf_counter()
+    refs, forecasts, types = _esgg_plans(era5, n)
+    print(f"stats_plans: {len(refs)} ESGG plans ({time.perf_counter() - t0:.1f} s to plan)")
+    ref = stack(refs + refs)
+    fc = _PerRow(forecasts + forecasts)
+    k = len(refs)
+    cfg = SimulationConfig(time_control=tuple([False] * k + [True] * k), wind_interval=10.0)
+    t0 = time.perf_counter()
+    r = simulate(ref, from_types(list(types) * 2), era5, fc, cfg)  # type: ignore[arg-type]
+    print(f"stats_simulation_wall: {time.perf_counter() - t0:.1f} s for {2 * k} aircraft")
+    for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
+        for where, errs in (("gate", r.gate_time_error[rows]), ("threshold", r.end_time_error[rows])):
+            ok = errs[np.isfinite(errs)]
+            print(
+                f"stats_{label}_{where}: sigma {np.std(ok):.1f} s, P95 |err| "
+                f"{np.percentile(np.abs(ok), 95):.1f} s, mean {np.mean(ok):+.1f} s, "
+                f"within 10 s {np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
+            )
+    print("stats_anchor_descent_advisor_field_test: sigma 14.3 s at the metering fix")
+    print("stats_anchor_fms_rta: +-10 s")
+    print(f"stats_closed_loop_max_cross_track: {np.abs(r.cross_error[k:]).max():.0f} m")
+    return refs
+
+
+def _speed(era5: weather.WindField, refs: list[Reference]) -> None:
+    n, steps = 100, 1800
+    rows = [refs[i % len(refs)] for i in range(n)]
+    ref = stack(rows)
+    fc = CorrelatedWindError(era5, WindErrorSpec(sigma=2.0, seed=5, lat0=57.7, lon0=12.3))
+    ac = from_types([TYPES[i % len(TYPES)] for i in range(n)])
+    cfg = SimulationConfig(dt=1.0, duration=float(steps), wind_interval=10.0)
+    simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))  # warm caches
+    t0, c0 = time.perf_counter(), time.process_time()
+    r = simulate(ref, ac, era5, fc, cfg)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
+    _bare(n, steps)
+    bwall, bcpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"speed_steps: {r.steps} x {n} aircraft at 1 s")
+    print(f"speed_wall: {wall:.3f} s (target <= 1 s; shared 2-core machine)")
+    print(f"speed_cpu: {cpu:.3f} s")
+    print(f"speed_bare_numpy_loop_cpu: {bcpu:.3f} s (wall {bwall:.3f} s)")
+    print(f"speed_ratio_to_bare_loop: {cpu / max(bcpu, 1e-9):.1f} x")
+    print(f"speed_per_aircraft_step: {cpu / (n * steps) * 1e6:.2f} us")
+
+
+def _bare(n: int, steps: int) -> None:
+    """Positions only: 1800 steps of ~12 numpy operations on 100 aircraft."""
+    lat, lon = np.full(n, 57.7), np.full(n, 12.3)
+    chi, v = np.zeros(n), np.full(n, 120.0)
+    for _ in range(steps):
+        chi = chi + 0.001
+        lat = lat + np.degrees(v * np.cos(chi) / 6.37e6)
+        lon = lon + np.degrees(v * np.sin(chi) / (6.37e6 * np.cos(np.radians(lat))))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="40 plans instead of 200")
+    args = ap.parse_args()
+    _fig9()
+    _e72()
+    era5 = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
+    _ma(era5)
+    refs = _stats(era5, 40 if args.quick else 200)
+    _speed(era5, refs)
+
+
+if __name__ == "__main__":
+    main()
