@@ -2123,6 +2123,94 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - HTTPBearer: []
+  /v1/simulations:
+    post:
+      tags:
+      - trajectories
+      summary: Fly a 4-D plan or a synthesised trajectory closed loop in fast time
+      description: 'Erzberger & Pecsvaradi (1972) 4-D guidance (control law eqs. 45-50,
+        autopilot eqs.
+
+        47-48) flying the reference - a plan request or a synthesis request - with
+        Ma''s point-mass
+
+        model (eqs. 9-14, openap forces) through the truth wind (the reference''s
+        forecast or
+
+        another stored one, plus a uniform and/or random error), from the initial
+        offsets. Returns
+
+        the flown trajectory, the errors against the reference, the arrival-time errors
+        at gate
+
+        and threshold, bank/throttle activity and fuel. A reference the aircraft cannot
+        fly (bank
+
+        over the limit, airspeed outside the envelope) is a 422 naming the waypoint
+        or the plan.
+
+        Compute-only: nothing is stored.'
+      operationId: create_simulation
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SimulationIn'
+        required: true
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SimulationOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
 components:
   schemas:
     Absorption:
@@ -2143,6 +2231,76 @@ components:
       - holding_s
       title: Absorption
       description: Where the delay goes [s].
+    AdvisoryOut:
+      properties:
+        meets_sta:
+          type: boolean
+          title: Meets Sta
+        tolerance_s:
+          type: number
+          title: Tolerance S
+        target:
+          type: string
+          enum:
+          - runway
+          - gate
+          title: Target
+        time_error_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Time Error S
+          description: Flown minus STA at the target [s]
+        gate_time_error_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Gate Time Error S
+          description: Flown minus planned at the gate [s]
+        threshold_time_error_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Threshold Time Error S
+          description: Flown minus planned at the threshold [s]
+        flyable:
+          type: boolean
+          title: Flyable
+        reason:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Reason
+        max_cross_track_error_nm:
+          type: number
+          title: Max Cross Track Error Nm
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+        method:
+          type: string
+          title: Method
+      type: object
+      required:
+      - meets_sta
+      - tolerance_s
+      - target
+      - time_error_s
+      - gate_time_error_s
+      - threshold_time_error_s
+      - flyable
+      - reason
+      - max_cross_track_error_nm
+      - fuel_kg
+      - method
+      title: AdvisoryOut
+      description: 'Advisory check: the flight flying this plan in fast time (planner.simulation),
+        closed
+
+        loop with time control through the plan''s forecast. ``meets_sta``: the target
+        point is
+
+        crossed within ``tolerance_s`` of the STA and the aircraft can fly the reference.'
     AirportIn:
       properties:
         runways:
@@ -3602,6 +3760,44 @@ components:
       title: MatchOut
       description: The flow the flight is on (best candidate) and every candidate,
         best first.
+    OffsetIn:
+      properties:
+        along_ft:
+          type: number
+          maximum: 30000.0
+          minimum: -30000.0
+          title: Along Ft
+          description: Ahead of the reference
+          default: 0.0
+        cross_ft:
+          type: number
+          maximum: 30000.0
+          minimum: -30000.0
+          title: Cross Ft
+          description: Right of the reference
+          default: 0.0
+        heading_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Heading Deg
+          description: Right of the reference
+          default: 0.0
+        altitude_ft:
+          type: number
+          maximum: 5000.0
+          minimum: -5000.0
+          title: Altitude Ft
+          default: 0.0
+        airspeed_kt:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: Airspeed Kt
+          default: 0.0
+      type: object
+      title: OffsetIn
+      description: Initial errors against the reference (E72 Fig. 9's initial conditions).
     PathFeature:
       properties:
         type:
@@ -4235,6 +4431,12 @@ components:
           type: boolean
           title: No Go Areas Applied
           default: false
+        advisory:
+          anyOf:
+          - $ref: '#/components/schemas/AdvisoryOut'
+          - type: 'null'
+          description: 'GET /v1/flights/{callsign}/plan only: does the flight flying
+            this plan meet its STA (fast-time simulation)'
         trajectory:
           items:
             $ref: '#/components/schemas/TrajectoryPointOut'
@@ -4401,6 +4603,49 @@ components:
       - msg
       title: ProblemItem
       description: 'One offending input: where (``loc``) and why (``msg``).'
+    RandomErrorIn:
+      properties:
+        sigma_kt:
+          type: number
+          maximum: 40.0
+          minimum: 0.0
+          title: Sigma Kt
+          description: RMS of each component [kt]
+        correlation_length_nm:
+          type: number
+          maximum: 2000.0
+          minimum: 1.0
+          title: Correlation Length Nm
+          description: Horizontal [NM]
+          default: 80.0
+        vertical_length_ft:
+          type: number
+          maximum: 100000.0
+          minimum: 100.0
+          title: Vertical Length Ft
+          description: Vertical [ft]
+          default: 6500.0
+        time_scale_s:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: 60.0
+          - type: 'null'
+          title: Time Scale S
+          description: 'None: steady'
+          default: 10800.0
+        seed:
+          type: integer
+          maximum: 4294967295.0
+          minimum: 0.0
+          title: Seed
+          default: 0
+      type: object
+      required:
+      - sigma_kt
+      title: RandomErrorIn
+      description: A spatially correlated random wind error (Gaussian covariance;
+        random Fourier modes).
     Ready:
       properties:
         status:
@@ -4428,6 +4673,19 @@ components:
       title: Ready
       description: 'Readiness answer: database reachable and schema at the code''s
         migration head.'
+    ReferenceIn:
+      properties:
+        plan:
+          anyOf:
+          - $ref: '#/components/schemas/PlanIn'
+          - type: 'null'
+        synthesis:
+          anyOf:
+          - $ref: '#/components/schemas/SynthesisIn'
+          - type: 'null'
+      type: object
+      title: ReferenceIn
+      description: 'What to fly: exactly one of a plan request and a synthesis request.'
     RerouteIn:
       properties:
         origin:
@@ -4842,6 +5100,280 @@ components:
       - frozen
       title: SequenceEntry
       description: One flight of the schedule.
+    SimulationIn:
+      properties:
+        reference:
+          $ref: '#/components/schemas/ReferenceIn'
+        aircraft_type:
+          anyOf:
+          - type: string
+            maxLength: 4
+            minLength: 2
+            pattern: ^[A-Za-z0-9]+$
+            description: ICAO type, e.g. A320
+          - type: 'null'
+          title: Aircraft Type
+          description: 'openap type flown (forces, envelope); default: the plan''s
+            type, or E72''s STOL autopilot model without forces for a synthesis'
+        mass_kg:
+          anyOf:
+          - type: number
+            maximum: 700000.0
+            minimum: 1000.0
+          - type: 'null'
+          title: Mass Kg
+        truth_wind:
+          $ref: '#/components/schemas/TruthWindIn'
+        time_control:
+          type: boolean
+          title: Time Control
+          description: E72 along-track (time) feedback on
+          default: true
+        wind_estimator:
+          type: boolean
+          title: Wind Estimator
+          description: Estimate the wind error in flight
+          default: false
+        initial_offset:
+          $ref: '#/components/schemas/OffsetIn'
+        step_s:
+          type: number
+          maximum: 5.0
+          minimum: 0.1
+          title: Step S
+          description: Integration step [s]
+          default: 1.0
+        output_interval_s:
+          type: number
+          maximum: 600.0
+          minimum: 0.1
+          title: Output Interval S
+          description: Between samples [s]
+          default: 10.0
+      type: object
+      required:
+      - reference
+      title: SimulationIn
+      description: A fast-time closed-loop run (planner.simulation; Erzberger & Pecsvaradi
+        1972).
+      examples:
+      - output_interval_s: 10
+        reference:
+          synthesis:
+            accel_kt_s: 0.8887
+            final_heading_deg: 0.0
+            initial_airspeed_kt: 79.9853
+            initial_heading_deg: 0.0
+            sample_interval_s: 10.0
+            waypoints:
+            - altitude_ft: 0
+              kind: initial
+              speed_max_kt: 79.9853
+              speed_min_kt: 79.9853
+              turn_radius_ft: 4000
+              x_ft: 1000
+              y_ft: 0
+            - altitude_ft: 600
+              kind: ordinary
+              speed_max_kt: 180.1151
+              speed_min_kt: 120.2742
+              turn_radius_ft: 4000
+              x_ft: 5000
+              y_ft: 0
+            - altitude_ft: 2000
+              kind: final_heading
+              speed_max_kt: 180.1151
+              speed_min_kt: 120.2742
+              turn_radius_ft: 4000
+              x_ft: 15000
+              y_ft: 0
+            - altitude_ft: 1500
+              kind: ordinary
+              speed_max_kt: 120.2742
+              speed_min_kt: 79.9853
+              turn_radius_ft: 4000
+              x_ft: 3000
+              y_ft: -3000
+            - altitude_ft: 1000
+              kind: ordinary
+              speed_max_kt: 79.9853
+              speed_min_kt: 65.1732
+              turn_radius_ft: 3000
+              x_ft: -1500
+              y_ft: 4000
+            - altitude_ft: 590
+              kind: final_heading
+              speed_max_kt: 79.9853
+              speed_min_kt: 65.1732
+              time_s: 300.0
+              turn_radius_ft: 1500
+              x_ft: -4500
+              y_ft: 0
+            - altitude_ft: 0
+              kind: final_heading
+              speed_max_kt: 65.1732
+              speed_min_kt: 65.1732
+              time_s: 350.0
+              turn_radius_ft: 1500
+              x_ft: 0
+              y_ft: 0
+            wind:
+              direction_from_deg: 0.0
+              speed_kt: 14.8121
+        step_s: 0.5
+        time_control: true
+        truth_wind:
+          uniform_error:
+            direction_from_deg: 0
+            speed_kt: 10
+        wind_estimator: false
+    SimulationOut:
+      properties:
+        reference_kind:
+          type: string
+          enum:
+          - plan
+          - synthesis
+          title: Reference Kind
+        aircraft_model:
+          type: string
+          title: Aircraft Model
+          description: openap type, or 'E72 STOL autopilot model'
+        truth_wind:
+          type: string
+          title: Truth Wind
+        time_control:
+          type: boolean
+          title: Time Control
+        wind_estimator:
+          type: boolean
+          title: Wind Estimator
+        gate_time_error_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Gate Time Error S
+          description: Late > 0; null when not reached
+        threshold_time_error_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Threshold Time Error S
+          description: Late > 0; null when not reached
+        final_position_error_ft:
+          type: number
+          title: Final Position Error Ft
+        max_cross_track_error_ft:
+          type: number
+          title: Max Cross Track Error Ft
+        max_altitude_error_ft:
+          type: number
+          title: Max Altitude Error Ft
+        max_bank_deg:
+          type: number
+          title: Max Bank Deg
+        bank_limited_s:
+          type: number
+          title: Bank Limited S
+          description: Time at the bank limit [s]
+        bank_limit_deg:
+          type: number
+          title: Bank Limit Deg
+        mean_throttle:
+          type: number
+          title: Mean Throttle
+        throttle_activity:
+          type: number
+          title: Throttle Activity
+          description: Sum of |throttle changes| between samples
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+        steps:
+          type: integer
+          title: Steps
+        samples:
+          items:
+            $ref: '#/components/schemas/SimulationSampleOut'
+          type: array
+          title: Samples
+      type: object
+      required:
+      - reference_kind
+      - aircraft_model
+      - truth_wind
+      - time_control
+      - wind_estimator
+      - gate_time_error_s
+      - threshold_time_error_s
+      - final_position_error_ft
+      - max_cross_track_error_ft
+      - max_altitude_error_ft
+      - max_bank_deg
+      - bank_limited_s
+      - bank_limit_deg
+      - mean_throttle
+      - throttle_activity
+      - fuel_kg
+      - steps
+      - samples
+      title: SimulationOut
+      description: What was flown and how well it met the reference.
+    SimulationSampleOut:
+      properties:
+        t_s:
+          type: number
+          title: T S
+          description: Time from the reference's start [s]
+        lat_deg:
+          type: number
+          title: Lat Deg
+        lon_deg:
+          type: number
+          title: Lon Deg
+        altitude_ft:
+          type: number
+          title: Altitude Ft
+        tas_kt:
+          type: number
+          title: Tas Kt
+        groundspeed_kt:
+          type: number
+          title: Groundspeed Kt
+        bank_deg:
+          type: number
+          title: Bank Deg
+        throttle:
+          type: number
+          title: Throttle
+          description: 0 idle .. 1 maximum thrust (0 without forces)
+        along_error_ft:
+          type: number
+          title: Along Error Ft
+          description: Ahead of the scheduled reference [ft]
+        cross_error_ft:
+          type: number
+          title: Cross Error Ft
+          description: Right of the reference path [ft]
+        altitude_error_ft:
+          type: number
+          title: Altitude Error Ft
+      type: object
+      required:
+      - t_s
+      - lat_deg
+      - lon_deg
+      - altitude_ft
+      - tas_kt
+      - groundspeed_kt
+      - bank_deg
+      - throttle
+      - along_error_ft
+      - cross_error_ft
+      - altitude_error_ft
+      title: SimulationSampleOut
+      description: One sample of the flown trajectory and its errors against the scheduled
+        reference.
     SolveAircraft:
       properties:
         id:
@@ -5538,6 +6070,28 @@ components:
       - wind_v_kt
       title: TrajectoryPointOut
       description: One 4-D trajectory sample.
+    TruthWindIn:
+      properties:
+        grib_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Grib Id
+          description: 'Truth field; default: the reference''s wind'
+        uniform_error:
+          anyOf:
+          - $ref: '#/components/schemas/UniformErrorIn'
+          - type: 'null'
+        random_error:
+          anyOf:
+          - $ref: '#/components/schemas/RandomErrorIn'
+          - type: 'null'
+      type: object
+      title: TruthWindIn
+      description: 'The wind the aircraft actually meets: ``grib_id`` (another stored
+        forecast/analysis;
+
+        default: the reference''s own wind) plus ``uniform_error`` and/or ``random_error``.'
     TurnOut:
       properties:
         waypoint_index:
@@ -5567,6 +6121,24 @@ components:
       - max_bank_deg
       title: TurnOut
       description: A turn and the largest bank angle it needs with the wind.
+    UniformErrorIn:
+      properties:
+        speed_kt:
+          type: number
+          maximum: 100.0
+          minimum: 0.0
+          title: Speed Kt
+        direction_from_deg:
+          type: number
+          maximum: 360.0
+          minimum: 0.0
+          title: Direction From Deg
+      type: object
+      required:
+      - speed_kt
+      - direction_from_deg
+      title: UniformErrorIn
+      description: A constant wind added to the truth (E72's "constant wind error").
     ValidationError:
       properties:
         loc:

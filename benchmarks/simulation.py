@@ -281,7 +281,10 @@ def _stats(era5: weather.WindField, n: int) -> list[Reference]:
     r = simulate(ref, from_types(list(types) * 2), era5, fc, cfg)  # type: ignore[arg-type]
     print(f"stats_simulation_wall: {time.perf_counter() - t0:.1f} s for {2 * k} aircraft")
     for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
-        for where, errs in (("gate", r.gate_time_error[rows]), ("threshold", r.end_time_error[rows])):
+        for where, errs in (
+            ("gate", r.gate_time_error[rows]),
+            ("threshold", r.end_time_error[rows]),
+        ):
             ok = errs[np.isfinite(errs)]
             print(
                 f"stats_{label}_{where}: sigma {np.std(ok):.1f} s, P95 |err| "

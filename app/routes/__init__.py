@@ -14,4 +14,5 @@ ROUTER_MODULES = [
     "descents",
     "schedule",
     "reroutes",
+    "simulations",
 ]

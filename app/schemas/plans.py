@@ -274,6 +274,26 @@ def trajectory_out(tr: Trajectory) -> list[TrajectoryPointOut]:
     ]
 
 
+class AdvisoryOut(BaseModel):
+    """Advisory check: the flight flying this plan in fast time (planner.simulation), closed
+    loop with time control through the plan's forecast. ``meets_sta``: the target point is
+    crossed within ``tolerance_s`` of the STA and the aircraft can fly the reference."""
+
+    meets_sta: bool
+    tolerance_s: float
+    target: Literal["runway", "gate"]
+    time_error_s: float | None = Field(description="Flown minus STA at the target [s]")
+    gate_time_error_s: float | None = Field(description="Flown minus planned at the gate [s]")
+    threshold_time_error_s: float | None = Field(
+        description="Flown minus planned at the threshold [s]"
+    )
+    flyable: bool
+    reason: str | None
+    max_cross_track_error_nm: float
+    fuel_kg: float
+    method: str
+
+
 class PlanOut(BaseModel):
     """A 4-D plan that meets the STA."""
 
@@ -298,6 +318,11 @@ class PlanOut(BaseModel):
     mass_kg: float
     wind_source: str
     no_go_areas_applied: bool = False
+    advisory: AdvisoryOut | None = Field(
+        default=None,
+        description="GET /v1/flights/{callsign}/plan only: does the flight flying this plan "
+        "meet its STA (fast-time simulation)",
+    )
     trajectory: list[TrajectoryPointOut]
 
     @classmethod

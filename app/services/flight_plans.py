@@ -3,7 +3,7 @@
 A sequence entry keeps a summary of the plan meeting its STA (``plan``), why there is none
 (``plan_note``), its reuse key and the inputs that fly it again (``_plan_inputs``): GET
 /v1/flights/{callsign}/plan replays those through planner.plan.plan_flight, not a stored
-trajectory.
+trajectory, and adds the advisory check (app.services.simulations.advisory).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from sqlalchemy.orm import Session
 from app.deps import AppState
 from app.errors import Conflict, NotFound
 from app.schemas.plans import PlanIn, PlanOut
-from app.services import path_library_store, schedule_store, weather_store
+from app.services import path_library_store, schedule_store, simulations, weather_store
 from app.services.encoding import iso, key, utc
 from app.services.flight_windows import FlightWindow
 from app.services.planning_inputs import PlanningInputs
@@ -221,4 +221,7 @@ def _replay(session: Session, state: AppState, callsign: str, p: dict[str, Any])
         )
     except (KeyError, PlannerError) as exc:  # the library changed under the same version
         raise Conflict(f"the stored plan cannot be flown again: {exc}") from exc
-    return PlanOut.from_domain(body, plan, performance(body.aircraft_type), p["wind_source"])
+    out = PlanOut.from_domain(body, plan, performance(body.aircraft_type), p["wind_source"])
+    # advisory check: the flight flying this plan in fast time (issue 14)
+    out.advisory = simulations.advisory(plan, body.aircraft_type, field, body.tolerance_s)
+    return out

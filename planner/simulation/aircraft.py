@@ -156,8 +156,9 @@ def stol(
 
 def from_types(types: Sequence[str], masses: Sequence[float | None] | None = None) -> AircraftModel:
     """Aircraft of the given ICAO ``types`` (openap, through its synonyms) at ``masses`` [kg]
-    (None: the type's typical landing mass). The CAS envelope is WRAP's final-approach minimum
-    to VMO; raises ``UnknownAircraftError``/``OutOfEnvelopeError`` (loc ``aircraft``, index)."""
+    (None: the type's typical landing mass). The CAS envelope is WRAP's landing (or
+    final-approach, if lower) minimum to VMO; raises ``UnknownAircraftError`` or
+    ``OutOfEnvelopeError`` (loc ``aircraft``, index)."""
     n = len(types)
     masses = list(masses) if masses is not None else [None] * n
     perfs = []
@@ -184,7 +185,8 @@ def from_types(types: Sequence[str], masses: Sequence[float | None] | None = Non
         fpa_min=full * FPA_MIN,
         fpa_max=full * FPA_MAX,
         load_factor_margin=full * LOAD_FACTOR_MARGIN,
-        cas_min=np.array([p.envelope.cas_min for p in perfs]),
+        # the plans end at WRAP's landing speeds, below its final-approach minimum
+        cas_min=np.array([min(p.envelope.cas_min, p.envelope.landing_cas.min) for p in perfs]),
         cas_max=np.array([p.envelope.vmo for p in perfs]),
         flap_cas=np.array([FLAP_FACTOR * p.envelope.final_approach_cas.default for p in perfs]),
         mass=mass,

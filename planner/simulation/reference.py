@@ -33,7 +33,7 @@ from planner.errors import OutOfEnvelopeError, PlannerError
 from planner.kinematics import Trajectory, radii_of_curvature
 from planner.synthesis import RunwayFrame, SynthesisResult
 from planner.synthesis import sample as synthesis_sample
-from planner.units import DEG, G0
+from planner.units import DEG, G0, KT
 
 FloatArray = NDArray[np.float64]
 
@@ -312,32 +312,42 @@ def from_trajectory(
 def _rate_limited(
     s: FloatArray, t: FloatArray, tas: FloatArray, accel: float, gate: int
 ) -> tuple[FloatArray, FloatArray]:
-    """Times [s] and TAS [m/s] along distances ``s`` with the ground-speed changes limited to
+    """Times [s] and TAS [m/s] along distances ``s`` with the speed changes limited to
     ``accel`` [m/s^2] (a backward pass for decelerations, a forward one for accelerations: the
-    ``v^2 = v0^2 + 2 a ds`` envelope), each section before/after sample ``gate`` rescaled in
-    time to keep its end time. The TAS moves with the ground speed (same wind)."""
+    ``v^2 = v0^2 + 2 a ds`` envelope, on the ground speed for the times and on the TAS for the
+    airspeed), each section before/after sample ``gate`` rescaled in time to keep its end
+    time (its speeds scaled by the same factor)."""
     ds = np.diff(s)
-    dt = np.diff(t)
     ok = ds > 0
-    gs_seg = np.where(ok, ds / np.maximum(dt, 1e-9), 0.0)
-    v = np.concatenate((gs_seg[:1], np.maximum(gs_seg, 1.0)))  # per point, leaving speed
-    v[1:] = np.maximum(gs_seg, 1.0)
-    v[0] = v[1]
-    lim = v.copy()
-    for i in range(len(lim) - 2, -1, -1):  # decelerations end where the slower speed starts
-        lim[i] = min(lim[i], math.sqrt(lim[i + 1] ** 2 + 2 * accel * ds[i]))
-    for i in range(1, len(lim)):
-        lim[i] = min(lim[i], math.sqrt(lim[i - 1] ** 2 + 2 * accel * ds[i - 1]))
+    gs_seg = np.where(ok, ds / np.maximum(np.diff(t), 1e-9), 0.0)
+    v = _at_points(np.maximum(gs_seg, 1.0))
+    lim = _envelope(v, ds, accel)
+    tas_lim = _envelope(np.asarray(tas, float), ds, accel)
     seg_v = 0.5 * (lim[1:] + lim[:-1])
     tf = np.concatenate(([0.0], np.cumsum(np.where(ok, ds / np.maximum(seg_v, 1.0), 0.0))))
     gate = int(min(max(gate, 1), len(s) - 1))
     out = tf.copy()
+    scale = np.ones_like(tf)
     if tf[gate] > 0:
-        out[: gate + 1] = tf[: gate + 1] * (t[gate] - t[0]) / tf[gate] + t[0]
+        f = (t[gate] - t[0]) / tf[gate]
+        out[: gate + 1] = tf[: gate + 1] * f + t[0]
+        scale[: gate + 1] = 1.0 / f
     if tf[-1] > tf[gate]:
-        out[gate:] = t[gate] + (tf[gate:] - tf[gate]) * (t[-1] - t[gate]) / (tf[-1] - tf[gate])
-    seg_new = np.where(ok, ds / np.maximum(np.diff(out), 1e-9), gs_seg)
-    return out, tas + _at_points(seg_new) - _at_points(gs_seg)
+        f = (t[-1] - t[gate]) / (tf[-1] - tf[gate])
+        out[gate:] = t[gate] + (tf[gate:] - tf[gate]) * f
+        scale[gate + 1 :] = 1.0 / f
+    return out, tas_lim * scale
+
+
+def _envelope(v: FloatArray, ds: FloatArray, accel: float) -> FloatArray:
+    """``v`` per point lowered so that it changes by at most ``accel`` [m/s^2] along the
+    distances ``ds`` between points (decelerations end where the slower speed starts)."""
+    lim = v.copy()
+    for i in range(len(lim) - 2, -1, -1):
+        lim[i] = min(lim[i], math.sqrt(lim[i + 1] ** 2 + 2 * accel * ds[i]))
+    for i in range(1, len(lim)):
+        lim[i] = min(lim[i], math.sqrt(lim[i - 1] ** 2 + 2 * accel * ds[i - 1]))
+    return lim
 
 
 def _at_points(seg: FloatArray) -> FloatArray:
@@ -475,8 +485,8 @@ class Violation:
             )
         side = "below" if self.value < self.limit else "above"
         return (
-            f"the reference airspeed {self.value / 0.514444:.0f} kt TAS at t = {self.time:.1f} s "
-            f"is {side} the aircraft's {self.limit / 0.514444:.0f} kt"
+            f"the reference airspeed {self.value / KT:.0f} kt TAS at t = {self.time:.1f} s "
+            f"is {side} the aircraft's {self.limit / KT:.0f} kt"
         )
 
 

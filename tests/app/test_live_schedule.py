@@ -156,7 +156,9 @@ def test_plan_endpoint_returns_the_trajectory_meeting_the_sta(
         }
         posted = demo.post("/v1/plans", json=body, headers=viewer_headers)
         assert posted.status_code == 200, posted.text
-        assert posted.json() == out
+        # GET adds the advisory check (issue 14); POST /v1/plans does not run it
+        assert out["advisory"] is not None
+        assert posted.json() == {**out, "advisory": None}
     # no plan: off every path / unknown flight
     assert demo.get("/v1/flights/DEMO08/plan").status_code == 404
     assert demo.get("/v1/flights/NOBODY/plan").status_code == 404

@@ -5,8 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planner.simulation import SimulationConfig, UniformWindError, from_synthesis, simulate
-from planner.simulation import stack, stol
+from planner.simulation import (
+    SimulationConfig,
+    UniformWindError,
+    from_synthesis,
+    simulate,
+    stack,
+    stol,
+)
 from planner.units import FT, KT, uv_from_wind
 from planner.wind import SteadyWind
 from tests.planner.synthesis.example import run

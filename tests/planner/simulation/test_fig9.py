@@ -56,9 +56,7 @@ def test_locks_on_within_30_s() -> None:
 def test_unestimated_wind_error_leaves_an_error_of_the_papers_order(direction: float) -> None:
     ref = _circle()
     u, v = uv_from_wind(8.45 * FT, direction)
-    res = simulate(
-        ref, stol(1), SteadyWind(u, v), CALM, SimulationConfig(dt=DT, duration=56.7)
-    )
+    res = simulate(ref, stol(1), SteadyWind(u, v), CALM, SimulationConfig(dt=DT, duration=56.7))
     final = res.position_error()[0, -1] / FT
     # E72: 180 ft; a proportional law leaves about dw / k_vx along track (211 ft)
     assert 100.0 < final < 260.0
