@@ -2277,6 +2277,11 @@ components:
         fuel_kg:
           type: number
           title: Fuel Kg
+        speed_limited_s:
+          type: number
+          title: Speed Limited S
+          description: Time flown with the airspeed rate at a limit (thrust, speedbrakes)
+            [s]
         method:
           type: string
           title: Method
@@ -2292,6 +2297,7 @@ components:
       - reason
       - max_cross_track_error_nm
       - fuel_kg
+      - speed_limited_s
       - method
       title: AdvisoryOut
       description: 'Advisory check: the flight flying this plan in fast time (planner.simulation),
@@ -5279,6 +5285,10 @@ components:
         bank_limit_deg:
           type: number
           title: Bank Limit Deg
+        speed_limited_s:
+          type: number
+          title: Speed Limited S
+          description: Time with the airspeed rate at a limit [s]
         mean_throttle:
           type: number
           title: Mean Throttle
@@ -5312,6 +5322,7 @@ components:
       - max_bank_deg
       - bank_limited_s
       - bank_limit_deg
+      - speed_limited_s
       - mean_throttle
       - throttle_activity
       - fuel_kg

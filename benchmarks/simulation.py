@@ -291,6 +291,21 @@ def _stats(era5: weather.WindField, n: int) -> list[Reference]:
                 f"{np.percentile(np.abs(ok), 95):.1f} s, mean {np.mean(ok):+.1f} s, "
                 f"within 10 s {np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
             )
+    # plans at the fast end of their windows ask for decelerations an idle descent cannot
+    # give (the kinematic planner has no acceleration limit): split them out
+    hard = r.speed_limited[k:] > 60.0
+    print(f"stats_plans_speed_limited_over_60s: {int(hard.sum())} of {k}")
+    for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
+        for where, errs in (
+            ("gate", r.gate_time_error[rows]),
+            ("threshold", r.end_time_error[rows]),
+        ):
+            ok = errs[~hard & np.isfinite(errs)]
+            print(
+                f"stats_{label}_{where}_flyable_plans: sigma {np.std(ok):.1f} s, P95 |err| "
+                f"{np.percentile(np.abs(ok), 95):.1f} s, within 10 s "
+                f"{np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
+            )
     print("stats_anchor_descent_advisor_field_test: sigma 14.3 s at the metering fix")
     print("stats_anchor_fms_rta: +-10 s")
     print(f"stats_closed_loop_max_cross_track: {np.abs(r.cross_error[k:]).max():.0f} m")

@@ -291,6 +291,9 @@ class AdvisoryOut(BaseModel):
     reason: str | None
     max_cross_track_error_nm: float
     fuel_kg: float
+    speed_limited_s: float = Field(
+        description="Time flown with the airspeed rate at a limit (thrust, speedbrakes) [s]"
+    )
     method: str
 
 

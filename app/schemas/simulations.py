@@ -163,6 +163,7 @@ class SimulationOut(BaseModel):
     max_bank_deg: float
     bank_limited_s: float = Field(description="Time at the bank limit [s]")
     bank_limit_deg: float
+    speed_limited_s: float = Field(description="Time with the airspeed rate at a limit [s]")
     mean_throttle: float
     throttle_activity: float = Field(description="Sum of |throttle changes| between samples")
     fuel_kg: float
@@ -212,6 +213,7 @@ class SimulationOut(BaseModel):
             max_bank_deg=math.degrees(float(res.max_bank[0])),
             bank_limited_s=float(res.bank_limited[0]),
             bank_limit_deg=round(math.degrees(bank_limit), 6),
+            speed_limited_s=float(res.speed_limited[0]),
             mean_throttle=float(np.mean(thr)),
             throttle_activity=float(np.abs(np.diff(thr)).sum()),
             fuel_kg=float(res.fuel[0]),

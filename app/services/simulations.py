@@ -262,5 +262,6 @@ def advisory(
         reason=c.reason,
         max_cross_track_error_nm=round(m_to_nm(c.max_cross_track), 4),
         fuel_kg=round(c.fuel, 1),
+        speed_limited_s=round(c.speed_limited, 1),
         method="planner.simulation: E72 4-D guidance with time control through the plan's forecast",
     )

@@ -29,7 +29,8 @@ RTA_TOLERANCE = 10.0  # s: what FMS required-time-of-arrival functions hold
 class PlanCheck:
     """Outcome of :func:`check_plan`. Errors [s] are flown minus STA (late > 0), None when the
     point was not reached; ``flyable`` False with ``reason`` when the reference asks for more
-    bank or speed than the aircraft has; ``max_cross_track`` [m], ``fuel`` [kg]."""
+    bank or speed than the aircraft has; ``max_cross_track`` [m], ``fuel`` [kg],
+    ``speed_limited`` [s] flown with the airspeed rate at a limit."""
 
     meets_sta: bool
     tolerance: float
@@ -41,6 +42,7 @@ class PlanCheck:
     reason: str | None
     max_cross_track: float
     fuel: float
+    speed_limited: float
 
 
 def _finite(x: float) -> float | None:
@@ -86,4 +88,5 @@ def check_plan(
         reason=bad[0].message() if bad else None,
         max_cross_track=float(np.abs(res.cross_error[0]).max()),
         fuel=float(res.fuel[0]),
+        speed_limited=float(res.speed_limited[0]),
     )

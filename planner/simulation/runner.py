@@ -110,7 +110,9 @@ class SimulationResult:
     and max thrust), ``along_error`` [m] ahead of the *scheduled* reference, ``cross_error``
     [m] right of the path, ``altitude_error`` [m]. Per aircraft: ``gate_time_error``,
     ``end_time_error`` [s] (late > 0; NaN when not reached in the run), ``fuel`` [kg],
-    ``bank_limited`` [s] spent at the bank limit, ``max_bank`` [rad]."""
+    ``bank_limited`` [s] spent at the bank limit, ``speed_limited`` [s] with the airspeed rate
+    at a limit (acceleration limit, maximum or idle thrust + speedbrakes: the reference asks
+    for more than the aircraft has), ``max_bank`` [rad]."""
 
     time: FloatArray
     lat: FloatArray
@@ -128,6 +130,7 @@ class SimulationResult:
     end_time_error: FloatArray
     fuel: FloatArray
     bank_limited: FloatArray
+    speed_limited: FloatArray
     max_bank: FloatArray
     steps: int = 0
     extra: dict[str, FloatArray] = field(default_factory=dict)
@@ -154,6 +157,7 @@ def _wrap(a: FloatArray) -> FloatArray:
 # of time by the autopilot lags (see simulate).
 PN, PE, PAN, PAE = 10, 11, 12, 13  # ground velocity and acceleration at t + 1/k_phi
 QN, QE, QZ, QT = 14, 15, 16, 17  # ground velocity, vertical speed and TAS at t + 1/k_v
+CN, CE, GS = 18, 19, 20  # unit ground-track vector (north, east) and ground speed
 
 
 class _Lookup:
@@ -163,7 +167,9 @@ class _Lookup:
         tab = ref.table
         ahead_phi = _shifted(tab[:, :, [VN, VE, AN, AE]], lead_phi / ref.dt)
         ahead_v = _shifted(tab[:, :, [VN, VE, VZ, TAS]], lead_v / ref.dt)
-        full = np.concatenate((tab, ahead_phi, ahead_v), axis=2)
+        gs = np.maximum(np.hypot(tab[:, :, VN], tab[:, :, VE]), 1e-3)
+        track = np.stack((tab[:, :, VN] / gs, tab[:, :, VE] / gs, gs), axis=-1)
+        full = np.concatenate((tab, ahead_phi, ahead_v, track), axis=2)
         self.m = full.shape[1]
         self.flat = np.ascontiguousarray(full.reshape(-1, full.shape[2]))
         self.base = np.arange(ref.n) * self.m
@@ -201,10 +207,9 @@ def _errors(
     """Along (x, ahead) and cross (y, right) errors [m] of the aircraft against reference
     rows ``r`` in the moving target frame; ``r_mh``, ``r_th`` the metric (R_M + h,
     (R_T + h) cos(lat)) of Ma eqs. 9-10 at the aircraft."""
-    d_n = (lat - r[:, LAT]) * (math.pi / 180.0) * r_mh
-    d_e = (lon - r[:, LON]) * (math.pi / 180.0) * r_th
-    gs = np.maximum(np.hypot(r[:, VN], r[:, VE]), 1e-3)
-    cn, ce = r[:, VN] / gs, r[:, VE] / gs
+    d_n = (lat - r[:, LAT]) * r_mh
+    d_e = (lon - r[:, LON]) * r_th
+    cn, ce = r[:, CN], r[:, CE]
     return d_n * cn + d_e * ce, d_e * cn - d_n * ce
 
 
@@ -309,6 +314,7 @@ def simulate(
     gate_cross = np.full(n, np.nan)
     end_cross = np.full(n, np.nan)
     bank_limited = np.zeros(n)
+    speed_limited = np.zeros(n)
     max_bank = np.abs(phi)
     forces = aircraft.has_forces
     any_forces = bool(forces.any())
@@ -337,6 +343,7 @@ def simulate(
             # quantities that change over kilometres, refreshed with the winds
             r_m, r_t = radii_of_curvature(lat)
             r_mh, r_th = r_m + h, (r_t + h) * np.cos(np.radians(lat))
+            r_mh_deg, r_th_deg = r_mh * (math.pi / 180.0), r_th * (math.pi / 180.0)
             rho = _density(h)
             tas_lo, tas_hi = aircraft.tas_limits(h)
             if any_forces:
@@ -358,12 +365,11 @@ def simulate(
         # reference time: the clock (time control) or the point abeam (x = 0)
         tau = np.full(n, t) if all_tc else np.where(tc, t, tau + dt)
         r = look.at(tau)
-        x, y = _errors(lat, lon, r, r_mh, r_th)
+        x, y = _errors(lat, lon, r, r_mh_deg, r_th_deg)
         if not all_tc:
-            gs_r = np.maximum(np.hypot(r[:, VN], r[:, VE]), 1.0)
-            tau = np.where(tc, tau, np.maximum(tau + x / gs_r, 0.0))
+            tau = np.where(tc, tau, np.maximum(tau + x / np.maximum(r[:, GS], 1.0), 0.0))
             r = look.at(tau)
-            x, y = _errors(lat, lon, r, r_mh, r_th)
+            x, y = _errors(lat, lon, r, r_mh_deg, r_th_deg)
         s_now = r[:, DIST] + x
         # along-track error against the clock's reference, for the record
         x_sched = x if all_tc else np.where(tc, x, s_now - look.column_at(DIST, np.full(n, t)))
@@ -373,14 +379,14 @@ def simulate(
         vh = np.maximum(np.hypot(van, vae), 1.0)
         psi_r = np.arctan2(vae, van)
         psidot_r = (van * r[:, AE] - vae * r[:, AN]) / (vh * vh)
-        v_r = vh / np.cos(np.arctan2(r[:, VZ], vh))
+        v_r = np.hypot(vh, r[:, VZ])  # along the path: V_h / cos(gamma_r)
         # reference controls, taken ahead by the lags
         pn, pe = r[:, PN] - we_v, r[:, PE] - we_u
         ph = np.maximum(np.hypot(pn, pe), 1.0)
         phi_r = np.arctan((pn * r[:, PAE] - pe * r[:, PAN]) / (ph * G0))
         qn, qe = r[:, QN] - we_v, r[:, QE] - we_u
         qh = np.maximum(np.hypot(qn, qe), 1.0)
-        v_ff_clock = qh / np.cos(np.arctan2(r[:, QZ], qh))
+        v_ff_clock = np.hypot(qh, r[:, QZ])
         v_ff = v_ff_clock if all_tc else np.where(tc, v_ff_clock, r[:, QT])
 
         psi = _wrap(chi - psi_r)
@@ -436,7 +442,8 @@ def simulate(
                 d = np.where(forces, d, 0.0)
                 a_hi = np.where(forces, a_max, a_hi)
                 a_lo = np.minimum(np.where(forces, a_idle, a_lo), a_hi)
-        a = np.minimum(np.maximum((v_free - tas) / dt, a_lo), a_hi)
+        a_free = (v_free - tas) / dt
+        a = np.minimum(np.maximum(a_free, a_lo), a_hi)
         tas_new = tas + a * dt
         vdot = np.minimum(np.maximum(vd_free, a_lo), a_hi)
         if any_forces:
@@ -482,6 +489,7 @@ def simulate(
             j_rec += 1
         thrust_all[k] = thrust
         bank_limited += at_limit * live * dt
+        speed_limited += (a != a_free) * live * dt
         max_bank = np.maximum(max_bank, np.abs(phi_new) * live)
 
         lat = lat + np.degrees(vn_g * dt / r_mh)
@@ -501,6 +509,7 @@ def simulate(
         end_time_error=end_cross - ref.end_time,
         fuel=fuel,
         bank_limited=bank_limited,
+        speed_limited=speed_limited,
         max_bank=max_bank,
         steps=steps_done,
         lat=rec["lat"],
