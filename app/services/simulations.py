@@ -41,7 +41,7 @@ from planner.units import m_to_nm, ms_to_kt
 from planner.wind import CALM, WindProvider
 from weather.errors import OutsideGridError, WeatherError
 
-MAX_STEPS = 20000  # a request's integration steps: ~10 s of CPU at worst for one aircraft
+MAX_STEPS = 6000  # a request's integration steps: ~2 s of CPU at worst for one aircraft
 _PLAN = ("body", "reference", "plan")
 _SYN = ("body", "reference", "synthesis")
 
