@@ -21,6 +21,7 @@ COMPUTE_ONLY = {
     ("POST", "/v1/schedule/solve"),
     ("POST", "/v1/reroutes"),
     ("POST", "/v1/path-libraries/{library_id}/match"),
+    ("POST", "/v1/simulations"),
 }
 ADMIN_ONLY = {("PUT", "/v1/airports/{icao}")}
 
