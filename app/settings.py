@@ -41,6 +41,11 @@ class Settings(BaseSettings):
     )
     max_upload_mb: float = Field(default=100.0, gt=0, description="Largest accepted body [MB].")
     load_demo: bool = Field(default=False, description="Load app/demo/ when the DB is empty.")
+    demo_traffic: bool = Field(
+        default=False,
+        description="With the demo: feed the real ESGG morning traffic through surveillance "
+        "(app/services/demo_traffic.py), so /timeline/ESGG opens on a real sequence.",
+    )
     read_requires_key: bool = Field(default=False, description="GETs under /v1 need a key too.")
     job_workers: int = Field(default=1, ge=0, description="Processes for jobs (0 = in-thread).")
     job_stale_s: float = Field(
@@ -48,6 +53,13 @@ class Settings(BaseSettings):
     )
     log_level: str = Field(default="INFO")
     weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
+    surveillance_match_budget_ms: float = Field(
+        default=100.0,
+        gt=0,
+        le=60000,
+        description="Time a surveillance batch may spend predicting paths and ETAs [ms]; "
+        "flights beyond it keep their ETA until a later batch (at least one is predicted).",
+    )
     schedule_versions_kept: int = Field(
         default=500, ge=1, description="Schedule versions kept per airport (older are deleted)."
     )

@@ -13,6 +13,9 @@ ROUTER_MODULES = [
     "plans",
     "descents",
     "schedule",
+    "surveillance",
     "reroutes",
     "simulations",
+    "timeline",
+    "pages",
 ]
