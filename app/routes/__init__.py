@@ -15,6 +15,7 @@ ROUTER_MODULES = [
     "schedule",
     "surveillance",
     "reroutes",
+    "simulations",
     "timeline",
     "pages",
 ]
