@@ -1,0 +1,444 @@
+"""Minimum-fuel flight of given range within a given time (GD §2, eq. 4), decomposed.
+
+The flight is split into climb, cruise and descent (GD §2, singular perturbation): the cruise
+optimum of eq. 10 gives ``lambda_x`` and the top-of-climb energy, the climb (eq. 8) and descent
+(eq. 9) programmes run from the initial energy up to it and from it down to the final energy,
+and the cruise fills the rest of the range. ``lambda_m = -1`` and is held constant (GD: "this
+assumption influences on optimum trajectory insignificantly"); the mass enters through the
+grids, which are evaluated twice: once at the initial mass, once at the masses the first pass
+found along the flight.
+
+``lambda_t`` and the top of descent are then found so that the two terminal conditions of
+eq. 4 hold: ``x(T) = L`` by the cruise length (the top of descent lies where the descent
+programme needs the remaining range), and the required time ``T`` by a root of the flight
+time in ``lambda_t`` (scipy ``brentq``; time decreases as the price of time rises). The grids
+make the time a step function of ``lambda_t``; the last seconds are closed by the cruise
+speed on the optimum's cruise altitude (GD §4's cruise-speed correction). When the climb and
+descent alone need more than the range, the top-of-climb energy is lowered until they fit
+(no cruise). The reachable window is the flight time at a very high and a very low time price
+(the fastest and slowest programmes within the cruise limits).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import brentq
+
+from planner.errors import InfeasibleTimeError, PlannerError
+from planner.fuel.model import EnergyModel, specific_energy, tas_to_mach_inv
+from planner.fuel.programmes import (
+    Cruise,
+    Grids,
+    Limits,
+    Programme,
+    build_grids,
+    climb_programme,
+    cruise_optimum,
+    descent_programme,
+)
+from planner.fuel.wind import RouteWind
+from planner.units import G0
+
+FloatArray = NDArray[np.float64]
+
+# lambda_t [kg/s] at which the programmes are the fastest within the limits: far beyond any
+# fuel flow of an airliner (~0.5-3 kg/s), so time dominates the cost. The slowest is
+# ``_Solver.lambda_slow`` (maximum endurance).
+LAMBDA_FAST = 20.0
+
+
+@dataclass(frozen=True)
+class MinFuelProblem:
+    """One flight: ``model`` (energy model of the type), ``mass`` [kg] at the start,
+    ``range`` [m], start/end altitude [m] and TAS [m/s] (GD's E_0, E_f by eq. 2), cruise
+    ``limits``, ``wind`` along the route.
+    """
+
+    model: EnergyModel
+    mass: float
+    range: float
+    limits: Limits
+    wind: RouteWind = field(default_factory=RouteWind.uniform)
+    initial_altitude: float = 457.2
+    initial_tas: float = 90.0
+    final_altitude: float = 457.2
+    final_tas: float = 90.0
+
+    def __post_init__(self) -> None:
+        self.model.perf.check_mass(self.mass, loc=("mass_kg",))
+        if not self.range > 0.0:
+            raise PlannerError("the range must be positive", loc=("range_nm",))
+        lim = self.limits
+        if not 0.0 < lim.mach_min < lim.mach_max:
+            raise PlannerError("empty cruise Mach range", loc=("cruise", "mach_min"))
+        if not lim.altitude_min < min(lim.altitude_max, self.model.ceiling):
+            raise PlannerError("empty cruise altitude range", loc=("cruise", "altitude_min_ft"))
+
+    @property
+    def e0(self) -> float:
+        """Initial specific energy [m] (GD eq. 2)."""
+        return float(specific_energy(self.initial_altitude, self.initial_tas))
+
+    @property
+    def ef(self) -> float:
+        """Final specific energy [m] (GD eq. 4)."""
+        return float(specific_energy(self.final_altitude, self.final_tas))
+
+
+def default_limits(m: EnergyModel) -> Limits:
+    """Cruise limits by default: Mach 0.5..MMO, FL200..ceiling (openap-top allows more)."""
+    return Limits(mach_min=0.5, mach_max=m.mmo, altitude_min=6096.0, altitude_max=m.ceiling)
+
+
+@dataclass(frozen=True)
+class MinFuelProfile:
+    """The optimum (or the programme at a given ``lambda_t``).
+
+    ``lambda_t`` [kg/s], ``lambda_x`` [kg/m]; ``fuel`` [kg], ``time`` [s] and their climb /
+    cruise / descent parts; ``top_of_climb`` and ``top_of_descent`` [m from the start];
+    cruise altitude [m], TAS [m/s], Mach; ``window`` (earliest, latest) flight time [s];
+    ``time_error`` [s] what the time closure could not meet (0 unless no cruise); the profile
+    arrays from start to end: ``distance`` [m], ``t`` [s], ``altitude`` [m], ``tas`` [m/s],
+    ``mach``, ``mass`` [kg], ``phase`` (0 climb, 1 cruise, 2 descent).
+    """
+
+    lambda_t: float
+    lambda_x: float
+    fuel: float
+    time: float
+    climb_fuel: float
+    cruise_fuel: float
+    descent_fuel: float
+    climb_time: float
+    cruise_time: float
+    descent_time: float
+    top_of_climb: float
+    top_of_descent: float
+    cruise_altitude: float
+    cruise_tas: float
+    cruise_mach: float
+    window: tuple[float, float]
+    time_error: float
+    distance: FloatArray
+    t: FloatArray
+    altitude: FloatArray
+    tas: FloatArray
+    mach: FloatArray
+    mass: FloatArray
+    phase: FloatArray
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    lambda_t: float
+    cruise: Cruise
+    climb: Programme
+    descent: Programme
+    w_climb: FloatArray
+    w_descent: FloatArray
+    cruise_distance: float
+    climb_time: float
+    climb_fuel: float
+    descent_time: float
+    descent_fuel: float
+
+    @property
+    def cruise_groundspeed(self) -> float:
+        return self.cruise.groundspeed
+
+    @property
+    def cruise_fuel_flow(self) -> float:
+        return self.cruise.fuel_flow
+
+    @property
+    def cruise_time(self) -> float:
+        return self.cruise_distance / self.cruise.groundspeed
+
+    @property
+    def time(self) -> float:
+        return self.climb_time + self.cruise_time + self.descent_time
+
+    @property
+    def cruise_fuel(self) -> float:
+        return self.cruise.fuel_flow * self.cruise_time
+
+
+def _cover(edges: FloatArray, lo: float, hi: float) -> FloatArray:
+    """Share of each energy cell inside [lo, hi]."""
+    de = np.diff(edges)
+    return np.asarray(np.clip((np.minimum(edges[1:], hi) - np.maximum(edges[:-1], lo)) / de, 0, 1))
+
+
+class _Solver:
+    """The decomposed problem at one set of mass estimates."""
+
+    def __init__(self, p: MinFuelProblem, grids: Grids) -> None:
+        self.p, self.g = p, grids
+        self._memo: dict[float, _Candidate] = {}
+        # the slowest time price: minus the lowest cruise fuel flow (maximum endurance). Below
+        # it each second of flight costs more fuel than it saves, and the programmes turn to
+        # climbing for hours at the CAS floor: a later arrival is holding's business
+        self.lambda_slow = -float(np.nanmin(grids.cr_f))
+
+    def evaluate(self, lambda_t: float) -> _Candidate:
+        """The programmes at ``lambda_t``, joined at the top energy and closed on the range."""
+        c = self._memo.get(lambda_t)
+        if c is None:
+            c = self._memo[lambda_t] = self._evaluate(lambda_t)
+        return c
+
+    def _evaluate(self, lambda_t: float) -> _Candidate:
+        p, g = self.p, self.g
+        cr = cruise_optimum(g, lambda_t)
+        cl = climb_programme(g, lambda_t, cr.k)
+        de = descent_programme(g, lambda_t, cr.k)
+        e0, ef, edges = p.e0, p.ef, g.energy
+        e_top = float(specific_energy(cr.altitude, cr.tas))
+        e_top = max(min(e_top, _reach(edges, cl, e0), _reach(edges, de, ef)), e0, ef)
+        # distance flown by climb + descent as a function of the top energy: piecewise linear
+        # between cell edges (each cell is covered linearly), so a root is an interpolation
+        used_edges = _used_at_edges(edges, cl, de, e0, ef)
+        used = float(np.interp(e_top, edges, used_edges))
+        if used > p.range:
+            ok = edges <= e_top
+            if used_edges[0] >= p.range or not np.any(ok):
+                raise PlannerError(
+                    "the range is too short for the climb and descent between the given states",
+                    loc=("range_nm",),
+                )
+            e_top = float(np.interp(p.range, used_edges[ok], edges[ok]))
+            used = p.range
+        wc, wd = _cover(edges, e0, e_top), _cover(edges, ef, e_top)
+        return _Candidate(
+            lambda_t=lambda_t,
+            cruise=cr,
+            climb=cl,
+            descent=de,
+            w_climb=wc,
+            w_descent=wd,
+            cruise_distance=max(p.range - used, 0.0),
+            climb_time=float(wc @ cl.dt),
+            climb_fuel=float(wc @ cl.df),
+            descent_time=float(wd @ de.dt),
+            descent_fuel=float(wd @ de.df),
+        )
+
+
+def _used_at_edges(
+    edges: FloatArray, cl: Programme, de: Programme, e0: float, ef: float
+) -> FloatArray:
+    """Climb + descent distance [m] when the top energy is each cell edge (monotone)."""
+    wc = np.clip((edges[1:] - np.maximum(edges[:-1], e0)) / np.diff(edges), 0.0, 1.0)
+    wd = np.clip((edges[1:] - np.maximum(edges[:-1], ef)) / np.diff(edges), 0.0, 1.0)
+    per_cell = wc * cl.dx + wd * de.dx
+    return np.concatenate(([0.0], np.cumsum(per_cell)))
+
+
+def _reach(edges: FloatArray, prog: Programme, start: float) -> float:
+    """Highest energy [m] the programme reaches from ``start`` without an infeasible cell."""
+    bad = ~prog.ok & (edges[1:] > start)
+    if not np.any(bad):
+        return float(edges[-1])
+    return float(max(edges[int(np.argmax(bad))], start))
+
+
+def _energy_grid(p: MinFuelProblem, n: int = 80) -> FloatArray:
+    m = p.model
+    v_top = m.mmo / float(tas_to_mach_inv(m.ceiling) ** -1)
+    hi = m.ceiling + v_top * v_top / (2.0 * G0)
+    lo = min(p.e0, p.ef)
+    return np.linspace(lo, hi, n + 1)
+
+
+def _masses(p: MinFuelProblem, c: _Candidate | None, edges: FloatArray) -> tuple:
+    """Mass estimates per climb cell, for the cruise and per descent cell [kg]."""
+    n = edges.size - 1
+    if c is None:
+        m_cr = p.mass * 0.98
+        return np.full(n, p.mass), m_cr, np.full(n, m_cr * 0.99)
+    burn_cl = np.cumsum(c.w_climb * c.climb.df)
+    m_cl = p.mass - np.concatenate(([0.0], burn_cl[:-1]))
+    m_toc = p.mass - c.climb_fuel
+    m_cr = m_toc - 0.5 * c.cruise_fuel
+    m_tod = m_toc - c.cruise_fuel
+    burn_de = np.cumsum((c.w_descent * c.descent.df)[::-1])[::-1]
+    m_de = m_tod - (burn_de - c.w_descent * c.descent.df)
+    # a wild first-pass candidate must not push the grids outside the type's masses
+    lo = p.model.perf.masses.oew
+    return np.maximum(m_cl, lo), max(m_cr, lo), np.maximum(np.asarray(m_de), lo)
+
+
+def _solver(p: MinFuelProblem, c: _Candidate | None) -> _Solver:
+    edges = _energy_grid(p)
+    m_cl, m_cr, m_de = _masses(p, c, edges)
+    return _Solver(p, build_grids(p.model, p.wind, p.limits, edges, m_cl, float(m_cr), m_de))
+
+
+def solve(
+    p: MinFuelProblem,
+    *,
+    required_time: float | None = None,
+    lambda_t: float | None = None,
+) -> MinFuelProfile:
+    """The minimum-fuel flight for ``required_time`` [s] or time price ``lambda_t`` [kg/s].
+
+    With neither, ``lambda_t = 0`` (no time constraint, GD Table 1's first comparison). A
+    required time outside the reachable window raises :class:`InfeasibleTimeError` with
+    ``extra["window"] = {"earliest_s", "latest_s"}`` (``loc=("required_time_s",)``).
+    """
+    if required_time is not None and lambda_t is not None:
+        raise PlannerError("give a required time or lambda_t, not both", loc=("lambda_t",))
+    s = _solver(p, None)
+    c = s.evaluate(0.0 if lambda_t is None else lambda_t)
+    if required_time is not None:
+        # first pass: only the masses are wanted, a loose lambda_t will do
+        c = _meet(s, required_time, (-np.inf, np.inf), xtol=0.3) or c
+    s = _solver(p, c)
+    window = _window(s)
+    if required_time is None:
+        c = s.evaluate(0.0 if lambda_t is None else lambda_t)
+        return _profile(p, s.g, c, window, None)
+    c2 = _meet(s, required_time, (-np.inf, np.inf))
+    if c2 is None:
+        # the window at these mass estimates differs from the self-consistent one by the
+        # change of fuel burnt (tens of seconds): decide on the latter
+        full = reachable_window(p)
+        if full[0] - 1.0 <= required_time <= full[1] + 1.0:
+            lam = s.lambda_slow if required_time > window[1] else LAMBDA_FAST
+            return _profile(p, s.g, s.evaluate(lam), full, required_time)
+        window = full
+        raise InfeasibleTimeError(
+            f"required time {required_time:.0f} s outside the reachable window "
+            f"{window[0]:.0f}..{window[1]:.0f} s",
+            loc=("required_time_s",),
+            extra={"window": {"earliest_s": window[0], "latest_s": window[1]}},
+        )
+    return _profile(p, s.g, c2, window, required_time)
+
+
+def reachable_window(p: MinFuelProblem) -> tuple[float, float]:
+    """(earliest, latest) flight time [s] from the initial state within the cruise limits.
+
+    Each end is the programme at the extreme time price with the masses it burns itself.
+    """
+    first = _solver(p, None)
+    fast = _solver(p, first.evaluate(LAMBDA_FAST)).evaluate(LAMBDA_FAST)
+    second = _solver(p, first.evaluate(first.lambda_slow))
+    return fast.time, second.evaluate(second.lambda_slow).time
+
+
+def _window(s: _Solver) -> tuple[float, float]:
+    return s.evaluate(LAMBDA_FAST).time, s.evaluate(s.lambda_slow).time
+
+
+def _meet(
+    s: _Solver, t_req: float, window: tuple[float, float], xtol: float = 1e-4
+) -> _Candidate | None:
+    """The candidate whose time is ``t_req`` (None outside ``window`` or not bracketed)."""
+    lo, hi = window
+    tol = 1.0
+    if not lo - tol <= t_req <= hi + tol:
+        return None
+
+    def gap(x: float) -> float:
+        return s.evaluate(x).time - t_req
+
+    g_slow, g_fast = gap(s.lambda_slow), gap(LAMBDA_FAST)
+    if g_slow < -tol or g_fast > tol:
+        return None
+    if g_slow <= 0.0:
+        return s.evaluate(s.lambda_slow)
+    if g_fast >= 0.0:
+        return s.evaluate(LAMBDA_FAST)
+    lam = float(brentq(gap, s.lambda_slow, LAMBDA_FAST, xtol=xtol, rtol=1e-5))
+    return s.evaluate(lam)
+
+
+def _row_at(g: Grids, i: int, vg: float) -> tuple[float, float] | None:
+    """(TAS [m/s], fuel flow [kg/s]) on cruise altitude row ``i`` at ground speed ``vg``."""
+    ok = np.isfinite(g.cr_f[i]) & np.isfinite(g.cr_vg[i])
+    if np.count_nonzero(ok) < 2:
+        return None
+    x, v, f = g.cr_vg[i][ok], g.cr_v[i][ok], g.cr_f[i][ok]
+    if not x[0] <= vg <= x[-1]:
+        return None
+    return float(np.interp(vg, x, v)), float(np.interp(vg, x, f))
+
+
+def _profile(
+    p: MinFuelProblem,
+    g: Grids,
+    c: _Candidate,
+    window: tuple[float, float],
+    t_req: float | None,
+) -> MinFuelProfile:
+    cl, de = c.climb, c.descent
+    ic = np.nonzero(c.w_climb > 0)[0]
+    idd = np.nonzero(c.w_descent > 0)[0][::-1]
+    dt_c = c.w_climb[ic] * cl.dt[ic]
+    dx_c = c.w_climb[ic] * cl.dx[ic]
+    df_c = c.w_climb[ic] * cl.df[ic]
+    dt_d = c.w_descent[idd] * de.dt[idd]
+    dx_d = c.w_descent[idd] * de.dx[idd]
+    df_d = c.w_descent[idd] * de.df[idd]
+    gs, tas_cr, ff_cr = c.cruise_groundspeed, c.cruise.tas, c.cruise_fuel_flow
+    time_error = 0.0
+    t_cr = c.cruise_time
+    if t_req is not None:
+        t_cr_need = t_req - c.climb_time - c.descent_time
+        at = None
+        if c.cruise_distance > 0.0 and t_cr_need > 0.0:
+            gs_need = c.cruise_distance / t_cr_need
+            at = _row_at(g, c.cruise.index[0], gs_need)
+        if at is not None:
+            tas_cr, ff_cr = at
+            gs, t_cr = gs_need, t_cr_need
+        else:
+            time_error = c.time - t_req
+    f_cr = ff_cr * t_cr
+    dist = np.concatenate(([0.0], np.cumsum(dx_c)))
+    tt = np.concatenate(([0.0], np.cumsum(dt_c)))
+    burnt = np.concatenate(([0.0], np.cumsum(df_c)))
+    alt = np.concatenate(([p.initial_altitude], cl.altitude[ic]))
+    tas = np.concatenate(([p.initial_tas], cl.tas[ic]))
+    phase = np.zeros(alt.size)
+    # cruise: two points
+    x_toc, t_toc, b_toc = dist[-1], tt[-1], burnt[-1]
+    x_tod, t_tod, b_tod = x_toc + c.cruise_distance, t_toc + t_cr, b_toc + f_cr
+    dist = np.concatenate((dist, [x_toc, x_tod], x_tod + np.cumsum(dx_d)))
+    tt = np.concatenate((tt, [t_toc, t_tod], t_tod + np.cumsum(dt_d)))
+    burnt = np.concatenate((burnt, [b_toc, b_tod], b_tod + np.cumsum(df_d)))
+    alt = np.concatenate((alt, [c.cruise.altitude] * 2, de.altitude[idd]))
+    tas = np.concatenate((tas, [tas_cr] * 2, de.tas[idd]))
+    phase = np.concatenate((phase, [1.0, 1.0], np.full(idd.size, 2.0)))
+    dist[-1], alt[-1], tas[-1] = p.range, p.final_altitude, p.final_tas
+    fuel = float(c.climb_fuel + f_cr + c.descent_fuel)
+    return MinFuelProfile(
+        lambda_t=c.lambda_t,
+        lambda_x=-c.cruise.k,
+        fuel=fuel,
+        time=float(tt[-1]),
+        climb_fuel=c.climb_fuel,
+        cruise_fuel=f_cr,
+        descent_fuel=c.descent_fuel,
+        climb_time=c.climb_time,
+        cruise_time=t_cr,
+        descent_time=c.descent_time,
+        top_of_climb=float(x_toc),
+        top_of_descent=float(x_tod),
+        cruise_altitude=c.cruise.altitude,
+        cruise_tas=float(tas_cr),
+        cruise_mach=float(tas_cr * tas_to_mach_inv(c.cruise.altitude) ** -1),
+        window=window,
+        time_error=time_error,
+        distance=dist,
+        t=tt,
+        altitude=alt,
+        tas=tas,
+        mach=tas / tas_to_mach_inv(alt),
+        mass=p.mass - burnt,
+        phase=phase,
+    )
