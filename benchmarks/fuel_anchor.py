@@ -26,6 +26,7 @@ from typing import Any
 
 from pyproj import Geod
 
+from planner.atmosphere import cas_to_tas
 from planner.fuel.model import energy_model
 from planner.fuel.optimum import MinFuelProblem, default_limits, solve
 from planner.fuel.wind import RouteWind
@@ -109,6 +110,10 @@ def run_openap_top(c: Case) -> dict[str, Any]:
 def run_ours(c: Case, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
     """planner.fuel for openap-top's time, range, mass, boundary states and wind."""
     m = energy_model(c.actype)
+    # our programmes fly no slower than the CAS floor (openap-top starts and ends at Mach
+    # 0.1-0.3 at 100 ft): the end speeds are raised to it, a few kg of kinetic energy
+    floor0 = float(cas_to_tas(m.cas_min, ref["h0"]))
+    floorf = float(cas_to_tas(m.cas_min, ref["hf"]))
     p = MinFuelProblem(
         m,
         ref["mass_kg"],
@@ -116,9 +121,9 @@ def run_ours(c: Case, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
         default_limits(m),
         RouteWind.uniform(along=c.wind_u),
         initial_altitude=ref["h0"],
-        initial_tas=ref["tas0"],
+        initial_tas=max(ref["tas0"], floor0),
         final_altitude=ref["hf"],
-        final_tas=ref["tasf"],
+        final_tas=max(ref["tasf"], floorf),
     )
     r = solve(p, required_time=ref["time_s"])
     times = []

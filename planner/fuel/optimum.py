@@ -144,6 +144,12 @@ class _Candidate:
     climb_fuel: float
     descent_time: float
     descent_fuel: float
+    lambda_x: float
+
+    @property
+    def cost(self) -> float:
+        """fuel + lambda_t T [kg] (the criterion J with the time priced)."""
+        return self.climb_fuel + self.cruise_fuel + self.descent_fuel + self.lambda_t * self.time
 
     @property
     def cruise_groundspeed(self) -> float:
@@ -191,10 +197,31 @@ class _Solver:
         return c
 
     def _evaluate(self, lambda_t: float) -> _Candidate:
+        cr = cruise_optimum(self.g, lambda_t)
+        c = self._join(lambda_t, cr, cr.k)
+        if c is not None and c.cruise_distance > 0.0:
+            return c
+        # No cruise: the range ends the climb before the cruise energy, and lambda_x is no
+        # longer fixed by eq. 10 but by the range (GD eq. 4 with two free constants). We
+        # take the lambda_x (>= the cruise one) that minimises fuel + lambda_t T among those
+        # whose climb and descent programmes fill the range.
+        best = c
+        for f in _K_FACTORS:
+            ck = self._join(lambda_t, cr, cr.k * f if cr.k > 0 else cr.k / f)
+            if ck is not None and (best is None or ck.cost < best.cost):
+                best = ck
+        if best is None:
+            raise PlannerError(
+                "the range is too short for the climb and descent between the given states",
+                loc=("range_nm",),
+            )
+        return best
+
+    def _join(self, lambda_t: float, cr: Cruise, k: float) -> _Candidate | None:
+        """Climb and descent at ``lambda_x = -k`` joined at the top energy, closed on range."""
         p, g = self.p, self.g
-        cr = cruise_optimum(g, lambda_t)
-        cl = climb_programme(g, lambda_t, cr.k)
-        de = descent_programme(g, lambda_t, cr.k)
+        cl = climb_programme(g, lambda_t, k)
+        de = descent_programme(g, lambda_t, k)
         e0, ef, edges = p.e0, p.ef, g.energy
         e_top = float(specific_energy(cr.altitude, cr.tas))
         e_top = max(min(e_top, _reach(edges, cl, e0), _reach(edges, de, ef)), e0, ef)
@@ -205,10 +232,7 @@ class _Solver:
         if used > p.range:
             ok = edges <= e_top
             if used_edges[0] >= p.range or not np.any(ok):
-                raise PlannerError(
-                    "the range is too short for the climb and descent between the given states",
-                    loc=("range_nm",),
-                )
+                return None
             e_top = float(np.interp(p.range, used_edges[ok], edges[ok]))
             used = p.range
         wc, wd = _cover(edges, e0, e_top), _cover(edges, ef, e_top)
@@ -224,7 +248,12 @@ class _Solver:
             climb_fuel=float(wc @ cl.df),
             descent_time=float(wd @ de.dt),
             descent_fuel=float(wd @ de.df),
+            lambda_x=-k,
         )
+
+
+# lambda_x candidates of a flight without cruise, as multiples of the cruise value
+_K_FACTORS = (1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0)
 
 
 def _used_at_edges(
@@ -239,7 +268,14 @@ def _used_at_edges(
 
 def _reach(edges: FloatArray, prog: Programme, start: float) -> float:
     """Highest energy [m] the programme reaches from ``start`` without an infeasible cell."""
-    bad = ~prog.ok & (edges[1:] > start)
+    above = edges[1:] > start
+    ok_above = prog.ok & above
+    if not np.any(ok_above):
+        return start
+    # cells below the first feasible one (an end state slower than the CAS floor: take-off
+    # and landing are not modelled) are skipped, not a wall
+    first = int(np.argmax(ok_above))
+    bad = ~prog.ok & above & (np.arange(prog.ok.size) > first)
     if not np.any(bad):
         return float(edges[-1])
     return float(max(edges[int(np.argmax(bad))], start))
@@ -418,7 +454,7 @@ def _profile(
     fuel = float(c.climb_fuel + f_cr + c.descent_fuel)
     return MinFuelProfile(
         lambda_t=c.lambda_t,
-        lambda_x=-c.cruise.k,
+        lambda_x=c.lambda_x,
         fuel=fuel,
         time=float(tt[-1]),
         climb_fuel=c.climb_fuel,
