@@ -1243,6 +1243,79 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - HTTPBearer: []
+  /v1/trajectories/min-fuel:
+    post:
+      tags:
+      - planning
+      summary: Minimum-fuel flight of given range within a given time
+      description: 'Grevtsov & Dymchenko''s energy-state optimum on openap (eqs. 1-10):
+        lambda_t and the top
+
+        of descent meeting the range and the required time (eq. 4), the profile, its
+        fuel and the
+
+        reachable window. A required time outside the window is a 422 carrying ``window``.'
+      operationId: plan_min_fuel
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/MinFuelIn'
+        required: true
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/MinFuelOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
   /v1/plans:
     post:
       tags:
@@ -2143,6 +2216,105 @@ components:
       - holding_s
       title: Absorption
       description: Where the delay goes [s].
+    AdvisoryOut:
+      properties:
+        delay_s:
+          type: number
+          title: Delay S
+        actions:
+          items:
+            $ref: '#/components/schemas/AdvisoryPartOut'
+          type: array
+          title: Actions
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+          description: Extra fuel of the advised absorption [kg]
+        rule_fuel_kg:
+          type: number
+          title: Rule Fuel Kg
+          description: The same delay absorbed by `absorption` [kg]
+        all_holding_fuel_kg:
+          type: number
+          title: All Holding Fuel Kg
+          description: The same delay all held [kg]
+        windows_s:
+          additionalProperties:
+            type: number
+          type: object
+          title: Windows S
+          description: Most seconds each action can absorb
+        mass_kg:
+          type: number
+          title: Mass Kg
+          description: Mass the fuel was priced at
+        horizon_nm:
+          type: number
+          title: Horizon Nm
+          description: Distance to the feeder fix where the advice starts
+      type: object
+      required:
+      - delay_s
+      - actions
+      - fuel_kg
+      - rule_fuel_kg
+      - all_holding_fuel_kg
+      - windows_s
+      - mass_kg
+      - horizon_nm
+      title: AdvisoryOut
+      description: The cheapest way to absorb the entry's delay, beside the current
+        rule's split.
+    AdvisoryPartOut:
+      properties:
+        action:
+          type: string
+          enum:
+          - cruise_speed
+          - descent_mach
+          - path_stretch
+          - holding
+          title: Action
+        where:
+          type: string
+          title: Where
+          description: Where the action is flown
+        time_s:
+          type: number
+          title: Time S
+          description: Delay it absorbs [s]
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+          description: 'Its extra fuel [kg] (negative: it saves fuel)'
+        mach:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Mach
+        cas_kt:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Cas Kt
+        altitude_ft:
+          type: number
+          title: Altitude Ft
+        distance_nm:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Distance Nm
+          description: 'Path stretch: extra distance [NM]'
+      type: object
+      required:
+      - action
+      - where
+      - time_s
+      - fuel_kg
+      - altitude_ft
+      title: AdvisoryPartOut
+      description: One action of a fuel-priced advisory.
     AirportIn:
       properties:
         runways:
@@ -2487,6 +2659,44 @@ components:
       title: CommandOut
       description: 'A command-table row (the paper''s Table 2): state at ``t_s``,
         controls until the next.'
+    CruiseLimitsIn:
+      properties:
+        mach_min:
+          type: number
+          exclusiveMaximum: 1.0
+          exclusiveMinimum: 0.1
+          title: Mach Min
+          description: Mach number [-]
+          default: 0.5
+        mach_max:
+          anyOf:
+          - type: number
+            exclusiveMaximum: 1.0
+            exclusiveMinimum: 0.1
+            description: Mach number [-]
+          - type: 'null'
+          title: Mach Max
+          description: 'Default: the type''s MMO'
+        altitude_min_ft:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Altitude Min Ft
+          description: Pressure altitude [ft]
+          default: 20000.0
+        altitude_max_ft:
+          anyOf:
+          - type: number
+            maximum: 60000.0
+            minimum: -1500.0
+            description: Pressure altitude [ft]
+          - type: 'null'
+          title: Altitude Max Ft
+          description: 'Default: the type''s ceiling'
+      type: object
+      title: CruiseLimitsIn
+      description: 'Cruise limits (GD eq. 6: h_min1, h_max1 and the Mach range of
+        the cruise).'
     DescentIn:
       properties:
         aircraft_type:
@@ -3602,6 +3812,215 @@ components:
       title: MatchOut
       description: The flow the flight is on (best candidate) and every candidate,
         best first.
+    MinFuelIn:
+      properties:
+        aircraft_type:
+          type: string
+          maxLength: 4
+          minLength: 2
+          pattern: ^[A-Za-z0-9]+$
+          title: Aircraft Type
+          description: ICAO type, e.g. A320
+        mass_kg:
+          anyOf:
+          - type: number
+            maximum: 700000.0
+            minimum: 1000.0
+            description: Aircraft mass [kg]; must lie in the type's OEW..MTOW (default
+              90 % of its MLW)
+          - type: 'null'
+          title: Mass Kg
+          description: Initial mass; default 80 % of MTOW
+        range_nm:
+          anyOf:
+          - type: number
+            maximum: 4000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Range Nm
+        route:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/RoutePointIn'
+            type: array
+            maxItems: 200
+            minItems: 2
+          - type: 'null'
+          title: Route
+        track_deg:
+          type: number
+          maximum: 360.0
+          minimum: 0.0
+          title: Track Deg
+          description: Track of a range-only flight
+          default: 0.0
+        initial_altitude_ft:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Initial Altitude Ft
+          description: Pressure altitude [ft]
+          default: 1500.0
+        initial_cas_kt:
+          type: number
+          maximum: 400.0
+          minimum: 100.0
+          title: Initial Cas Kt
+          default: 180.0
+        final_altitude_ft:
+          type: number
+          maximum: 60000.0
+          minimum: -1500.0
+          title: Final Altitude Ft
+          description: Pressure altitude [ft]
+          default: 1500.0
+        final_cas_kt:
+          type: number
+          maximum: 400.0
+          minimum: 100.0
+          title: Final Cas Kt
+          default: 180.0
+        cruise:
+          $ref: '#/components/schemas/CruiseLimitsIn'
+        required_time_s:
+          anyOf:
+          - type: number
+            maximum: 86400.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Required Time S
+        lambda_t_kg_s:
+          anyOf:
+          - type: number
+            maximum: 50.0
+            minimum: -50.0
+          - type: 'null'
+          title: Lambda T Kg S
+          description: Time price [kg/s] (GD's lambda_t, lambda_m = -1)
+        wind:
+          anyOf:
+          - $ref: '#/components/schemas/UniformWindIn'
+          - type: 'null'
+        grib_id:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Grib Id
+          description: Stored forecast for the wind along `route`
+        departure_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Departure Time
+          description: For `grib_id`
+      type: object
+      required:
+      - aircraft_type
+      title: MinFuelIn
+      description: 'A minimum-fuel flight of given range within a given time (Grevtsov
+        & Dymchenko §2).
+
+
+        Give ``range_nm`` (with ``track_deg`` for a wind) or a ``route``; at most
+        one of
+
+        ``required_time_s`` and ``lambda_t_kg_s`` (neither: no time constraint, lambda_t
+        = 0).
+
+        The wind is ``wind`` (uniform) or the stored forecast ``grib_id`` at ``departure_time``
+
+        along the ``route``.'
+      examples:
+      - aircraft_type: A320
+        mass_kg: 65000
+        range_nm: 540
+        required_time_s: 4800
+    MinFuelOut:
+      properties:
+        aircraft_type:
+          type: string
+          title: Aircraft Type
+        model:
+          type: string
+          title: Model
+          description: openap type whose data were used
+        mass_kg:
+          type: number
+          title: Mass Kg
+        range_nm:
+          type: number
+          title: Range Nm
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+        time_s:
+          type: number
+          title: Time S
+        time_error_s:
+          type: number
+          title: Time Error S
+          description: What the time closure could not meet [s]
+        lambda_t_kg_s:
+          type: number
+          title: Lambda T Kg S
+          description: Time price (GD lambda_t) [kg/s]
+        lambda_x_kg_per_m:
+          type: number
+          title: Lambda X Kg Per M
+          description: Range price (GD lambda_x, eq. 10) [kg/m]
+        climb:
+          $ref: '#/components/schemas/PhaseOut'
+        cruise:
+          $ref: '#/components/schemas/PhaseOut'
+        descent:
+          $ref: '#/components/schemas/PhaseOut'
+        top_of_climb_nm:
+          type: number
+          title: Top Of Climb Nm
+        top_of_descent_nm:
+          type: number
+          title: Top Of Descent Nm
+        cruise_altitude_ft:
+          type: number
+          title: Cruise Altitude Ft
+        cruise_mach:
+          type: number
+          title: Cruise Mach
+        cruise_tas_kt:
+          type: number
+          title: Cruise Tas Kt
+        window:
+          $ref: '#/components/schemas/app__schemas__fuel__WindowOut'
+        profile:
+          items:
+            $ref: '#/components/schemas/ProfilePointOut'
+          type: array
+          title: Profile
+      type: object
+      required:
+      - aircraft_type
+      - model
+      - mass_kg
+      - range_nm
+      - fuel_kg
+      - time_s
+      - time_error_s
+      - lambda_t_kg_s
+      - lambda_x_kg_per_m
+      - climb
+      - cruise
+      - descent
+      - top_of_climb_nm
+      - top_of_descent_nm
+      - cruise_altitude_ft
+      - cruise_mach
+      - cruise_tas_kt
+      - window
+      - profile
+      title: MinFuelOut
+      description: 'The minimum-fuel flight: fuel, time, the prices, the window and
+        the profile.'
     PathFeature:
       properties:
         type:
@@ -4060,6 +4479,20 @@ components:
       - sap_max
       title: PathWindowOut
       description: A path's ETA window at the gate and at the runway.
+    PhaseOut:
+      properties:
+        fuel_kg:
+          type: number
+          title: Fuel Kg
+        time_s:
+          type: number
+          title: Time S
+      type: object
+      required:
+      - fuel_kg
+      - time_s
+      title: PhaseOut
+      description: One phase's fuel and time.
     PlanIn:
       properties:
         callsign:
@@ -4221,7 +4654,7 @@ components:
           title: Time Error S
           description: ETA - STA [s]
         eta_window:
-          $ref: '#/components/schemas/WindowOut'
+          $ref: '#/components/schemas/app__schemas__plans__WindowOut'
         fuel_kg:
           type: number
           title: Fuel Kg
@@ -4401,6 +4834,45 @@ components:
       - msg
       title: ProblemItem
       description: 'One offending input: where (``loc``) and why (``msg``).'
+    ProfilePointOut:
+      properties:
+        distance_nm:
+          type: number
+          title: Distance Nm
+        time_s:
+          type: number
+          title: Time S
+        altitude_ft:
+          type: number
+          title: Altitude Ft
+        tas_kt:
+          type: number
+          title: Tas Kt
+        mach:
+          type: number
+          title: Mach
+        mass_kg:
+          type: number
+          title: Mass Kg
+        phase:
+          type: string
+          enum:
+          - climb
+          - cruise
+          - descent
+          title: Phase
+      type: object
+      required:
+      - distance_nm
+      - time_s
+      - altitude_ft
+      - tas_kt
+      - mach
+      - mass_kg
+      - phase
+      title: ProfilePointOut
+      description: 'A point of the profile (energy-state: lift = weight, the speed
+        follows the energy).'
     Ready:
       properties:
         status:
@@ -4616,6 +5088,24 @@ components:
       - method
       title: RouteOut
       description: One fly-around route.
+    RoutePointIn:
+      properties:
+        lat_deg:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat Deg
+        lon_deg:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon Deg
+      type: object
+      required:
+      - lat_deg
+      - lon_deg
+      title: RoutePointIn
+      description: A route point (WGS-84).
     RunwayConfig:
       properties:
         id:
@@ -4828,6 +5318,17 @@ components:
           - type: 'null'
           title: Plan Note
           description: Why the flight has no plan, if so
+        advisory:
+          anyOf:
+          - $ref: '#/components/schemas/AdvisoryOut'
+          - type: 'null'
+          description: The cheapest way to absorb the delay in fuel (beside `absorption`)
+        fuel_kg:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Fuel Kg
+          description: Extra fuel of the advised absorption [kg]
       type: object
       required:
       - callsign
@@ -5567,6 +6068,25 @@ components:
       - max_bank_deg
       title: TurnOut
       description: A turn and the largest bank angle it needs with the wind.
+    UniformWindIn:
+      properties:
+        speed_kt:
+          type: number
+          maximum: 300.0
+          minimum: 0.0
+          title: Speed Kt
+        direction_from_deg:
+          type: number
+          maximum: 360.0
+          minimum: 0.0
+          title: Direction From Deg
+          description: Meteorological direction
+      type: object
+      required:
+      - speed_kt
+      - direction_from_deg
+      title: UniformWindIn
+      description: A steady wind, the same everywhere.
     ValidationError:
       properties:
         loc:
@@ -5923,7 +6443,21 @@ components:
       - temperature_k
       title: WindValue
       description: Wind and temperature at one point.
-    WindowOut:
+    app__schemas__fuel__WindowOut:
+      properties:
+        earliest_s:
+          type: number
+          title: Earliest S
+        latest_s:
+          type: number
+          title: Latest S
+      type: object
+      required:
+      - earliest_s
+      - latest_s
+      title: WindowOut
+      description: Reachable flight times [s] within the cruise limits.
+    app__schemas__plans__WindowOut:
       properties:
         earliest:
           type: string

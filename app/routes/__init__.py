@@ -10,6 +10,7 @@ ROUTER_MODULES = [
     "tracks",
     "path_libraries",
     "trajectories",
+    "fuel",
     "plans",
     "descents",
     "schedule",

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from pydantic import AwareDatetime, BaseModel, Field, model_validator
 
 from app.errors import Unprocessable
+from app.schemas.fuel import AdvisoryOut
 from planner.scheduling.problem import LandingProblem, LandingSchedule, make_problem
 from planner.scheduling.separation import SeparationRules, final_groundspeed, runway_separation
 from planner.units import KT
@@ -355,6 +356,10 @@ class SequenceEntry(BaseModel):
         None, description="The 4-D plan meeting the STAs, for flights on a library path"
     )
     plan_note: str | None = Field(None, description="Why the flight has no plan, if so")
+    advisory: AdvisoryOut | None = Field(
+        None, description="The cheapest way to absorb the delay in fuel (beside `absorption`)"
+    )
+    fuel_kg: float | None = Field(None, description="Extra fuel of the advised absorption [kg]")
 
 
 class ScheduleOut(BaseModel):

@@ -30,6 +30,7 @@ from app.services import schedule_store
 from app.services.encoding import iso, key, utc
 from app.services.flight_plans import entry_plan
 from app.services.flight_windows import FlightWindow, flight_window
+from app.services.fuel_advice import advisory_fields
 from app.services.planning_inputs import PlanningInputs
 from app.store.models import Flight
 from planner.scheduling.blocking import BlockingSchedule
@@ -75,10 +76,14 @@ def store_schedule(
         max_path_stretch=airport.max_path_stretch_s,
     )
     entries = _Entries(inputs, rules, live.result, airport.plan_tolerance_s)
+    entries.max_path_stretch = airport.max_path_stretch_s
     r = live.result
     order = np.lexsort((r.position, r.sta_runway)).tolist() if windows else []
     sequence = [
-        entries.entry(i, windows[i], str(rows[i][1]["aircraft_type"]), before) for i in order
+        entries.entry(
+            i, windows[i], str(rows[i][1]["aircraft_type"]), before, rows[i][1].get("feeder_fix")
+        )
+        for i in order
     ]
     doc = {
         "generated_at": utc(now),
@@ -110,6 +115,7 @@ class _Entries:
     ) -> None:
         self.inputs, self.rules, self.r, self.tolerance = inputs, rules, r, tolerance
         self._blocks: dict[tuple[str, float], float] = {}  # runway block per (category, gs)
+        self.max_path_stretch = 180.0  # s, the airport's (priced window of path stretching)
 
     def entry(
         self,
@@ -117,6 +123,7 @@ class _Entries:
         w: FlightWindow,
         aircraft_type: str,
         before: dict[str, dict[str, Any]],
+        feeder_fix: str | None = None,
     ) -> dict[str, Any]:
         """Flight ``i``'s entry: the previous version's, as is, if nothing of it changed."""
         f, r = w.flight, self.r
@@ -133,9 +140,17 @@ class _Entries:
             old,
         )
         sig = self._signature(i, w, planned["_plan_key"])
-        if old is not None and old.get("_sig") == sig:
+        if old is not None and old.get("_sig") == sig and "fuel_kg" in old:
             return old
-        return {**self._times(i, w), **planned, **self._private(w, sig)}
+        split = (float(r.speed[i]), float(r.path_stretch[i]), float(r.holding[i]))
+        advice = advisory_fields(
+            aircraft_type,
+            float(r.delay[i]),
+            split,
+            max_path_stretch_s=self.max_path_stretch,
+            feeder_fix=feeder_fix,
+        )
+        return {**self._times(i, w), **planned, **advice, **self._private(w, sig)}
 
     def _signature(self, i: int, w: FlightWindow, plan_key: str | None) -> str:
         """Digest of every input and result of the entry (equal: the entry is unchanged)."""

@@ -98,7 +98,7 @@ def specific_energy(altitude: ArrayLike, tas: ArrayLike) -> FloatArray:
 
 
 def speed_at(energy: ArrayLike, altitude: ArrayLike) -> FloatArray:
-    """TAS [m/s] at specific energy ``energy`` and ``altitude`` [m] (eq. 2 inverted; NaN if h > E)."""
+    """TAS [m/s] at specific energy ``energy`` and altitude [m] (eq. 2 inverted; NaN if h > E)."""
     de = np.asarray(energy, dtype=np.float64) - np.asarray(altitude, dtype=np.float64)
     with np.errstate(invalid="ignore"):
         return np.asarray(np.where(de >= 0.0, np.sqrt(2.0 * G0 * np.maximum(de, 0.0)), np.nan))

@@ -148,7 +148,7 @@ class _Candidate:
 
     @property
     def cost(self) -> float:
-        """fuel + lambda_t T [kg] (the criterion J with the time priced)."""
+        """Fuel + lambda_t T [kg] (the criterion J with the time priced)."""
         return self.climb_fuel + self.cruise_fuel + self.descent_fuel + self.lambda_t * self.time
 
     @property
@@ -203,8 +203,8 @@ class _Solver:
             return c
         # No cruise: the range ends the climb before the cruise energy, and lambda_x is no
         # longer fixed by eq. 10 but by the range (GD eq. 4 with two free constants). We
-        # take the lambda_x (>= the cruise one) that minimises fuel + lambda_t T among those
-        # whose climb and descent programmes fill the range.
+        # take the lambda_x (a multiple of the cruise one) that minimises fuel + lambda_t T
+        # among those whose climb and descent programmes fill the range.
         best = c
         for f in _K_FACTORS:
             ck = self._join(lambda_t, cr, cr.k * f if cr.k > 0 else cr.k / f)
@@ -253,7 +253,7 @@ class _Solver:
 
 
 # lambda_x candidates of a flight without cruise, as multiples of the cruise value
-_K_FACTORS = (1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0)
+_K_FACTORS = (0.85, 1.1, 1.25, 1.5)
 
 
 def _used_at_edges(
@@ -289,12 +289,14 @@ def _energy_grid(p: MinFuelProblem, n: int = 80) -> FloatArray:
     return np.linspace(lo, hi, n + 1)
 
 
-def _masses(p: MinFuelProblem, c: _Candidate | None, edges: FloatArray) -> tuple:
+def _masses(
+    p: MinFuelProblem, c: _Candidate | None, edges: FloatArray
+) -> tuple[FloatArray, float, FloatArray]:
     """Mass estimates per climb cell, for the cruise and per descent cell [kg]."""
     n = edges.size - 1
     if c is None:
         m_cr = p.mass * 0.98
-        return np.full(n, p.mass), m_cr, np.full(n, m_cr * 0.99)
+        return np.full(n, p.mass), float(m_cr), np.full(n, m_cr * 0.99)
     burn_cl = np.cumsum(c.w_climb * c.climb.df)
     m_cl = p.mass - np.concatenate(([0.0], burn_cl[:-1]))
     m_toc = p.mass - c.climb_fuel
@@ -304,7 +306,7 @@ def _masses(p: MinFuelProblem, c: _Candidate | None, edges: FloatArray) -> tuple
     m_de = m_tod - (burn_de - c.w_descent * c.descent.df)
     # a wild first-pass candidate must not push the grids outside the type's masses
     lo = p.model.perf.masses.oew
-    return np.maximum(m_cl, lo), max(m_cr, lo), np.maximum(np.asarray(m_de), lo)
+    return np.maximum(m_cl, lo), float(max(m_cr, lo)), np.maximum(np.asarray(m_de), lo)
 
 
 def _solver(p: MinFuelProblem, c: _Candidate | None) -> _Solver:
@@ -420,7 +422,7 @@ def _profile(
     dt_d = c.w_descent[idd] * de.dt[idd]
     dx_d = c.w_descent[idd] * de.dx[idd]
     df_d = c.w_descent[idd] * de.df[idd]
-    gs, tas_cr, ff_cr = c.cruise_groundspeed, c.cruise.tas, c.cruise_fuel_flow
+    tas_cr, ff_cr = c.cruise.tas, c.cruise_fuel_flow
     time_error = 0.0
     t_cr = c.cruise_time
     if t_req is not None:
@@ -431,7 +433,7 @@ def _profile(
             at = _row_at(g, c.cruise.index[0], gs_need)
         if at is not None:
             tas_cr, ff_cr = at
-            gs, t_cr = gs_need, t_cr_need
+            t_cr = t_cr_need
         else:
             time_error = c.time - t_req
     f_cr = ff_cr * t_cr

@@ -277,9 +277,7 @@ def fly(
     arr = np.asarray(log)
     pick = np.unique(np.linspace(0, len(arr) - 1, min(samples, len(arr))).astype(int))
     a = arr[pick]
-    return SuboptimalFlight(
-        lambda_t, float(fuel), float(t), level, *(a[:, i] for i in range(6))
-    )
+    return SuboptimalFlight(lambda_t, float(fuel), float(t), level, *(a[:, i] for i in range(6)))
 
 
 def _sin_needed(
@@ -313,7 +311,8 @@ def calibrated_offset(
     """The descent-start offset [m] with which the law's descent ends at the range.
 
     GD fit their R_des polynomial to flights of the law; we calibrate the programme's R_des
-    the same way: fly, measure how far before the end the final energy was reached, start that much later.
+    the same way: fly, measure how far before the end the final energy was reached, and
+    start the descent that much later.
     """
     off = 0.0
     for _ in range(rounds):

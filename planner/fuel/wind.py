@@ -78,27 +78,31 @@ def route_wind(
     """The wind of ``provider`` along the route ``lats``/``lons`` [deg] at POSIX ``time`` [s].
 
     The route is sampled every ``1/samples`` of its length; at each point the wind is
-    projected on the local track (the leg's forward azimuth) and averaged per altitude over
+    projected on the local track (the great circle's azimuth there) and averaged per altitude over
     the climb, cruise and descent sections.
     """
     alts = np.linspace(0.0, 13000.0, 14) if altitudes is None else np.asarray(altitudes, float)
     la, lo = np.asarray(lats, dtype=np.float64), np.asarray(lons, dtype=np.float64)
-    az, _, dist = _GEOD.inv(la[:-1], lo[:-1], la[1:], lo[1:])
+    az, _, dist = _GEOD.inv(lo[:-1], la[:-1], lo[1:], la[1:])
     cum = np.concatenate(([0.0], np.cumsum(dist)))
     total = float(cum[-1])
     s = (np.arange(samples) + 0.5) / samples * total
     leg = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(dist) - 1)
     frac = (s - cum[leg]) / np.maximum(dist[leg], 1e-9)
-    plon, plat, _ = _GEOD.fwd(lo[leg], la[leg], az[leg], frac * dist[leg])
-    track = np.radians(np.asarray(az)[leg])
+    plon, plat, back = _GEOD.fwd(lo[leg], la[leg], np.asarray(az)[leg], frac * dist[leg])
+    # the local track at each sample (a great circle's azimuth turns along the leg)
+    track = np.radians(np.asarray(back) + 180.0)
     pl, ph = np.meshgrid(np.arange(samples), alts, indexing="ij")
     u, v = provider.wind(plat[pl], plon[pl], ph, np.full(ph.shape, float(time)))
     tx, ty = np.sin(track)[:, None], np.cos(track)[:, None]
     along = u * tx + v * ty
     cross = -u * ty + v * tx
     share = s / max(total, 1e-9)
-    masks = (share < climb_share, (share >= climb_share) & (share <= 1 - descent_share))
-    masks = (*masks, share > 1 - descent_share)
+    masks = (
+        share < climb_share,
+        (share >= climb_share) & (share <= 1 - descent_share),
+        share > 1 - descent_share,
+    )
     a_out = np.empty((3, alts.size))
     c_out = np.empty((3, alts.size))
     for k, m in enumerate(masks):
@@ -111,5 +115,5 @@ def route_wind(
 def route_length(lats: Sequence[float], lons: Sequence[float]) -> float:
     """Great-circle length [m] of the route through ``lats``/``lons`` [deg] (WGS-84)."""
     la, lo = np.asarray(lats, dtype=np.float64), np.asarray(lons, dtype=np.float64)
-    _, _, dist = _GEOD.inv(la[:-1], lo[:-1], la[1:], lo[1:])
+    _, _, dist = _GEOD.inv(lo[:-1], la[:-1], lo[1:], la[1:])
     return float(np.sum(dist))
