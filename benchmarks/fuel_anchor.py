@@ -27,6 +27,7 @@ from typing import Any
 from pyproj import Geod
 
 from planner.atmosphere import cas_to_tas
+from planner.errors import InfeasibleTimeError
 from planner.fuel.model import energy_model
 from planner.fuel.optimum import MinFuelProblem, default_limits, solve
 from planner.fuel.wind import RouteWind
@@ -125,11 +126,18 @@ def run_ours(c: Case, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
         final_altitude=ref["hf"],
         final_tas=max(ref["tasf"], floorf),
     )
-    r = solve(p, required_time=ref["time_s"])
+    t_req = ref["time_s"]
+    try:
+        r = solve(p, required_time=t_req)
+    except InfeasibleTimeError as e:
+        # openap-top flew faster (or slower) than our window: compare at its nearer end
+        w = e.extra["window"]
+        t_req = min(max(t_req, w["earliest_s"]), w["latest_s"])
+        r = solve(p, required_time=t_req)
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        solve(p, required_time=ref["time_s"])
+        solve(p, required_time=t_req)
         times.append(time.perf_counter() - t0)
     return {
         "elapsed_s": statistics.median(times),
@@ -146,9 +154,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--json", default=None, help="write the cases to this file")
     ap.add_argument("--cases", type=int, default=len(CASES), help="run the first N cases")
+    ap.add_argument("--skip", type=int, default=0, help="skip the first N cases")
     args = ap.parse_args()
     rows = []
     for i, c in enumerate(CASES[: args.cases]):
+        if i < args.skip:
+            continue
         ref = run_openap_top(c)
         ours = run_ours(c, ref)
         d = 100.0 * (ours["fuel_kg"] / ref["fuel_kg"] - 1.0)

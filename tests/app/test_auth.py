@@ -16,6 +16,7 @@ from app.main import create_app
 COMPUTE_ONLY = {
     ("POST", "/v1/weather/wind"),
     ("POST", "/v1/trajectories/synthesize"),
+    ("POST", "/v1/trajectories/min-fuel"),
     ("POST", "/v1/plans"),
     ("POST", "/v1/descents/cas-mach-cas"),
     ("POST", "/v1/schedule/solve"),
