@@ -14,5 +14,8 @@ ROUTER_MODULES = [
     "plans",
     "descents",
     "schedule",
+    "surveillance",
     "reroutes",
+    "timeline",
+    "pages",
 ]
