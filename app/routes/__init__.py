@@ -16,6 +16,7 @@ ROUTER_MODULES = [
     "schedule",
     "surveillance",
     "reroutes",
+    "simulations",
     "timeline",
     "pages",
 ]

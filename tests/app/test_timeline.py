@@ -191,6 +191,56 @@ def test_timeline_moves_a_flight_when_its_sta_moves(
     assert w.problems() == []
 
 
+def test_timeline_moves_a_flight_when_a_surveillance_batch_moves_its_sta(
+    timeline: Watched, traffic: tuple[str, datetime]
+) -> None:
+    url, _ = traffic
+    w = timeline
+    before = next(e for e in schedule(url)["sequence"] if e["callsign"] == "FIN5TE")
+    assert not before["frozen"]
+    y0 = float(ladder_marks(w)["FIN5TE"]["y"])
+
+    # radar contact: FIN5TE is already 25 NM north of the field, far earlier than its flight
+    # plan said; its reports take the hand-registered flight over
+    now = datetime.now(UTC).replace(microsecond=0)
+    reports = [
+        {
+            "callsign": "FIN5TE",
+            "time": iso(now - timedelta(seconds=10 - 5 * k)),
+            "lat_deg": 58.08 - 0.004 * k,
+            "lon_deg": 12.45,
+            "altitude_ft": 9000 - 100 * k,
+            "groundspeed_kt": 250,
+            "track_deg": 200,
+            "aircraft_type": "AT76",
+        }
+        for k in range(2)
+    ]
+    r = httpx.post(
+        f"{url}/v1/airports/{ICAO}/surveillance",
+        json={"reports": reports},
+        headers=PLANNER,
+        timeout=60,
+    )
+    assert r.status_code == 200, r.text
+    assert r.json()["accepted"] == 2
+    after = schedule(url)
+    moved = next(e for e in after["sequence"] if e["callsign"] == "FIN5TE")
+    assert moved["sta_runway"] < before["sta_runway"]
+
+    w.page.wait_for_function(
+        f"document.body.dataset.version === '{after['version']}'", timeout=60_000
+    )
+    mark = ladder_marks(w)["FIN5TE"]
+    assert mark["sta"] == moved["sta_runway"]
+    assert float(mark["y"]) > y0  # earlier: further down
+    pos = {
+        p["callsign"]: p for p in httpx.get(f"{url}/v1/airports/{ICAO}/positions").json()["items"]
+    }
+    assert pos["FIN5TE"]["source"] == "surveillance"
+    assert w.problems() == []
+
+
 def test_timeline_on_a_laptop_screen(browser: Browser, traffic: tuple[str, datetime]) -> None:
     w = open_page(browser, LAPTOP)
     w.page.goto(f"{traffic[0]}/timeline/{ICAO}")
@@ -256,3 +306,39 @@ def test_timeline_page_is_served_for_a_valid_code_only(client: TestClient) -> No
     assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
     assert "timeline.js" in r.text
     assert client.get("/timeline/not-an-icao").status_code == 404
+
+
+@pytest.fixture(scope="module")
+def demo_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    """``aman serve`` with the demo, as ``make serve`` starts it (the real ESGG morning)."""
+    data_dir = tmp_path_factory.mktemp("demo")
+    server = Server(f"sqlite:///{data_dir / 'aman.db'}", data_dir, demo=True)
+    server.start(timeout=300)
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+def test_demo_timeline_shows_the_real_esgg_morning(browser: Browser, demo_server: Server) -> None:
+    url = demo_server.url
+    api = httpx.get(f"{url}/v1/airports/ESGG/schedule", timeout=60).json()
+    w = open_page(browser, FULL_HD)
+    w.page.goto(f"{url}/timeline/ESGG")
+    w.page.wait_for_selector("body[data-version]")
+    # a replayed moment: now is the feed's time, not the wall clock
+    assert w.page.inner_text("#status") == "REPLAY"
+    assert w.page.inner_text("#now") == hms(api["generated_at"]) + "Z"
+    assert w.page.locator(".ladder .now-line").count() == 1
+    rows = page_rows(w)
+    assert {r["callsign"] for r in rows} == {e["callsign"] for e in api["sequence"]}
+    frozen = {e["callsign"] for e in api["sequence"] if e["frozen"]}
+    assert frozen and {r["callsign"] for r in rows if r["frozen"] == "true"} == frozen
+    # the plan view: the library's paths and every flight with a known position
+    geo = httpx.get(f"{url}/v1/path-libraries/demo-esgg/paths.geojson", timeout=60).json()
+    assert w.page.locator("#plan polyline.path").count() == len(geo["features"])
+    positions = httpx.get(f"{url}/v1/airports/ESGG/positions", timeout=60).json()["items"]
+    assert w.page.locator("#plan g.ac-pos").count() == len(positions)
+    screenshot(w.page, "timeline-esgg-demo")
+    assert w.problems() == []
+    w.page.context.close()
