@@ -1,0 +1,13 @@
+"""Replaying a real day of radar tracks through the running AMAN and measuring it against reality.
+
+Library modules (pure functions, SI inside, no web stack or database):
+
+- :mod:`replay.feed`: flights from a track file and the radar scans a replay sends;
+- :mod:`replay.truth`: what really happened (threshold time, landing runway, TMA transit);
+- :mod:`replay.metrics`: ETA error by horizon, STA stability, separation, sequence, delay,
+  throughput and compute-time figures;
+- :mod:`replay.report`: the self-contained HTML report and its JSON.
+
+:mod:`replay.driver` is the HTTP client that streams the scans into a service and records its
+answers (``aman replay``, ``benchmarks/replay.py``).
+"""
