@@ -202,7 +202,12 @@ class Replay:
         if o.url:
             return Client(o.url, o.api_key)
         o.data_dir.mkdir(parents=True, exist_ok=True)
-        db = o.database_url or f"sqlite:///{(o.data_dir / 'replay.db').resolve()}"
+        sqlite = o.data_dir / "replay.db"
+        if o.database_url is None:
+            # a replay starts on an empty airport: an earlier run's live tracks are newer
+            # than this run's first reports (they would be dropped as out of order)
+            sqlite.unlink(missing_ok=True)
+        db = o.database_url or f"sqlite:///{sqlite.resolve()}"
         self.server = LocalServer(db, o.data_dir)
         self.server.start()
         self.log(f"server started on {self.server.url} ({db.split('://')[0]})")
@@ -288,8 +293,9 @@ class Replay:
         )
         start = o.start if o.start is not None else min(float(f.time[0]) for f in kept)
         end = o.end if o.end is not None else max(float(f.time[-1]) for f in kept)
-        # replay the flights that land inside the slice; a library only for the folds in it
-        replayed = [f for f in kept if start <= landings[f.id].time <= end + 3600.0]
+        # replay the flights that land inside the slice (whose last radar point is in it); a
+        # library only for the folds in it
+        replayed = [f for f in kept if start <= landings[f.id].time <= end]
         folds_needed = sorted({self.folds.fold[kept.index(f)] for f in replayed})
         for w in o.weather:
             g = c.call("POST", "/v1/weather/grib", files={"file": (w.name, w.read_bytes())})
@@ -343,20 +349,20 @@ class Replay:
         assert self.client is not None
         doc = self.client.call("GET", f"/v1/airports/{self.opts.airport}/schedule")
         for e in doc.get("sequence", []):
-            lo, hi = _interval(e)
+            eta, lo, hi = _eta(e)
             rec.answers.append(
                 {
                     "t": t,
                     "callsign": e["callsign"],
                     "runway": e.get("runway"),
-                    "eta": _posix(e.get("eta_runway")),
+                    "eta": eta,
                     "lo": lo,
                     "hi": hi,
                     "sta": _posix(e.get("sta_runway")),
                     "sta_gate": _posix(e.get("sta_gate")),
                     "frozen": bool(e.get("frozen")),
                     "delay": float(e.get("delay_s") or 0.0),
-                    "path_id": (e.get("eta_window") or {}).get("path_id"),
+                    "path_id": (e.get("prediction") or e.get("eta_window") or {}).get("path_id"),
                     "version": doc.get("version"),
                 }
             )
@@ -450,12 +456,14 @@ class Replay:
             if new_version is None or new_version != version:
                 self._read_schedule(rec, scan.t)
                 version = new_version
+            read = time.perf_counter() - done
             rec.batches.append(
                 {
                     "t": scan.t,
                     "n_reports": len(body["reports"]),
                     "elapsed": done - t0,
-                    "late": done > wall0 + (k + 1) * step,
+                    "read_s": read,
+                    # behind the replay clock (the driver's own reading included)
                     "lag": done - (wall0 + (k + 1) * step),
                     "rss": self.server.rss_bytes() if self.server is not None else None,
                     "response": _counts(resp),
@@ -536,23 +544,18 @@ def _path_tail(library: dict[str, Any], path_id: str, runway: Runway) -> float:
     return max(-float(x[0]), 0.0) / gs if gs > 0 else 0.0
 
 
-def _interval(e: dict[str, Any]) -> tuple[float, float]:
-    """The entry's 80 % interval of the runway ETA [POSIX s] (NaN, NaN when it has none)."""
-    for lo_key, hi_key in (
-        ("eta_runway_p10", "eta_runway_p90"),
-        ("eta_runway_lower", "eta_runway_upper"),
-    ):
-        if e.get(lo_key) and e.get(hi_key):
-            return _posix(e[lo_key]), _posix(e[hi_key])
-    for key in ("eta_interval", "eta_runway_interval", "interval"):
-        iv = e.get(key)
-        if isinstance(iv, dict):
-            lo = iv.get("p10") or iv.get("lower") or iv.get("earliest") or iv.get("lo")
-            hi = iv.get("p90") or iv.get("upper") or iv.get("latest") or iv.get("hi")
-            if lo and hi:
-                return _posix(lo), _posix(hi)
+def _eta(e: dict[str, Any]) -> tuple[float, float, float]:
+    """The entry's runway ETA and 80 % interval [POSIX s]: the learnt prediction's P50,
+    P10 and P90 when the entry carries one, else ``eta_runway`` and no interval (NaN)."""
+    p = e.get("prediction") or {}
+    if p.get("eta_runway_p50"):
+        return (
+            _posix(p["eta_runway_p50"]),
+            _posix(p.get("eta_runway_p10")),
+            _posix(p.get("eta_runway_p90")),
+        )
     nan = float("nan")
-    return nan, nan
+    return _posix(e.get("eta_runway")), nan, nan
 
 
 def _version(resp: Any) -> Any:

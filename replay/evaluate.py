@@ -294,11 +294,11 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
     asked = {i: stab_per_flight[i]["delay_asked_s"] for i in planned_ids}
     delay = delay_comparison(asked, extra)
     b = pd.DataFrame(rec.batches)
-    timing = batch_timing(
-        b["elapsed"].to_numpy() if len(b) else np.zeros(0),
-        b["lag"].to_numpy() if len(b) else np.zeros(0),
-        np.zeros(len(b)),
-    )
+    # A batch keeps up when the service answered it before the next one was due: its
+    # request time within one scan period of replay time (a live feed sends the next batch
+    # then, however long the replay's own schedule reads took).
+    elapsed = b["elapsed"].to_numpy() if len(b) else np.zeros(0)
+    timing = batch_timing(elapsed, elapsed, np.full(elapsed.size, rec.period / rec.speed))
     rss = b["rss"].dropna().to_numpy(dtype=float) if len(b) and "rss" in b else np.zeros(0)
     flights = []
     for f in rec.flights:
@@ -370,6 +370,8 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
             "rss_mb_max": float(rss.max() / 2**20) if rss.size else None,
             "rss_mb_median": float(np.median(rss) / 2**20) if rss.size else None,
             "reports": int(b["n_reports"].sum()) if len(b) else 0,
+            "schedule_read_p50_s": float(np.median(b["read_s"])) if len(b) else None,
+            "driver_lag_max_s": float(b["lag"].max()) if len(b) else None,
         },
         "resume": rec.resume,
         "invariants": invariants,
