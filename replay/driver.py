@@ -293,9 +293,10 @@ class Replay:
         )
         start = o.start if o.start is not None else min(float(f.time[0]) for f in kept)
         end = o.end if o.end is not None else max(float(f.time[-1]) for f in kept)
-        # replay the flights that land inside the slice (whose last radar point is in it); a
-        # library only for the folds in it
-        replayed = [f for f in kept if start <= landings[f.id].time <= end]
+        # replay the flights whose tracks lie inside the slice (a flight airborne at its start
+        # or end is left out: a part of a flight is not a flight to score); a library only
+        # for the folds in it
+        replayed = [f for f in kept if start <= f.time[0] and f.time[-1] <= end]
         folds_needed = sorted({self.folds.fold[kept.index(f)] for f in replayed})
         for w in o.weather:
             g = c.call("POST", "/v1/weather/grib", files={"file": (w.name, w.read_bytes())})

@@ -1,0 +1,121 @@
+"""Replay of real days through the AMAN over HTTP (issue 13): the ESGG day of 2019-04-10 (90
+arrivals, ERA5 winds) and the EIDW week of 2022-07-08..14 (24 point-merge arrivals, held out:
+reported, never tuned; no forecast of that week is shipped, so calm air).
+
+Each replay starts its own server (``aman serve`` on 127.0.0.1 and a free port; SQLite unless
+``--database-url``), learns its path libraries by two-fold time-blocked cross-fitting through
+the API, streams every 5 s of replay time at ``--speed`` (60x by default) and writes
+``replay-report.html`` + ``.json`` under ``--out-dir``. Prints ``name: value unit`` lines: ETA
+error at 40 NM and 20 min (AMAN and flow median side by side), STA stability, the two
+invariants, sequence and delay agreement, and the compute time per batch against the budget
+(``period / speed``). The machine is shared: batch times are wall times under that load.
+
+    .venv/bin/python -m benchmarks replay                       # both data sets
+    .venv/bin/python benchmarks/replay.py --only esgg --speed 60
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from planner.units import NM
+from replay.driver import ReplayOptions
+from replay.pipeline import replay_and_report
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data"
+SETS: dict[str, dict[str, Any]] = {
+    "esgg": {
+        "tracks": DATA / "tracks" / "ESGG_190410_actual_trajectories_with_IDs.csv",
+        "airport": "ESGG",
+        "weather": (DATA / "weather" / "esgg_weather_190410.nc",),
+        "tma_radius": 30 * NM,  # the tracks start 30-80 NM out
+    },
+    "eidw": {
+        "tracks": DATA / "tracks" / "EIDW_PM_WEST_dataset_week2.csv.gz",
+        "airport": "EIDW",
+        "weather": (),
+        "tma_radius": 40 * NM,  # the tracks start about 50 NM out
+    },
+}
+
+
+def _f(v: Any, scale: float = 1.0) -> str:
+    return "nan" if v is None else f"{v * scale:.1f}"
+
+
+def _print(name: str, r: dict[str, Any]) -> None:
+    for h in ("40 NM", "20 NM", "20 min", "10 min"):
+        e = r["eta"][h]
+        for who in ("aman", "flow_median"):
+            s = e[who]
+            print(f"{name}.eta_{h.replace(' ', '')}.{who}.n: {s['n']} flights")
+            for k in ("median_abs", "rms", "bias", "p90_abs"):
+                print(f"{name}.eta_{h.replace(' ', '')}.{who}.{k}: {_f(s[k])} s")
+            if who == "aman":
+                print(
+                    f"{name}.eta_{h.replace(' ', '')}.aman.coverage80: {_f(s['coverage'], 100)} %"
+                )
+    st = r["sta_stability"]
+    print(f"{name}.sta_changes: {st['n_changes']} changes")
+    print(f"{name}.sta_change_median_abs: {_f(st['median_abs_change_s'])} s")
+    inv = r["invariants"]
+    print(f"{name}.sta_changes_after_freeze: {inv['changes_after_freeze']} (invariant: 0)")
+    print(f"{name}.separation_violations: {inv['separation_violations']} (invariant: 0)")
+    q = r["sequence"]
+    print(f"{name}.sequence_kendall_tau: {_f(q['tau'])} over {q['n']} flights")
+    print(f"{name}.sequence_swapped_pairs: {q['swaps']} pairs")
+    d = r["delay"]
+    print(f"{name}.delay_asked_mean: {_f(d['mean_asked'])} s")
+    print(f"{name}.extra_tma_time_mean: {_f(d['mean_extra'])} s")
+    print(f"{name}.delay_vs_extra_spearman: {_f(d['spearman_rho'])}")
+    c = r["compute"]
+    b = c["batch"]
+    print(f"{name}.batches: {b['n']} batches, {c['reports']} reports")
+    print(f"{name}.batch_p50: {_f(b['p50'], 1000)} ms")
+    print(f"{name}.batch_p99: {_f(b['p99'], 1000)} ms")
+    print(f"{name}.batch_budget: {_f(c['budget_s'], 1000)} ms")
+    print(f"{name}.batch_p99_over_budget: {b['p99'] / c['budget_s']:.2f} ratio")
+    print(f"{name}.late_batches: {b['late']} of {b['n']}")
+    print(f"{name}.server_rss_max: {_f(c['rss_mb_max'])} MB")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--only", choices=sorted(SETS), action="append")
+    ap.add_argument("--speed", type=float, default=60.0)
+    ap.add_argument("--database-url")
+    ap.add_argument("--out-dir", type=Path, default=ROOT / "var" / "replay-bench")
+    ap.add_argument("--kill-server-at", help="ISO-8601 replay time to SIGKILL the server")
+    args = ap.parse_args()
+    for name in args.only or sorted(SETS):
+        cfg = SETS[name]
+        out = args.out_dir / name / "replay-report.html"
+        kill = None
+        if args.kill_server_at:
+            from app.commands.replay import _instant
+
+            kill = _instant(args.kill_server_at)
+        opts = ReplayOptions(
+            tracks=cfg["tracks"],
+            airport=cfg["airport"],
+            speed=args.speed,
+            weather=cfg["weather"],
+            tma_radius=cfg["tma_radius"],
+            database_url=args.database_url,
+            data_dir=args.out_dir / name / "server",
+            kill_server_at=kill,
+        )
+        t0 = time.perf_counter()
+        r = replay_and_report(opts, out, log=lambda m: print(f"# {m}", file=sys.stderr))
+        print(f"{name}.wall: {time.perf_counter() - t0:.0f} s")
+        print(f"{name}.report: {out}")
+        _print(name, r)
+
+
+if __name__ == "__main__":
+    main()
