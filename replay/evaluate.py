@@ -89,7 +89,8 @@ def _flight_answers(ans: pd.DataFrame, f: ReplayFlight, landed: float) -> pd.Dat
     sel = (
         (ans["callsign"] == f.callsign) & (ans["t"] >= f.time[0] - 1) & (ans["t"] <= landed + 1800)
     )
-    return ans[sel].sort_values("t", kind="stable")
+    out: pd.DataFrame = ans[sel].sort_values("t", kind="stable")
+    return out
 
 
 def _at(fa: pd.DataFrame, t: float) -> pd.Series | None:
@@ -136,14 +137,14 @@ def _eta_tables(
     for kind, hs in (("distance", DISTANCE_HORIZONS), ("time", TIME_HORIZONS)):
         for h in hs:
             label = horizon_label(h, kind)
-            e = errors.get(label)
-            if e is None:
+            if label not in errors:
                 table[label] = {
                     "n_seen": 0,
                     "aman": error_stats(np.zeros(0)).to_dict(),
                     "flow_median": error_stats(np.zeros(0)).to_dict(),
                 }
                 continue
+            e = errors[label]
             aman = error_stats(np.array(e["aman"]), np.array(e["lo"]), np.array(e["hi"]))
             flow_s = error_stats(np.array(e["flow"]))
             table[label] = {
@@ -233,7 +234,8 @@ def _separation(
     runway_v: list[dict[str, Any]] = []
     gate_v: list[dict[str, Any]] = []
     n_versions = 0
-    for t, g in ans.groupby("t", sort=True):
+    for t_key, g in ans.groupby("t", sort=True):
+        t = float(t_key)  # type: ignore[arg-type]
         n_versions += 1
         ids = g["callsign"].tolist()
         n = len(ids)

@@ -147,7 +147,7 @@ def distance_to_go(flight: ReplayFlight, landing: Landing, runway: Runway) -> Fl
     """Distance [m] flown from each point to the threshold (negative past it)."""
     s = arc_length(flight)
     if landing.extrapolated > 0.0 or len(flight) < 2:
-        return s[-1] + landing.extrapolated - s
+        return np.asarray(s[-1] + landing.extrapolated - s, dtype=np.float64)
     x, y = runway_frame(runway, flight.lat, flight.lon)
     j = _crossing(x, y)
     assert j is not None  # an interpolated landing has its crossing
@@ -204,5 +204,5 @@ def extra_tma_time(
             continue
         ref = float(np.percentile(times[sel], percentile))
         for i in sel:
-            out[transits[i].flight_id] = float(times[i] - ref)
+            out[transits[int(i)].flight_id] = float(times[i] - ref)
     return out
