@@ -22,11 +22,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from planner.units import NM
-from replay.driver import ReplayOptions
-from replay.pipeline import replay_and_report
-
 ROOT = Path(__file__).resolve().parents[1]
+if not __package__:  # run as a script: this file's folder would shadow the replay package
+    sys.path[0] = str(ROOT)
+
+from planner.units import NM  # noqa: E402
+from replay.driver import ReplayOptions  # noqa: E402
+from replay.pipeline import replay_and_report  # noqa: E402
+
 DATA = ROOT / "tests" / "data"
 SETS: dict[str, dict[str, Any]] = {
     "esgg": {
