@@ -277,6 +277,14 @@ class Replay:
         flights = load_flights(o.tracks, preset)
         c = self.client = self._connect()
         config, runways = self._airport_runways(c)
+        if config is not None:
+            r = c.http.get(f"/v1/airports/{o.airport}/schedule")
+            n = len(r.json().get("sequence", [])) if r.status_code == 200 else 0
+            if n:
+                self.log(
+                    f"warning: {o.airport} already schedules {n} flights; they stay in the "
+                    "sequence, and live tracks newer than the replay's drop its reports"
+                )
         landings: dict[str, Landing] = {}
         used: dict[str, Runway] = {}
         kept: list[ReplayFlight] = []
