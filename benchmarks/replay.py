@@ -8,7 +8,9 @@ the API, streams every 5 s of replay time at ``--speed`` (60x by default) and wr
 ``replay-report.html`` + ``.json`` under ``--out-dir``. Prints ``name: value unit`` lines: ETA
 error at 40 NM and 20 min (AMAN and flow median side by side), STA stability, the two
 invariants, sequence and delay agreement, and the compute time per batch against the budget
-(``period / speed``). The machine is shared: batch times are wall times under that load.
+(``period / speed``). The airport's freeze horizon is 10 min (``--freeze-horizon-s``): these
+tracks begin only 10-20 min before landing, and the default 20 min would freeze every flight
+when it is first seen, leaving nothing to re-plan. The machine is shared: batch times are wall times under that load.
 
     .venv/bin/python -m benchmarks replay                       # both data sets
     .venv/bin/python benchmarks/replay.py --only esgg --speed 60
@@ -94,6 +96,13 @@ def main() -> None:
     ap.add_argument("--database-url")
     ap.add_argument("--out-dir", type=Path, default=ROOT / "var" / "replay-bench")
     ap.add_argument("--kill-server-at", help="ISO-8601 replay time to SIGKILL the server")
+    ap.add_argument(
+        "--freeze-horizon-s",
+        type=float,
+        default=600.0,
+        help="the airport's freeze horizon (the service default is 1200 s; these tracks start "
+        "only 10-20 min before landing, so 20 min would freeze every flight at first sight)",
+    )
     args = ap.parse_args()
     for name in args.only or sorted(SETS):
         cfg = SETS[name]
@@ -112,6 +121,7 @@ def main() -> None:
             database_url=args.database_url,
             data_dir=args.out_dir / name / "server",
             kill_server_at=kill,
+            freeze_horizon=args.freeze_horizon_s,
         )
         t0 = time.perf_counter()
         r = replay_and_report(opts, out, log=lambda m: print(f"# {m}", file=sys.stderr))
