@@ -10,7 +10,8 @@ error at 40 NM and 20 min (AMAN and flow median side by side), STA stability, th
 invariants, sequence and delay agreement, and the compute time per batch against the budget
 (``period / speed``). The airport's freeze horizon is 10 min (``--freeze-horizon-s``): these
 tracks begin only 10-20 min before landing, and the default 20 min would freeze every flight
-when it is first seen, leaving nothing to re-plan. The machine is shared: batch times are wall times under that load.
+when it is first seen, leaving nothing to re-plan. The machine is shared: batch times are
+wall times under that load.
 
     .venv/bin/python -m benchmarks replay                       # both data sets
     .venv/bin/python benchmarks/replay.py --only esgg --speed 60
