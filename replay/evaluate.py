@@ -327,6 +327,7 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
     }
     invariants["hold"] = all(v == 0 for v in invariants.values())
     ext = np.array([rec.landings[f.id].extrapolated for f in rec.flights]) / NM
+    slower = _deceleration_shift(rec)
     return {
         "airport": rec.airport,
         "source": rec.source,
@@ -347,6 +348,9 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
             "extrapolated_nm_max": float(ext.max()) if ext.size else None,
             "method": "interpolated at the threshold where the track crosses it; else from the "
             "last point along the centreline at the median ground speed of the last 30 s",
+            # how much later the extrapolated times would be if the aircraft slowed evenly to
+            # a 140 kt final approach speed instead (the extrapolation's likely early bias)
+            "decelerating_to_140kt_later_median_s": slower,
         },
         "eta": eta,
         "sta_stability": stab,
@@ -379,6 +383,21 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
         "invariants": invariants,
         "flights": flights,
     }
+
+
+def _deceleration_shift(rec: Recording, final_speed: float = 140.0 * KT) -> float | None:
+    """Median of how much later [s] each extrapolated threshold time would be with an even
+    deceleration from the last ground speed to ``final_speed`` [m/s] over the extrapolated
+    stretch (mean speed = the average of the two) than at the last ground speed."""
+    from replay.truth import last_groundspeed
+
+    shifts = []
+    for f in rec.flights:
+        ld = rec.landings[f.id]
+        gs = last_groundspeed(f)
+        if ld.extrapolated > 0 and gs > final_speed:
+            shifts.append(ld.extrapolated / (0.5 * (gs + final_speed)) - ld.extrapolated / gs)
+    return float(np.median(shifts)) if shifts else None
 
 
 def _hours(counts: dict[str, dict[int, int]]) -> dict[str, dict[str, int]]:

@@ -214,7 +214,10 @@ def write_report(
         f"with the library learnt from the other fold. Threshold times: "
         f"{html.escape(r['threshold_time']['method'])}; "
         f"{r['threshold_time']['extrapolated_flights']} flights extrapolated (median "
-        f"{_fmt(r['threshold_time']['extrapolated_nm_median'], '{:.1f}')} NM).</p>",
+        f"{_fmt(r['threshold_time']['extrapolated_nm_median'], '{:.1f}')} NM; slowing evenly "
+        f"to 140 kt on that stretch instead would make them "
+        f"{_fmt(r['threshold_time'].get('decelerating_to_140kt_later_median_s'), '{:.0f}')} s "
+        f"later, median: the actual times, hence the biases, carry that uncertainty).</p>",
         "<h2>Invariants</h2>",
         f"<p>STA changes after freeze: <span class='{cls(inv['changes_after_freeze'])}'>"
         f"{inv['changes_after_freeze']}</span>; separation violations in issued STAs (runway + "

@@ -60,6 +60,8 @@ def test_replay_sqlite_survives_a_sigkill(tmp_path):
         "2019-04-10T07:20:00Z",
         "--kill-server-at",
         "2019-04-10T07:05:00Z",
+        "--freeze-horizon-s",
+        "600",
     )
     assert code == 0
     _common(results)
