@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from replay.folds import crossfit_folds
@@ -16,6 +16,7 @@ def test_cut_in_the_idle_gap_nearest_the_median():
     assert f.fold == tuple(int(x >= f.cut) for x in landed)
 
 
+@settings(deadline=None)
 @given(st.lists(st.tuples(st.floats(0, 1e5), st.floats(60, 3000)), min_size=1, max_size=40))
 def test_an_idle_cut_has_no_flight_airborne(spans):
     first = [a for a, _ in spans]

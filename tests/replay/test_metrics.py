@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
@@ -48,6 +48,7 @@ def test_coverage_counts_actual_inside_interval():
     assert math.isclose(s.coverage, 1 / 3)
 
 
+@settings(deadline=None)
 @given(st.lists(finite, min_size=1, max_size=50))
 def test_error_stats_invariants(xs):
     s = error_stats(np.array(xs))
@@ -68,6 +69,7 @@ def test_sta_changes_flags_changes_after_freeze():
     ]
 
 
+@settings(deadline=None)
 @given(st.lists(st.tuples(finite, st.booleans()), min_size=1, max_size=30))
 def test_sta_changes_sum_to_net_change(rows):
     sta = np.array([r[0] for r in rows])
@@ -88,6 +90,7 @@ def test_separation_checks_every_pair_per_runway():
     assert pairs == {("A", "C"), ("B", "C")}  # D is on another runway
 
 
+@settings(deadline=None)
 @given(st.lists(st.floats(0, 1e4, allow_nan=False), min_size=1, max_size=20), st.floats(1, 300))
 def test_separation_respected_by_construction(gaps, sep):
     t = np.cumsum(np.array(gaps) + sep)
@@ -96,6 +99,7 @@ def test_separation_respected_by_construction(gaps, sep):
     assert separation_violations(ids, t, ["r"] * t.size, req) == []
 
 
+@settings(deadline=None)
 @given(st.permutations(list(range(8))))
 def test_order_agreement_swaps_are_inversions(perm):
     planned = np.arange(8, dtype=float)

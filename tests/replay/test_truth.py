@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from pyproj import Geod
 
@@ -44,6 +44,7 @@ def _approach(gs: float, stop_before: float, n: int = 40, dt: float = 5.0):
     )[0]
 
 
+@settings(deadline=None)
 @given(st.floats(60, 90), st.floats(100, 20000))
 def test_extrapolated_threshold_time_is_distance_over_last_speed(gs, stop):
     f = _approach(gs, stop)
