@@ -410,7 +410,8 @@ def _hours(counts: dict[str, dict[int, int]]) -> dict[str, dict[str, int]]:
 
 
 def time_distance_tracks(rec: Recording, results: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """Per flight: hours since 00:00 UTC of the first day, distance to go [m], STA (hours)."""
+    """Per flight: its day (0 = the first), hours of that day, distance to go [m], its
+    landing and its STA at freeze (hours of that day)."""
     if not rec.flights:
         return []
     day0 = math.floor(min(float(f.time[0]) for f in rec.flights) / 86400.0) * 86400.0
@@ -420,11 +421,15 @@ def time_distance_tracks(rec: Recording, results: Mapping[str, Any]) -> list[dic
         ld = rec.landings[f.id]
         dtg = distance_to_go(f, ld, rec.runways[ld.runway])
         s = sta.get(f.id)
+        day = math.floor((float(f.time[0]) - day0) / 86400.0)
+        ref = day0 + 86400.0 * day
         out.append(
             {
-                "hours": ((f.time - day0) / 3600.0).tolist(),
+                "day": day,
+                "hours": ((f.time - ref) / 3600.0).tolist(),
                 "dtg": dtg.tolist(),
-                "sta_hours": None if s is None else (float(s) - day0) / 3600.0,
+                "landed_hours": (ld.time - ref) / 3600.0,
+                "sta_hours": None if s is None else (float(s) - ref) / 3600.0,
             }
         )
     return out

@@ -129,18 +129,28 @@ def fig_sta_changes(changes: Sequence[Mapping[str, Any]], freeze_horizon: float 
 
 
 def fig_time_distance(tracks: Sequence[Mapping[str, Any]]) -> Figure:
-    """The day's time–distance diagram: distance to the threshold against time, per flight,
-    with the AMAN's STA (at freeze) marked on the threshold line."""
-    fig, ax = plt.subplots(figsize=(12, 4.5))
-    for tr in tracks:
-        ax.plot(np.asarray(tr["hours"]), np.asarray(tr["dtg"]) / NM, lw=0.8)
-        if tr.get("sta_hours") is not None:
-            ax.plot(tr["sta_hours"], 0, "k|", ms=10)
-    ax.set_xlabel("hours from 00:00 UTC of the first day")
-    ax.set_ylabel("distance to threshold [NM]")
-    ax.set_ylim(bottom=-1)
-    ax.grid(alpha=0.3)
-    ax.set_title("time–distance diagram (tracks; | = STA at freeze)")
+    """The time–distance diagram: distance to the threshold against time of day, per flight
+    (dashed: the stretch extrapolated to the threshold), the AMAN's STA at freeze marked on
+    the threshold line; one panel per day."""
+    days = sorted({int(tr["day"]) for tr in tracks}) or [0]
+    fig, axes = plt.subplots(len(days), 1, figsize=(12, 1.2 + 2.6 * len(days)), squeeze=False)
+    for ax, day in zip(axes[:, 0], days, strict=True):
+        for tr in (t for t in tracks if int(t["day"]) == day):
+            h = np.asarray(tr["hours"])
+            d = np.asarray(tr["dtg"]) / NM
+            (line,) = ax.plot(h, d, lw=0.8)
+            if tr.get("landed_hours") is not None and d[-1] > 0.05:
+                ax.plot(
+                    [h[-1], tr["landed_hours"]], [d[-1], 0], ls="--", lw=0.6, color=line.get_color()
+                )
+            if tr.get("sta_hours") is not None:
+                ax.plot(tr["sta_hours"], 0, "k|", ms=10)
+        ax.set_ylabel("to threshold [NM]")
+        ax.set_ylim(bottom=-1)
+        ax.grid(alpha=0.3)
+        ax.set_title(f"day {day + 1}", fontsize=9, loc="left")
+    axes[-1, 0].set_xlabel("time of day [h UTC]")
+    fig.suptitle("time–distance diagram (tracks; dashed: extrapolated final; | = STA at freeze)")
     return fig
 
 
