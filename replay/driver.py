@@ -372,6 +372,8 @@ class Replay:
                     "frozen": bool(e.get("frozen")),
                     "delay": float(e.get("delay_s") or 0.0),
                     "path_id": (e.get("prediction") or e.get("eta_window") or {}).get("path_id"),
+                    "window": (e.get("eta_window") or {}).get("source"),
+                    "window_path_id": (e.get("eta_window") or {}).get("path_id"),
                     "version": doc.get("version"),
                 }
             )

@@ -69,6 +69,8 @@ def horizon_scans(rec: Recording) -> dict[str, list[float]]:
 
 def _answers(rec: Recording) -> pd.DataFrame:
     cols = [
+        "window",
+        "window_path_id",
         "t",
         "callsign",
         "runway",
@@ -214,7 +216,12 @@ def _stability(
     return summary, per
 
 
-def _gate_gs(rec: Recording, path_id: Any, t: float) -> float:
+def _gate_gs(rec: Recording, source: Any, path_id: Any, t: float) -> float:
+    """The gate ground speed [m/s] the service spaces a flight's gate time with: its library
+    path's gate speed for a planner window, the 180 kt default for the others (a window from
+    surveillance or from the flight record)."""
+    if source != "planner":
+        return GATE_GS_DEFAULT
     lib = rec.libraries.get(int(t >= rec.folds.cut))
     paths = rec.library_paths.get(lib or "", {}).get("paths", [])
     p = next((p for p in paths if p["id"] == path_id), None)
@@ -248,7 +255,12 @@ def _separation(
             ids, g["sta"].to_numpy(), g["runway"].astype(str).tolist(), req
         ):
             runway_v.append({"t": float(t), **v.__dict__})
-        ggs = np.array([_gate_gs(rec, p, float(t)) for p in g["path_id"]])
+        ggs = np.array(
+            [
+                _gate_gs(rec, w, p, float(t))
+                for w, p in zip(g["window"], g["window_path_id"], strict=True)
+            ]
+        )
         greq = np.broadcast_to(gate_spacing / ggs[None, :], (n, n))
         for v in separation_violations(
             ids, g["sta_gate"].to_numpy(), g["runway"].astype(str).tolist(), greq
