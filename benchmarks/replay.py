@@ -73,7 +73,7 @@ def _print(name: str, r: dict[str, Any]) -> None:
     print(f"{name}.sta_changes_after_freeze: {inv['changes_after_freeze']} (invariant: 0)")
     print(f"{name}.separation_violations: {inv['separation_violations']} (invariant: 0)")
     q = r["sequence"]
-    print(f"{name}.sequence_kendall_tau: {_f(q['tau'])} over {q['n']} flights")
+    print(f"{name}.sequence_kendall_tau: {q['tau']:.3f} over {q['n']} flights")
     print(f"{name}.sequence_swapped_pairs: {q['swaps']} pairs")
     d = r["delay"]
     print(f"{name}.delay_asked_mean: {_f(d['mean_asked'])} s")
