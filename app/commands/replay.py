@@ -43,7 +43,7 @@ def _positive(text: str) -> float:
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``replay`` subcommand."""
     p = sub.add_parser("replay", help="replay a day of radar tracks through the AMAN and report")
-    p.add_argument("tracks", type=Path, help="track file (CSV, Parquet or JSON, optionally gzipped)")
+    p.add_argument("tracks", type=Path, help="track file (CSV, Parquet, JSON; gzipped or not)")
     p.add_argument("--airport", required=True, help="ICAO code, e.g. ESGG")
     p.add_argument(
         "--preset",
