@@ -15,4 +15,7 @@ ROUTER_MODULES = [
     "schedule",
     "surveillance",
     "reroutes",
+    "simulations",
+    "timeline",
+    "pages",
 ]
