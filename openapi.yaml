@@ -1537,7 +1537,10 @@ paths:
       tags:
       - scheduling
       summary: Configure an airport (runways, feeder fixes, separation)
-      description: Create or replace the configuration; the live schedule is recomputed.
+      description: 'Create or replace the configuration; the live schedule is recomputed.
+        Without
+
+        `runways` the airport''s runway ends come from the registry data set (OurAirports).'
       operationId: put_airport
       security:
       - HTTPBearer: []
@@ -2668,8 +2671,10 @@ components:
           items:
             $ref: '#/components/schemas/RunwayConfig'
           type: array
-          minItems: 1
+          maxItems: 40
           title: Runways
+          description: 'The landing runway ends; empty or left out on a PUT: the airport''s
+            runway ends from the registry data set (OurAirports, planner.aerodromes)'
         gates:
           items:
             additionalProperties: true
@@ -2751,8 +2756,6 @@ components:
             (of the feed's time) leaves the schedule as lost [s]
           default: 300.0
       type: object
-      required:
-      - runways
       title: AirportIn
       description: Airport configuration for the live schedule.
     AirportOut:
@@ -2761,8 +2764,10 @@ components:
           items:
             $ref: '#/components/schemas/RunwayConfig'
           type: array
-          minItems: 1
+          maxItems: 40
           title: Runways
+          description: 'The landing runway ends; empty or left out on a PUT: the airport''s
+            runway ends from the registry data set (OurAirports, planner.aerodromes)'
         gates:
           items:
             additionalProperties: true
@@ -2848,7 +2853,6 @@ components:
           title: Icao
       type: object
       required:
-      - runways
       - icao
       title: AirportOut
       description: Stored airport configuration.
@@ -6058,6 +6062,14 @@ components:
           title: Gate Distance Nm
           description: Gate (merge point / FAF) distance to threshold [NM]
           default: 10.0
+        elevation_ft:
+          anyOf:
+          - type: number
+            maximum: 20000.0
+            minimum: -1500.0
+          - type: 'null'
+          title: Elevation Ft
+          description: 'Threshold elevation [ft] (null: not known)'
       type: object
       required:
       - id

@@ -31,7 +31,7 @@ from app.schemas.schedule import (
     SolveIn,
     SolveOut,
 )
-from app.services import flight_plans, schedule_store, schedule_updates
+from app.services import flight_plans, runways_in_use, schedule_store, schedule_updates
 from app.services.time_distance import time_distance
 from app.store.models import Flight
 from app.store.repo import get_or_404
@@ -68,7 +68,9 @@ def solve_schedule(body: SolveIn, _: ViewerDep) -> SolveOut:
 def put_airport(
     icao: IcaoPath, body: AirportIn, session: SessionDep, state: StateDep, _: AdminDep
 ) -> AirportOut:
-    """Create or replace the configuration; the live schedule is recomputed."""
+    """Create or replace the configuration; the live schedule is recomputed. Without
+    `runways` the airport's runway ends come from the registry data set (OurAirports)."""
+    body = runways_in_use.with_registry_runways(icao, body)
     schedule_updates.configure_airport(session, state, icao, body)
     return AirportOut(icao=icao.upper(), **body.model_dump())
 

@@ -162,6 +162,9 @@ class RunwayConfig(BaseModel):
     gate_distance_nm: float = Field(
         10.0, gt=0, le=40, description="Gate (merge point / FAF) distance to threshold [NM]"
     )
+    elevation_ft: float | None = Field(
+        None, ge=-1500, le=20000, description="Threshold elevation [ft] (null: not known)"
+    )
 
 
 class FeederFix(BaseModel):
@@ -177,7 +180,12 @@ class FeederFix(BaseModel):
 class AirportIn(BaseModel):
     """Airport configuration for the live schedule."""
 
-    runways: list[RunwayConfig] = Field(min_length=1)
+    runways: list[RunwayConfig] = Field(
+        default_factory=list,
+        max_length=40,
+        description="The landing runway ends; empty or left out on a PUT: the airport's runway "
+        "ends from the registry data set (OurAirports, planner.aerodromes)",
+    )
     gates: list[dict[str, object]] = Field(default_factory=list)
     feeder_fixes: list[FeederFix] = Field(default_factory=list)
     separation: Literal["icao", "recat_eu"] = "icao"
@@ -216,7 +224,7 @@ class AirportIn(BaseModel):
 
     @model_validator(mode="after")
     def _runways_in_use_known(self) -> AirportIn:
-        if self.runways_in_use is not None:
+        if self.runways_in_use is not None and self.runways:
             unknown_runway(self.runways, self.runways_in_use, ("body", "runways_in_use"))
         return self
 

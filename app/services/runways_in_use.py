@@ -1,16 +1,24 @@
-"""The runways in use of an airport: a planner's change of the runway configuration."""
+"""The runways of an airport: their ends (registry default) and the ones in use."""
 
 from __future__ import annotations
 
+import numpy as np
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
-from app.errors import NotFound
-from app.schemas.schedule import AirportIn, RunwaysInUseIn, RunwaysInUseOut, unknown_runway
+from app.errors import NotFound, Unprocessable
+from app.schemas.schedule import (
+    AirportIn,
+    RunwayConfig,
+    RunwaysInUseIn,
+    RunwaysInUseOut,
+    unknown_runway,
+)
 from app.services import schedule_store
 from app.services.live_schedule import store_schedule
 from app.store.models import Airport
-from planner.units import to_posix
+from planner.aerodromes import runway_ends
+from planner.units import FT, to_posix
 
 
 def set_runways_in_use(
@@ -47,3 +55,34 @@ def runways_in_use(session: Session, icao: str) -> RunwaysInUseOut:
         runways_in_use=[r.id for r in config.runways_active()],
         version=0 if last is None else last.version,
     )
+
+
+def with_registry_runways(icao: str, body: AirportIn) -> AirportIn:
+    """The configuration with its runways: as given, else the registry's runway ends of
+    ``icao`` (planner.aerodromes: OurAirports), 422 when the registry has none.
+
+    The gate distance is the default of :class:`RunwayConfig`; the runways in use are checked
+    against the runways filled in.
+    """
+    if body.runways:
+        return body
+    ends = runway_ends(icao.upper())
+    if not ends:
+        raise Unprocessable(
+            f"the registry has no runway of {icao.upper()}: give runways",
+            loc=("body", "runways"),
+        )
+    runways = [
+        RunwayConfig(
+            id=e.ident,
+            threshold_lat_deg=e.lat,
+            threshold_lon_deg=e.lon,
+            heading_deg=float(np.degrees(e.heading)) % 360.0,
+            elevation_ft=None if not np.isfinite(e.elevation) else e.elevation / FT,
+        )
+        for e in ends
+    ]
+    filled = body.model_copy(update={"runways": runways})
+    if filled.runways_in_use:
+        unknown_runway(runways, filled.runways_in_use, ("body", "runways_in_use"))
+    return filled

@@ -40,16 +40,16 @@ from app.schemas.surveillance import (
     SurveillanceOut,
 )
 from app.services import path_library_store, schedule_store, surveillance_tracks
-from app.services.encoding import utc
+from app.services.encoding import iso, utc
 from app.services.live_schedule import store_schedule
-from app.services.surveillance_prediction import MODEL, Prediction, Predictor
+from app.services.surveillance_prediction import Prediction, Predictor
 from app.services.surveillance_tracks import LiveTrack, of_reports
 from app.store.models import Flight, ScheduleVersion
 from planner.errors import UnknownAircraftError
 from planner.plan import field_elevation
-from planner.scheduling.separation import SeparationRules, wake_category
+from planner.scheduling.separation import wake_category
 from planner.surveillance import Reports, flight_states, screen_reports
-from planner.units import KT, NM, from_posix
+from planner.units import FT, NM, from_posix, to_posix
 
 REMATCH_S = 30.0  # a flight's path and ETA are predicted again after this [s of feed time]
 UNKNOWN_TYPE = "ZZZZ"  # ICAO Doc 8643's designator for a type without one
@@ -174,9 +174,16 @@ def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
     out = _Outcome()
     airport, code = b.airport, b.code
     center = airport_center(airport)
-    elevation = field_elevation(code)
+    elevation = field_elevation(code)  # of a threshold whose elevation is not known
     thresholds = np.array(
-        [[r.threshold_lat_deg, r.threshold_lon_deg, elevation] for r in airport.runways]
+        [
+            [
+                r.threshold_lat_deg,
+                r.threshold_lon_deg,
+                elevation if r.elevation_ft is None else r.elevation_ft * FT,
+            ]
+            for r in airport.runways
+        ]
     )
     rows = {
         r.callsign: r
@@ -210,7 +217,8 @@ def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
     for cs, why in _silent_or_outside(b, rows, set(live) | gone):
         session.delete(rows[cs])
         out.removed.append(RemovedFlight(callsign=cs, reason=why))
-    out.matched = _predict(session, state, b, live)
+    others = {cs: r.data for cs, r in rows.items() if cs not in live and r.airport_icao == code}
+    out.matched = _predict(session, state, b, live, others)
     for cs, data in live.items():
         row = rows.get(cs)
         if row is None:
@@ -281,14 +289,21 @@ def _category(airport: AirportIn, aircraft_type: str) -> str:
         return DEFAULT_CATEGORY[airport.separation]
 
 
-def _predict(session: Session, state: AppState, b: _Batch, live: dict[str, dict[str, Any]]) -> int:
+def _predict(
+    session: Session,
+    state: AppState,
+    b: _Batch,
+    live: dict[str, dict[str, Any]],
+    others: dict[str, dict[str, Any]],
+) -> int:
     """Predict path, runway and ETA of the ``live`` flights that need it, within the budget.
 
     Missing predictions first, then the oldest; a prediction is due after :data:`REMATCH_S`,
     when its runway is no longer in use or its ETA has passed. The others keep theirs. Returns
-    the number of flights predicted.
+    the number of flights predicted. ``others`` are the airport's other flights (their ETAs
+    count in the traffic load).
     """
-    predictor = _predictor(session, state, b.airport)
+    predictor = _predictor(session, state, b.code, b.airport)
     if predictor is None or not live:
         return 0
     in_use = {r.id for r in b.airport.runways_active()}
@@ -306,19 +321,24 @@ def _predict(session: Session, state: AppState, b: _Batch, live: dict[str, dict[
     due = sorted((cs for cs in live if age(cs) >= REMATCH_S), key=age, reverse=True)
     budget = state.settings.surveillance_match_budget_ms / 1000.0
     deadline = time.perf_counter() + budget
-    rules = SeparationRules(b.airport.separation)
+    etas = {cs: _eta(d) for cs, d in others.items()} | {cs: _eta(d) for cs, d in live.items()}
     n = 0
     for cs in due:
         if n and time.perf_counter() > deadline:
             break  # the rest keep their ETA until a later batch
         data = live[cs]
-        gs = data.get("final_groundspeed_kt")
-        final_gs = gs * KT if gs else rules.approach_speed(str(data["wake_category"]))
-        p = predictor.predict(b.tracks[cs], final_gs)
+        p = predictor.predict(b.tracks[cs], predictor.load(etas, cs, b.feed))
         n += 1
         if p is not None:
             _set_prediction(b.airport, data, p)
+            etas[cs] = _eta(data)
     return n
+
+
+def _eta(data: dict[str, Any]) -> tuple[str | None, float]:
+    """(runway, ETA at the threshold [POSIX s]) of a record (NaN without one)."""
+    eta = data.get("eta_runway")
+    return data.get("runway"), (to_posix(iso(eta)) if eta else float("nan"))
 
 
 def _set_prediction(airport: AirportIn, data: dict[str, Any], p: Prediction) -> None:
@@ -332,14 +352,16 @@ def _set_prediction(airport: AirportIn, data: dict[str, Any], p: Prediction) -> 
         "time_to_go_high_s": p.time_to_go_high,
         "probability": p.probability,
         "at_s": p.at,
-        "model": MODEL,
+        "model": p.model,
     }
     data["eta_runway"] = utc(p.at + p.time_to_go)
     if p.runway is not None and p.runway in {r.id for r in airport.runways}:
         data["runway"] = p.runway
 
 
-def _predictor(session: Session, state: AppState, airport: AirportIn) -> Predictor | None:
+def _predictor(
+    session: Session, state: AppState, icao: str, airport: AirportIn
+) -> Predictor | None:
     """The airport's predictor, None without a (stored) path library."""
     if airport.path_library_id is None:
         return None
@@ -347,6 +369,4 @@ def _predictor(session: Session, state: AppState, airport: AirportIn) -> Predict
         library = path_library_store.load_library(session, state, airport.path_library_id)
     except NotFound:
         return None
-    active = airport.runways_active()
-    thresholds = {r.id: (r.threshold_lat_deg, r.threshold_lon_deg) for r in airport.runways}
-    return Predictor(library, airport.runways_in_use, thresholds, active[0].id)
+    return Predictor(library, icao, airport)

@@ -136,6 +136,10 @@ def test_a_real_half_hour_builds_the_schedule(demo: TestClient, tracks: pd.DataF
         assert p is not None and p["path_id"] in LIBRARY_PATHS
         assert _t(e["eta_runway"]) == _t(p["eta_runway_p50"])
         assert 0 < p["time_to_go_s"] < 3600 and p["distance_to_go_nm"] > 0
+        # the library's learnt model gives the 80% interval (issue 12's prediction API)
+        assert _t(p["eta_runway_p10"]) <= _t(p["eta_runway_p50"]) <= _t(p["eta_runway_p90"])
+        assert p["model"] in {"learnt-quantiles", "conditioned-nominal"}
+        assert p["runway"] == "03" and 0 < p["probability"] <= 1
     # the tracks of this day end on final, about 10 NM out: they are lost, not landed
     assert set(removed.values()) <= {"lost", "landed"}
     flight = demo.get(f"/v1/flights/{live[0]['callsign']}")
@@ -350,6 +354,25 @@ def test_runways_in_use(demo: TestClient) -> None:
     r = demo.put("/v1/airports/ESGG", json=config, headers=ADMIN)
     assert r.status_code == 422
     assert r.json()["errors"][0]["loc"] == ["body", "runways_in_use", 1]
+
+
+def test_runway_ends_default_to_the_registry(client: TestClient) -> None:
+    """An airport PUT without runways gets its ends from OurAirports (planner.aerodromes):
+    Landvetter's 03 and 21, thresholds about 3.3 km apart, headings opposite."""
+    r = client.put("/v1/airports/ESGG", json={}, headers=ADMIN)
+    assert r.status_code == 200, r.text
+    rws = {x["id"]: x for x in r.json()["runways"]}
+    assert set(rws) == {"03", "21"}
+    assert abs((rws["21"]["heading_deg"] - rws["03"]["heading_deg"]) % 360 - 180) < 1
+    assert rws["03"]["elevation_ft"] is not None
+    r = client.put("/v1/airports/ESGG/runways-in-use", json={"runways": ["21"]}, headers=PLANNER)
+    assert r.status_code == 200 and r.json()["runways_in_use"] == ["21"]
+    r = client.put("/v1/airports/ESGG/runways-in-use", json={"runways": ["09"]}, headers=PLANNER)
+    assert r.status_code == 422 and "'09'" in r.json()["errors"][0]["msg"]
+    r = client.put("/v1/airports/ESGG", json={"runways_in_use": ["09"]}, headers=ADMIN)
+    assert r.status_code == 422 and r.json()["errors"][0]["loc"] == ["body", "runways_in_use", 0]
+    r = client.put("/v1/airports/QQQQ", json={}, headers=ADMIN)  # no such aerodrome
+    assert r.status_code == 422 and r.json()["errors"][0]["loc"] == ["body", "runways"]
 
 
 def test_a_flight_put_by_hand_is_taken_over_by_its_reports(
