@@ -234,10 +234,10 @@ def _model_name(code: str) -> str:
 # openap's model objects read CSV/YAML files on construction (tens of ms): build them once per
 # type. They are immutable after construction, so sharing them is safe.
 @lru_cache(maxsize=64)
-def _drag(model: str) -> Any:
+def _drag(model: str, wave_drag: bool = False) -> Any:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return openap.Drag(model, use_synonym=True)
+        return openap.Drag(model, wave_drag=wave_drag, use_synonym=True)
 
 
 @lru_cache(maxsize=64)

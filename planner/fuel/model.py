@@ -16,14 +16,13 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
 
 import numpy as np
 import openap
 from numpy.typing import ArrayLike, NDArray
 
 from planner.atmosphere import cas_to_tas, tas_to_cas, tas_to_mach
-from planner.performance import AircraftPerformance, performance
+from planner.performance import AircraftPerformance, _drag, _fuel, _thrust, performance
 from planner.units import FT, G0, KT
 
 FloatArray = NDArray[np.float64]
@@ -51,7 +50,7 @@ class EnergyModel:
 
     def drag(self, mass: ArrayLike, tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
         """Clean drag [N] with openap's wave-drag term, lift = weight (``n_za = 1``)."""
-        d = _drag(self.model).clean(
+        d = _drag(self.model, wave_drag=True).clean(
             np.asarray(mass, dtype=np.float64),
             np.asarray(tas, dtype=np.float64) / KT,
             np.asarray(altitude, dtype=np.float64) / FT,
@@ -125,25 +124,3 @@ def energy_model(icao: str) -> EnergyModel:
 def cas(tas: ArrayLike, altitude: ArrayLike) -> FloatArray:
     """CAS [m/s] of ``tas`` [m/s] at ``altitude`` [m] (ISA)."""
     return tas_to_cas(tas, altitude)
-
-
-# openap's model objects read their data files on construction: build them once per type.
-@lru_cache(maxsize=32)
-def _drag(model: str) -> Any:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return openap.Drag(model, wave_drag=True, use_synonym=True)
-
-
-@lru_cache(maxsize=32)
-def _thrust(model: str) -> Any:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return openap.Thrust(model, use_synonym=True)
-
-
-@lru_cache(maxsize=32)
-def _fuel(model: str) -> Any:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return openap.FuelFlow(model, use_synonym=True)
