@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pyproj import Geod
 
-from planner.units import FPM, FT, KT, NM
+from planner.units import DEG, FPM, FT, KT, NM
 
 FloatArray = NDArray[np.float64]
 _GEOD = Geod(ellps="WGS84")
@@ -63,7 +63,7 @@ class SurveillanceLimits:
         closing: how much nearer the airport a new flight must get over its recent track to be
             taken as inbound [m].
         heading_tolerance: a flight with a single report is inbound when its track points to
-            within this of the airport [deg].
+            within this of the airport [rad].
         leaving: a tracked flight that is this much farther from the airport than at its
             closest approach has left (an overflight that passed, a missed approach flown
             away) [m]; longer than a go-around's or a downwind leg's outbound stretch.
@@ -83,7 +83,7 @@ class SurveillanceLimits:
     taxi_speed: float = 60.0 * KT
     ground_radius: float = 5.0 * NM
     closing: float = 0.3 * NM
-    heading_tolerance: float = 90.0
+    heading_tolerance: float = 90.0 * DEG
     leaving: float = 15.0 * NM
     climbing: float = 1_000.0 * FPM
     reanchor: int = 5
@@ -389,7 +389,7 @@ def flight_states(
         elif not np.isfinite(heading[i]):
             out.append("undetermined")
         else:
-            out.append("inbound" if off[i] <= lim.heading_tolerance else "not_inbound")
+            out.append("inbound" if off[i] * DEG <= lim.heading_tolerance else "not_inbound")
     return out
 
 

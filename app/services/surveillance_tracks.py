@@ -91,15 +91,7 @@ def recent_tracks(
     if cached is not None and cached[0] == head:
         return dict(cached[1]), dict(cached[2])
     rows = session.execute(
-        select(
-            LiveTrackPoint.callsign,
-            LiveTrackPoint.time_s,
-            LiveTrackPoint.lat_deg,
-            LiveTrackPoint.lon_deg,
-            LiveTrackPoint.altitude_m,
-            LiveTrackPoint.groundspeed_m_s,
-            LiveTrackPoint.track_deg,
-        )
+        select(*_POINT_COLUMNS)
         .where(LiveTrackPoint.airport_icao == icao, LiveTrackPoint.time_s >= since)
         .order_by(LiveTrackPoint.callsign, LiveTrackPoint.time_s)
     ).all()
@@ -115,6 +107,18 @@ def recent_tracks(
         tracks.update(_newest(session, icao, older))
     pending = cached[2] if cached is not None else {}
     return tracks, dict(pending)
+
+
+# The columns a LiveTrack is built from, in _group's order.
+_POINT_COLUMNS = (
+    LiveTrackPoint.callsign,
+    LiveTrackPoint.time_s,
+    LiveTrackPoint.lat_deg,
+    LiveTrackPoint.lon_deg,
+    LiveTrackPoint.altitude_m,
+    LiveTrackPoint.groundspeed_m_s,
+    LiveTrackPoint.track_deg,
+)
 
 
 def _group(rows: Iterable[Any]) -> dict[str, LiveTrack]:
@@ -134,15 +138,7 @@ def _group(rows: Iterable[Any]) -> dict[str, LiveTrack]:
 def _newest(session: Session, icao: str, times: Mapping[str, float]) -> dict[str, LiveTrack]:
     """The single newest point of each callsign of ``times`` (callsign -> its newest time)."""
     rows = session.execute(
-        select(
-            LiveTrackPoint.callsign,
-            LiveTrackPoint.time_s,
-            LiveTrackPoint.lat_deg,
-            LiveTrackPoint.lon_deg,
-            LiveTrackPoint.altitude_m,
-            LiveTrackPoint.groundspeed_m_s,
-            LiveTrackPoint.track_deg,
-        )
+        select(*_POINT_COLUMNS)
         .where(
             LiveTrackPoint.airport_icao == icao,
             LiveTrackPoint.callsign.in_(list(times)),
