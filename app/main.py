@@ -16,7 +16,7 @@ from app.deps import AppState
 from app.jobs import JobRunner, recover_interrupted
 from app.middleware import RequestLogMiddleware, UploadLimitMiddleware
 from app.routes import ROUTER_MODULES
-from app.services import demo_traffic
+from app.services import demo_traffic, pending_plans
 from app.settings import Settings, get_settings
 from app.store.db import make_engine, make_sessionmaker, upgrade
 
@@ -83,6 +83,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         try:
             yield
         finally:
+            pending_plans.stop(state)
             state.jobs.shutdown()
             state.engine.dispose()
 

@@ -1,9 +1,11 @@
 """Scheduling: stateless solver, airport configuration, flights and the live schedule.
 
 Every PUT or DELETE of a flight (and every PUT of its airport) stores a new schedule version
-of the airport (app/services/schedule_updates.py); how a version is computed - path tie, ETA
-window, schedule, plan and the reuse of the previous version's - is in
-app/services/live_schedule.py.
+of the airport (app/services/schedule_updates.py through the live write path,
+app/services/airport_updates.py); how a version is computed - path tie, ETA window, schedule,
+plan and the reuse of the previous version's - is in app/services/live_schedule.py. The
+answer's ``AMAN-Schedule-Version`` header names the version that contains the change (a burst
+of changes may share one).
 """
 
 from __future__ import annotations
@@ -31,13 +33,21 @@ from app.schemas.schedule import (
     SolveIn,
     SolveOut,
 )
-from app.services import flight_plans, runways_in_use, schedule_store, schedule_updates
+from app.services import (
+    flight_plans,
+    pending_plans,
+    runways_in_use,
+    schedule_store,
+    schedule_updates,
+)
 from app.services.time_distance import time_distance
 from app.store.models import Flight
 from app.store.repo import get_or_404
 from planner.scheduling.solve import solve
 
 router = APIRouter(tags=["scheduling"])
+
+VERSION_HEADER = "AMAN-Schedule-Version"  # the schedule version that contains a change
 
 # the store's key lengths (Airport.icao, Flight.callsign): longer ids are a 422, not a 500
 IcaoPath = Annotated[str, PathParam(min_length=4, max_length=4, description="ICAO code")]
@@ -66,12 +76,13 @@ def solve_schedule(body: SolveIn, _: ViewerDep) -> SolveOut:
     responses=responses(401, 403, 409, 422),
 )
 def put_airport(
-    icao: IcaoPath, body: AirportIn, session: SessionDep, state: StateDep, _: AdminDep
+    icao: IcaoPath, body: AirportIn, response: Response, state: StateDep, _: AdminDep
 ) -> AirportOut:
     """Create or replace the configuration; the live schedule is recomputed. Without
     `runways` the airport's runway ends come from the registry data set (OurAirports)."""
     body = runways_in_use.with_registry_runways(icao, body)
-    schedule_updates.configure_airport(session, state, icao, body)
+    version = schedule_updates.configure_airport(state, icao, body)
+    response.headers[VERSION_HEADER] = str(version)
     return AirportOut(icao=icao.upper(), **body.model_dump())
 
 
@@ -95,10 +106,12 @@ def _flight_out(row: Flight) -> FlightOut:
     responses=responses(401, 403, 404, 409, 422),
 )
 def put_flight(
-    callsign: CallsignPath, body: FlightIn, session: SessionDep, state: StateDep, _: PlannerDep
+    callsign: CallsignPath, body: FlightIn, response: Response, state: StateDep, _: PlannerDep
 ) -> FlightOut:
-    """Store the flight and store a new schedule version of its airport."""
-    data = schedule_updates.register_flight(session, state, callsign, body)
+    """Store the flight and store a new schedule version of its airport (its STAs at once;
+    the plans of the flights whose STAs moved follow: their `plan_note` says `pending:`)."""
+    data, version = schedule_updates.register_flight(state, callsign, body)
+    response.headers[VERSION_HEADER] = str(version)
     return FlightOut(callsign=callsign, **data)
 
 
@@ -124,12 +137,11 @@ def get_flight(callsign: CallsignPath, session: SessionDep, _: ReaderDep) -> Fli
     summary="Remove a flight (reschedules its airport)",
     responses=responses(401, 403, 404, 409),
 )
-def delete_flight(
-    callsign: CallsignPath, session: SessionDep, state: StateDep, _: PlannerDep
-) -> Response:
+def delete_flight(callsign: CallsignPath, state: StateDep, _: PlannerDep) -> Response:
     """Delete the flight and store a new schedule version."""
-    schedule_updates.remove_flight(session, state, callsign)
-    return Response(status_code=204)
+    version = schedule_updates.remove_flight(state, callsign)
+    headers = {} if version is None else {VERSION_HEADER: str(version)}
+    return Response(status_code=204, headers=headers)
 
 
 # ---------------------------------------------------------------- live schedule
@@ -140,10 +152,12 @@ def delete_flight(
     summary="The latest schedule version of an airport",
     responses=responses(404),
 )
-def get_schedule(icao: IcaoPath, session: SessionDep, _: ReaderDep) -> ScheduleOut:
-    """Sequence with gate/runway STAs, delay and its absorption, and the frozen flag."""
+def get_schedule(icao: IcaoPath, session: SessionDep, state: StateDep, _: ReaderDep) -> ScheduleOut:
+    """Sequence with gate/runway STAs, delay and its absorption, and the frozen flag. A plan
+    still being flown after a change has `plan` null and a `plan_note` starting `pending:`."""
     last = schedule_store.latest_version(session, icao)
-    return ScheduleOut.from_document(last.airport_icao, last.version, last.document)
+    doc = pending_plans.with_plans(state, last.airport_icao, last.document)
+    return ScheduleOut.from_document(last.airport_icao, last.version, doc)
 
 
 @router.get(

@@ -28,7 +28,7 @@ router = APIRouter(tags=["scheduling"])
     responses=responses(401, 403, 404, 409, 422),
 )
 def post_surveillance(
-    icao: IcaoPath, body: SurveillanceIn, session: SessionDep, state: StateDep, _: PlannerDep
+    icao: IcaoPath, body: SurveillanceIn, state: StateDep, _: PlannerDep
 ) -> SurveillanceOut:
     """Screen the reports (future, outside the radius, out of order, duplicate, impossible
     jump: dropped and counted), append the others to the flights' live tracks, add the
@@ -36,7 +36,7 @@ def post_surveillance(
     or went silent; predict path, runway and ETA (P50 and 80% interval) from the library's
     paths of the runways in use, and store a new schedule version (freeze rules unchanged,
     the batch's newest report time as "now"). One transaction: a failed batch stores nothing."""
-    return surveillance.ingest(session, state, icao, body)
+    return surveillance.ingest(state, icao, body)
 
 
 @router.put(
@@ -45,10 +45,10 @@ def post_surveillance(
     responses=responses(401, 403, 404, 409, 422),
 )
 def put_runways_in_use(
-    icao: IcaoPath, body: RunwaysInUseIn, session: SessionDep, state: StateDep, _: PlannerDep
+    icao: IcaoPath, body: RunwaysInUseIn, state: StateDep, _: PlannerDep
 ) -> RunwaysInUseOut:
     """The runways arrivals land on from now; an unknown runway is a 422 naming it."""
-    return runways_in_use.set_runways_in_use(session, state, icao, body)
+    return runways_in_use.set_runways_in_use(state, icao, body)
 
 
 @router.get(

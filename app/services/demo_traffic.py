@@ -98,7 +98,6 @@ def feed(state: AppState, demo_dir: Path) -> int:
             return 0
     batches = demo_batches(demo_dir, to_posix(iso(DEMO_MOMENT)), HISTORY_S, PERIOD_S)
     for body in batches:
-        with state.sessions() as session:
-            surveillance.ingest(session, state, ICAO, body)
+        surveillance.ingest(state, ICAO, body)
     log.info("demo: %d surveillance batches of the ESGG day up to %s", len(batches), DEMO_MOMENT)
     return len(batches)

@@ -1,9 +1,11 @@
-"""The 4-D plan of each scheduled flight: planned with its entry, flown again on request.
+"""The 4-D plan of each scheduled flight: planned after its entry, flown again on request.
 
 A sequence entry keeps a summary of the plan meeting its STA (``plan``), why there is none
 (``plan_note``), its reuse key and the inputs that fly it again (``_plan_inputs``): GET
 /v1/flights/{callsign}/plan replays those through planner.plan.plan_flight, not a stored
-trajectory, and adds the advisory check (app.services.simulations.advisory).
+trajectory, and adds the advisory check (app.services.simulations.advisory). The inputs are
+known as soon as the STAs are, so a plan still pending in the version (the live write path
+stores the STAs first: app/services/airport_updates.py) can be flown on request at once.
 """
 
 from __future__ import annotations
@@ -25,15 +27,21 @@ from app.services.planning_inputs import PlanningInputs
 from app.store.models import Flight, GribFile, PathLibraryRow
 from app.store.repo import get_or_404
 from planner.errors import PlannerError
+from planner.paths import PathLibrary
 from planner.performance import performance
 from planner.plan import plan_flight
 from planner.scheduling.live import plan_to_meet
-from planner.units import from_posix, to_posix
+from planner.units import to_posix
 from planner.wind import CALM, WindProvider
 from weather.errors import WeatherError
 
-_NO_PLAN = {"_plan_key": None, "_plan_inputs": None}
 _PLAN_CACHE = "schedule.plans"  # state.caches: the replayed plans (a PlanCache)
+_SUMMARIES = "schedule.plan_summaries"  # state.caches: the flown entry plans (PlanSummaries)
+# The entry's plan_note while its plan is being flown (clients may test the prefix).
+PENDING_NOTE = (
+    "pending: the plan meeting this STA follows within moments "
+    "(GET /v1/flights/{callsign}/plan flies it now)"
+)
 
 
 def entry_plan(
@@ -45,62 +53,130 @@ def entry_plan(
     upstream: float,
     tolerance: float,
     prev: dict[str, Any] | None,
+    summaries: PlanSummaries | None = None,
 ) -> dict[str, Any]:
     """The entry's ``plan``, ``plan_note`` and what GET .../plan needs to fly it again.
 
     ``sta_gate``/``sta_runway`` are the STAs [POSIX s], ``upstream`` the delay absorbed before
     the path (stretch + holding) [s], ``tolerance`` the |ETA - STA| to reach [s]. Reused from
-    the previous version's entry ``prev`` when neither its inputs nor its STA changed; else
-    planner.scheduling.live.plan_to_meet (path + SAP meeting the STA at the threshold).
+    the previous version's entry ``prev`` when neither its inputs nor its STAs changed, else
+    from ``summaries`` (the plans this process flew); a plan found in neither is flown now
+    (:func:`fly`) when ``summaries`` is None, else left pending (``_plan_pending``, the note
+    :data:`PENDING_NOTE`) for app/services/pending_plans.py.
     """
     if w.planned is None or inputs.library is None:
-        return {"plan": None, "plan_note": "not on a path of the airport's library", **_NO_PLAN}
-    plan_key = key(w.key, round(sta_runway, 3), round(upstream, 3), tolerance)
-    if prev is not None and prev.get("_plan_key") == plan_key:
+        return {
+            "plan": None,
+            "plan_note": "not on a path of the airport's library",
+            "_plan_key": None,
+            "_plan_inputs": None,
+        }
+    plan_key = key(w.key, round(sta_runway, 3), round(sta_gate, 3), round(upstream, 3), tolerance)
+    if prev is not None and prev.get("_plan_key") == plan_key and not prev.get("_plan_pending"):
         return {k: prev.get(k) for k in ("plan", "plan_note", "_plan_key", "_plan_inputs")}
-    source = w.public["wind_source"]
-    entry = from_posix(w.planned.eta_feeder)
+    replay = {
+        "library_id": inputs.library_id,
+        "library_version": inputs.library_version,
+        "grib_id": w.grib_id,
+        "wind_source": w.public["wind_source"],
+        "aircraft_type": aircraft_type,
+        "path_id": w.planned.path_id,
+        "entry_time": utc(w.planned.eta_feeder + upstream),
+        "sta": utc(sta_runway),
+        "sta_gate": utc(sta_gate),
+        "tolerance_s": tolerance,
+    }
+    if summaries is None:
+        flown = fly(inputs.library, inputs.wind(w.grib_id), inputs.elevation, replay)
+    else:
+        hit = summaries.get(plan_key)
+        if hit is None:
+            return {
+                "plan": None,
+                "plan_note": PENDING_NOTE,
+                "_plan_key": plan_key,
+                "_plan_inputs": replay,
+                "_plan_pending": True,
+            }
+        flown = hit
+    return {
+        **flown,
+        "_plan_key": plan_key,
+        "_plan_inputs": replay if flown["plan"] is not None else None,
+    }
+
+
+def fly(
+    library: PathLibrary, wind: WindProvider, elevation: float, replay: dict[str, Any]
+) -> dict[str, Any]:
+    """``{"plan": summary | None, "plan_note": why none | None}`` of an entry's plan inputs.
+
+    planner.scheduling.live.plan_to_meet from the entry time (the absorbed delay included),
+    to the STA at the threshold, from the very instants GET .../plan flies again, so both
+    give the same plan.
+    """
+    entered, sta, sta_gate = (iso(replay[k]) for k in ("entry_time", "sta", "sta_gate"))
     try:
         fp = plan_to_meet(
-            inputs.library,
-            w.planned.path_id,
-            aircraft_type,
-            entry,
-            inputs.wind(w.grib_id),
-            sta_runway=from_posix(sta_runway),
-            upstream_delay=upstream,
-            tolerance=tolerance,
-            elevation=inputs.elevation,
+            library,
+            replay["path_id"],
+            replay["aircraft_type"],
+            entered,
+            wind,
+            sta_runway=sta,
+            tolerance=replay["tolerance_s"],
+            elevation=elevation,
         )
     except (PlannerError, WeatherError) as exc:
-        return {"plan": None, "plan_note": f"no plan meets the STA: {exc.message}", **_NO_PLAN}
+        return {"plan": None, "plan_note": f"no plan meets the STA: {exc.message}"}
     eta_r, eta_g = to_posix(fp.eta_runway), to_posix(fp.eta_gate)
-    entered = utc(to_posix(entry) + upstream)
     plan = {
         "path_id": fp.path_id,
         "sap": fp.sap.sap,
         "iterations": fp.sap.nit,
         "converged": fp.sap.success,
-        "entry_time": entered,
+        "entry_time": replay["entry_time"],
         "eta_gate": utc(eta_g),
         "eta_runway": utc(eta_r),
-        "time_error_s": eta_r - sta_runway,
-        "gate_time_error_s": eta_g - sta_gate,
+        "time_error_s": eta_r - to_posix(sta),
+        "gate_time_error_s": eta_g - to_posix(sta_gate),
         "fuel_kg": fp.fuel,
-        "wind_source": source,
+        "wind_source": replay["wind_source"],
     }
-    replay = {
-        "library_id": inputs.library_id,
-        "library_version": inputs.library_version,
-        "grib_id": w.grib_id,
-        "wind_source": source,
-        "aircraft_type": aircraft_type,
-        "path_id": fp.path_id,
-        "entry_time": entered,
-        "sta": utc(sta_runway),
-        "tolerance_s": tolerance,
-    }
-    return {"plan": plan, "plan_note": None, "_plan_key": plan_key, "_plan_inputs": replay}
+    return {"plan": plan, "plan_note": None}
+
+
+class PlanSummaries:
+    """The entry plans this process flew, by plan key (least recently used evicted)."""
+
+    def __init__(self, size: int = 4096) -> None:
+        self.size = size
+        self._items: OrderedDict[str, dict[str, Any]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, plan_key: str) -> dict[str, Any] | None:
+        """``{"plan", "plan_note"}`` of ``plan_key``, if flown."""
+        with self._lock:
+            hit = self._items.get(plan_key)
+            if hit is not None:
+                self._items.move_to_end(plan_key)
+            return hit
+
+    def put(self, plan_key: str, flown: dict[str, Any]) -> None:
+        """Remember a flown plan (:func:`fly`'s answer)."""
+        with self._lock:
+            self._items[plan_key] = flown
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
+
+
+def plan_summaries(state: AppState) -> PlanSummaries:
+    """The process's :class:`PlanSummaries`."""
+    found = state.caches.get(_SUMMARIES)
+    if found is None:
+        found = state.caches.setdefault(_SUMMARIES, PlanSummaries())
+    assert isinstance(found, PlanSummaries)
+    return found
 
 
 class PlanCache:

@@ -8,10 +8,13 @@ airport:
 2. Schedule: freeze horizon + time-distance blocking (planner.scheduling.live.reschedule).
 3. Plan: :func:`app.services.flight_plans.entry_plan` (planner.scheduling.live.plan_to_meet:
    entry delayed by the path stretch + holding, SAP iteration to the STA at the threshold).
+   On the live write path (app/services/airport_updates.py) a plan not flown yet is left
+   pending and flown right after the commit (app/services/pending_plans.py): the STAs do not
+   wait for the trajectories.
 
 Windows, plans and whole entries are carried over from the previous version while their
-inputs (flight data, library version, the set of stored forecasts, STA) are unchanged, so an
-update only flies the flights it moved. Keys starting with ``_`` are the document's own: reuse
+inputs (flight data, library version, the set of stored forecasts, STAs) are unchanged, so an
+update only computes the flights it moved. Keys starting with ``_`` are the document's own: reuse
 keys, the plan's replay inputs and the time-distance diagram's data; GET .../schedule drops
 them.
 """
@@ -19,6 +22,7 @@ them.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -26,9 +30,10 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
+from app.schemas.schedule import AirportIn
 from app.services import schedule_store
 from app.services.encoding import iso, key, utc
-from app.services.flight_plans import entry_plan
+from app.services.flight_plans import PlanSummaries, entry_plan, plan_summaries
 from app.services.flight_windows import FlightWindow, flight_window
 from app.services.fuel_advice import advisory_fields
 from app.services.planning_inputs import PlanningInputs
@@ -47,15 +52,12 @@ def clock() -> float:
 def store_schedule(
     session: Session, icao: str, state: AppState | None = None, now: float | None = None
 ) -> schedule_store.Stored:
-    """Reschedule every flight of ``icao`` and store the result as a new version.
+    """Reschedule every stored flight of ``icao``, plans included, and add the new version.
 
-    The caller holds the airport's lock (:func:`schedule_store.lock_airports`) or is the demo
-    loader (``state`` None: no caches, every version kept). Each flight's window and plan are
-    carried over from the previous version when their inputs (flight data, library version,
-    stored forecasts, STA) are unchanged, so an update only flies the flights it touched.
-    ``now`` [POSIX s] is the time the freeze horizon counts from: the clock's unless given
-    (a surveillance batch gives its feed's time). Returns (icao, version, document) for
-    :func:`schedule_store.commit`.
+    The demo loader's (``state`` None: no caches, every version kept, the plans flown before
+    the version is stored); the live write path is app/services/airport_updates.py, which
+    calls :func:`compute_schedule` outside its write transaction. Returns (icao, version,
+    document).
     """
     airport = schedule_store.airport_config(session, icao)
     rows = session.execute(
@@ -64,6 +66,35 @@ def store_schedule(
         .order_by(Flight.callsign)
     ).all()
     last = schedule_store.last_document(session, state, icao)
+    version, doc = compute_schedule(
+        session, state, icao, airport, [(cs, d) for cs, d in rows], last, now, plans_follow=False
+    )
+    kept = state.settings.schedule_versions_kept if state is not None else None
+    return schedule_store.add_version(session, icao, version, doc, kept)
+
+
+def compute_schedule(
+    session: Session,
+    state: AppState | None,
+    icao: str,
+    airport: AirportIn,
+    rows: Sequence[tuple[str, dict[str, Any]]],
+    last: tuple[int, dict[str, Any]] | None,
+    now: float | None = None,
+    *,
+    plans_follow: bool = True,
+) -> tuple[int, dict[str, Any]]:
+    """The next version (number, document) of ``icao`` for the flights ``rows``.
+
+    ``rows`` are (callsign, stored record) sorted by callsign, ``last`` the latest version
+    (number, document) or None. Each flight's window and plan are carried over from ``last``
+    when their inputs (flight data, library version, stored forecasts, STA) are unchanged, so
+    an update only computes the flights it touched. ``now`` [POSIX s] is the time the freeze
+    horizon counts from: the clock's unless given (a surveillance batch gives its feed's
+    time). ``plans_follow``: a plan not flown yet is left pending (app/services/
+    pending_plans.py flies it after the commit) instead of being flown here. ``session``
+    only reads (library, forecasts).
+    """
     before = {e["callsign"]: e for e in last[1].get("sequence", [])} if last is not None else {}
     inputs = PlanningInputs(session, state, airport)
     rules = SeparationRules(airport.separation, gate_spacing=airport.gate_spacing_nm * NM)
@@ -77,7 +108,8 @@ def store_schedule(
         previous=_previous_times(before),
         max_path_stretch=airport.max_path_stretch_s,
     )
-    entries = _Entries(inputs, rules, live.result, airport.plan_tolerance_s)
+    summaries = plan_summaries(state) if plans_follow and state is not None else None
+    entries = _Entries(inputs, rules, live.result, airport.plan_tolerance_s, summaries)
     entries.max_path_stretch = airport.max_path_stretch_s
     r = live.result
     order = np.lexsort((r.position, r.sta_runway)).tolist() if windows else []
@@ -92,9 +124,7 @@ def store_schedule(
         "freeze_horizon_s": airport.freeze_horizon_s,
         "sequence": sequence,
     }
-    version = (last[0] + 1) if last is not None else 1
-    kept = state.settings.schedule_versions_kept if state is not None else None
-    return schedule_store.add_version(session, icao, version, doc, kept)
+    return (last[0] + 1) if last is not None else 1, doc
 
 
 def _previous_times(before: dict[str, dict[str, Any]]) -> dict[str, tuple[float, float, bool]]:
@@ -114,8 +144,10 @@ class _Entries:
         rules: SeparationRules,
         r: BlockingSchedule,
         tolerance: float,
+        summaries: PlanSummaries | None = None,
     ) -> None:
         self.inputs, self.rules, self.r, self.tolerance = inputs, rules, r, tolerance
+        self.summaries = summaries  # plans already flown; None: fly the missing ones now
         self._blocks: dict[tuple[str, float], float] = {}  # runway block per (category, gs)
         self.max_path_stretch = 180.0  # s, the airport's (priced window of path stretching)
 
@@ -140,10 +172,13 @@ class _Entries:
             upstream,
             self.tolerance,
             old,
+            self.summaries,
         )
         sig = self._signature(i, w, planned["_plan_key"])
         if old is not None and old.get("_sig") == sig and "fuel_kg" in old:
-            return old
+            if bool(old.get("_plan_pending")) == bool(planned.get("_plan_pending")):
+                return old
+            return {**{k: v for k, v in old.items() if k != "_plan_pending"}, **planned}
         split = (float(r.speed[i]), float(r.path_stretch[i]), float(r.holding[i]))
         advice = advisory_fields(
             aircraft_type,

@@ -15,34 +15,41 @@ from app.schemas.schedule import (
     unknown_runway,
 )
 from app.services import schedule_store
-from app.services.live_schedule import store_schedule
-from app.store.models import Airport
+from app.services.airport_updates import Change, Context, Draft, apply_airport_update
 from planner.aerodromes import runway_ends
 from planner.units import FT, to_posix
 
 
-def set_runways_in_use(
-    session: Session, state: AppState, icao: str, body: RunwaysInUseIn
-) -> RunwaysInUseOut:
+def set_runways_in_use(state: AppState, icao: str, body: RunwaysInUseIn) -> RunwaysInUseOut:
     """Store the runways in use (422 naming an unknown one) and commit a new schedule version.
 
     Flights without a runway of their own go to the first runway in use; surveillance-tracked
     flights are matched again against the paths of these runways at their next report.
     """
     code = icao.upper()
-    if code not in schedule_store.lock_airports(session, [code]):
-        raise NotFound(f"no airport {code}", loc=("path", "icao"))
-    row = session.get(Airport, code)
-    assert row is not None  # locked above
-    config = AirportIn.model_validate(row.config)
-    unknown_runway(config.runways, body.runways, ("body", "runways"))
-    wanted = list(dict.fromkeys(body.runways))  # each once, in the order given
-    row.config = {**row.config, "runways_in_use": wanted}
-    session.flush()
-    now = None if body.time is None else to_posix(body.time)
-    stored = store_schedule(session, code, state, now=now)
-    schedule_store.commit(session, state, [stored])
-    return RunwaysInUseOut(airport_icao=code, runways_in_use=wanted, version=stored[1])
+    out = apply_airport_update(state, _SetRunwaysInUse(code, body))
+    version = out.versions.get(code)
+    assert version is not None
+    return RunwaysInUseOut(airport_icao=code, runways_in_use=out.result, version=version)
+
+
+class _SetRunwaysInUse(Change):
+    def __init__(self, code: str, body: RunwaysInUseIn) -> None:
+        self.airports, self.code, self.body = frozenset({code}), code, body
+        self.alone = body.time is not None  # its own "now"
+
+    def apply(self, ctx: Context, draft: Draft) -> list[str]:
+        ad = draft.airport(self.code)
+        if ad.config is None:
+            raise NotFound(f"no airport {self.code}", loc=("path", "icao"))
+        config = AirportIn.model_validate(ad.config)
+        unknown_runway(config.runways, self.body.runways, ("body", "runways"))
+        wanted = list(dict.fromkeys(self.body.runways))  # each once, in the order given
+        ad.config = {**ad.config, "runways_in_use": wanted}
+        ad.config_changed = ad.changed = True
+        if self.body.time is not None:
+            ad.now = to_posix(self.body.time)
+        return wanted
 
 
 def runways_in_use(session: Session, icao: str) -> RunwaysInUseOut:

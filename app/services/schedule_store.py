@@ -1,9 +1,9 @@
-"""Where the live schedule is kept: airport locks, airport configurations and schedule versions.
+"""Where the live schedule is kept: airport configurations and schedule versions.
 
-Every write takes :func:`lock_airports` before it reads anything, stores version + 1 with
-:func:`add_version` (which also drops the versions beyond ``AMAN_SCHEDULE_VERSIONS_KEPT``) and
-then :func:`commit`, which remembers the committed documents so that the next write does not
-read them back.
+Versions are written by the live write path (app/services/airport_updates.py: version + 1
+under the airport's lock, the versions beyond ``AMAN_SCHEDULE_VERSIONS_KEPT`` dropped) and by
+the demo loader (:func:`add_version`); :func:`remember` keeps the committed documents of this
+process so that the next write does not read them back (:func:`last_document`).
 """
 
 from __future__ import annotations
@@ -11,64 +11,19 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-from sqlalchemy import delete, func, select, update
+from sqlalchemy import delete, func, select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
-from app.errors import Conflict, NotFound
+from app.errors import NotFound
 from app.schemas.schedule import AirportIn
-from app.store.models import Airport, Flight, ScheduleVersion
+from app.store.models import Airport, ScheduleVersion
 from app.store.repo import get_or_404
 
 # (icao, version, document) of a version stored in the current transaction
 Stored = tuple[str, int, dict[str, Any]]
 
 _LATEST = "schedule.latest"  # state.caches: {icao: (version, document)} of committed versions
-
-
-def lock_airports(session: Session, codes: Iterable[str]) -> set[str]:
-    """Lock the rows of these airports until the transaction ends; the codes that exist.
-
-    Every operation that stores a schedule version takes this lock before it reads anything,
-    so that "read the latest version, store version + 1" is serialised per airport and two
-    concurrent writers never race for ``uq_schedule_version``. Codes are locked in sorted
-    order, so two operations on the same pair of airports cannot deadlock.
-    """
-    found = set()
-    sqlite = session.get_bind().dialect.name == "sqlite"
-    for code in sorted(set(codes)):
-        if sqlite:
-            # SQLite has no row locks (FOR UPDATE is dropped) and pysqlite opens its
-            # transaction at the first write, not at a SELECT: a no-op write takes the
-            # database's write lock now (waiting busy_timeout), before the reads below.
-            session.execute(
-                update(Airport)
-                .where(Airport.icao == code)
-                .values(updated_at=Airport.updated_at)
-                .execution_options(synchronize_session=False)
-            )
-        row = session.scalars(
-            select(Airport)
-            .where(Airport.icao == code)
-            .with_for_update()
-            .execution_options(populate_existing=True)
-        ).first()
-        if row is not None:
-            found.add(code)
-    return found
-
-
-def locked_flight(session: Session, callsign: str, also: str | None = None) -> Flight | None:
-    """The flight's row, read after locking its airport (and ``also``) (see lock_airports)."""
-    for _ in range(3):
-        current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
-        wanted = {c for c in (current, also) if c is not None}
-        lock_airports(session, wanted)
-        row = session.get(Flight, callsign, populate_existing=True)
-        if row is None or row.airport_icao in wanted:
-            return row
-        # moved to another airport between the read and the lock: lock that one too
-    raise Conflict("the flight is being moved between airports concurrently; retry")
 
 
 def airport_config(session: Session, icao: str) -> AirportIn:
@@ -118,7 +73,11 @@ def last_document(
             ScheduleVersion.airport_icao == icao, ScheduleVersion.version == head
         )
     )
-    return (int(head), doc) if doc is not None else None
+    if doc is None:
+        return None
+    if state is not None:
+        remember(state, [(icao, int(head), doc)])
+    return int(head), dict(doc)
 
 
 def add_version(
@@ -141,9 +100,16 @@ def add_version(
     return icao, version, doc
 
 
-def commit(session: Session, state: AppState, stored: list[Stored]) -> None:
-    """Commit, then cache the versions just stored (see :func:`last_document`)."""
-    session.commit()
+def remember(state: AppState, stored: Iterable[Stored]) -> None:
+    """Cache versions just committed or read (see :func:`last_document`)."""
     latest = state.caches.setdefault(_LATEST, {})
     for icao, version, doc in stored:
-        latest[icao] = (version, doc)
+        cached = latest.get(icao)
+        if cached is None or cached[0] <= version:  # a slow reader never brings back an older one
+            latest[icao] = (version, doc)
+
+
+def cached_version(state: AppState, icao: str) -> int | None:
+    """The newest version of ``icao`` this process committed (or read), if any."""
+    cached = state.caches.get(_LATEST, {}).get(icao)
+    return None if cached is None else int(cached[0])

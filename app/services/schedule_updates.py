@@ -1,8 +1,8 @@
-"""Changes to an airport or its flights: each locks the airport and stores a new version.
+"""Changes to an airport or its flights by hand: each is a new version of the airport.
 
-Every PUT or DELETE of a flight (and every PUT of its airport) locks the airport's row,
-changes it, reschedules all its flights (:func:`app.services.live_schedule.store_schedule`)
-and commits version + 1; a flight moved to another airport reschedules both.
+Every PUT or DELETE of a flight (and every PUT of its airport) is a change of the live write
+path (app/services/airport_updates.py: serialised per airport, coalesced in a burst, planned
+outside the write transaction); a flight moved to another airport changes both.
 """
 
 from __future__ import annotations
@@ -11,75 +11,106 @@ import json
 from pathlib import Path
 from typing import Any
 
+from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
 from app.schemas.schedule import AirportIn, FlightIn
-from app.services import path_library_store, schedule_store
+from app.services import path_library_store
+from app.services.airport_updates import (
+    Change,
+    Context,
+    Draft,
+    Outcome,
+    apply_airport_update,
+)
 from app.services.live_schedule import store_schedule
 from app.store.models import Airport, Flight, PathLibraryRow
 from planner.errors import UnknownAircraftError
 from planner.scheduling.separation import SeparationRules, wake_category
 
 
-def configure_airport(session: Session, state: AppState, icao: str, body: AirportIn) -> None:
-    """Create or replace the configuration of ``icao`` and commit its new schedule version."""
+def configure_airport(state: AppState, icao: str, body: AirportIn) -> int:
+    """Create or replace the configuration of ``icao``; the new schedule version's number."""
     code = icao.upper()
-    schedule_store.lock_airports(session, [code])
-    row = session.get(Airport, code)
-    if row is None:
-        session.add(Airport(icao=code, config=body.model_dump(mode="json")))
-    else:
-        row.config = body.model_dump(mode="json")
-    session.flush()
-    stored = [store_schedule(session, code, state)]
-    schedule_store.commit(session, state, stored)
+    out = apply_airport_update(state, _PutAirport(code, body.model_dump(mode="json")))
+    return _version(out, code)
 
 
-def register_flight(
-    session: Session, state: AppState, callsign: str, body: FlightIn
-) -> dict[str, Any]:
-    """Store the flight, commit a new version of its airport (and of the one it left).
+def register_flight(state: AppState, callsign: str, body: FlightIn) -> tuple[dict[str, Any], int]:
+    """Store the flight; (its stored record, the new version of its airport).
 
-    Returns the stored record (upper-case ``airport_icao``, ``wake_category`` filled in from
-    the aircraft type when not given). 404 for an unknown airport, 422 for a wake category or
-    ``path_id`` the airport does not know.
+    The record has an upper-case ``airport_icao`` and ``wake_category`` filled in from the
+    aircraft type when not given. The airport it left (if it moved) gets a new version too.
+    404 for an unknown airport, 422 for a wake category or ``path_id`` the airport does not
+    know.
     """
     code = body.airport_icao.upper()
-    row = schedule_store.locked_flight(session, callsign, also=code)
-    airport = schedule_store.airport_config(session, code)
-    data = body.model_dump(mode="json")
-    data["airport_icao"] = code
-    data["wake_category"] = _wake_category(airport, body)
-    if body.path_id is not None:
-        _check_path(session, state, airport, body.path_id)
-    old_airport = None
-    if row is None:
-        session.add(Flight(callsign=callsign, airport_icao=code, data=data))
-    else:
-        old_airport = row.airport_icao if row.airport_icao != code else None
-        row.airport_icao, row.data = code, data
-    session.flush()
-    stored = [store_schedule(session, code, state)]
-    if old_airport is not None and session.get(Airport, old_airport) is not None:
-        stored.append(store_schedule(session, old_airport, state))
-    schedule_store.commit(session, state, stored)
-    return data
+    with state.sessions() as session:  # where it is now: that airport changes too
+        current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
+    airports = frozenset({code} | ({current} if current else set()))
+    out = apply_airport_update(state, _PutFlight(airports, callsign, body))
+    data: dict[str, Any] = out.result
+    return data, _version(out, code)
 
 
-def remove_flight(session: Session, state: AppState, callsign: str) -> None:
-    """Delete the flight (404 if unknown) and commit a new version of its airport."""
-    row = schedule_store.locked_flight(session, callsign)
-    if row is None:
+def remove_flight(state: AppState, callsign: str) -> int | None:
+    """Delete the flight (404 if unknown); the new version of its airport (None: the airport
+    is not configured)."""
+    with state.sessions() as session:
+        current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
+    if current is None:
         raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
-    code = row.airport_icao
-    session.delete(row)
-    session.flush()
-    stored = []
-    if session.get(Airport, code) is not None:
-        stored.append(store_schedule(session, code, state))
-    schedule_store.commit(session, state, stored)
+    out = apply_airport_update(state, _DeleteFlight(frozenset({current}), callsign))
+    code: str = out.result
+    return out.versions.get(code)
+
+
+def _version(out: Outcome, code: str) -> int:
+    version = out.versions.get(code)
+    assert version is not None  # a configured airport that changed has a version
+    return version
+
+
+class _PutAirport(Change):
+    def __init__(self, code: str, config: dict[str, Any]) -> None:
+        self.airports, self.code, self.config = frozenset({code}), code, config
+
+    def apply(self, ctx: Context, draft: Draft) -> None:
+        ad = draft.airport(self.code)
+        ad.config, ad.config_changed, ad.changed = self.config, True, True
+
+
+class _PutFlight(Change):
+    def __init__(self, airports: frozenset[str], callsign: str, body: FlightIn) -> None:
+        self.airports, self.callsigns = airports, frozenset({callsign})
+        self.callsign, self.body = callsign, body
+
+    def apply(self, ctx: Context, draft: Draft) -> dict[str, Any]:
+        body, code = self.body, self.body.airport_icao.upper()
+        config = draft.airport(code).config
+        if config is None:
+            raise NotFound(f"no airport {code}", loc=("path", "icao"))
+        airport = AirportIn.model_validate(config)
+        data = body.model_dump(mode="json")
+        data["airport_icao"] = code
+        data["wake_category"] = _wake_category(airport, body)
+        if body.path_id is not None:
+            _check_path(ctx.session, ctx.state, airport, body.path_id)
+        draft.put_flight(self.callsign, code, data)
+        return data
+
+
+class _DeleteFlight(Change):
+    def __init__(self, airports: frozenset[str], callsign: str) -> None:
+        self.airports, self.callsigns, self.callsign = airports, frozenset({callsign}), callsign
+
+    def apply(self, ctx: Context, draft: Draft) -> str:
+        code = draft.delete_flight(self.callsign)
+        if code is None:
+            raise NotFound(f"no flight {self.callsign}", loc=("path", "callsign"))
+        return code
 
 
 def _wake_category(airport: AirportIn, body: FlightIn) -> str:

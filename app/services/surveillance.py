@@ -1,7 +1,8 @@
 """Live surveillance in: a batch of position reports -> live tracks, flights, ETAs, schedule.
 
-A batch is one transaction with the airport locked (schedule_store.lock_airports), so a batch
-that fails leaves nothing behind and two batches of one airport never interleave:
+A batch is one change of the live write path (app/services/airport_updates.py): read and
+planned with the airport's in-process lock held, then written in one short transaction, so a
+batch that fails leaves nothing behind and two batches of one airport never interleave:
 
 1. screen every report (planner.surveillance.screen_reports) against its flight's newest
    stored fix: future, outside the radius, out of order, duplicate, impossible jump;
@@ -13,7 +14,7 @@ that fails leaves nothing behind and two batches of one airport never interleave
 4. predict path, runway and ETA (app/services/surveillance_prediction.py) of the flights whose
    prediction is missing or older than :data:`REMATCH_S`, oldest first, within the batch's
    matching budget (``AMAN_SURVEILLANCE_MATCH_BUDGET_MS``); the others keep their ETA;
-5. store the new schedule version (app/services/live_schedule.store_schedule, freeze rules
+5. store the new schedule version (app/services/live_schedule.compute_schedule, freeze rules
    unchanged) with the batch's newest report time as "now", and commit.
 
 A flight PUT by hand stays as it is until a report of its callsign arrives; from then on its
@@ -27,7 +28,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
@@ -39,12 +39,11 @@ from app.schemas.surveillance import (
     SurveillanceIn,
     SurveillanceOut,
 )
-from app.services import path_library_store, schedule_store, surveillance_tracks
+from app.services import path_library_store, surveillance_tracks
+from app.services.airport_updates import Change, Context, Draft, apply_airport_update
 from app.services.encoding import iso, utc
-from app.services.live_schedule import store_schedule
 from app.services.surveillance_prediction import Prediction, Predictor
 from app.services.surveillance_tracks import LiveTrack, of_reports
-from app.store.models import Flight, ScheduleVersion
 from planner.errors import UnknownAircraftError
 from planner.plan import field_elevation
 from planner.scheduling.separation import wake_category
@@ -74,78 +73,114 @@ def airport_center(airport: AirportIn) -> tuple[float, float]:
     return lat, lon
 
 
-def ingest(session: Session, state: AppState, icao: str, body: SurveillanceIn) -> SurveillanceOut:
+def ingest(state: AppState, icao: str, body: SurveillanceIn) -> SurveillanceOut:
     """Take a batch of reports for ``icao`` (404 for an unknown airport); see the module doc."""
     code = icao.upper()
-    if code not in schedule_store.lock_airports(session, [code]):
-        raise NotFound(f"no airport {code}", loc=("path", "icao"))
-    airport = schedule_store.airport_config(session, code)
-    reports = body.to_domain()
-    received = time.time()
-    center = airport_center(airport)
-    newest = float(reports.time.max())
-    tracks, pending = surveillance_tracks.recent_tracks(
-        session, state, code, min(newest, received) - surveillance_tracks.HISTORY_S
-    )
-    last = {cs: tr.last_fix() for cs, tr in tracks.items()}
-    screening = screen_reports(
-        reports,
-        last,
-        center,
-        airport.surveillance_radius_nm * NM,
-        received=received,
-        pending=pending,
-        seen={cs: tr.time for cs, tr in tracks.items()},
-    )
-    counts = DroppedCounts(**screening.counts())
-    taken = screening.order
-    surveillance_tracks.store_points(
-        session,
-        code,
-        reports,
-        taken,
-        [r.icao24.lower() if r.icao24 else None for r in body.reports],
-        [r.aircraft_type for r in body.reports],
-    )
-    groups = _by_callsign(reports, taken)
-    for cs, idx in groups.items():
-        new = of_reports(reports, idx)
-        tracks[cs] = tracks[cs].appended(new) if cs in tracks else new
-    out = _Outcome()
-    timely = reports.time[screening.reason != "future"]
-    feed = float(timely.max()) if timely.size else None
-    if feed is not None:
-        batch = _Batch(code, airport, body, reports, screening.reason, groups, tracks, feed)
-        out = _apply(session, state, batch)
-    changed = bool(out.created or out.updated or out.removed)
-    stored = [store_schedule(session, code, state, now=feed)] if changed else []
-    if feed is not None:
-        surveillance_tracks.prune(session, code, feed - surveillance_tracks.RETENTION_S)
-    tag = surveillance_tracks.head(session, code)
-    version = stored[0][1] if stored else _version(session, code)
-    schedule_store.commit(session, state, stored)
-    surveillance_tracks.remember(state, code, tag, tracks, screening.pending)
+    callsigns = frozenset(r.callsign for r in body.reports)
+    out = apply_airport_update(state, _SurveillanceBatch(code, body, callsigns))
+    taken: _Taken = out.result
     return SurveillanceOut(
         airport_icao=code,
-        received=len(reports),
-        accepted=int(taken.size),
-        dropped=counts,
-        created=out.created,
-        updated=out.updated,
-        removed=out.removed,
-        matched=out.matched,
-        feed_time=None if feed is None else from_posix(feed),
-        version=version,
-        schedule_changed=changed,
+        received=len(body.reports),
+        accepted=taken.accepted,
+        dropped=taken.counts,
+        created=taken.outcome.created,
+        updated=taken.outcome.updated,
+        removed=taken.outcome.removed,
+        matched=taken.outcome.matched,
+        feed_time=None if taken.feed is None else from_posix(taken.feed),
+        version=out.versions.get(code),
+        schedule_changed=taken.changed,
     )
 
 
-def _version(session: Session, icao: str) -> int | None:
-    """The airport's latest schedule version number, if any."""
-    v = session.scalar(
-        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == icao)
-    )
-    return None if v is None else int(v)
+@dataclass(frozen=True)
+class _Taken:
+    accepted: int
+    counts: DroppedCounts
+    outcome: _Outcome
+    feed: float | None
+    changed: bool
+
+
+@dataclass(frozen=True)
+class _Row:
+    """A stored flight as the batch reads it."""
+
+    airport_icao: str
+    data: dict[str, Any]
+
+
+class _SurveillanceBatch(Change):
+    """One batch: screened against the stored tracks, so never coalesced with another."""
+
+    alone = True
+
+    def __init__(self, code: str, body: SurveillanceIn, callsigns: frozenset[str]) -> None:
+        self.airports, self.callsigns = frozenset({code}), callsigns
+        self.code, self.body = code, body
+
+    def apply(self, ctx: Context, draft: Draft) -> _Taken:
+        session, state, code, body = ctx.session, ctx.state, self.code, self.body
+        ad = draft.airport(code)
+        if ad.config is None:
+            raise NotFound(f"no airport {code}", loc=("path", "icao"))
+        airport = ad.airport()
+        reports = body.to_domain()
+        received = time.time()
+        center = airport_center(airport)
+        newest = float(reports.time.max())
+        head = surveillance_tracks.head(session, code)
+        tracks, pending = surveillance_tracks.recent_tracks(
+            session, state, code, min(newest, received) - surveillance_tracks.HISTORY_S
+        )
+        last = {cs: tr.last_fix() for cs, tr in tracks.items()}
+        screening = screen_reports(
+            reports,
+            last,
+            center,
+            airport.surveillance_radius_nm * NM,
+            received=received,
+            pending=pending,
+            seen={cs: tr.time for cs, tr in tracks.items()},
+        )
+        taken = screening.order
+        groups = _by_callsign(reports, taken)
+        for cs, idx in groups.items():
+            new = of_reports(reports, idx)
+            tracks[cs] = tracks[cs].appended(new) if cs in tracks else new
+        out = _Outcome()
+        timely = reports.time[screening.reason != "future"]
+        feed = float(timely.max()) if timely.size else None
+        if feed is not None:
+            batch = _Batch(code, airport, body, reports, screening.reason, groups, tracks, feed)
+            out = _apply(session, state, draft, batch)
+        changed = bool(out.created or out.updated or out.removed)
+        if changed:
+            ad.changed, ad.now = True, feed
+        tag: list[int] = []
+
+        def write(s: Session) -> None:
+            surveillance_tracks.store_points(
+                s,
+                code,
+                reports,
+                taken,
+                [r.icao24.lower() if r.icao24 else None for r in body.reports],
+                [r.aircraft_type for r in body.reports],
+            )
+            if feed is not None:
+                surveillance_tracks.prune(s, code, feed - surveillance_tracks.RETENTION_S)
+            tag.append(surveillance_tracks.head(s, code))
+
+        draft.writes.append(write)
+        # another process stored points of the airport since they were read: screen again
+        draft.checks.append(lambda s: surveillance_tracks.head(s, code) == head)
+        draft.after_commit.append(
+            lambda: surveillance_tracks.remember(state, code, tag[-1], tracks, screening.pending)
+        )
+        counts = DroppedCounts(**screening.counts())
+        return _Taken(int(taken.size), counts, out, feed, changed)
 
 
 def _by_callsign(reports: Reports, taken: np.ndarray[Any, Any]) -> dict[str, np.ndarray[Any, Any]]:
@@ -169,8 +204,9 @@ class _Batch:
     feed: float  # newest report time [POSIX s]: the schedule's "now"
 
 
-def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
-    """Create, update and remove the batch's flights; predict their ETAs (module doc 3-4)."""
+def _apply(session: Session, state: AppState, draft: Draft, b: _Batch) -> _Outcome:
+    """Create, update and remove the batch's flights in ``draft``; predict their ETAs
+    (module doc 3-4)."""
     out = _Outcome()
     airport, code = b.airport, b.code
     center = airport_center(airport)
@@ -185,14 +221,10 @@ def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
             for r in airport.runways
         ]
     )
-    rows = {
-        r.callsign: r
-        for r in session.scalars(
-            select(Flight).where(
-                (Flight.airport_icao == code) | Flight.callsign.in_(list(b.groups))
-            )
-        )
-    }
+    rows = {cs: _Row(code, data) for cs, data in draft.airport(code).flights.items()}
+    for cs in b.groups:
+        if cs not in rows and draft.where(cs) is not None:
+            rows[cs] = _Row(str(draft.where(cs)), {})  # a flight of another airport
     live: dict[str, dict[str, Any]] = {}  # created or updated: callsign -> new record
     mine = [cs for cs in b.groups if cs not in rows or rows[cs].airport_icao == code]
     # (a flight of another airport: its reports are stored, the flight is left alone)
@@ -202,10 +234,11 @@ def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
         center=center,
         thresholds=thresholds,
     )
+    gone: set[str] = set()
     for cs, st in zip(mine, states, strict=True):
         row, i = rows.get(cs), int(b.groups[cs][-1])
         if row is not None and st in ("landed", "left"):
-            session.delete(row)
+            gone.add(cs)
             out.removed.append(RemovedFlight(callsign=cs, reason=st))
         elif row is not None:
             live[cs] = _record(airport, row.data, b, cs, i)
@@ -213,23 +246,19 @@ def _apply(session: Session, state: AppState, b: _Batch) -> _Outcome:
         elif st == "inbound":
             live[cs] = _record(airport, None, b, cs, i)
             out.created.append(cs)
-    gone = {r.callsign for r in out.removed}
     for cs, why in _silent_or_outside(b, rows, set(live) | gone):
-        session.delete(rows[cs])
+        gone.add(cs)
         out.removed.append(RemovedFlight(callsign=cs, reason=why))
     others = {cs: r.data for cs, r in rows.items() if cs not in live and r.airport_icao == code}
     out.matched = _predict(session, state, b, live, others)
+    for cs in gone:
+        draft.delete_flight(cs)
     for cs, data in live.items():
-        row = rows.get(cs)
-        if row is None:
-            session.add(Flight(callsign=cs, airport_icao=code, data=data))
-        else:
-            row.data = data
-    session.flush()
+        draft.put_flight(cs, code, data)
     return out
 
 
-def _silent_or_outside(b: _Batch, rows: dict[str, Flight], seen: set[str]) -> list[tuple[str, str]]:
+def _silent_or_outside(b: _Batch, rows: dict[str, _Row], seen: set[str]) -> list[tuple[str, str]]:
     """Tracked flights of the airport to remove: reported (newest) outside the radius ->
     ``left``; no report for ``track_timeout_s`` -> ``lost``."""
     outside: dict[str, float] = {}

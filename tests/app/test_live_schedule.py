@@ -27,6 +27,7 @@ from app.services import flight_plans, flight_windows, live_schedule
 from planner.plan import eta_window
 from planner.wind import CALM
 from radar_analysis.library_io import library_from_dict
+from tests.app.schedules import settled_schedule
 from tests.app.server import Server
 from tests.conftest import make_settings
 
@@ -60,9 +61,8 @@ def _entry_time(f: dict[str, Any]) -> datetime:
 
 
 def _schedule(client: TestClient) -> dict[str, dict[str, Any]]:
-    r = client.get("/v1/airports/ESGG/schedule")
-    assert r.status_code == 200, r.text
-    return {e["callsign"]: e for e in r.json()["sequence"]}
+    """The sequence once the plans of the last change have followed its STAs."""
+    return {e["callsign"]: e for e in settled_schedule(client, "ESGG")["sequence"]}
 
 
 def _clock(monkeypatch: pytest.MonkeyPatch, t: datetime) -> None:
@@ -326,10 +326,15 @@ def database_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str
 def test_concurrent_writers_get_consecutive_versions(database_url: str, tmp_path: Path) -> None:
     """Six writers PUT and DELETE the same ten callsigns (often with unchanged data, which
     writes nothing before the schedule): without the airport lock about half of them lost the
-    race for uq_schedule_version (409); with it, none does and no version number is skipped."""
+    race for uq_schedule_version (409); with it, none does and no version number is skipped.
+
+    Changes that arrive while one is being planned are coalesced into one version (issue
+    11), so each acknowledged change names its version (``AMAN-Schedule-Version``): together
+    they are every version after the airport's first, none skipped."""
     server = Server(database_url, tmp_path)
     server.start()
     status: collections.Counter[int] = collections.Counter()
+    versions: set[int] = set()
     lock = threading.Lock()
     airport = {
         "runways": [
@@ -348,9 +353,11 @@ def test_concurrent_writers_get_consecutive_versions(database_url: str, tmp_path
                 r = c.put(f"/v1/flights/S{i % 10}", json=body)
                 d = c.delete(f"/v1/flights/S{(i + w) % 10}") if i % 5 == w % 5 else None
                 with lock:
-                    status[r.status_code] += 1
-                    if d is not None:
-                        status[d.status_code] += 1
+                    for x in (r, d):
+                        if x is not None:
+                            status[x.status_code] += 1
+                            if x.status_code in (200, 204):
+                                versions.add(int(x.headers["AMAN-Schedule-Version"]))
 
     try:
         with httpx.Client(base_url=server.url, timeout=60) as c:
@@ -366,4 +373,4 @@ def test_concurrent_writers_get_consecutive_versions(database_url: str, tmp_path
     finally:
         server.stop()
     assert set(status) <= {200, 204, 404}, status
-    assert version == 1 + status[200] + status[204]
+    assert versions == set(range(2, version + 1))

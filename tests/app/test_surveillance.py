@@ -15,7 +15,7 @@ from fastapi.testclient import TestClient
 from sqlalchemy import create_engine, func, select
 
 from app.main import create_app
-from app.services import surveillance as surveillance_service
+from app.services import airport_updates
 from app.store.models import Flight, LiveTrackPoint, ScheduleVersion
 from radar_analysis.presets import ESGG
 from tests.conftest import DATA, make_settings
@@ -198,8 +198,9 @@ def test_jumps_distance_and_future_are_dropped(demo: TestClient, tracks: pd.Data
 def test_a_failed_batch_writes_nothing(
     demo: TestClient, tracks: pd.DataFrame, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """The schedule step fails after the points and flights were written in the transaction:
-    nothing of the batch stays, and the same batch is taken whole afterwards."""
+    """The schedule step fails (after the batch was screened and its flights changed, before
+    the write transaction): nothing of the batch stays, and the same batch is taken whole
+    afterwards."""
     batch_list = list(batches(tracks, T_START, T_START + 120, 60.0))
     assert demo.post(URL, json={"reports": batch_list[0]}, headers=PLANNER).status_code == 200
     points, flights = _count(demo, LiveTrackPoint), _count(demo, Flight)
@@ -208,7 +209,7 @@ def test_a_failed_batch_writes_nothing(
     def broken(*args: Any, **kwargs: Any) -> Any:
         raise RuntimeError("disk full (injected)")
 
-    monkeypatch.setattr(surveillance_service, "store_schedule", broken)
+    monkeypatch.setattr(airport_updates, "compute_schedule", broken)
     r = demo.post(URL, json={"reports": batch_list[1]}, headers=PLANNER)
     assert r.status_code == 500
     assert (_count(demo, LiveTrackPoint), _count(demo, Flight)) == (points, flights)
