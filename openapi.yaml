@@ -1668,7 +1668,10 @@ paths:
       tags:
       - scheduling
       summary: Register or update a flight (reschedules its airport)
-      description: Store the flight and store a new schedule version of its airport.
+      description: 'Store the flight and store a new schedule version of its airport
+        (its STAs at once;
+
+        the plans of the flights whose STAs moved follow: their `plan_note` says `pending:`).'
       operationId: put_flight
       security:
       - HTTPBearer: []
@@ -1912,8 +1915,11 @@ paths:
       tags:
       - scheduling
       summary: The latest schedule version of an airport
-      description: Sequence with gate/runway STAs, delay and its absorption, and the
-        frozen flag.
+      description: 'Sequence with gate/runway STAs, delay and its absorption, and
+        the frozen flag. A plan
+
+        still being flown after a change has `plan` null and a `plan_note` starting
+        `pending:`.'
       operationId: get_schedule
       security:
       - HTTPBearer: []

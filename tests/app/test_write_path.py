@@ -1,0 +1,139 @@
+"""The live write path under concurrent writers (issue 11, acceptance 1), on SQLite and on
+PostgreSQL: 8 threads x 50 flight PUTs to one airport - no answer >= 500, every acknowledged
+write readable at once, the versions consecutive - and two app instances on one database
+(two replicas: each its own in-process queues) writing to the same airport.
+
+The airport is the demo's ESGG (library ``demo-esgg``, ERA5 forecast), so every PUT moves a
+flight on a learnt path: its window is the planner's and the plans of the flights whose STAs
+moved follow the version (app/services/pending_plans.py), checked once the burst is over."""
+
+from __future__ import annotations
+
+import collections
+import threading
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+from app.main import create_app
+from tests.app.schedules import settled_schedule
+from tests.conftest import make_settings
+
+PLANNER = {"Authorization": "Bearer planner-key"}
+FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
+TYPES = ["A320", "B738", "E190", "A321"]
+T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)  # after the demo's own flights, in its forecast
+TOLERANCE_S = 1.0  # the demo airport's plan_tolerance_s
+
+
+@pytest.fixture(params=["sqlite", "postgresql"])
+def database_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
+    if request.param == "sqlite":
+        yield f"sqlite:///{tmp_path / 'aman.db'}"
+    else:
+        yield request.getfixturevalue("postgres_url")
+
+
+@contextmanager
+def _apps(tmp_path: Path, database_url: str, n: int) -> Iterator[list[TestClient]]:
+    """``n`` app instances (each its own process state) on one database with the demo."""
+    with ExitStack() as stack:
+        clients = []
+        for k in range(n):
+            settings = make_settings(
+                tmp_path / f"app{k}",
+                database_url=database_url,
+                load_demo=True,
+                demo_traffic=False,
+            )
+            clients.append(stack.enter_context(TestClient(create_app(settings))))
+        yield clients
+
+
+def _flight(k: int, shift_s: int) -> dict[str, Any]:
+    """Flight ``k`` of the burst: one every 2 min from T0, moved by ``shift_s``."""
+    t = T0 + timedelta(seconds=120 * k + shift_s)
+    return {
+        "airport_icao": "ESGG",
+        "aircraft_type": TYPES[k % len(TYPES)],
+        "feeder_fix": FIXES[k % len(FIXES)],
+        "eta_feeder": t.isoformat().replace("+00:00", "Z"),
+    }
+
+
+def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: int) -> None:
+    """``writers`` threads (spread over ``clients``), each PUTting ``updates`` times to its
+    own ``per_writer`` callsigns in turn; then the invariants."""
+    start = clients[0].get("/v1/airports/ESGG/schedule").json()["version"]
+    status: collections.Counter[int] = collections.Counter()
+    versions: set[int] = set()
+    last: dict[str, dict[str, Any]] = {}
+    unreadable: list[str] = []
+    lock = threading.Lock()
+
+    def writer(w: int) -> None:
+        c = clients[w % len(clients)]
+        for i in range(updates):
+            k = w * per_writer + i % per_writer
+            callsign, body = f"WP{k:03d}", _flight(k, 7 * ((i * 13 + w) % 9) - 28)
+            r = c.put(f"/v1/flights/{callsign}", json=body, headers=PLANNER)
+            with lock:
+                status[r.status_code] += 1
+            if r.status_code != 200:
+                continue
+            # acknowledged: readable at once, from any instance
+            got = clients[(w + 1) % len(clients)].get(f"/v1/flights/{callsign}").json()
+            with lock:
+                versions.add(int(r.headers["AMAN-Schedule-Version"]))
+                last[callsign] = body
+                if got["eta_feeder"].replace("+00:00", "Z") != body["eta_feeder"]:
+                    unreadable.append(callsign)
+
+    threads = [threading.Thread(target=writer, args=(w,)) for w in range(writers)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+    assert status == {200: writers * updates}, status  # no 5xx, no 409: nothing refused
+    assert not unreadable, unreadable
+    schedule = settled_schedule(clients[0], "ESGG")
+    # consecutive: every version after the burst's start came from an acknowledged change
+    assert versions == set(range(start + 1, schedule["version"] + 1))
+    assert len(versions) <= writers * updates  # (a burst shares versions: coalesced)
+    stored = {f["callsign"]: f for f in clients[-1].get("/v1/flights").json()["items"]}
+    for callsign, body in last.items():
+        assert stored[callsign]["eta_feeder"].replace("+00:00", "Z") == body["eta_feeder"]
+    entries = {e["callsign"]: e for e in schedule["sequence"]}
+    assert set(last) <= set(entries)
+    planned = 0
+    for callsign in last:  # the plans followed the last STAs (none is pending any more)
+        e = entries[callsign]
+        assert e["eta_window"]["source"] == "planner", e["eta_window"]
+        if e["plan"] is None:
+            # the scheduler may ask more speed absorption than the path can fly (as before
+            # issue 11, when plans were flown inside the write): said, not pending
+            assert e["plan_note"].startswith("no plan meets the STA"), e["plan_note"]
+            continue
+        planned += 1
+        sta = datetime.fromisoformat(e["sta_runway"])
+        eta = datetime.fromisoformat(e["plan"]["eta_runway"])
+        assert abs((eta - sta).total_seconds()) <= TOLERANCE_S + 1e-6
+    assert planned >= len(last) // 2
+
+
+def test_eight_writers_fifty_puts_each(tmp_path: Path, database_url: str) -> None:
+    with _apps(tmp_path, database_url, 1) as clients:
+        _burst(clients, writers=8, updates=50, per_writer=6)
+
+
+def test_two_instances_on_one_database(tmp_path: Path, database_url: str) -> None:
+    """Each instance serialises its own writers; between them the write transaction's check
+    (SQLite's single writer, PostgreSQL's advisory lock) makes one plan again."""
+    with _apps(tmp_path, database_url, 2) as clients:
+        _burst(clients, writers=4, updates=20, per_writer=4)
