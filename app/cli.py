@@ -10,13 +10,18 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import os
 import pkgutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import app.commands
+
+if TYPE_CHECKING:
+    import uvicorn
 
 LOOPBACK = {"127.0.0.1", "localhost", "::1"}
 DEMO_KEY = "demo"
@@ -24,6 +29,10 @@ DEMO_KEY = "demo"
 
 def _serve(args: argparse.Namespace) -> int:
     import uvicorn
+    from pydantic import ValidationError
+    from uvicorn.config import STARTUP_FAILURE
+
+    from app.settings import get_settings
 
     # The embedded default: demo data on an empty database unless the operator says otherwise.
     os.environ.setdefault("AMAN_LOAD_DEMO", "true" if not args.no_demo else "false")
@@ -40,7 +49,12 @@ def _serve(args: argparse.Namespace) -> int:
             "any real deployment.",
             file=sys.stderr,
         )
-    uvicorn.run(
+    try:
+        settings = get_settings()
+    except ValidationError as exc:
+        print(f"aman serve: invalid settings: {exc}", file=sys.stderr)
+        return STARTUP_FAILURE
+    config = uvicorn.Config(
         "app.main:app",
         host=args.host,
         port=args.port,
@@ -48,7 +62,39 @@ def _serve(args: argparse.Namespace) -> int:
         log_level=args.log_level,
         access_log=False,  # our own JSON access log (app.middleware) replaces uvicorn's
         proxy_headers=True,
+        # open requests get this long after SIGTERM; the lifespan then stops the job workers
+        timeout_graceful_shutdown=math.ceil(settings.shutdown_timeout_s),
     )
+    if config.workers <= 1:
+        server = uvicorn.Server(config)
+        server.run()
+        # uvicorn.run() would sys.exit(3) here; the same exit status, returned
+        return 0 if server.started else STARTUP_FAILURE
+    return _serve_workers(config)
+
+
+def _serve_workers(config: uvicorn.Config) -> int:
+    """uvicorn's multi-process supervisor, with the exit status it does not give.
+
+    The supervisor stops every worker when one fails at start (its exit status is
+    ``STARTUP_FAILURE``: the app, the database or the socket is broken and a restart would fail
+    the same way), but ``uvicorn.run`` then returns normally and the service would exit 0;
+    here the service exits with that status. Migrations and the demo load run once, under the
+    start-up lock of :mod:`app.startup`, whichever worker gets there first.
+    """
+    from uvicorn.config import STARTUP_FAILURE
+    from uvicorn.supervisors import Multiprocess
+
+    sock = config.bind_socket()
+    supervisor = Multiprocess(config, sockets=[sock])
+    try:
+        supervisor.run()
+    finally:
+        sock.close()
+    failed = [p.pid for p in supervisor.processes if p.exitcode == STARTUP_FAILURE]
+    if failed:
+        print(f"aman serve: worker(s) {failed} failed at start; see above", file=sys.stderr)
+        return STARTUP_FAILURE
     return 0
 
 

@@ -1,11 +1,13 @@
 """A small job framework for long work (path-library clustering, batch planning).
 
 A job is a row in ``jobs`` (kind, status queued/running/succeeded/failed, progress 0..1,
-result, error, timestamps). Jobs execute in a process pool, outside the request: the worker
-process opens its own database connection, reports progress (which doubles as a heartbeat), and
-commits the job's output together with the ``succeeded`` status in one transaction, so a failed
-job never leaves half-written output. At start-up, jobs left queued/running by a process that is
-gone (killed, restarted) are marked failed.
+result, error, timestamps). Jobs execute outside the request, each in a worker process of its
+own (:class:`JobRunner`): the worker opens its own database connection, reports progress (which
+doubles as a heartbeat), and commits the job's output together with the ``succeeded`` status in
+one transaction, so a failed job never leaves half-written output. Worker processes die with
+their server however it ends. A graceful stop hands the running and queued jobs back to the
+queue (queued, no owner), and the next start runs them again; at start-up, jobs left
+queued/running by a server that died (killed, crashed) are marked failed.
 
 Job kinds are registered with :func:`register_job_kind` by the module that owns them::
 
@@ -18,18 +20,20 @@ Job kinds are registered with :func:`register_job_kind` by the module that owns 
 
 from __future__ import annotations
 
-import functools
 import importlib
 import logging
 import multiprocessing
+import multiprocessing.connection
 import os
+import queue
+import signal
 import socket
 import threading
 import time
 from collections.abc import Callable
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from datetime import timedelta
+from multiprocessing.process import BaseProcess
 from typing import Any
 
 from sqlalchemy import select, update
@@ -104,24 +108,31 @@ def run_job(database_url: str, job_id: str, fn_path: str, owner: str) -> str:
     """Execute one job to completion (in a worker process); returns its final status."""
     factory = _factory_for(database_url)
     with factory() as s:
-        job = s.get(Job, job_id)
-        if job is None or job.status != "queued":
-            return job.status if job else "missing"
-        job.status, job.started_at, job.heartbeat_at, job.owner = (
-            "running",
-            utcnow(),
-            utcnow(),
-            owner,
+        params = s.scalar(select(Job.params).where(Job.id == job_id))
+        claimed = s.execute(
+            update(Job)
+            .where(Job.id == job_id, Job.status == "queued")
+            .values(status="running", started_at=utcnow(), heartbeat_at=utcnow(), owner=owner)
         )
-        params = dict(job.params or {})
         s.commit()
+    if _rowcount(claimed) != 1:  # gone, or taken by another process
+        return "missing"
+    params = dict(params or {})
     session = factory()
     try:
         ctx = JobContext(job_id=job_id, params=params, session=session, _factory=factory)
         result = _resolve(fn_path)(ctx)
-        job = session.get(Job, job_id)
-        assert job is not None
-        job.status, job.progress, job.result, job.finished_at = "succeeded", 1.0, result, utcnow()
+        # Only while the job is still ours: a job that a restart meanwhile declared
+        # interrupted must not be overwritten by a late worker (its output is rolled back).
+        done = session.execute(
+            update(Job)
+            .where(Job.id == job_id, Job.status == "running", Job.owner == owner)
+            .values(status="succeeded", progress=1.0, result=result, finished_at=utcnow())
+        )
+        if _rowcount(done) != 1:
+            session.rollback()
+            log.warning("job %s: no longer running as %s, output discarded", job_id, owner)
+            return "lost"
         session.commit()
         return "succeeded"
     except Exception as exc:
@@ -131,7 +142,7 @@ def run_job(database_url: str, job_id: str, fn_path: str, owner: str) -> str:
         with factory() as s:
             s.execute(
                 update(Job)
-                .where(Job.id == job_id)
+                .where(Job.id == job_id, Job.status == "running", Job.owner == owner)
                 .values(status="failed", error=message, finished_at=utcnow())
             )
             s.commit()
@@ -140,25 +151,52 @@ def run_job(database_url: str, job_id: str, fn_path: str, owner: str) -> str:
         session.close()
 
 
-class JobRunner:
-    """Submits jobs to a process pool (``workers`` > 0) or a thread (``workers`` == 0)."""
+class _Stopped(Exception):
+    """The runner is stopping: the job goes back to the queue instead of running."""
 
-    def __init__(self, database_url: str, factory: sessionmaker[Session], workers: int) -> None:
+
+class JobRunner:
+    """Runs jobs, at most ``workers`` at a time, each in a spawned worker process of its own
+    (``workers`` == 0: one at a time in a thread of this process, for tests and tools).
+
+    A process per job, not a pool: a worker that dies (out of memory, killed) takes only its
+    own job with it, and a stop can end exactly the jobs it has to. The worker processes die
+    with this one however it ends: a graceful stop (:meth:`shutdown`, from the lifespan on
+    SIGTERM) ends them within ``stop_grace_s`` and hands their jobs back to the queue, to be
+    run again by the next start (:meth:`resume`); a hard death (SIGKILL, a crash) is noticed by
+    every worker through its parent pipe (:func:`exit_with_parent`), which ends it at once —
+    its uncommitted output is rolled back, and the next start marks the job failed
+    (:func:`recover_interrupted`).
+    """
+
+    def __init__(
+        self,
+        database_url: str,
+        factory: sessionmaker[Session],
+        workers: int,
+        *,
+        stop_grace_s: float = 3.0,
+    ) -> None:
         self.database_url = database_url
         self.factory = factory
         self.owner = owner_id()
-        self._executor: Executor
-        if workers > 0:
-            # spawn, not fork: the server process has threads (uvicorn, DB pools).
-            ctx = multiprocessing.get_context("spawn")
-            self._executor = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
-        else:
-            self._executor = ThreadPoolExecutor(max_workers=1)
+        self.in_process = workers <= 0
+        self.stop_grace_s = stop_grace_s
+        # spawn, not fork: the server process has threads (uvicorn, DB pools).
+        self._mp = multiprocessing.get_context("spawn")
+        self._queue: queue.Queue[str | None] = queue.Queue()
         self._lock = threading.Lock()
-        self.futures: dict[str, Future[str]] = {}
+        self._stopping = threading.Event()
+        self.processes: dict[str, BaseProcess] = {}  # job id -> its running worker process
+        self._threads = [
+            threading.Thread(target=self._dispatch, name=f"aman-jobs-{i}", daemon=True)
+            for i in range(max(workers, 1))
+        ]
+        for t in self._threads:
+            t.start()
 
     def submit(self, kind: str, params: dict[str, Any]) -> str:
-        """Create the job row (committed) and start it; returns the job id."""
+        """Create the job row (committed) and queue it; returns the job id."""
         if kind not in _KINDS:
             raise KeyError(f"unknown job kind {kind!r}")
         with self.factory() as s:
@@ -166,31 +204,165 @@ class JobRunner:
             s.add(job)
             s.commit()
             job_id = job.id
-        fut = self._executor.submit(run_job, self.database_url, job_id, _KINDS[kind], self.owner)
-        with self._lock:
-            self.futures[job_id] = fut
-        fut.add_done_callback(functools.partial(self._done, job_id))
+        self._queue.put(job_id)
         return job_id
 
-    def _done(self, job_id: str, fut: Future[str]) -> None:
-        with self._lock:
-            self.futures.pop(job_id, None)
-        if fut.cancelled():  # shut down before it started: say so rather than leave it queued
-            exc: BaseException | None = RuntimeError("the service shut down before it started")
-        else:
-            exc = fut.exception()
-        if exc is not None:  # the worker itself died (e.g. out of memory), or never ran
+    def resume(self) -> int:
+        """Queue the jobs handed back by a stopped server (queued, no owner); returns how many.
+
+        Each job is claimed with one conditional update, so of several processes starting
+        together exactly one runs it.
+        """
+        with self.factory() as s:
+            ids = s.scalars(
+                select(Job.id)
+                .where(Job.status == "queued", Job.owner.is_(None))
+                .order_by(Job.created_at)
+            ).all()
+        n = 0
+        for job_id in ids:
             with self.factory() as s:
-                s.execute(
+                claimed = s.execute(
                     update(Job)
-                    .where(Job.id == job_id, Job.status.in_(("queued", "running")))
-                    .values(status="failed", error=f"worker died: {exc}", finished_at=utcnow())
+                    .where(Job.id == job_id, Job.status == "queued", Job.owner.is_(None))
+                    .values(owner=self.owner)
                 )
                 s.commit()
+            if _rowcount(claimed) == 1:
+                self._queue.put(job_id)
+                n += 1
+        if n:
+            log.info("resumed %d job(s) handed back by a stopped server", n)
+        return n
+
+    def _dispatch(self) -> None:
+        while True:
+            job_id = self._queue.get()
+            if job_id is None:
+                return
+            try:
+                if self._stopping.is_set():
+                    raise _Stopped
+                self._run(job_id)
+            except _Stopped:
+                self._hand_back(job_id)
+            except Exception:  # never let one job end the dispatcher
+                log.exception("job %s: dispatch failed", job_id)
+                self._fail(job_id, "the service could not start the job's worker")
+
+    def _run(self, job_id: str) -> None:
+        with self.factory() as s:
+            job = s.get(Job, job_id)
+            if job is None:
+                return
+            fn_path = _KINDS.get(job.kind)
+        if fn_path is None:
+            self._fail(job_id, f"unknown job kind {job.kind!r} in this version of the service")
+            return
+        if self.in_process:
+            run_job(self.database_url, job_id, fn_path, self.owner)
+            return
+        proc = self._mp.Process(
+            target=worker_main,
+            args=(self.database_url, job_id, fn_path, self.owner),
+            name=f"aman-job-{job_id}",
+        )
+        with self._lock:
+            if self._stopping.is_set():
+                raise _Stopped
+            proc.start()
+            self.processes[job_id] = proc
+        proc.join()
+        with self._lock:
+            self.processes.pop(job_id, None)
+        if self._stopping.is_set():
+            raise _Stopped  # ended by shutdown(): whatever it had not committed goes back
+        if proc.exitcode != 0:  # the worker itself died (e.g. out of memory), not the job
+            self._fail(job_id, f"worker died ({_describe_exit(proc.exitcode)})")
+
+    def _fail(self, job_id: str, message: str) -> None:
+        with self.factory() as s:
+            s.execute(
+                update(Job)
+                .where(Job.id == job_id, Job.status.in_(("queued", "running")))
+                .values(status="failed", error=message, finished_at=utcnow())
+            )
+            s.commit()
+
+    def _hand_back(self, job_id: str) -> None:
+        with self.factory() as s:
+            s.execute(
+                update(Job)
+                .where(Job.id == job_id, Job.status.in_(("queued", "running")))
+                .values(
+                    status="queued", progress=0.0, owner=None, started_at=None, heartbeat_at=None
+                )
+            )
+            s.commit()
+        log.info("job %s handed back: it runs again when the service next starts", job_id)
 
     def shutdown(self) -> None:
-        """Stop accepting jobs; running ones are left to finish or to be recovered."""
-        self._executor.shutdown(wait=False, cancel_futures=True)
+        """Stop: end the running workers (SIGTERM, then SIGKILL after ``stop_grace_s``) and
+        hand their jobs, and the queued ones, back to the queue for the next start."""
+        self._stopping.set()
+        with self._lock:
+            procs = list(self.processes.values())
+        for p in procs:
+            p.terminate()
+        deadline = time.monotonic() + self.stop_grace_s
+        for p in procs:
+            p.join(max(deadline - time.monotonic(), 0.0))
+            if p.exitcode is None:
+                p.kill()
+        for _ in self._threads:
+            self._queue.put(None)
+        if self.in_process:
+            return  # a job running in a thread cannot be stopped; the next start recovers it
+        for t in self._threads:
+            t.join(self.stop_grace_s)
+
+
+def _rowcount(result: Any) -> int:
+    return int(getattr(result, "rowcount", 0) or 0)
+
+
+def _describe_exit(code: int | None) -> str:
+    if code is not None and code < 0:
+        name = signal.Signals(-code).name
+        hint = ", e.g. out of memory" if -code == signal.SIGKILL else ""
+        return f"killed by {name}{hint}"
+    return f"exit status {code}"
+
+
+def exit_with_parent(on_parent_death: Callable[[], None]) -> bool:
+    """Call ``on_parent_death`` (in a daemon thread) as soon as the parent process dies.
+
+    For a process started by ``multiprocessing`` (spawn): its parent holds the write end of a
+    pipe whose read end is this process's parent sentinel; the end of file on it means the
+    parent is gone, however it died (SIGKILL included), with no polling. Returns False (and
+    watches nothing) in a process that multiprocessing did not start.
+    """
+    parent = multiprocessing.parent_process()
+    if parent is None or parent.sentinel is None:
+        return False
+    sentinel = parent.sentinel
+
+    def watch() -> None:
+        multiprocessing.connection.wait([sentinel])
+        on_parent_death()
+
+    threading.Thread(target=watch, name="aman-parent-watch", daemon=True).start()
+    return True
+
+
+def worker_main(database_url: str, job_id: str, fn_path: str, owner: str) -> None:
+    """Entry point of a job's worker process."""
+    # Ctrl-C reaches the whole process group; the server decides what happens to its jobs.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # An orphan must not go on computing: when the server dies, exit at once; the database
+    # rolls back what was not committed and the next start marks the job failed.
+    exit_with_parent(lambda: os._exit(70))
+    run_job(database_url, job_id, fn_path, owner)
 
 
 def _pid_alive(pid: int) -> bool:
@@ -215,6 +387,8 @@ def recover_interrupted(factory: sessionmaker[Session], stale_after_s: float) ->
     with factory() as s:
         jobs = s.scalars(select(Job).where(Job.status.in_(("queued", "running")))).all()
         for job in jobs:
+            if job.status == "queued" and job.owner is None:
+                continue  # handed back by a graceful stop: JobRunner.resume runs it again
             o_host, _, o_pid = (job.owner or ":").rpartition(":")
             same_host_dead = (
                 o_host == host

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
+import signal
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from typing import Any
@@ -11,14 +13,13 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
-from app import demo, errors
+from app import errors, startup
 from app.deps import AppState
-from app.jobs import JobRunner, recover_interrupted
+from app.jobs import JobRunner, exit_with_parent, recover_interrupted
 from app.middleware import RequestLogMiddleware, UploadLimitMiddleware
 from app.routes import ROUTER_MODULES
-from app.services import demo_traffic
 from app.settings import Settings, get_settings
-from app.store.db import make_engine, make_sessionmaker, upgrade
+from app.store.db import make_engine, make_sessionmaker
 
 log = logging.getLogger("aman")
 
@@ -54,15 +55,23 @@ def _router_modules() -> list[str]:
 
 
 def build_state(settings: Settings) -> AppState:
-    """Engine, migrations, interrupted-job recovery and the job runner."""
+    """Engine, the database made ready (migrations, the demo; once across workers, see
+    :mod:`app.startup`), interrupted-job recovery and the job runner."""
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     url = settings.effective_database_url
     engine = make_engine(url)
-    upgrade(engine)
     sessions = make_sessionmaker(engine)
-    recover_interrupted(sessions, settings.job_stale_s)
-    runner = JobRunner(url, sessions, settings.job_workers)
-    return AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
+    runner = JobRunner(url, sessions, settings.job_workers, stop_grace_s=settings.job_stop_grace_s)
+    state = AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
+    try:
+        startup.prepare_database(state, _router_modules())
+        recover_interrupted(sessions, settings.job_stale_s)
+        runner.resume()
+    except BaseException:
+        runner.shutdown()
+        engine.dispose()
+        raise
+    return state
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -74,11 +83,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         logging.basicConfig(level=s.log_level.upper(), format="%(message)s")
         state = build_state(s)
         app.state.aman = state
-        if s.load_demo:
-            loaded = demo.load(state.sessions, _router_modules())
-            if s.demo_traffic and "schedule" in loaded:
-                # then the real traffic of the demo day's morning, through surveillance
-                demo_traffic.feed(state, demo.DEMO_DIR)
+        # A worker under a supervisor (uvicorn --workers N) stops, gracefully, when its
+        # supervisor dies: its jobs are handed back rather than left to an orphan.
+        exit_with_parent(lambda: os.kill(os.getpid(), signal.SIGTERM))
         log.info('{"event": "startup", "database": "%s"}', state.engine.dialect.name)
         try:
             yield

@@ -51,6 +51,21 @@ class Settings(BaseSettings):
     job_stale_s: float = Field(
         default=120.0, gt=0, description="A running job without heartbeat this long is dead [s]."
     )
+    job_stop_grace_s: float = Field(
+        default=3.0,
+        gt=0,
+        le=60,
+        description="On a graceful stop, time a running job's worker gets after SIGTERM before "
+        "SIGKILL [s]; its job goes back to the queue and runs again at the next start.",
+    )
+    shutdown_timeout_s: float = Field(
+        default=5.0,
+        gt=0,
+        le=600,
+        description="On SIGTERM, time open requests get to finish before the server stops "
+        "[s] (with job_stop_grace_s, within the 10 s that docker stop and process managers "
+        "allow).",
+    )
     log_level: str = Field(default="INFO")
     weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
     surveillance_match_budget_ms: float = Field(

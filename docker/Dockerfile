@@ -32,5 +32,7 @@ WORKDIR /var/lib/aman
 EXPOSE 8000
 HEALTHCHECK --interval=15s --timeout=3s --start-period=30s --retries=3 \
     CMD ["python", "-c", "import urllib.request,sys; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=2).status == 200 else 1)"]
-# Migrations run at start-up (under an advisory lock on PostgreSQL); workers from AMAN_WORKERS.
+# Migrations run once at start-up (under the start-up lock: app/startup.py); workers from
+# AMAN_WORKERS. SIGTERM stops it within docker stop's 10 s (AMAN_SHUTDOWN_TIMEOUT_S +
+# AMAN_JOB_STOP_GRACE_S); running jobs go back to the queue.
 CMD ["aman", "serve"]

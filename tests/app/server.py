@@ -25,10 +25,22 @@ def free_port() -> int:
 class Server:
     """``aman serve`` on a free port against ``database_url``."""
 
-    def __init__(self, database_url: str, data_dir: Path, *, demo: bool = False) -> None:
+    def __init__(
+        self,
+        database_url: str,
+        data_dir: Path,
+        *,
+        demo: bool = False,
+        workers: int = 1,
+        env: dict[str, str] | None = None,
+        log_level: str = "warning",
+    ) -> None:
         self.database_url = database_url
         self.data_dir = data_dir
         self.demo = demo
+        self.workers = workers
+        self.env = env or {}
+        self.log_level = log_level
         self.port = free_port()
         self.proc: subprocess.Popen[bytes] | None = None
 
@@ -45,11 +57,13 @@ class Server:
                 "AMAN_API_KEYS": json.dumps({k: v.value for k, v in KEYS.items()}),
                 "AMAN_LOAD_DEMO": "true" if self.demo else "false",
                 "AMAN_JOB_WORKERS": "0",
-                "AMAN_LOG_LEVEL": "WARNING",
+                "AMAN_LOG_LEVEL": self.log_level.upper(),
             }
         )
+        env.update(self.env)
         exe = str(Path(sys.executable).parent / "aman")
-        cmd = [exe, "serve", "--port", str(self.port), "--log-level", "warning"]
+        cmd = [exe, "serve", "--port", str(self.port), "--log-level", self.log_level]
+        cmd += ["--workers", str(self.workers)]
         if not self.demo:
             cmd.append("--no-demo")
         # stderr to a file, not a pipe: a chatty server must never block on a full pipe.
