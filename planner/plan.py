@@ -34,8 +34,9 @@ import numpy as np
 from numpy.typing import NDArray
 from pyproj import Geod
 
+from planner.aerodromes import RunwayEnd, UnknownRunwayError, runway_end
 from planner.atmosphere import mach_to_tas, tas_to_cas
-from planner.errors import InfeasibleTimeError, PlannerError
+from planner.errors import InfeasibleTimeError, PathGeometryError, PlannerError
 from planner.kinematics import SampledPath, Trajectory, fly, sample_path, stack_paths
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint
 from planner.performance import AircraftPerformance, performance
@@ -49,6 +50,8 @@ Target = Literal["runway", "gate"]
 GLIDE_SLOPE = math.radians(3.0)  # final-approach path angle [rad]
 THRESHOLD_CROSSING_HEIGHT = 50.0 * FT  # height over the threshold at the end of the final [m]
 MIN_FINAL_HEIGHT = 1000.0 * FT  # a path ending lower than this above the field reaches the runway
+# A final steeper than this is none: twice the steepest approaches flown (5.5° at London City).
+MAX_FINAL_ANGLE = math.radians(11.0)
 _GEOD = Geod(ellps="WGS84")
 
 
@@ -123,6 +126,22 @@ def _cas_limit(perf: AircraftPerformance, altitude: FloatArray) -> FloatArray:
     return np.minimum(perf.envelope.vmo, mmo_cas)
 
 
+def runway_threshold(airport_icao: str | None, runway: str | None) -> RunwayEnd | None:
+    """The landing threshold of ``runway`` at ``airport_icao`` (OurAirports, see
+    :mod:`planner.aerodromes`), or None when either is unknown."""
+    if not airport_icao or not runway:
+        return None
+    return _runway_threshold(airport_icao.upper(), runway.strip().upper())
+
+
+@lru_cache(maxsize=256)
+def _runway_threshold(airport_icao: str, runway: str) -> RunwayEnd | None:
+    try:
+        return runway_end(airport_icao, runway)
+    except UnknownRunwayError:
+        return None
+
+
 def prepare_path(
     path: ApproachPath,
     perf: AircraftPerformance,
@@ -130,6 +149,7 @@ def prepare_path(
     elevation: float = 0.0,
     spacing: float = 1000.0,
     aim: tuple[float, float] | None = None,
+    threshold: RunwayEnd | None = None,
 ) -> PreparedPath:
     """Sample ``path`` every ``spacing`` [m] and build its speed schedule for ``perf``.
 
@@ -139,10 +159,75 @@ def prepare_path(
     Nominal and bounding speeds per waypoint follow the module docstring (Ma §4.2, eq. 6);
     between waypoints altitude and CAS are linear in distance. The result is cached (its
     arrays are read-only): a live AMAN plans the same few paths for every arrival.
+
+    A path ending above the field but so close to ``aim`` that no final fits (it would be
+    steeper than :data:`MAX_FINAL_ANGLE`, e.g. a last waypoint at the reference point 3000 ft
+    up) gets its final from the runway's ``threshold`` when one is given (the path's runway):
+    a level leg from the path's end to the point of the extended centre line where the 3°
+    glide from the path's altitude begins, then that glide to the threshold. Without a
+    threshold it is a :class:`~planner.errors.PathGeometryError` naming the path and its last
+    waypoint.
     """
     if len(path.waypoints) < 2:
         raise PlannerError(f"path {path.id!r} has fewer than two waypoints", loc=("path_id",))
-    return _prepare(path.id, path.waypoints, perf, elevation, spacing, aim)
+    return _prepare(path.id, path.waypoints, perf, elevation, spacing, aim, threshold)
+
+
+def _final_leg(
+    path_id: str,
+    wps: tuple[PathWaypoint, ...],
+    elevation: float,
+    aim: tuple[float, float] | None,
+    threshold: RunwayEnd | None,
+) -> tuple[FloatArray, FloatArray]:
+    """The points (lat, lon) [deg] after the path's last waypoint that carry its final."""
+    last = wps[-1]
+    height = last.altitude.median - elevation - THRESHOLD_CROSSING_HEIGHT
+    final_len = height / math.tan(GLIDE_SLOPE)
+    course, _, to_airport = (
+        _GEOD.inv(last.lon, last.lat, aim[1], aim[0]) if aim is not None else (0.0, 0.0, 1e12)
+    )
+    if to_airport > MAX_AIM_DISTANCE:
+        # Continue along the last leg: the back azimuth at the gate, turned round.
+        course = (_GEOD.inv(wps[-2].lon, wps[-2].lat, last.lon, last.lat)[1] + 180.0) % 360.0
+    elif height > to_airport * math.tan(MAX_FINAL_ANGLE):
+        # No final fits between the path's end and the airport it heads for.
+        if threshold is None:
+            raise _no_final(path_id, wps, elevation, to_airport, final_len)
+        back = math.degrees(threshold.heading) + 180.0
+        lon_f, lat_f, _ = _GEOD.fwd(threshold.lon, threshold.lat, back, final_len)
+        return np.array([lat_f, threshold.lat]), np.array([lon_f, threshold.lon])
+    else:
+        # Head for the airport: learnt paths end on final but their last simplified leg
+        # may still be the base leg. Never fly past the reference point.
+        final_len = min(final_len, max(to_airport, 1.0))
+    lon_t, lat_t, _ = _GEOD.fwd(last.lon, last.lat, course, final_len)
+    return np.array([lat_t]), np.array([lon_t])
+
+
+def _no_final(
+    path_id: str,
+    wps: tuple[PathWaypoint, ...],
+    elevation: float,
+    to_airport: float,
+    final_len: float,
+) -> PathGeometryError:
+    last, i = wps[-1], len(wps) - 1
+    name = f" {last.name!r}" if last.name else ""
+    height = last.altitude.median - elevation
+    return PathGeometryError(
+        f"path {path_id!r} ends at its last waypoint{name} (index {i}, {last.lat:.4f}, "
+        f"{last.lon:.4f}) {to_airport / NM:.1f} NM from the airport it heads for but "
+        f"{height / FT:.0f} ft above the field: no final approach fits (a 3° final from there "
+        f"needs {final_len / NM:.1f} NM). End the path on final, or give the path (or its "
+        "library) its runway, whose threshold the final is then built from.",
+        loc=("path_id",),
+        extra={
+            "path_id": path_id,
+            "last_waypoint": {"index": i, "name": last.name, "lat_deg": last.lat,
+                              "lon_deg": last.lon},
+        },
+    )  # fmt: skip
 
 
 @lru_cache(maxsize=1024)
@@ -153,6 +238,7 @@ def _prepare(
     elevation: float,
     spacing: float,
     aim: tuple[float, float] | None = None,
+    threshold: RunwayEnd | None = None,
 ) -> PreparedPath:
     lat = np.array([w.lat for w in wps])
     lon = np.array([w.lon for w in wps])
@@ -165,23 +251,12 @@ def _prepare(
     cas_min_wp = np.clip(cas_wp[:, 0], floor, cas_max_wp)
     cas_nom_wp = np.clip(cas_wp[:, 1], cas_min_wp, cas_max_wp)
 
-    threshold = elevation + THRESHOLD_CROSSING_HEIGHT
+    tch = elevation + THRESHOLD_CROSSING_HEIGHT
     has_final = alt_wp[-1] - elevation > MIN_FINAL_HEIGHT
     if has_final:
-        final_len = (alt_wp[-1] - threshold) / math.tan(GLIDE_SLOPE)
-        course, _, to_airport = (
-            _GEOD.inv(lon[-1], lat[-1], aim[1], aim[0]) if aim is not None else (0.0, 0.0, 1e12)
-        )
-        if to_airport <= MAX_AIM_DISTANCE:
-            # Head for the airport: learnt paths end on final but their last simplified leg
-            # may still be the base leg. Never fly past the reference point.
-            final_len = min(final_len, max(to_airport, 1.0))
-        else:
-            # Continue along the last leg: the back azimuth at the gate, turned round.
-            course = (_GEOD.inv(lon[-2], lat[-2], lon[-1], lat[-1])[1] + 180.0) % 360.0
-        lon_t, lat_t, _ = _GEOD.fwd(lon[-1], lat[-1], course, final_len)
-        lat = np.append(lat, lat_t)
-        lon = np.append(lon, lon_t)
+        lat_f, lon_f = _final_leg(path_id, wps, elevation, aim, threshold)
+        lat = np.append(lat, lat_f)
+        lon = np.append(lon, lon_f)
     sampled = sample_path(lat, lon, spacing)
     s = sampled.distance
     gate = int(sampled.waypoint_index[len(wps) - 1])
@@ -194,10 +269,12 @@ def _prepare(
     cas_max = np.interp(s_path, s_wp, cas_max_wp)
     if has_final:
         # Final approach: glide slope down to the threshold; CAS from the gate's nominal speed
-        # (but not above the WRAP final-approach maximum) to the WRAP landing speed.
-        frac = np.clip((s - s_wp[-1]) / (s[-1] - s_wp[-1]), 0.0, 1.0)
+        # (but not above the WRAP final-approach maximum) to the WRAP landing speed. A final
+        # built from the runway threshold starts with a level leg to the glide's start.
         final = ~on_path
-        altitude = np.where(final, alt_wp[-1] + frac * (threshold - alt_wp[-1]), altitude)
+        glide_start = s[sampled.waypoint_index[-2]] if lat.size > len(wps) + 1 else s_wp[-1]
+        frac = np.clip((s - glide_start) / (s[-1] - glide_start), 0.0, 1.0)
+        altitude = np.where(final, alt_wp[-1] + frac * (tch - alt_wp[-1]), altitude)
         v0 = min(cas_nom_wp[-1], perf.envelope.final_approach_cas.max)
         v1 = perf.envelope.landing_cas.default
         v_final = v0 + frac * (v1 - v0)
@@ -335,7 +412,10 @@ def eta_window(
     """
     elev = _elevation(elevation, airport_icao)
     aim = field_position(airport_icao) if airport_icao else None
-    prepared = prepare_path(path, performance(aircraft_type), elevation=elev, aim=aim)
+    end = runway_threshold(airport_icao, path.runway)
+    prepared = prepare_path(
+        path, performance(aircraft_type), elevation=elev, aim=aim, threshold=end
+    )
     return _window(prepared, to_posix(entry_time), wind)[0]
 
 
@@ -354,8 +434,15 @@ def eta_windows(
     elev = _elevation(elevation, library.airport_icao)
     aim = field_position(library.airport_icao)
     perf = performance(aircraft_type)
-    prepared = [prepare_path(p, perf, elevation=elev, aim=aim) for p in library.paths]
+    prepared = [
+        prepare_path(p, perf, elevation=elev, aim=aim, threshold=_threshold_of(library, p))
+        for p in library.paths
+    ]
     return [w for w, _ in _windows(prepared, to_posix(entry_time), wind)]
+
+
+def _threshold_of(library: PathLibrary, path: ApproachPath) -> RunwayEnd | None:
+    return runway_threshold(library.airport_icao, path.runway or library.runway)
 
 
 def _elevation(elevation: float | None, airport_icao: str | None) -> float:
@@ -497,7 +584,10 @@ def plan_flight(
             raise KeyError(path_id)
     entry = to_posix(entry_time)
     aim = field_position(library.airport_icao)
-    prepared = [prepare_path(p, perf, elevation=elev, aim=aim) for p in pool]
+    prepared = [
+        prepare_path(p, perf, elevation=elev, aim=aim, threshold=_threshold_of(library, p))
+        for p in pool
+    ]
     flown = _windows(prepared, entry, wind)
     windows = [w for w, _ in flown]
     idx, cands = select_path(windows, goal, target, tolerance)

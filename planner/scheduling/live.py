@@ -27,7 +27,14 @@ from pyproj import Geod
 
 from planner.paths import ApproachPath, PathLibrary
 from planner.performance import performance
-from planner.plan import FlightPlan, eta_window, field_position, plan_flight, prepare_path
+from planner.plan import (
+    FlightPlan,
+    eta_window,
+    field_position,
+    plan_flight,
+    prepare_path,
+    runway_threshold,
+)
 from planner.scheduling.blocking import Arrivals, BlockingSchedule, schedule_blocking
 from planner.scheduling.separation import (
     SeparationRules,
@@ -366,7 +373,10 @@ def planned_window(
         path, aircraft_type, entry_time, wind, elevation=elevation, airport_icao=airport_icao
     )
     aim = field_position(airport_icao) if airport_icao else None
-    prepared = prepare_path(path, performance(aircraft_type), elevation=elevation, aim=aim)
+    end = runway_threshold(airport_icao, path.runway)
+    prepared = prepare_path(
+        path, performance(aircraft_type), elevation=elevation, aim=aim, threshold=end
+    )
     s = prepared.sampled.distance
     return PlannedWindow(
         path_id=path.id,

@@ -300,3 +300,33 @@ def test_bad_moving_area_properties_are_a_422_naming_them(
     r = _plan(stored, viewer_headers, sta="2019-04-10T13:20:00Z", no_go_areas=bad)
     assert r.status_code == 422, r.text
     assert _locs(r) == [["body", "no_go_areas", "features", 0, "properties", field]]
+
+
+def test_a_path_ending_above_the_airport_is_a_422_naming_it(
+    client: TestClient, planner_headers: dict[str, str]
+) -> None:
+    # Issue 11: a hand-made path whose last waypoint lies at ESGG's reference point (57.6628,
+    # 12.2798, openap's airport table), 3000 ft above the field, used to answer "the wind
+    # exceeds the airspeed" in calm air (a 1 m final). Without a runway no final can be built.
+    def wp(lat: float, lon: float, ft: float, name: str | None = None) -> dict[str, object]:
+        return {"name": name, "lat_deg": lat, "lon_deg": lon,
+                "altitude_ft": {"min": ft, "median": ft, "max": ft},
+                "groundspeed_kt": {"min": 180, "median": 220, "max": 250}}  # fmt: skip
+
+    lib = {
+        "airport_icao": "ESGG",
+        "paths": [
+            {"id": "ARP", "waypoints": [wp(57.30, 11.90, 8000), wp(57.66, 12.28, 3500, "ARP")]}
+        ],
+    }
+    r = client.put("/v1/path-libraries/lib-arp", json=lib, headers=planner_headers)
+    assert r.status_code in (200, 201), r.text
+    body = {"callsign": "SAS123", "aircraft_type": "A320", "path_library_id": "lib-arp",
+            "entry_time": "2019-04-10T13:00:00Z", "sta": "2019-04-10T13:20:00Z"}  # fmt: skip
+    r = client.post("/v1/plans", json=body, headers=planner_headers)
+    assert r.status_code == 422, r.text
+    problem = r.json()
+    assert problem["errors"][0]["loc"] == ["body", "path_id"]
+    assert "path 'ARP'" in problem["detail"] and "last waypoint 'ARP' (index 1" in problem["detail"]
+    assert "wind" not in problem["detail"]
+    assert problem["last_waypoint"]["index"] == 1

@@ -14,11 +14,19 @@ from hypothesis import strategies as st
 from pyproj import Geod
 
 import weather
-from planner.errors import InfeasibleTimeError, OutOfEnvelopeError
+from planner.aerodromes import runway_end
+from planner.errors import InfeasibleTimeError, OutOfEnvelopeError, PathGeometryError
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range
 from planner.performance import performance
-from planner.plan import eta_window, eta_windows, plan_flight, prepare_path
-from planner.units import KT, NM, to_posix
+from planner.plan import (
+    eta_window,
+    eta_windows,
+    field_elevation,
+    field_position,
+    plan_flight,
+    prepare_path,
+)
+from planner.units import FT, KT, NM, to_posix
 from planner.wind import CALM, SteadyWind
 from radar_analysis.library_io import library_from_dict
 
@@ -293,3 +301,59 @@ def test_mass_outside_the_type_range_is_refused_before_flying(mass: float) -> No
     assert info.value.loc == ("mass_kg",)
     plan = plan_flight(lib, "A320", ENTRY, CALM, sta=sta, mass=78000.0, elevation=0.0)
     assert plan.mass == 78000.0 and np.isfinite(plan.fuel) and plan.fuel > 0.0
+
+
+def _to_the_reference_point(runway: str | None) -> PathLibrary:
+    """An ESGG path from 25 NM south-west whose last waypoint lies at the airport reference
+    point, 3000 ft above the field (ESGG: 506 ft): the degenerate final of issue 11."""
+    arp = field_position("ESGG")
+    assert arp is not None
+    lon0, lat0, _ = GEOD.fwd(arp[1], arp[0], 210.0, 25 * NM)
+    lon1, lat1, _ = GEOD.fwd(arp[1], arp[0], 210.0, 12 * NM)
+    pts = [(lat0, lon0, 8000.0), (lat1, lon1, 5000.0), (arp[0], arp[1], 3500.0)]
+    wps = tuple(
+        PathWaypoint(lat=a, lon=b, altitude=Range(h * FT, h * FT, h * FT),
+                     groundspeed=Range(180 * KT, 220 * KT, 250 * KT),
+                     distance_to_go=(2 - k) * 12 * NM, name=("ARP" if k == 2 else None))
+        for k, (a, b, h) in enumerate(pts)
+    )  # fmt: skip
+    path = ApproachPath(id="ARP", waypoints=wps, distance=25 * NM, nominal_time=400.0,
+                        n_tracks=5, runway=runway)  # fmt: skip
+    return PathLibrary("ESGG", (path,))
+
+
+def test_a_path_ending_above_the_reference_point_without_a_runway_is_refused() -> None:
+    lib = _to_the_reference_point(runway=None)
+    with pytest.raises(PathGeometryError) as err:
+        plan_flight(lib, "A320", ENTRY, CALM, sta=ENTRY + timedelta(seconds=600))
+    # names the path and its last waypoint, and says why, instead of "the wind exceeds the
+    # airspeed" in calm air after a 1 m final
+    msg = err.value.message
+    assert "path 'ARP'" in msg and "last waypoint 'ARP' (index 2" in msg
+    assert "0.0 NM from the airport" in msg and "no final approach fits" in msg
+    assert err.value.loc == ("path_id",)
+    assert err.value.extra["last_waypoint"]["index"] == 2
+
+
+def test_a_path_ending_above_the_reference_point_gets_its_final_from_the_threshold() -> None:
+    lib = _to_the_reference_point(runway="03")
+    end = runway_end("ESGG", "03")
+    w = eta_windows(lib, "A320", ENTRY, CALM)[0]
+    sta = w.runway_nominal
+    plan = plan_flight(lib, "A320", ENTRY, CALM, sta=sta)
+    traj = plan.trajectory
+    # it lands on the threshold of 03, 50 ft above it, on time
+    _, _, miss = GEOD.inv(traj.lon[-1], traj.lat[-1], end.lon, end.lat)
+    assert miss < 1.0
+    elev = field_elevation("ESGG")
+    assert traj.altitude[-1] == pytest.approx(elev + 50 * FT, abs=0.01)
+    assert abs(plan.sap.time_error) <= 1.0
+    # the glide from 3500 ft starts where a 3° slope from the threshold meets that altitude
+    glide_len = (3500 * FT - elev - 50 * FT) / np.tan(np.radians(3.0))
+    to_go = traj.distance[-1] - traj.distance
+    level = traj.altitude >= 3500 * FT - 0.01
+    assert to_go[level].min() == pytest.approx(glide_len, rel=0.02)
+    # and every ground speed is an airspeed's in calm air: nothing degenerate
+    assert np.all(traj.groundspeed > 100 * KT)
+    # the flight from the ARP out to the glide's start and back is in the window
+    assert to_posix(w.runway_nominal) - to_posix(ENTRY) > 25 * NM / (250 * KT)
