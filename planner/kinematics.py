@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from planner.atmosphere import cas_to_tas, tas_to_mach
 from planner.errors import PathGeometryError
-from planner.wind import WindProvider
+from planner.wind import WindProvider, wind_and_temperature
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -243,11 +243,7 @@ def fly(
         time = np.broadcast_to(np.asarray(time_guess, dtype=np.float64), shape)
 
     for _ in range(passes):
-        u, v = wind.wind(lat, lon, alt, time)
-        temp = wind.temperature(lat, lon, alt, time)
-        u = np.asarray(u, dtype=np.float64)
-        v = np.asarray(v, dtype=np.float64)
-        temp = np.asarray(temp, dtype=np.float64)
+        u, v, temp = wind_and_temperature(wind, lat, lon, alt, time)
         tas = cas_to_tas(cas, alt, temp)
         gs, heading, dgs_dvh = _wind_triangle(tas * cos_gamma, course, u, v)
         if np.any(gs <= 1.0):

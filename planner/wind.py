@@ -69,3 +69,29 @@ class SteadyWind:
 
 
 CALM = SteadyWind()
+
+
+def wind_and_temperature(
+    provider: WindProvider, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(u, v, temperature)`` [m/s, m/s, K] at the points, in one pass when the provider can.
+
+    A provider with a ``sample(lat, lon, altitude, time)`` method returning ``u``, ``v`` and
+    ``temperature`` (``weather.WindField``) locates the points on its grid once for all three,
+    instead of once for the wind and again for the temperature.
+    """
+    sample = getattr(provider, "sample", None)
+    if callable(sample):
+        s = sample(lat, lon, altitude, time)
+        return (
+            np.asarray(s.u, dtype=np.float64),
+            np.asarray(s.v, dtype=np.float64),
+            np.asarray(s.temperature, dtype=np.float64),
+        )
+    u, v = provider.wind(lat, lon, altitude, time)
+    temp = provider.temperature(lat, lon, altitude, time)
+    return (
+        np.asarray(u, dtype=np.float64),
+        np.asarray(v, dtype=np.float64),
+        np.asarray(temp, dtype=np.float64),
+    )

@@ -28,7 +28,7 @@ first offending point.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -36,7 +36,15 @@ from numpy.typing import ArrayLike, NDArray
 from openap import aero
 
 from weather.errors import OutsideGridError
-from weather.grid import Bracket, FloatArray, HorizontalGrid, IntArray, LatLonGrid, bracket
+from weather.grid import (
+    Bracket,
+    FloatArray,
+    HorizontalGrid,
+    IntArray,
+    LatLonGrid,
+    bracket,
+    regular_step,
+)
 from weather.metadata import FieldMetadata, VerticalCoordinate
 
 Bounds = Literal["raise", "nan"]
@@ -82,6 +90,9 @@ class WindField:
     has_temperature: bool
     time_tolerance: float
     metadata: FieldMetadata
+    _steps: tuple[float | None, float | None] = field(
+        default=(None, None), init=False, compare=False, repr=False
+    )
 
     def __post_init__(self) -> None:
         """Check dims, axis order, dtypes and the vertical coordinate."""
@@ -118,6 +129,9 @@ class WindField:
             dz = np.diff(self.height, axis=0)
             if np.any(dz[np.isfinite(dz)] <= 0):
                 raise ValueError("geopotential height does not increase upwards")
+        # the time and level axes' spacings, once rather than per query
+        steps = (regular_step(self.times), regular_step(self.level_altitude))
+        object.__setattr__(self, "_steps", steps)
 
     @property
     def vertical(self) -> VerticalCoordinate:
@@ -224,7 +238,7 @@ class WindField:
 
     def _stencil(self, lat: FloatArray, lon: FloatArray, time: FloatArray) -> _Stencil:
         by, bx = self.grid.locate(lat, lon)
-        bt = bracket(self.times, time, tolerance=self.time_tolerance)
+        bt = bracket(self.times, time, tolerance=self.time_tolerance, step=self._steps[0])
         _, _, nt, ny, nx = self.values.shape
         base = (bt.i0 * ny + by.i0) * nx + bx.i0
         # A one-node axis has no second corner: a single-time field needs 4 corners, not 8.
@@ -267,7 +281,7 @@ class WindField:
         metres at most, about one level), then walks the points that miss one level at a time.
         """
         nl = self.level_altitude.shape[0]
-        lo = bracket(self.level_altitude, alt).i0
+        lo = bracket(self.level_altitude, alt, step=self._steps[1]).i0
         h_lo, h_hi = self._height_at(lo, st), self._height_at(lo + 1, st)
         for _ in range(nl):
             down = (alt < h_lo) & (lo > 0)
@@ -292,7 +306,7 @@ class WindField:
     ) -> tuple[list[FloatArray], NDArray[np.bool_], FloatArray]:
         """Interpolated values of ``variables``, whether each point is below the top, the top."""
         if self.height is None:
-            bz = bracket(self.level_altitude, alt)
+            bz = bracket(self.level_altitude, alt, step=self._steps[1])
             lo, frac = bz.i0, bz.frac
             top = np.full(alt.shape, self.level_altitude[-1])
             bottom = np.full(alt.shape, self.level_altitude[0])

@@ -10,6 +10,7 @@ projected x/y plane [m] as the model computed the field there.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from types import EllipsisType
 from typing import Any
 
 import numpy as np
@@ -35,23 +36,41 @@ class Bracket:
     inside: NDArray[np.bool_]
 
 
-def bracket(axis: FloatArray, q: FloatArray, *, tolerance: float = 0.0) -> Bracket:
+def regular_step(axis: FloatArray) -> float | None:
+    """The constant spacing of ``axis`` (its unit), or None when it is irregular or has fewer
+    than two nodes. Axes are fixed once a field is built: compute this once, not per query."""
+    if axis.shape[0] < 2:
+        return None
+    d = np.diff(axis)
+    return float(d[0]) if np.allclose(d, d[0], rtol=1e-9, atol=0.0) else None
+
+
+def bracket(
+    axis: FloatArray,
+    q: FloatArray,
+    *,
+    tolerance: float = 0.0,
+    step: float | EllipsisType | None = ...,
+) -> Bracket:
     """Bracket the values ``q`` on the strictly increasing ``axis`` (same unit as ``axis``).
 
     For a one-point axis every value maps to that point (``frac`` = 0) and counts as inside
-    when it is within ``tolerance`` of it.
+    when it is within ``tolerance`` of it. ``step`` is :func:`regular_step` of ``axis`` when
+    the caller has it (else it is computed here).
     """
     n = axis.shape[0]
     if n == 1:
         zeros = np.zeros(q.shape, dtype=np.intp)
         inside = np.abs(q - axis[0]) <= tolerance
         return Bracket(zeros, np.zeros(q.shape), inside)
-    d = np.diff(axis)
-    if np.allclose(d, d[0], rtol=1e-9, atol=0.0):
+    if step is ...:
+        step = regular_step(axis)
+    if step is not None:
         # Regular axis: the cell index by arithmetic (a few times cheaper than a binary
         # search over 100k points), then a one-cell correction for rounding at the nodes.
-        cell = np.nan_to_num(np.floor((q - axis[0]) / d[0]), nan=0.0, posinf=0.0, neginf=0.0)
-        i0 = np.clip(cell, 0, n - 2).astype(np.intp)
+        # fmax/fmin rather than clip: they also map NaN (an outside point) to a valid cell.
+        cell = np.fmin(np.fmax(np.floor((q - axis[0]) / step), 0.0), n - 2)
+        i0 = cell.astype(np.intp)
         i0 += (q >= axis[np.minimum(i0 + 1, n - 1)]) & (i0 < n - 2)
         i0 -= (q < axis[i0]) & (i0 > 0)
     else:
@@ -75,6 +94,13 @@ class LatLonGrid:
     lon: FloatArray
     periodic: bool
     grid_type: str = "regular_ll"
+    _steps: tuple[float | None, float | None] = field(
+        default=(None, None), init=False, compare=False, repr=False
+    )
+
+    def __post_init__(self) -> None:
+        """The axes' spacings, once (see :func:`regular_step`)."""
+        object.__setattr__(self, "_steps", (regular_step(self.lat), regular_step(self.lon)))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -87,7 +113,8 @@ class LatLonGrid:
         # Map any longitude convention (-180..180, 0..360, unwrapped) onto [lon0, lon0 + 360).
         q = lon0 + np.mod(lon - lon0, 360.0)
         q = np.where(q > lon0 + 360.0 - LON_EPS, q - 360.0, q)
-        return bracket(self.lat, lat), bracket(self.lon, q)
+        lat_step, lon_step = self._steps
+        return bracket(self.lat, lat, step=lat_step), bracket(self.lon, q, step=lon_step)
 
 
 @dataclass(frozen=True)
@@ -105,12 +132,17 @@ class ProjectedGrid:
     lon2d: FloatArray
     grid_type: str = "lambert"
     _transformer: Any = field(default=None, compare=False, repr=False)
+    _steps: tuple[float | None, float | None] = field(
+        default=(None, None), init=False, compare=False, repr=False
+    )
 
     def __post_init__(self) -> None:
-        """Build the (thread-safe, reusable) geographic -> projected transformer once."""
+        """Build the (thread-safe, reusable) geographic -> projected transformer and the axes'
+        spacings once."""
         if self._transformer is None:
             t = Transformer.from_crs(CRS.from_epsg(4326), CRS.from_proj4(self.crs), always_xy=True)
             object.__setattr__(self, "_transformer", t)
+        object.__setattr__(self, "_steps", (regular_step(self.y), regular_step(self.x)))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -125,7 +157,7 @@ class ProjectedGrid:
     def locate(self, lat: FloatArray, lon: FloatArray) -> tuple[Bracket, Bracket]:
         """Bracket the points on the projected y and x axes."""
         x, y = self.project(lat, lon)
-        return bracket(self.y, y), bracket(self.x, x)
+        return bracket(self.y, y, step=self._steps[0]), bracket(self.x, x, step=self._steps[1])
 
 
 HorizontalGrid = LatLonGrid | ProjectedGrid

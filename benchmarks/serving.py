@@ -1,0 +1,290 @@
+"""Serving throughput under load (issue 11, acceptance 4), side by side in one run.
+
+A load generator from the registries — Debian's ``wrk`` (``apt-get install wrk``) — drives
+real uvicorn servers on 127.0.0.1, one at a time, each with the same uvicorn settings (one
+worker, httptools/uvloop as installed, ``log_level=warning``, no uvicorn access log — the app's
+own request log stays at its default level):
+
+- ``GET /healthz`` of this app against a bare FastAPI app (one ``async def`` route answering
+  ``{"status": "ok"}``): target ratio >= 0.8 and p99 <= 50 ms at 32 connections;
+- ``POST /v1/plans`` (the /docs example on the demo data: ESGG library, ERA5 day) against the
+  baseline — the service as of commit :data:`BASELINE_REF`, extracted with ``git archive``
+  into a temporary folder and served the same way: target ratio >= 5;
+- ``POST /v1/weather/wind`` with 100 points in the demo forecast against the same baseline:
+  target ratio >= 10.
+
+Each server gets a fresh SQLite database with the demo bundle (without the demo traffic), a
+few warm-up requests (checked for 200), then ``wrk --latency`` for ``--duration`` seconds per
+endpoint. Without git or with ``--no-baseline`` the baseline figures are the ones documented
+in issue 11 (43 and 112 req/s at 32 connections on this kind of machine). Prints
+``name: value unit`` lines and the load average before and after: the machine is shared, so
+figures vary from run to run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import random
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import httpx
+
+ROOT = Path(__file__).resolve().parents[1]
+BASELINE_REF = "ad9b69a"  # main before issue 11
+DOCUMENTED_BASELINE_RPS = {"plans": 43.0, "wind": 112.0}  # issue 11, 32 connections
+KEY = "bench-key"
+HEADERS = {"Authorization": f"Bearer {KEY}", "Content-Type": "application/json"}
+PLAN = {
+    "callsign": "SAS123",
+    "aircraft_type": "A320",
+    "path_library_id": "demo-esgg",
+    "entry_time": "2019-04-10T13:00:00Z",
+    "sta": "2019-04-10T13:17:00Z",
+    "grib_id": "demo-esgg-era5",
+    "tolerance_s": 1.0,
+}
+BARE_APP = """
+from fastapi import FastAPI
+
+app = FastAPI()
+
+
+@app.get("/healthz")
+async def healthz() -> dict[str, str]:
+    return {"status": "ok"}
+"""
+_UNITS = {"us": 1e-3, "ms": 1.0, "s": 1e3, "m": 60e3}
+
+
+def wind_body(n: int = 100, seed: int = 11) -> dict[str, object]:
+    """``n`` random points inside the demo forecast (ESGG, ERA5, 2019-04-10) [JSON]."""
+    rng = random.Random(seed)
+    points = [
+        {
+            "lat_deg": round(rng.uniform(57.1, 58.9), 4),
+            "lon_deg": round(rng.uniform(9.6, 13.9), 4),
+            "altitude_ft": round(rng.uniform(1000, 38000)),
+            "time": f"2019-04-10T{rng.randint(0, 22):02d}:{rng.randint(0, 59):02d}:00Z",
+        }
+        for _ in range(n)
+    ]
+    return {"grib_id": "demo-esgg-era5", "points": points}
+
+
+@dataclass(frozen=True)
+class Load:
+    """What wrk measured: requests/s, latency percentiles [ms], failed requests."""
+
+    rps: float
+    p50_ms: float
+    p99_ms: float
+    errors: int
+
+
+def _ms(text: str) -> float:
+    m = re.fullmatch(r"([\d.]+)(us|ms|s|m)", text.strip())
+    if not m:
+        raise ValueError(f"unreadable wrk latency {text!r}")
+    return float(m.group(1)) * _UNITS[m.group(2)]
+
+
+def wrk(
+    url: str, body: dict[str, object] | None, *, connections: int, duration: float, threads: int
+) -> Load:
+    """Run wrk against ``url`` (POST ``body`` as JSON when given, else GET)."""
+    with tempfile.NamedTemporaryFile("w", suffix=".lua", delete=False) as f:
+        if body is not None:
+            f.write('wrk.method = "POST"\n')
+            f.write(f"wrk.body = {json.dumps(json.dumps(body))}\n")
+        for k, v in HEADERS.items():
+            f.write(f'wrk.headers["{k}"] = "{v}"\n')
+        script = f.name
+    try:
+        cmd = ["wrk", f"-t{threads}", f"-c{connections}", f"-d{duration:g}s", "--latency",
+               "--timeout", "30s", "-s", script, url]  # fmt: skip
+        out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    finally:
+        os.unlink(script)
+    rps = float(re.search(r"Requests/sec:\s*([\d.]+)", out).group(1))  # type: ignore[union-attr]
+    p50 = _ms(re.search(r"^\s*50%\s+(\S+)", out, re.M).group(1))  # type: ignore[union-attr]
+    p99 = _ms(re.search(r"^\s*99%\s+(\S+)", out, re.M).group(1))  # type: ignore[union-attr]
+    errors = 0
+    if m := re.search(r"Non-2xx or 3xx responses:\s*(\d+)", out):
+        errors += int(m.group(1))
+    if m := re.search(r"Socket errors: connect (\d+), read (\d+), write (\d+), timeout (\d+)", out):
+        errors += sum(int(x) for x in m.groups())
+    return Load(rps=rps, p50_ms=p50, p99_ms=p99, errors=errors)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@contextmanager
+def served(app: str, root: Path, workdir: Path) -> Iterator[str]:
+    """uvicorn serving ``app`` (import string) from ``root`` on 127.0.0.1; yields its URL.
+
+    The same settings for every server; stopped by its pid at the end.
+    """
+    port = _free_port()
+    env = {k: v for k, v in os.environ.items() if not k.startswith("AMAN_")}
+    env.update(
+        {
+            "PYTHONPATH": str(root),
+            "AMAN_DATA_DIR": str(workdir),
+            "AMAN_API_KEYS": json.dumps({KEY: "planner"}),
+            "AMAN_LOAD_DEMO": "true",
+            "AMAN_DEMO_TRAFFIC": "false",
+        }
+    )
+    code = (
+        "import uvicorn; uvicorn.run("
+        f"{app!r}, host='127.0.0.1', port={port}, workers=1, log_level='warning', "
+        "access_log=False, proxy_headers=True)"
+    )
+    log = (workdir / "server.log").open("wb")
+    proc = subprocess.Popen([sys.executable, "-c", code], cwd=workdir, env=env, stdout=log,
+                            stderr=subprocess.STDOUT)  # fmt: skip
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 180
+        while True:
+            if proc.poll() is not None:
+                raise RuntimeError(f"{app} exited: {(workdir / 'server.log').read_text()[-2000:]}")
+            try:
+                if httpx.get(f"{url}/healthz", timeout=2).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                pass
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{app} did not start")
+            time.sleep(0.2)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        log.close()
+
+
+def _warm(url: str, path: str, body: dict[str, object] | None, n: int = 5) -> None:
+    for _ in range(n):
+        if body is None:
+            r = httpx.get(url + path, headers=HEADERS, timeout=60)
+        else:
+            r = httpx.post(url + path, json=body, headers=HEADERS, timeout=60)
+        if r.status_code != 200:
+            raise RuntimeError(f"{path}: {r.status_code} {r.text[:500]}")
+
+
+def _baseline_tree(ref: str, dest: Path) -> Path | None:
+    """The project as of ``ref`` (``git archive``), or None without git or that commit."""
+    if shutil.which("git") is None:
+        return None
+    try:
+        archive = subprocess.run(
+            ["git", "-C", str(ROOT), "archive", "--format=tar", ref], capture_output=True,
+            check=True,
+        ).stdout  # fmt: skip
+    except subprocess.CalledProcessError:
+        return None
+    dest.mkdir(parents=True)
+    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+    return dest
+
+
+def _loadavg() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def _report(name: str, load: Load) -> None:
+    print(f"serving.{name}.rps: {load.rps:.1f} req/s")
+    print(f"serving.{name}.p50: {load.p50_ms:.2f} ms")
+    print(f"serving.{name}.p99: {load.p99_ms:.2f} ms")
+    print(f"serving.{name}.errors: {load.errors} requests")
+
+
+def main() -> None:
+    """Measure and print the three side-by-side ratios of issue 11."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--duration", type=float, default=10.0, help="seconds per endpoint")
+    ap.add_argument("--connections", type=int, default=32)
+    ap.add_argument("--threads", type=int, default=2, help="wrk threads")
+    ap.add_argument("--baseline-ref", default=BASELINE_REF)
+    ap.add_argument("--no-baseline", action="store_true", help="use the documented figures")
+    args = ap.parse_args()
+    if shutil.which("wrk") is None:
+        raise SystemExit("serving: needs wrk (Debian: apt-get install wrk)")
+    opts = {"connections": args.connections, "duration": args.duration, "threads": args.threads}
+    wind = wind_body()
+    print(f"serving.loadavg_before: {_loadavg()} (1, 5, 15 min)")
+    print(f"serving.connections: {args.connections}")
+    results: dict[str, Load] = {}
+    with tempfile.TemporaryDirectory(prefix="aman-serving-") as tmp:
+        tmp_path = Path(tmp)
+        bare_dir = tmp_path / "bare"
+        bare_dir.mkdir()
+        (bare_dir / "bare_app.py").write_text(BARE_APP)
+        with served("bare_app:app", bare_dir, bare_dir) as url:
+            _warm(url, "/healthz", None)
+            results["bare.healthz"] = wrk(f"{url}/healthz", None, **opts)
+
+        ours = tmp_path / "ours"
+        ours.mkdir()
+        with served("app.main:app", ROOT, ours) as url:
+            for path, body, name in (("/healthz", None, "healthz"), ("/v1/plans", PLAN, "plans"),
+                                     ("/v1/weather/wind", wind, "wind")):  # fmt: skip
+                _warm(url, path, body)
+                results[f"app.{name}"] = wrk(url + path, body, **opts)
+
+        base = None if args.no_baseline else _baseline_tree(args.baseline_ref, tmp_path / "src")
+        if base is not None:
+            work = tmp_path / "baseline"
+            work.mkdir()
+            with served("app.main:app", base, work) as url:
+                for path, body, name in (("/healthz", None, "healthz"),
+                                         ("/v1/plans", PLAN, "plans"),
+                                         ("/v1/weather/wind", wind, "wind")):  # fmt: skip
+                    _warm(url, path, body)
+                    results[f"baseline.{name}"] = wrk(url + path, body, **opts)
+
+    for name, load in results.items():
+        _report(name, load)
+    if base is None:
+        print(f"serving.baseline: documented figures of issue 11 {DOCUMENTED_BASELINE_RPS}")
+    else:
+        print(f"serving.baseline: commit {args.baseline_ref}, measured in this run")
+
+    def base_rps(name: str) -> float:
+        load = results.get(f"baseline.{name}")
+        return load.rps if load is not None else DOCUMENTED_BASELINE_RPS[name]
+
+    healthz = results["app.healthz"].rps / results["bare.healthz"].rps
+    plans = results["app.plans"].rps / base_rps("plans")
+    wind_ratio = results["app.wind"].rps / base_rps("wind")
+    print(f"serving.healthz_vs_bare_fastapi: {healthz:.2f} x (target >= 0.8)")
+    print(f"serving.healthz_p99: {results['app.healthz'].p99_ms:.1f} ms (target <= 50)")
+    print(f"serving.plans_vs_baseline: {plans:.2f} x (target >= 5)")
+    print(f"serving.wind_100_points_vs_baseline: {wind_ratio:.2f} x (target >= 10)")
+    print(f"serving.loadavg_after: {_loadavg()} (1, 5, 15 min)")
+
+
+if __name__ == "__main__":
+    main()
