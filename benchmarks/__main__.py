@@ -1,4 +1,7 @@
-"""Runner: ``python -m benchmarks NAME [NAME ...]`` or ``all``."""
+"""Runner: ``python -m benchmarks NAME [NAME ...] [--option ...]`` or ``all``.
+
+Arguments from the first one starting with ``-`` are passed to every chosen benchmark
+(``python -m benchmarks eta --quick``)."""
 
 from __future__ import annotations
 
@@ -19,18 +22,20 @@ def main(argv: list[str]) -> int:
     names = available()
     if not argv:
         print("benchmarks:", " ".join(names))
-        print("usage: python -m benchmarks NAME [NAME ...] | all")
+        print("usage: python -m benchmarks NAME [NAME ...] | all  [--option ...]")
         return 0
-    chosen = names if argv == ["all"] else argv
+    cut = next((i for i, a in enumerate(argv) if a.startswith("-")), len(argv))
+    wanted, options = argv[:cut], argv[cut:]
+    chosen = names if wanted == ["all"] else wanted
     for name in chosen:
         if name not in names:
             print(f"unknown benchmark {name!r}; available: {' '.join(names)}", file=sys.stderr)
             return 2
         print(f"# {name}")
         t0 = time.perf_counter()
-        # Scripts with options of their own parse sys.argv: give them their defaults here
-        # (run ``python benchmarks/NAME.py --help`` for the options).
-        sys.argv = [f"benchmarks/{name}.py"]
+        # Scripts with options of their own parse sys.argv (``python benchmarks/NAME.py
+        # --help`` lists them): give them only the options passed after the names.
+        sys.argv = [f"benchmarks/{name}.py", *options]
         importlib.import_module(f"benchmarks.{name}").main()
         print(f"{name}.wall: {time.perf_counter() - t0:.2f} s")
     return 0
