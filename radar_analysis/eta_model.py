@@ -12,6 +12,16 @@ mean component of a covering forecast against the path's direction over the rema
 sampled where and when the nominal profile puts the flight (NaN without a forecast; the
 boosted trees route missing values to the side learnt in training).
 
+The 80 % interval is calibrated out of sample (conformalised quantile regression, Romano,
+Patterson & Candès 2019, "Conformalized quantile regression", NeurIPS): the training flights are
+split into consecutive groups by time; each group is predicted by models fitted on the others,
+and the score of every held-out sample, ``max(P10 - y, y - P90)`` relative to its conditioned
+nominal, is collected. Every flight weighs the same (its samples share one weight, as they are
+strongly correlated) and the score's 80 % quantile ``q`` widens (or, when negative, narrows)
+the interval of the final model by ``q x`` the nominal time to go on both sides. In-sample
+quantile trees are far too sure of themselves on a few dozen flights (ESGG, development
+airport: 61 % coverage at 40 NM without this step).
+
 Stored in the library as JSON (``clustering["eta_model"]``, versioned, with its training
 report). The fitted trees are exported node by node and evaluated here (:class:`TreeEnsemble`)
 rather than pickled: a library document can come from a user's PUT, and unpickling one would
@@ -22,7 +32,7 @@ from __future__ import annotations
 
 import base64
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -49,7 +59,8 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 FORMAT = "aman-eta-model"
-VERSION = 1
+VERSION = 2
+COMPATIBLE_VERSIONS = (1, 2)  # v1: no calibration (``interval_scale`` 0)
 FEATURES: tuple[str, ...] = (
     "distance_to_go_m",
     "nominal_time_to_go_s",
@@ -75,7 +86,11 @@ class EtaParams:
     ``min_samples_leaf`` is large (250, about a dozen flights' samples at 2 NM steps): the
     samples of one flight are strongly correlated, and a leaf that holds only one or two flights
     learns those flights, which made the 80 % interval far too narrow out of sample (ESGG,
-    development airport: 42 % coverage at 40 NM with 100, 61 % with 250)."""
+    development airport: 42 % coverage at 40 NM with 100, 61 % with 250).
+
+    ``calibration_folds`` consecutive groups of flights for the interval's calibration (module
+    doc; fewer than 2, or fewer than two flights per group, skips it) and ``coverage``, the
+    interval's target share."""
 
     step: float = 2.0 * NM
     max_iter: int = 100
@@ -84,6 +99,8 @@ class EtaParams:
     min_samples_leaf: int = 250
     l2_regularization: float = 1.0
     random_state: int = 0
+    calibration_folds: int = 3
+    coverage: float = 0.8
 
 
 @dataclass(frozen=True)
@@ -217,12 +234,19 @@ class EtaModel:
     report: Mapping[str, Any] = field(default_factory=dict)
     quantiles: tuple[float, ...] = QUANTILES
     features: tuple[str, ...] = FEATURES
+    interval_scale: float = 0.0
 
     def predict(self, x: FloatArray, base: FloatArray) -> FloatArray:
         """P10/P50/P90 time to go [s] (n, 3): ``base`` (the conditioned nominal [s]) plus each
-        quantile's residual, sorted per row (quantile crossing) and never negative."""
-        r = np.column_stack([e.predict(x) for e in self.ensembles])
-        out = np.sort(np.asarray(base, dtype=np.float64)[:, None] + r, axis=1)
+        quantile's residual, sorted per row (quantile crossing), the outer two moved apart by
+        ``interval_scale`` x ``base`` (the calibration, module doc; never past the median) and
+        never negative."""
+        b = np.asarray(base, dtype=np.float64)
+        out = _raw_quantiles(self.ensembles, x, b)
+        if self.interval_scale != 0.0:
+            w = self.interval_scale * np.maximum(b, 0.0)
+            out[:, 0] = np.minimum(out[:, 0] - w, out[:, 1])
+            out[:, 2] = np.maximum(out[:, 2] + w, out[:, 1])
         return np.asarray(np.maximum(out, 0.0), dtype=np.float64)
 
     def predict_one(
@@ -284,13 +308,14 @@ class EtaModel:
             "path_ids": list(self.path_ids),
             "time_model": self.time_model.to_dict(),
             "ensembles": [e.to_dict() for e in self.ensembles],
+            "interval_scale": self.interval_scale,
             "report": dict(self.report),
         }
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> EtaModel:
         """From :meth:`to_dict`; ``ValueError`` for another format, version or feature set."""
-        if d.get("format") != FORMAT or int(d.get("version", -1)) != VERSION:
+        if d.get("format") != FORMAT or int(d.get("version", -1)) not in COMPATIBLE_VERSIONS:
             raise ValueError(
                 f"not an {FORMAT} v{VERSION} model: {d.get('format')!r} v{d.get('version')!r}"
             )
@@ -304,6 +329,7 @@ class EtaModel:
             ensembles=ens,
             time_model=TimeToGoModel.from_dict(d.get("time_model") or {}),
             report=dict(d.get("report") or {}),
+            interval_scale=_finite(d.get("interval_scale", 0.0), "interval_scale"),
         )
 
 
@@ -560,30 +586,105 @@ def _fit_quantile(cls: Any, q: float, p: EtaParams, x: FloatArray, y: FloatArray
     return TreeEnsemble.from_sklearn(est)
 
 
+def _raw_quantiles(ensembles: tuple[TreeEnsemble, ...], x: FloatArray, base: FloatArray) -> Any:
+    """``base`` plus each ensemble's residual, sorted per row (quantile crossing)."""
+    r = np.column_stack([e.predict(x) for e in ensembles])
+    return np.sort(base[:, None] + r, axis=1)
+
+
+def _finite(v: Any, name: str) -> float:
+    f = float(v)
+    if not np.isfinite(f):
+        raise ValueError(f"{name} must be finite")
+    return f
+
+
+def _fit_ensembles(p: EtaParams, x: FloatArray, resid: FloatArray) -> tuple[TreeEnsemble, ...]:
+    from sklearn.ensemble import HistGradientBoostingRegressor
+    from threadpoolctl import threadpool_limits
+
+    # A feature never known in training (no forecast, no traffic) cannot be split on: a
+    # constant stands in (scikit-learn's binning fails on an all-NaN column).
+    never = np.asarray(np.isnan(x).all(axis=0), dtype=bool)
+    x = np.where(never[None, :], 0.0, x)
+    # One thread: on a few thousand rows OpenMP's start-up and a shared machine's contention
+    # cost ten times the fit itself (measured: 0.5 s single-threaded vs 5.5 s on 2 busy cores).
+    with threadpool_limits(1):
+        return tuple(
+            _fit_quantile(HistGradientBoostingRegressor, q, p, x, resid) for q in QUANTILES
+        )
+
+
+def weighted_quantile(values: FloatArray, weights: FloatArray, q: float) -> float:
+    """The ``q`` quantile of ``values`` where each carries ``weights`` (the smallest value whose
+    cumulative weight reaches ``q`` of the total). numpy's ``quantile(weights=...)`` needs
+    numpy 2 and the inverted-CDF method; this is that rule, for numpy 1.26 too."""
+    order = np.argsort(values, kind="stable")
+    cw = np.cumsum(weights[order])
+    k = int(np.searchsorted(cw, q * cw[-1], side="left"))
+    return float(values[order][min(k, values.size - 1)])
+
+
+def calibrate_interval(samples: Samples, p: EtaParams) -> tuple[float, dict[str, Any]] | None:
+    """The interval's conformal widening ``q`` (module doc) and its report; None when there are
+    too few flights for ``p.calibration_folds`` groups of at least two, or a fold too small to
+    fit. Groups are consecutive in the flights' first sample time, so each is predicted by
+    models of other periods, as the library will be."""
+    k = p.calibration_folds
+    if k < 2:
+        return None
+    flights, first = np.unique(samples.group, return_index=True)
+    if flights.size < 2 * k:
+        return None
+    by_time = flights[np.argsort(samples.time[first], kind="stable")]
+    fold_of = {f: i * k // by_time.size for i, f in enumerate(by_time)}
+    fold = np.array([fold_of[g] for g in samples.group])
+    scores = np.empty(len(samples))
+    for j in range(k):
+        held = fold == j
+        train = samples.take(~held)
+        if len(train) < 2 * p.min_samples_leaf:
+            return None
+        ens = _fit_ensembles(p, train.x, train.actual - train.base)
+        b = samples.base[held]
+        q = _raw_quantiles(ens, samples.x[held], b)
+        y = samples.actual[held]
+        scores[held] = np.maximum(q[:, 0] - y, y - q[:, 2]) / np.maximum(b, 1.0)
+    _, inverse, counts = np.unique(samples.group, return_inverse=True, return_counts=True)
+    weights = 1.0 / counts[inverse]
+    n_flights = flights.size
+    # Finite-sample correction of split conformal prediction, counted in flights.
+    level = min(1.0, p.coverage * (n_flights + 1) / n_flights)
+    scale = weighted_quantile(scores, weights, level)
+    uncalibrated = float(np.sum(weights * (scores <= 0.0)) / np.sum(weights))
+    return scale, {
+        "method": "conformalised quantile regression, time-ordered groups of flights",
+        "folds": k,
+        "target_coverage": p.coverage,
+        "interval_scale": scale,
+        "out_of_sample_coverage_uncalibrated": uncalibrated,
+    }
+
+
 def fit_eta_model(
     library: PathLibrary, samples: Samples, params: EtaParams | None = None
 ) -> EtaModel | None:
     """Fit the P10/P50/P90 residual models on ``samples`` (None when there are too few, fewer
-    than 2 * ``min_samples_leaf``); the report gives the sample counts, settings and the
-    in-sample coverage and median |error|."""
-    from sklearn.ensemble import HistGradientBoostingRegressor
-    from threadpoolctl import threadpool_limits
-
+    than 2 * ``min_samples_leaf``) and calibrate the interval out of sample
+    (:func:`calibrate_interval`); the report gives the sample counts, settings, the
+    calibration and the in-sample coverage and median |error|."""
     p = params or EtaParams()
     if len(samples) < 2 * p.min_samples_leaf:
         return None
-    resid = samples.actual - samples.base
-    # A feature never known in training (no forecast, no traffic) cannot be split on: a
-    # constant stands in (scikit-learn's binning fails on an all-NaN column).
-    never = np.asarray(np.isnan(samples.x).all(axis=0), dtype=bool)
-    x = np.where(never[None, :], 0.0, samples.x)
-    # One thread: on a few thousand rows OpenMP's start-up and a shared machine's contention
-    # cost ten times the fit itself (measured: 0.5 s single-threaded vs 5.5 s on 2 busy cores).
-    with threadpool_limits(1):
-        ens = [_fit_quantile(HistGradientBoostingRegressor, q, p, x, resid) for q in QUANTILES]
+    ens = _fit_ensembles(p, samples.x, samples.actual - samples.base)
+    calibration = calibrate_interval(samples, p)
+    scale = calibration[0] if calibration is not None else 0.0
     tm = TimeToGoModel.from_dict(library.clustering.get("time_model") or {})
     model = EtaModel(
-        path_ids=tuple(pp.id for pp in library.paths), ensembles=tuple(ens), time_model=tm
+        path_ids=tuple(pp.id for pp in library.paths),
+        ensembles=ens,
+        time_model=tm,
+        interval_scale=scale,
     )
     pred = model.predict(samples.x, samples.base)
     inside = (samples.actual >= pred[:, 0]) & (samples.actual <= pred[:, 2])
@@ -600,15 +701,14 @@ def fit_eta_model(
             "l2_regularization": p.l2_regularization,
         },
         "has_headwind": bool(np.isfinite(samples.x[:, FEATURES.index("headwind_m_s")]).any()),
+        "calibration": calibration[1] if calibration is not None else None,
         "in_sample": {
             "coverage_80": float(inside.mean()),
             "median_abs_error_s": float(np.median(np.abs(pred[:, 1] - samples.actual))),
             "nominal_median_abs_error_s": float(np.median(np.abs(samples.base - samples.actual))),
         },
     }
-    return EtaModel(
-        path_ids=model.path_ids, ensembles=model.ensembles, time_model=tm, report=report
-    )
+    return replace(model, report=report)
 
 
 def residual_quantiles(samples: Samples) -> tuple[float, float]:

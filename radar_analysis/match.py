@@ -234,6 +234,10 @@ def match_track(
         last = np.array([sx[-1], sy[-1]])
         dtg = _project_end(ref, last, m.end_index, max(3, n_points // 10))
         dtg = _join(ref, last, dtg, off_path)
+        # Never closer along the path than in a straight line to its end: where the open-end
+        # DTW ends too far on (a track turning onto final across the path's last turn), the
+        # projection near its end index put flights 6 NM out at the path's end (ESGG day).
+        dtg = max(dtg, float(np.hypot(*(last - ref.xyz[-1, :2]))))
         nominal = nominal_time_to_go(path, dtg)
         rho, dh = _state(path, dtg, qx, qy, altitude, time, groundspeed, tm)
         conditioned = (

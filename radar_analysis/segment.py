@@ -67,14 +67,28 @@ class Track:
         return int(self.time.size)
 
 
-def derived_groundspeed(time: FloatArray, lat: FloatArray, lon: FloatArray) -> FloatArray:
-    """Ground speed [m/s] from positions [deg] and times [s]: geodesic central differences."""
-    if time.size < 2:
-        return np.full(time.size, np.nan)
+def derived_groundspeed(
+    time: FloatArray, lat: FloatArray, lon: FloatArray, window: float = 10.0
+) -> FloatArray:
+    """Ground speed [m/s] from positions [deg] and times [s]: the geodesic distance flown over
+    at least ``window`` [s] around each point (from the last point at or before ``t - window/2``
+    to the first at or after ``t + window/2``, one-sided at the track's ends).
+
+    Not point-to-point differences: surveillance times are whole seconds, so a short interval
+    carries up to a second's error; the ESGG day's last point of every track comes 2 s after
+    the one before (an interpolated end), and a one-sided difference there read 245 kt where
+    the last 30 s median was 207 kt, which made every final leg 15 % too fast."""
+    n = time.size
+    if n < 2:
+        return np.full(n, np.nan)
     _, _, step = _GEOD.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
     cum = np.concatenate(([0.0], np.cumsum(step)))
-    # np.gradient uses second-order central differences on the non-uniform times.
-    return np.asarray(np.abs(np.gradient(cum, time)), dtype=np.float64)
+    a = np.clip(np.searchsorted(time, time - 0.5 * window, side="right") - 1, 0, n - 1)
+    b = np.clip(np.searchsorted(time, time + 0.5 * window, side="left"), 0, n - 1)
+    dt = time[b] - time[a]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gs = (cum[b] - cum[a]) / dt
+    return np.asarray(np.where(dt > 0.0, gs, np.nan), dtype=np.float64)
 
 
 def segment_flights(table: TrackTable, max_gap: float = 300.0, min_points: int = 10) -> list[Track]:
