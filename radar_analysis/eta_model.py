@@ -643,9 +643,13 @@ def calibrate_interval(samples: Samples, p: EtaParams) -> tuple[float, dict[str,
     for j in range(k):
         held = fold == j
         train = samples.take(~held)
-        if len(train) < 2 * p.min_samples_leaf:
+        # The same share of the data per leaf as the final model's (its leaves hold about a
+        # dozen flights' samples; a fold has fewer), so that the folds' models are as sure of
+        # themselves as the final one.
+        leaf = max(1, round(p.min_samples_leaf * len(train) / len(samples)))
+        if len(train) < 2 * leaf:
             return None
-        ens = _fit_ensembles(p, train.x, train.actual - train.base)
+        ens = _fit_ensembles(replace(p, min_samples_leaf=leaf), train.x, train.actual - train.base)
         b = samples.base[held]
         q = _raw_quantiles(ens, samples.x[held], b)
         y = samples.actual[held]
