@@ -9,11 +9,20 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from sklearn.ensemble import HistGradientBoostingRegressor
 
 from planner.units import NM
 from radar_analysis.build import BuildParams
-from radar_analysis.eta_model import FEATURES, EtaModel, EtaParams, TreeEnsemble, stored_model
+from radar_analysis.eta_model import (
+    FEATURES,
+    EtaModel,
+    EtaParams,
+    TreeEnsemble,
+    stored_model,
+    weighted_quantile,
+)
 from radar_analysis.evaluate import arrivals, evaluate, folds, table
 from radar_analysis.io import read_tracks
 from radar_analysis.presets import PRESETS
@@ -96,6 +105,34 @@ def test_stored_model_from_a_library(esgg_day) -> None:  # type: ignore[no-untyp
     assert model is not None and model.report["n_flights"] >= 80
     assert model.path_ids == tuple(p.id for p in lib.paths)
     assert model.report["step_m"] == pytest.approx(2 * NM)
+    # The interval is calibrated out of sample: the held-out groups' scores widen it (the
+    # in-sample trees cover far fewer than 80 % of held-out flights), and it survives storage.
+    cal = model.report["calibration"]
+    assert cal is not None and cal["folds"] == 3
+    assert cal["out_of_sample_coverage_uncalibrated"] < 0.8
+    assert model.interval_scale == cal["interval_scale"] > 0.0
+    assert EtaModel.from_dict(model.to_dict()).interval_scale == model.interval_scale
     broken = replace(lib, clustering={**lib.clustering, "eta_model": {"format": "x"}})
     with pytest.raises(ValueError):
         stored_model(broken)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    values=st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=40),
+    q=st.floats(0.0, 1.0),
+)
+def test_weighted_quantile_with_equal_weights_is_the_inverted_cdf(
+    values: list[float], q: float
+) -> None:
+    v = np.array(values)
+    expected = float(np.quantile(v, q, method="inverted_cdf"))
+    assert weighted_quantile(v, np.ones(v.size), q) == expected
+
+
+def test_weighted_quantile_counts_a_flight_once_however_many_samples() -> None:
+    # one flight of 100 samples at 10, three flights of one sample each at 1, 2, 3
+    v = np.array([10.0] * 100 + [1.0, 2.0, 3.0])
+    w = np.array([1 / 100] * 100 + [1.0, 1.0, 1.0])
+    assert weighted_quantile(v, w, 0.5) == 2.0
+    assert weighted_quantile(v, w, 0.8) == 10.0

@@ -43,3 +43,21 @@ def test_partial_tracks_match_their_flow() -> None:
             )
         )
         assert res.distance < 2 * NM
+
+
+def test_distance_to_go_is_never_below_the_straight_line_to_the_path_end() -> None:
+    tracks, _ = make_tracks(3, per_route=10, seed=5)
+    learner = PathLearner("ESGG").fit(prepare_tracks(tracks, AIRPORT, 100))
+    lib = learner.library_
+    from pyproj import Geod
+
+    geod = Geod(ellps="WGS84")
+    new, _ = make_tracks(3, per_route=2, seed=17)
+    for t in new:
+        for k in (len(t) // 4, len(t) // 2, 3 * len(t) // 4, len(t) - 1):
+            res = learner.match(_cut(t, k))
+            for c in res.candidates:
+                end = lib.path(c.path_id).waypoints[-1]
+                _, _, d = geod.inv(t.lon[k - 1], t.lat[k - 1], end.lon, end.lat)
+                # the library's plane is a local projection: allow its small distortion
+                assert c.distance_to_go >= 0.99 * d - 50.0
