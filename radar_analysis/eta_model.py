@@ -31,7 +31,8 @@ run its code; a test checks the evaluation equals scikit-learn's ``predict``.
 from __future__ import annotations
 
 import base64
-from collections.abc import Mapping
+from collections import OrderedDict
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
@@ -259,23 +260,40 @@ class EtaModel:
         wind: WindProvider | None,
     ) -> TimeToGo:
         """The time to go of a flight matched to ``path`` (``cand``), from its track so far."""
+        return self.predict_many(library, [(path, cand)], track, traffic_load, wind)[0]
+
+    def predict_many(
+        self,
+        library: PathLibrary,
+        matched: Sequence[tuple[ApproachPath, MatchCandidate]],
+        track: TrackPoints,
+        traffic_load: TrafficLoad | None,
+        wind: WindProvider | None,
+    ) -> list[TimeToGo]:
+        """The time to go of a flight on each of its candidate paths (``matched``: the path and
+        its match), from its track so far: one feature row per candidate, one evaluation of the
+        trees for all of them (the live feed predicts every flight every few seconds)."""
         from radar_analysis.predict import TimeToGo
 
+        if not matched:
+            return []
         t_now = float(track.time[-1])
         gs = _last_groundspeed(track)
         vr = _vertical_rate(track.time, track.altitude)
-        load = traffic_load.at(path.runway) if traffic_load is not None else (np.nan, np.nan)
-        hw = (
-            float(
-                headwind_along(
-                    library, path, np.array([cand.distance_to_go]), np.array([t_now]), wind
-                )[0]
+        hour = hour_of_day(t_now)
+        rows = []
+        for path, cand in matched:
+            load = traffic_load.at(path.runway) if traffic_load is not None else (np.nan, np.nan)
+            hw = (
+                float(
+                    headwind_along(
+                        library, path, np.array([cand.distance_to_go]), np.array([t_now]), wind
+                    )[0]
+                )
+                if wind is not None
+                else np.nan
             )
-            if wind is not None
-            else np.nan
-        )
-        x = np.array(
-            [
+            rows.append(
                 [
                     cand.distance_to_go,
                     cand.time_to_go,
@@ -285,14 +303,14 @@ class EtaModel:
                     cand.altitude_excess,
                     vr,
                     hw,
-                    hour_of_day(t_now),
+                    hour,
                     load[0],
                     load[1],
                 ]
-            ]
-        )
-        q = self.predict(x, np.array([cand.time_to_go]))[0]
-        return TimeToGo(p10=float(q[0]), p50=float(q[1]), p90=float(q[2]))
+            )
+        base = np.array([c.time_to_go for _, c in matched], dtype=np.float64)
+        q = self.predict(np.array(rows, dtype=np.float64), base)
+        return [TimeToGo(p10=float(r[0]), p50=float(r[1]), p90=float(r[2])) for r in q]
 
     def path_index(self, path_id: str) -> int:
         """The feature value of a path (-1 for one the model was not trained on)."""
@@ -333,16 +351,31 @@ class EtaModel:
         )
 
 
+#: Decoded models by the identity of their stored document (kept alive here, so an id is
+#: never reused while cached): a library is decoded once, not at every prediction.
+_DECODED: OrderedDict[int, tuple[Mapping[str, Any], EtaModel]] = OrderedDict()
+_DECODED_MAX = 32
+
+
 def stored_model(library: PathLibrary) -> EtaModel | None:
     """The library's learnt model (``clustering["eta_model"]``), None when it has none;
-    ``ValueError`` when the stored one is malformed."""
+    ``ValueError`` when the stored one is malformed. Cached per stored document (a library's
+    documents are never changed in place)."""
     d = library.clustering.get("eta_model")
     if not isinstance(d, dict):
         return None
+    hit = _DECODED.get(id(d))
+    if hit is not None and hit[0] is d:
+        _DECODED.move_to_end(id(d))
+        return hit[1]
     try:
-        return EtaModel.from_dict(d)
+        model = EtaModel.from_dict(d)
     except (KeyError, TypeError) as exc:
         raise ValueError(f"malformed eta_model: {exc}") from exc
+    _DECODED[id(d)] = (d, model)
+    while len(_DECODED) > _DECODED_MAX:
+        _DECODED.popitem(last=False)
+    return model
 
 
 def hour_of_day(t: float | FloatArray) -> Any:

@@ -11,6 +11,7 @@ on the flight's own speed and altitude (:mod:`radar_analysis.time_to_go`).
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,6 +72,7 @@ class _Reference:
     xyz: FloatArray  # (m, 3) densified path [m]
     dtg: FloatArray  # (m,) distance to go [m]
     spacing: float  # [m]
+    rmax: float  # farthest point from the plane's centre [m]
 
 
 def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Reference:
@@ -78,7 +80,39 @@ def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Ref
     alt = np.array([w.altitude.median for w in path.waypoints])
     rx, ry, (ralt,), length = resample_along(x, y, (alt,), n_points)
     dtg = length - arc_length(rx, ry)
-    return _Reference(path, np.column_stack([rx, ry, ralt]), dtg, length / (n_points - 1))
+    rmax = float(np.hypot(rx, ry).max())
+    return _Reference(path, np.column_stack([rx, ry, ralt]), dtg, length / (n_points - 1), rmax)
+
+
+#: Densified paths by the identity of the path (kept alive here, so an id is never reused
+#: while cached), with the plane centre and density they were made for: a live feed matches
+#: every flight every few seconds against the same paths (a library restricted to the
+#: runways in use is a new library of the same path objects).
+_REFERENCES: OrderedDict[int, tuple[ApproachPath, tuple[float, float], int, _Reference]] = (
+    OrderedDict()
+)
+_REFERENCES_MAX = 512
+
+
+def _references(
+    library: PathLibrary, center: tuple[float, float], n_points: int
+) -> list[_Reference]:
+    """The library's paths densified to ``n_points`` in the plane centred on ``center``."""
+    out = []
+    proj: LocalProjection | None = None
+    for path in library.paths:
+        hit = _REFERENCES.get(id(path))
+        if hit is not None and hit[0] is path and hit[1] == center and hit[2] == n_points:
+            _REFERENCES.move_to_end(id(path))
+            out.append(hit[3])
+            continue
+        proj = proj or LocalProjection(*center)
+        ref = _reference(path, proj, n_points)
+        _REFERENCES[id(path)] = (path, center, n_points, ref)
+        out.append(ref)
+    while len(_REFERENCES) > _REFERENCES_MAX:
+        _REFERENCES.popitem(last=False)
+    return out
 
 
 def nominal_time_to_go(path: ApproachPath, distance_to_go: float) -> float:
@@ -219,9 +253,8 @@ def match_track(
     qx, qy = proj.to_xy(lat, lon)
     r = np.hypot(qx, qy)
     cands: list[MatchCandidate] = []
-    for path in library.paths:
-        ref = _reference(path, proj, n_points)
-        rmax = float(np.hypot(ref.xyz[:, 0], ref.xyz[:, 1]).max()) + 2.0 * NM
+    for path, ref in zip(library.paths, _references(library, center, n_points), strict=True):
+        rmax = ref.rmax + 2.0 * NM
         outside = np.flatnonzero(r > rmax)
         first = int(outside[-1]) + 1 if outside.size else 0
         if qx.size - first < 2:

@@ -252,13 +252,15 @@ def predict(
         if runway_ends_override is not None
         else runway_ends(library.airport_icao)
     )
+    paths = [lib.path(c.path_id) for c in m.candidates]
+    if model is not None:
+        times = model.predict_many(
+            lib, list(zip(paths, m.candidates, strict=True)), track, traffic_load, wind
+        )
+    else:
+        times = [_nominal_interval(library, c.time_to_go) for c in m.candidates]
     cands: list[Candidate] = []
-    for c, p in zip(m.candidates, probs, strict=True):
-        path = lib.path(c.path_id)
-        if model is not None:
-            ttg = model.predict_one(lib, path, c, track, traffic_load, wind)
-        else:
-            ttg = _nominal_interval(library, c.time_to_go)
+    for c, p, path, ttg in zip(m.candidates, probs, paths, times, strict=True):
         leg = final_leg(path, ends)
         if leg > 0.0:
             ttg = TimeToGo(p10=ttg.p10 + leg, p50=ttg.p50 + leg, p90=ttg.p90 + leg)
