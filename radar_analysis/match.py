@@ -11,6 +11,7 @@ on the flight's own speed and altitude (:mod:`radar_analysis.time_to_go`).
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,6 +72,7 @@ class _Reference:
     xyz: FloatArray  # (m, 3) densified path [m]
     dtg: FloatArray  # (m,) distance to go [m]
     spacing: float  # [m]
+    rmax: float  # farthest point from the plane's centre [m]
 
 
 def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Reference:
@@ -78,7 +80,39 @@ def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Ref
     alt = np.array([w.altitude.median for w in path.waypoints])
     rx, ry, (ralt,), length = resample_along(x, y, (alt,), n_points)
     dtg = length - arc_length(rx, ry)
-    return _Reference(path, np.column_stack([rx, ry, ralt]), dtg, length / (n_points - 1))
+    rmax = float(np.hypot(rx, ry).max())
+    return _Reference(path, np.column_stack([rx, ry, ralt]), dtg, length / (n_points - 1), rmax)
+
+
+#: Densified paths by the identity of the path (kept alive here, so an id is never reused
+#: while cached), with the plane centre and density they were made for: a live feed matches
+#: every flight every few seconds against the same paths (a library restricted to the
+#: runways in use is a new library of the same path objects).
+_REFERENCES: OrderedDict[int, tuple[ApproachPath, tuple[float, float], int, _Reference]] = (
+    OrderedDict()
+)
+_REFERENCES_MAX = 512
+
+
+def _references(
+    library: PathLibrary, center: tuple[float, float], n_points: int
+) -> list[_Reference]:
+    """The library's paths densified to ``n_points`` in the plane centred on ``center``."""
+    out = []
+    proj: LocalProjection | None = None
+    for path in library.paths:
+        hit = _REFERENCES.get(id(path))
+        if hit is not None and hit[0] is path and hit[1] == center and hit[2] == n_points:
+            _REFERENCES.move_to_end(id(path))
+            out.append(hit[3])
+            continue
+        proj = proj or LocalProjection(*center)
+        ref = _reference(path, proj, n_points)
+        _REFERENCES[id(path)] = (path, center, n_points, ref)
+        out.append(ref)
+    while len(_REFERENCES) > _REFERENCES_MAX:
+        _REFERENCES.popitem(last=False)
+    return out
 
 
 def nominal_time_to_go(path: ApproachPath, distance_to_go: float) -> float:
@@ -219,9 +253,8 @@ def match_track(
     qx, qy = proj.to_xy(lat, lon)
     r = np.hypot(qx, qy)
     cands: list[MatchCandidate] = []
-    for path in library.paths:
-        ref = _reference(path, proj, n_points)
-        rmax = float(np.hypot(ref.xyz[:, 0], ref.xyz[:, 1]).max()) + 2.0 * NM
+    for path, ref in zip(library.paths, _references(library, center, n_points), strict=True):
+        rmax = ref.rmax + 2.0 * NM
         outside = np.flatnonzero(r > rmax)
         first = int(outside[-1]) + 1 if outside.size else 0
         if qx.size - first < 2:
@@ -234,6 +267,10 @@ def match_track(
         last = np.array([sx[-1], sy[-1]])
         dtg = _project_end(ref, last, m.end_index, max(3, n_points // 10))
         dtg = _join(ref, last, dtg, off_path)
+        # Never closer along the path than in a straight line to its end: where the open-end
+        # DTW ends too far on (a track turning onto final across the path's last turn), the
+        # projection near its end index put flights 6 NM out at the path's end (ESGG day).
+        dtg = max(dtg, float(np.hypot(*(last - ref.xyz[-1, :2]))))
         nominal = nominal_time_to_go(path, dtg)
         rho, dh = _state(path, dtg, qx, qy, altitude, time, groundspeed, tm)
         conditioned = (
