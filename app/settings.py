@@ -68,12 +68,14 @@ class Settings(BaseSettings):
     )
     log_level: str = Field(default="INFO")
     weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
-    surveillance_match_budget_ms: float = Field(
-        default=100.0,
-        gt=0,
-        le=60000,
-        description="Time a surveillance batch may spend predicting paths and ETAs [ms]; "
-        "flights beyond it keep their ETA until a later batch (at least one is predicted).",
+    surveillance_predictions_per_batch: int = Field(
+        default=16,
+        ge=1,
+        le=10000,
+        description="Flights whose path and ETA a surveillance batch predicts again at most "
+        "(those due longest first); the others keep their ETA until a later batch. 16 is about "
+        "200 ms on one core of the development machine (13 ms each with a 6-path library) and "
+        "re-predicts 50 flights reported every 5 s within the 30 s they are due.",
     )
     schedule_versions_kept: int = Field(
         default=500, ge=1, description="Schedule versions kept per airport (older are deleted)."

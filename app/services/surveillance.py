@@ -12,8 +12,10 @@ batch that fails leaves nothing behind and two batches of one airport never inte
    one is updated, or removed when it landed or left (or reported outside the radius); a
    surveillance-tracked flight silent for the airport's ``track_timeout_s`` is removed as lost;
 4. predict path, runway and ETA (app/services/surveillance_prediction.py) of the flights whose
-   prediction is missing or older than :data:`REMATCH_S`, oldest first, within the batch's
-   matching budget (``AMAN_SURVEILLANCE_MATCH_BUDGET_MS``); the others keep their ETA;
+   prediction is missing or older than :data:`REMATCH_S`, oldest first, at most
+   ``AMAN_SURVEILLANCE_PREDICTIONS_PER_BATCH`` of them; the others keep their ETA. A count,
+   not a time budget: the same feed gives the same schedule on any machine and at any replay
+   speed (a time budget made STAs depend on how busy the CPU was);
 5. store the new schedule version (app/services/live_schedule.compute_schedule, freeze rules
    unchanged) with the batch's newest report time as "now", and commit.
 
@@ -325,7 +327,8 @@ def _predict(
     live: dict[str, dict[str, Any]],
     others: dict[str, dict[str, Any]],
 ) -> int:
-    """Predict path, runway and ETA of the ``live`` flights that need it, within the budget.
+    """Predict path, runway and ETA of the ``live`` flights that need it, at most
+    ``AMAN_SURVEILLANCE_PREDICTIONS_PER_BATCH``.
 
     Missing predictions first, then the oldest; a prediction is due after :data:`REMATCH_S`,
     when its runway is no longer in use or its ETA has passed. The others keep theirs. Returns
@@ -348,13 +351,10 @@ def _predict(
         return b.feed - float(p["at_s"])
 
     due = sorted((cs for cs in live if age(cs) >= REMATCH_S), key=age, reverse=True)
-    budget = state.settings.surveillance_match_budget_ms / 1000.0
-    deadline = time.perf_counter() + budget
+    due = due[: state.settings.surveillance_predictions_per_batch]
     etas = {cs: _eta(d) for cs, d in others.items()} | {cs: _eta(d) for cs, d in live.items()}
     n = 0
     for cs in due:
-        if n and time.perf_counter() > deadline:
-            break  # the rest keep their ETA until a later batch
         data = live[cs]
         p = predictor.predict(b.tracks[cs], predictor.load(etas, cs, b.feed))
         n += 1

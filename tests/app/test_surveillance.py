@@ -67,7 +67,7 @@ def demo(tmp_path: Path, database_url: str) -> Iterator[TestClient]:
         tmp_path,
         load_demo=True,
         database_url=database_url,
-        surveillance_match_budget_ms=60000.0,  # predict every flight due (no time budget)
+        surveillance_predictions_per_batch=10000,  # predict every flight due
     )
     with TestClient(create_app(settings), raise_server_exceptions=False) as c:
         c.database_url = database_url  # type: ignore[attr-defined]
@@ -400,3 +400,34 @@ def test_a_flight_put_by_hand_is_taken_over_by_its_reports(
     f = demo.get(f"/v1/flights/{cs}").json()
     assert f["aircraft_type"] == "B744" and f["wake_category"] == "H"
     assert f["feeder_fix"] is None and f["position"] is not None
+
+
+def test_predictions_per_batch_is_a_count(tmp_path: Path, tracks: pd.DataFrame) -> None:
+    """At most ``surveillance_predictions_per_batch`` flights are predicted per batch, those
+    due longest first: the same feed gives the same schedule however busy the machine is."""
+    settings = make_settings(
+        tmp_path,
+        load_demo=True,
+        database_url=f"sqlite:///{tmp_path / 'aman.db'}",
+        surveillance_predictions_per_batch=2,
+    )
+    window = tracks[(tracks.timestamp >= T_START) & (tracks.timestamp < T_START + 900)]
+    callsigns = list(dict.fromkeys(window.callsign))[:5]
+    assert len(callsigns) == 5
+    first = [window[window.callsign == cs].iloc[:2] for cs in callsigns]
+    later = [window[window.callsign == cs].iloc[2:3] for cs in callsigns]
+    with TestClient(create_app(settings), raise_server_exceptions=False) as c:
+
+        def predicted() -> set[str]:
+            seq = _schedule(c)["sequence"]
+            return {e["callsign"] for e in seq if e["callsign"] in callsigns and e["prediction"]}
+
+        batch = [report(r) for g in first for r in g.itertuples()]
+        r = c.post(URL, json={"reports": batch}, headers=PLANNER)
+        assert r.status_code == 200, r.text
+        assert len(predicted()) == 2
+        batch = [report(r) for g in later for r in g.itertuples()]
+        r = c.post(URL, json={"reports": batch}, headers=PLANNER)
+        assert r.status_code == 200, r.text
+        got = predicted()
+        assert len(got) == 4  # the two predicted before are not due yet: two others are
