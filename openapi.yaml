@@ -90,7 +90,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Job Id
+        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -580,7 +583,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Track Set Id
+        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -638,7 +644,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Track Set Id
+        description: Id (letters, digits, . _ -)
       responses:
         '204':
           description: Successful Response
@@ -776,8 +785,11 @@ paths:
         schema:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z]{4}$
           - type: 'null'
+          description: Only this airport's (ICAO code)
           title: Airport Icao
+        description: Only this airport's (ICAO code)
       responses:
         '200':
           description: Successful Response
@@ -827,7 +839,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Library Id
+        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -890,12 +905,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 1
-          maxLength: 64
-          pattern: ^[A-Za-z0-9._-]+$
-          description: Library id (letters, digits, '.', '_', '-')
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Library id (letters, digits, '.', '_', '-')
+        description: Id (letters, digits, . _ -)
       requestBody:
         required: true
         content:
@@ -966,7 +979,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Library Id
+        description: Id (letters, digits, . _ -)
       responses:
         '204':
           description: Successful Response
@@ -1042,7 +1058,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Library Id
+        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -1128,7 +1147,10 @@ paths:
         required: true
         schema:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          description: Id (letters, digits, . _ -)
           title: Library Id
+        description: Id (letters, digits, . _ -)
       requestBody:
         required: true
         content:
@@ -1550,11 +1572,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -1627,11 +1648,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -1678,15 +1698,16 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 1
-          maxLength: 16
+          pattern: ^[A-Z0-9]{2,8}$
+          description: Callsign, e.g. SAS123
           title: Callsign
+        description: Callsign, e.g. SAS123
       requestBody:
         required: true
         content:
           application/json:
             schema:
-              $ref: '#/components/schemas/FlightIn'
+              $ref: '#/components/schemas/FlightPut'
       responses:
         '200':
           description: Successful Response
@@ -1762,9 +1783,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 1
-          maxLength: 16
+          pattern: ^[A-Z0-9]{2,8}$
+          description: Callsign, e.g. SAS123
           title: Callsign
+        description: Callsign, e.g. SAS123
       responses:
         '200':
           description: Successful Response
@@ -1810,9 +1832,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 1
-          maxLength: 16
+          pattern: ^[A-Z0-9]{2,8}$
+          description: Callsign, e.g. SAS123
           title: Callsign
+        description: Callsign, e.g. SAS123
       responses:
         '204':
           description: Successful Response
@@ -1883,8 +1906,11 @@ paths:
         schema:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z]{4}$
           - type: 'null'
+          description: Only this airport's (ICAO code)
           title: Airport Icao
+        description: Only this airport's (ICAO code)
       responses:
         '200':
           description: Successful Response
@@ -1923,11 +1949,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -1993,9 +2018,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 1
-          maxLength: 16
+          pattern: ^[A-Z0-9]{2,8}$
+          description: Callsign, e.g. SAS123
           title: Callsign
+        description: Callsign, e.g. SAS123
       responses:
         '200':
           description: Successful Response
@@ -2051,11 +2077,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2100,11 +2125,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2165,11 +2189,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -2253,11 +2276,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -2340,11 +2362,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2559,11 +2580,10 @@ paths:
         required: true
         schema:
           type: string
-          minLength: 4
-          maxLength: 4
-          description: ICAO code
+          pattern: ^[A-Za-z]{4}$
+          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO code
+        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2677,14 +2697,19 @@ components:
             runway ends from the registry data set (OurAirports, planner.aerodromes)'
         gates:
           items:
-            additionalProperties: true
+            additionalProperties:
+              $ref: '#/components/schemas/JsonValue'
             type: object
           type: array
+          maxItems: 80
           title: Gates
+          description: Gates (merge points / final approach fixes) as kept with the
+            configuration; each runway's gate distance is its gate_distance_nm
         feeder_fixes:
           items:
             $ref: '#/components/schemas/FeederFix'
           type: array
+          maxItems: 100
           title: Feeder Fixes
         separation:
           type: string
@@ -2696,6 +2721,10 @@ components:
         path_library_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Path Library Id
           description: 'Path library whose paths the arrivals fly: flights on one
@@ -2730,6 +2759,11 @@ components:
           anyOf:
           - items:
               type: string
+              pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+              description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+                L/C/R, e.g. 03'
+              examples:
+              - '03'
             type: array
             maxItems: 20
           - type: 'null'
@@ -2770,14 +2804,19 @@ components:
             runway ends from the registry data set (OurAirports, planner.aerodromes)'
         gates:
           items:
-            additionalProperties: true
+            additionalProperties:
+              $ref: '#/components/schemas/JsonValue'
             type: object
           type: array
+          maxItems: 80
           title: Gates
+          description: Gates (merge points / final approach fixes) as kept with the
+            configuration; each runway's gate distance is its gate_distance_nm
         feeder_fixes:
           items:
             $ref: '#/components/schemas/FeederFix'
           type: array
+          maxItems: 100
           title: Feeder Fixes
         separation:
           type: string
@@ -2789,6 +2828,10 @@ components:
         path_library_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Path Library Id
           description: 'Path library whose paths the arrivals fly: flights on one
@@ -2823,6 +2866,11 @@ components:
           anyOf:
           - items:
               type: string
+              pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+              description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+                L/C/R, e.g. 03'
+              examples:
+              - '03'
             type: array
             maxItems: 20
           - type: 'null'
@@ -2970,16 +3018,22 @@ components:
       properties:
         method:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9 ._:+/()-]{0,63}$
           title: Method
+          description: A short name (letters, digits, spaces)
           default: manual
         n_clusters:
           anyOf:
           - type: integer
+            maximum: 200.0
+            minimum: 0.0
           - type: 'null'
           title: N Clusters
         silhouette:
           anyOf:
           - type: number
+            maximum: 1.0
+            minimum: -1.0
           - type: 'null'
           title: Silhouette
         time_model:
@@ -3121,11 +3175,11 @@ components:
       properties:
         aircraft_type:
           type: string
-          maxLength: 4
-          minLength: 2
-          pattern: ^[A-Za-z0-9]+$
+          pattern: ^[A-Za-z0-9]{2,4}$
           title: Aircraft Type
-          description: ICAO type, e.g. A320
+          description: ICAO type designator (Doc 8643), e.g. A320
+          examples:
+          - A320
         cruise_altitude_ft:
           type: number
           maximum: 60000.0
@@ -3592,7 +3646,11 @@ components:
       properties:
         name:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9_-]{0,31}$
           title: Name
+          description: Fix name, e.g. ENTRY-SW
+          examples:
+          - ENTRY-SW
         lat_deg:
           type: number
           maximum: 90.0
@@ -3612,8 +3670,14 @@ components:
         runway:
           anyOf:
           - type: string
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
           - type: 'null'
           title: Runway
+          description: The runway its flow lands on
       type: object
       required:
       - name
@@ -3622,124 +3686,6 @@ components:
       - distance_to_threshold_nm
       title: FeederFix
       description: A feeder fix (metering fix) of an arrival flow.
-    FlightIn:
-      properties:
-        airport_icao:
-          type: string
-          maxLength: 4
-          minLength: 4
-          title: Airport Icao
-        aircraft_type:
-          type: string
-          maxLength: 4
-          minLength: 2
-          title: Aircraft Type
-        wake_category:
-          anyOf:
-          - type: string
-          - type: 'null'
-          title: Wake Category
-        feeder_fix:
-          anyOf:
-          - type: string
-          - type: 'null'
-          title: Feeder Fix
-        position:
-          anyOf:
-          - $ref: '#/components/schemas/Position'
-          - type: 'null'
-          description: Where the flight is at `time` (instead of a feeder fix)
-        path_id:
-          anyOf:
-          - type: string
-          - type: 'null'
-          title: Path Id
-          description: The path of the airport's library the flight flies (else matched)
-        runway:
-          anyOf:
-          - type: string
-          - type: 'null'
-          title: Runway
-        eta_feeder:
-          anyOf:
-          - type: string
-            format: date-time
-          - type: 'null'
-          title: Eta Feeder
-          description: Time at the feeder fix
-        time:
-          anyOf:
-          - type: string
-            format: date-time
-          - type: 'null'
-          title: Time
-          description: Time at `position` (or eta_feeder)
-        eta_gate:
-          anyOf:
-          - type: string
-            format: date-time
-          - type: 'null'
-          title: Eta Gate
-        eta_runway:
-          anyOf:
-          - type: string
-            format: date-time
-          - type: 'null'
-          title: Eta Runway
-        gate_earliest:
-          anyOf:
-          - type: string
-            format: date-time
-          - type: 'null'
-          title: Gate Earliest
-        gate_latest:
-          anyOf:
-          - type: string
-            format: date-time
-          - type: 'null'
-          title: Gate Latest
-        final_groundspeed_kt:
-          anyOf:
-          - type: number
-            maximum: 300.0
-            minimum: 30.0
-          - type: 'null'
-          title: Final Groundspeed Kt
-          description: Final-approach ground speed [kt]; default per category
-      type: object
-      required:
-      - airport_icao
-      - aircraft_type
-      title: FlightIn
-      description: 'A flight registered with an airport''s live schedule.
-
-
-        Where the flight is at its entry time: at ``feeder_fix`` at ``eta_feeder``,
-        or at
-
-        ``position`` at ``time``.
-
-
-        Its ETA window comes from the planner when the airport has a path library
-        and the flight is
-
-        on one of its paths: the path named by ``path_id``, else the path whose first
-        waypoint is
-
-        nearest ``position`` (or the feeder fix) within 5 NM; the entry time is then
-        the time at the
-
-        path''s first waypoint. Otherwise the window comes from here: the explicit
-
-        ``gate_earliest``/``gate_latest`` if given, else a default controllability
-        margin
-
-        (-5 %/+15 % of the flight times).'
-      examples:
-      - aircraft_type: A320
-        airport_icao: ESGG
-        eta_feeder: '2019-04-10T08:00:00Z'
-        feeder_fix: ENTRY-SW
     FlightList:
       properties:
         items:
@@ -3756,24 +3702,37 @@ components:
       properties:
         airport_icao:
           type: string
-          maxLength: 4
-          minLength: 4
+          pattern: ^[A-Za-z]{4}$
           title: Airport Icao
+          description: ICAO airport code, e.g. ESGG
+          examples:
+          - ESGG
         aircraft_type:
           type: string
-          maxLength: 4
-          minLength: 2
+          pattern: ^[A-Za-z0-9]{2,4}$
           title: Aircraft Type
+          description: ICAO type designator (Doc 8643), e.g. A320
+          examples:
+          - A320
         wake_category:
           anyOf:
           - type: string
+            pattern: ^[A-Z]{1,2}$
+            description: ICAO J/H/M/L or RECAT-EU A..F
+            examples:
+            - M
           - type: 'null'
           title: Wake Category
         feeder_fix:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9_-]{0,31}$
+            description: Fix name, e.g. ENTRY-SW
+            examples:
+            - ENTRY-SW
           - type: 'null'
           title: Feeder Fix
+          description: One of the airport's feeder fixes
         position:
           anyOf:
           - $ref: '#/components/schemas/Position'
@@ -3782,14 +3741,24 @@ components:
         path_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Path Id
           description: The path of the airport's library the flight flies (else matched)
         runway:
           anyOf:
           - type: string
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
           - type: 'null'
           title: Runway
+          description: One of the airport's runways
         eta_feeder:
           anyOf:
           - type: string
@@ -3810,24 +3779,28 @@ components:
             format: date-time
           - type: 'null'
           title: Eta Gate
+          description: Not before the entry time
         eta_runway:
           anyOf:
           - type: string
             format: date-time
           - type: 'null'
           title: Eta Runway
+          description: Not before eta_gate (nor the entry time)
         gate_earliest:
           anyOf:
           - type: string
             format: date-time
           - type: 'null'
           title: Gate Earliest
+          description: Not before the entry time
         gate_latest:
           anyOf:
           - type: string
             format: date-time
           - type: 'null'
           title: Gate Latest
+          description: Not before gate_earliest
         final_groundspeed_kt:
           anyOf:
           - type: number
@@ -3902,6 +3875,135 @@ components:
       - source
       title: FlightPosition
       description: Where a flight of the airport was last known to be.
+    FlightPut:
+      properties:
+        airport_icao:
+          type: string
+          pattern: ^[A-Za-z]{4}$
+          title: Airport Icao
+          description: ICAO airport code, e.g. ESGG
+          examples:
+          - ESGG
+        aircraft_type:
+          type: string
+          pattern: ^[A-Za-z0-9]{2,4}$
+          title: Aircraft Type
+          description: ICAO type designator (Doc 8643), e.g. A320
+          examples:
+          - A320
+        wake_category:
+          anyOf:
+          - type: string
+            pattern: ^[A-Z]{1,2}$
+            description: ICAO J/H/M/L or RECAT-EU A..F
+            examples:
+            - M
+          - type: 'null'
+          title: Wake Category
+        feeder_fix:
+          anyOf:
+          - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9_-]{0,31}$
+            description: Fix name, e.g. ENTRY-SW
+            examples:
+            - ENTRY-SW
+          - type: 'null'
+          title: Feeder Fix
+          description: One of the airport's feeder fixes
+        position:
+          anyOf:
+          - $ref: '#/components/schemas/Position'
+          - type: 'null'
+          description: Where the flight is at `time` (instead of a feeder fix)
+        path_id:
+          anyOf:
+          - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
+          - type: 'null'
+          title: Path Id
+          description: The path of the airport's library the flight flies (else matched)
+        runway:
+          anyOf:
+          - type: string
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
+          - type: 'null'
+          title: Runway
+          description: One of the airport's runways
+        eta_feeder:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Feeder
+          description: Time at the feeder fix
+        time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Time
+          description: Time at `position` (or eta_feeder)
+        eta_gate:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Gate
+          description: Not before the entry time
+        eta_runway:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Eta Runway
+          description: Not before eta_gate (nor the entry time)
+        gate_earliest:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Gate Earliest
+          description: Not before the entry time
+        gate_latest:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Gate Latest
+          description: Not before gate_earliest
+        final_groundspeed_kt:
+          anyOf:
+          - type: number
+            maximum: 300.0
+            minimum: 30.0
+          - type: 'null'
+          title: Final Groundspeed Kt
+          description: Final-approach ground speed [kt]; default per category
+      type: object
+      required:
+      - airport_icao
+      - aircraft_type
+      title: FlightPut
+      description: 'The body of ``PUT /v1/flights/{callsign}``: a flight record whose
+        instants are in time
+
+        order (entry, then gate, then runway; the gate window after the entry), its
+        runway and
+
+        feeder fix among the airport''s (checked against the configuration when it
+        is stored).'
+      examples:
+      - aircraft_type: A320
+        airport_icao: ESGG
+        eta_feeder: '2019-04-10T08:00:00Z'
+        feeder_fix: ENTRY-SW
     FlyAroundIn:
       properties:
         safety_distance_nm:
@@ -4169,6 +4271,7 @@ components:
       - created_at
       title: JobOut
       description: A job's state.
+    JsonValue: {}
     Landing:
       properties:
         id:
@@ -4317,9 +4420,11 @@ components:
           anyOf:
           - items:
               type: string
-              maxLength: 8
-              minLength: 1
-              description: Runway, e.g. '21'
+              pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+              description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+                L/C/R, e.g. 03'
+              examples:
+              - '03'
             type: array
             maxItems: 20
           - type: 'null'
@@ -4496,11 +4601,11 @@ components:
       properties:
         aircraft_type:
           type: string
-          maxLength: 4
-          minLength: 2
-          pattern: ^[A-Za-z0-9]+$
+          pattern: ^[A-Za-z0-9]{2,4}$
           title: Aircraft Type
-          description: ICAO type, e.g. A320
+          description: ICAO type designator (Doc 8643), e.g. A320
+          examples:
+          - A320
         mass_kg:
           anyOf:
           - type: number
@@ -4584,6 +4689,10 @@ components:
         grib_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Grib Id
           description: Stored forecast for the wind along `route`
@@ -4784,12 +4893,12 @@ components:
       properties:
         id:
           type: string
-          maxLength: 64
-          minLength: 1
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
           title: Id
           description: Path id, e.g. 'P1'
         n_tracks:
           type: integer
+          maximum: 200000.0
           minimum: 0.0
           title: N Tracks
           description: Tracks (flights) in the flow's cluster
@@ -4797,6 +4906,7 @@ components:
         distance_nm:
           anyOf:
           - type: number
+            maximum: 2000.0
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Distance Nm
@@ -4804,6 +4914,7 @@ components:
         nominal_time_s:
           anyOf:
           - type: number
+            maximum: 172800.0
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Nominal Time S
@@ -4812,21 +4923,28 @@ components:
         runway:
           anyOf:
           - type: string
-            maxLength: 8
-            minLength: 1
-            description: Runway, e.g. '21'
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
           - type: 'null'
           title: Runway
         member_ids:
           items:
             type: string
+            maxLength: 64
+            minLength: 1
+            description: Flight id of the track set
           type: array
+          maxItems: 200000
           title: Member Ids
           description: Flights of the cluster
         waypoints:
           items:
             $ref: '#/components/schemas/WaypointDoc'
           type: array
+          maxItems: 1000
           minItems: 2
           title: Waypoints
         speed_profile:
@@ -4834,6 +4952,7 @@ components:
           - items:
               $ref: '#/components/schemas/SpeedProfilePoint'
             type: array
+            maxItems: 1000
             minItems: 2
           - type: 'null'
           title: Speed Profile
@@ -4849,19 +4968,26 @@ components:
       properties:
         track_set_id:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
           title: Track Set Id
           description: A track set from POST /v1/tracks
+          examples:
+          - demo-esgg
         airport_icao:
           type: string
           pattern: ^[A-Za-z]{4}$
           title: Airport Icao
           description: ICAO airport code, e.g. ESGG
+          examples:
+          - ESGG
         runway:
           anyOf:
           - type: string
-            maxLength: 8
-            minLength: 1
-            description: Runway, e.g. '21'
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
           - type: 'null'
           title: Runway
           description: 'Learn only from the arrivals that landed on this runway (omitted:
@@ -4941,9 +5067,7 @@ components:
         id:
           anyOf:
           - type: string
-            maxLength: 64
-            minLength: 1
-            pattern: ^[A-Za-z0-9._-]+$
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
             description: Path-library id (letters, digits, '.', '_', '-')
           - type: 'null'
           title: Id
@@ -4953,12 +5077,16 @@ components:
           pattern: ^[A-Za-z]{4}$
           title: Airport Icao
           description: ICAO airport code, e.g. ESGG
+          examples:
+          - ESGG
         runway:
           anyOf:
           - type: string
-            maxLength: 8
-            minLength: 1
-            description: Runway, e.g. '21'
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
           - type: 'null'
           title: Runway
         clustering:
@@ -4967,6 +5095,7 @@ components:
           items:
             $ref: '#/components/schemas/PathIn'
           type: array
+          maxItems: 200
           minItems: 1
           title: Paths
       type: object
@@ -5252,22 +5381,34 @@ components:
       properties:
         callsign:
           type: string
-          maxLength: 16
-          minLength: 1
+          pattern: ^[A-Z0-9]{2,8}$
           title: Callsign
+          description: 'Aircraft identification: 2-8 upper-case letters or digits
+            (ICAO Doc 4444 item 7, as the Mode S identification carries it), e.g.
+            SAS123'
+          examples:
+          - SAS123
         aircraft_type:
           type: string
-          maxLength: 4
-          minLength: 2
-          pattern: ^[A-Za-z0-9]+$
+          pattern: ^[A-Za-z0-9]{2,4}$
           title: Aircraft Type
-          description: ICAO type, e.g. A320
+          description: ICAO type designator (Doc 8643), e.g. A320
+          examples:
+          - A320
         path_library_id:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
           title: Path Library Id
+          description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+          examples:
+          - demo-esgg
         path_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Path Id
           description: Force a path; else Ma §4.3 selects
@@ -5293,6 +5434,10 @@ components:
         grib_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Grib Id
           description: Forecast to fly through; still air and ISA when absent
@@ -5566,8 +5711,11 @@ components:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
           title: Callsign
-          description: 'Aircraft identification (ICAO Doc 4444 item 7: up to 7 letters
-            and digits)'
+          description: 'Aircraft identification: 2-8 upper-case letters or digits
+            (ICAO Doc 4444 item 7, as the Mode S identification carries it), e.g.
+            SAS123'
+          examples:
+          - SAS123
         icao24:
           anyOf:
           - type: string
@@ -6038,7 +6186,12 @@ components:
       properties:
         id:
           type: string
+          pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
           title: Id
+          description: 'Runway designator (ICAO Annex 14): 01-36 and optionally L/C/R,
+            e.g. 03'
+          examples:
+          - '03'
         threshold_lat_deg:
           type: number
           maximum: 90.0
@@ -6136,6 +6289,11 @@ components:
         runways:
           items:
             type: string
+            pattern: ^(0[1-9]|[12][0-9]|3[0-6])[LCR]?$
+            description: 'Runway designator (ICAO Annex 14): 01-36 and optionally
+              L/C/R, e.g. 03'
+            examples:
+            - '03'
           type: array
           maxItems: 20
           minItems: 1
@@ -6368,10 +6526,10 @@ components:
         aircraft_type:
           anyOf:
           - type: string
-            maxLength: 4
-            minLength: 2
-            pattern: ^[A-Za-z0-9]+$
-            description: ICAO type, e.g. A320
+            pattern: ^[A-Za-z0-9]{2,4}$
+            description: ICAO type designator (Doc 8643), e.g. A320
+            examples:
+            - A320
           - type: 'null'
           title: Aircraft Type
           description: 'openap type flown (forces, envelope); default: the plan''s
@@ -6644,7 +6802,11 @@ components:
       properties:
         id:
           type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
           title: Id
+          description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+          examples:
+          - demo-esgg
         earliest_s:
           type: number
           maximum: 10000000000.0
@@ -6680,6 +6842,10 @@ components:
         wake_category:
           anyOf:
           - type: string
+            pattern: ^[A-Z]{1,2}$
+            description: ICAO J/H/M/L or RECAT-EU A..F
+            examples:
+            - M
           - type: 'null'
           title: Wake Category
           description: ICAO J/H/M/L or RECAT-EU A..F; needed when `separation` is
@@ -6718,7 +6884,9 @@ components:
                 maximum: 86400.0
                 minimum: 0.0
               type: array
+              maxItems: 1000
             type: array
+            maxItems: 1000
           - type: 'null'
           title: Separation S
           description: Full separation matrix [s], row = leader, column = follower
@@ -6825,6 +6993,7 @@ components:
       properties:
         distance_to_go_nm:
           type: number
+          maximum: 2000.0
           minimum: 0.0
           title: Distance To Go Nm
           description: Along the path to its end [NM]
@@ -6836,6 +7005,7 @@ components:
           description: Ground speed [kt]
         time_to_go_s:
           type: number
+          maximum: 172800.0
           minimum: 0.0
           title: Time To Go S
           description: Nominal time to the path's end [s]
@@ -7003,6 +7173,7 @@ components:
           - items:
               $ref: '#/components/schemas/WindLevelIn'
             type: array
+            maxItems: 200
             minItems: 1
           - type: 'null'
           title: Wind Profile
@@ -7435,6 +7606,10 @@ components:
         grib_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Grib Id
           description: 'Truth field; default: the reference''s wind'
@@ -7549,7 +7724,10 @@ components:
         name:
           anyOf:
           - type: string
-            maxLength: 32
+            pattern: ^[A-Za-z0-9][A-Za-z0-9_-]{0,31}$
+            description: Fix name, e.g. ENTRY-SW
+            examples:
+            - ENTRY-SW
           - type: 'null'
           title: Name
           description: Named fix it was snapped to
@@ -7568,6 +7746,7 @@ components:
         distance_to_go_nm:
           anyOf:
           - type: number
+            maximum: 2000.0
             minimum: 0.0
           - type: 'null'
           title: Distance To Go Nm
@@ -7806,6 +7985,10 @@ components:
         grib_id:
           anyOf:
           - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
           - type: 'null'
           title: Grib Id
           description: Forecast to use; else the newest whose time range and area

@@ -4,6 +4,7 @@ domain exceptions to HTTP statuses (domain packages never know about HTTP)."""
 from __future__ import annotations
 
 import logging
+import re
 from http import HTTPStatus
 from typing import Any
 
@@ -13,7 +14,9 @@ from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
 from sqlalchemy.exc import IntegrityError
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.middleware.body_limit import MAX_BODY_SIZE_SCOPE_KEY
 
+from app.schemas.ids import PATTERN_HELP, bad_character
 from planner.errors import (
     FlyAroundError,
     InfeasibleTimeError,
@@ -157,6 +160,50 @@ def _loc_errors(exc: Any, message: str) -> list[dict[str, Any]] | None:
     return [{"loc": list(loc), "msg": message}] if loc else None
 
 
+# Kept in the request's state by app/routing.py: the error of a body refused off the loop.
+DEFERRED_BODY_ERROR = "aman.deferred_body_error"
+
+_NUMPY_REPR = re.compile(r"np\.(?:float|int|uint|bool_|str_)\w*\(([^()]*)\)")
+_MAX_MESSAGE = 400
+
+
+def clean_message(text: str) -> str:
+    """A message fit for a client: numpy reprs as plain numbers (``np.float64(nan)`` ->
+    ``nan``), one line, at most 400 characters."""
+    text = _NUMPY_REPR.sub(r"\1", " ".join(str(text).split()))
+    return text if len(text) <= _MAX_MESSAGE else text[: _MAX_MESSAGE - 1] + "…"
+
+
+def validation_item(e: dict[str, Any]) -> dict[str, Any]:
+    """One pydantic/FastAPI error as ``{loc, msg}``: ``loc`` without the leading ``body``,
+    ``msg`` in words (what a pattern means, which character is refused; no library prefix)."""
+    loc = list(e.get("loc", ()))
+    if len(loc) > 1 and loc[0] == "body":
+        loc = loc[1:]
+    typ = e.get("type", "")
+    ctx = e.get("ctx") or {}
+    msg = str(e.get("msg", "invalid"))
+    if typ == "string_pattern_mismatch":
+        msg = PATTERN_HELP.get(str(ctx.get("pattern")), "does not have the expected form")
+        value = e.get("input")
+        bad = bad_character(value) if isinstance(value, str) else None
+        if bad:
+            msg = f"{msg}; the value {bad}"
+    elif typ == "too_short" and "min_length" in ctx:
+        msg = f"at least {ctx['min_length']} needed, got {ctx.get('actual_length')}"
+    elif typ == "too_long" and "what" not in ctx and "max_length" in ctx:
+        msg = f"at most {ctx['max_length']} allowed, got {ctx.get('actual_length')}"
+    elif typ == "value_error" and msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    elif typ == "assertion_error" and msg.startswith("Assertion failed, "):
+        msg = msg[len("Assertion failed, ") :]
+    elif typ == "missing" and loc == ["body"]:
+        msg = "a JSON body is required"
+    elif typ in ("model_attributes_type", "dict_type") and loc == ["body"]:
+        msg = "the body must be a JSON object (Content-Type: application/json)"
+    return {"loc": loc or ["body"], "msg": clean_message(msg)}
+
+
 def status_for(exc: Exception) -> int | None:
     """The HTTP status of a domain error, or ``None`` if it is not one."""
     for typ, status in DOMAIN_STATUS:
@@ -175,37 +222,45 @@ def install(app: FastAPI) -> None:
             detail = f"no route for {request.method} {request.url.path}"
         if exc.status_code == 405:
             detail = f"{request.method} is not allowed on {request.url.path}"
+        if exc.status_code == 413:
+            limit = request.scope.get(MAX_BODY_SIZE_SCOPE_KEY)
+            detail = "the request body is too large" + (
+                f": this operation takes at most {limit} bytes" if limit else ""
+            )
         headers = dict(exc.headers) if exc.headers else None
         return problem_response(request, exc.status_code, detail, headers=headers)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
-        errs = [
-            {
-                "loc": [p for p in e.get("loc", ()) if p != "body" or len(e.get("loc", ())) == 1]
-                or ["body"],
-                "msg": e.get("msg", "invalid"),
-            }
-            for e in exc.errors()
-        ]
+        raw = list(exc.errors())
+        deferred = request.scope.get("state", {}).pop(DEFERRED_BODY_ERROR, None)
+        if isinstance(deferred, AppError):
+            return await _app_error(request, deferred)
+        if isinstance(deferred, RequestValidationError):
+            # the body was refused in the worker thread (app/routing.py): its errors replace
+            # FastAPI's about the stand-in body
+            raw = [e for e in raw if tuple(e.get("loc", ()))[:1] != ("body",)]
+            raw += list(deferred.errors())
+        errs = [validation_item(e) for e in raw]
         first = errs[0] if errs else {"loc": ["body"], "msg": "invalid"}
         detail = f"{'.'.join(str(p) for p in first['loc'])}: {first['msg']}"
         return problem_response(request, 422, detail, errors=errs)
 
     @app.exception_handler(AppError)
     async def _app_error(request: Request, exc: AppError) -> JSONResponse:
+        detail = clean_message(exc.detail)
         return problem_response(
             request,
             exc.status,
-            exc.detail,
-            errors=_loc_errors(exc, exc.detail),
+            detail,
+            errors=_loc_errors(exc, detail),
             extra=exc.extra,
             headers=exc.headers,
         )
 
     async def _domain(request: Request, exc: Exception) -> JSONResponse:
         status = status_for(exc) or 422
-        message = getattr(exc, "message", None) or str(exc)
+        message = clean_message(getattr(exc, "message", None) or str(exc))
         return problem_response(
             request,
             status,

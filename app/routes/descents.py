@@ -7,13 +7,14 @@ from fastapi import APIRouter
 from app.auth import ViewerDep
 from app.errors import responses
 from app.routes.plans import body_loc
+from app.routing import AmanRoute
 from app.schemas.plans import DescentIn, DescentOut
 from planner.descent import solve_descent
 from planner.errors import PlannerError
 from planner.performance import performance
 from planner.units import NM
 
-router = APIRouter(prefix="/v1/descents", tags=["planning"])
+router = APIRouter(prefix="/v1/descents", tags=["planning"], route_class=AmanRoute)
 
 
 @router.post(

@@ -8,11 +8,12 @@ from app.auth import ViewerDep
 from app.deps import SessionDep, StateDep
 from app.errors import responses
 from app.routes.plans import body_loc
+from app.routing import AmanRoute
 from app.schemas.fuel import MinFuelIn, MinFuelOut
 from app.services.min_fuel import min_fuel
 from planner.errors import PlannerError
 
-router = APIRouter(prefix="/v1/trajectories", tags=["planning"])
+router = APIRouter(prefix="/v1/trajectories", tags=["planning"], route_class=AmanRoute)
 
 
 @router.post(

@@ -9,9 +9,10 @@ from sqlalchemy import text
 
 from app.deps import StateDep
 from app.errors import responses
+from app.routing import AmanRoute
 from app.store.db import migration_status
 
-router = APIRouter(tags=["health"])
+router = APIRouter(tags=["health"], route_class=AmanRoute)
 
 
 class Health(BaseModel):

@@ -11,10 +11,12 @@ from pydantic import BaseModel, Field
 from app.auth import ReaderDep
 from app.deps import SessionDep
 from app.errors import responses
+from app.routing import AmanRoute
+from app.schemas.ids import IdPath
 from app.store.models import Job
 from app.store.repo import get_or_404
 
-router = APIRouter(prefix="/v1/jobs", tags=["jobs"])
+router = APIRouter(prefix="/v1/jobs", tags=["jobs"], route_class=AmanRoute)
 
 
 class JobOut(BaseModel):
@@ -51,7 +53,7 @@ def job_out(job: Job) -> JobOut:
 @router.get(
     "/{job_id}", operation_id="get_job", summary="A job's status", responses=responses(401, 404)
 )
-def get_job(job_id: str, session: SessionDep, _: ReaderDep) -> JobOut:
+def get_job(job_id: IdPath, session: SessionDep, _: ReaderDep) -> JobOut:
     """Status, progress and result (or error) of a job."""
     job = get_or_404(session, Job, job_id, what="job", loc=("path", "job_id"))
     return job_out(job)

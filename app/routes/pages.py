@@ -23,8 +23,9 @@ from fastapi import APIRouter
 from fastapi.responses import FileResponse, Response
 
 from app.errors import NotFound
+from app.routing import AmanRoute
 
-router = APIRouter(include_in_schema=False)
+router = APIRouter(include_in_schema=False, route_class=AmanRoute)
 
 STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
 # fastapi-offline's bundled swagger-ui-dist / redoc files (a runtime dependency)

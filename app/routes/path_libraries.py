@@ -8,10 +8,8 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
 
 from fastapi import APIRouter, Response
-from fastapi import Path as PathParam
 from fastapi.responses import JSONResponse
 from sqlalchemy import select
 from sqlalchemy.orm import Session
@@ -19,6 +17,8 @@ from sqlalchemy.orm import Session
 from app.auth import PlannerDep, ReaderDep, ViewerDep
 from app.deps import SessionDep, StateDep
 from app.errors import Conflict, NotFound, Unprocessable, responses
+from app.routing import AmanRoute
+from app.schemas.ids import IcaoQuery, IdPath
 from app.schemas.radar import (
     JobAccepted,
     MatchIn,
@@ -46,17 +46,7 @@ from radar_analysis.library_io import library_from_dict
 from radar_analysis.predict import NoPathForRunwayError, TrackPoints, predict
 from radar_analysis.segment import airport_position
 
-router = APIRouter(prefix="/v1/path-libraries", tags=["radar analysis"])
-
-NewLibraryId = Annotated[
-    str,
-    PathParam(
-        min_length=1,
-        max_length=64,
-        pattern=r"^[A-Za-z0-9._-]+$",
-        description="Library id (letters, digits, '.', '_', '-')",
-    ),
-]
+router = APIRouter(prefix="/v1/path-libraries", tags=["radar analysis"], route_class=AmanRoute)
 
 DEMO_LIBRARY_ID = "demo-esgg"
 DEMO_LIBRARY_FILE = "radar/esgg_path_library.json"
@@ -94,7 +84,7 @@ def create_path_library(
 
 @router.get("", summary="List path libraries", responses=responses(401))
 def list_path_libraries(
-    session: SessionDep, _: ReaderDep, airport_icao: str | None = None
+    session: SessionDep, _: ReaderDep, airport_icao: IcaoQuery = None
 ) -> PathLibraryList:
     """Stored libraries (optionally of one airport), newest first, without their geometry."""
     q = select(PathLibraryRow).order_by(PathLibraryRow.created_at.desc())
@@ -124,7 +114,7 @@ def list_path_libraries(
 
 @router.get("/{library_id}", summary="A path library", responses=responses(401, 404))
 def get_path_library(
-    library_id: str, session: SessionDep, state: StateDep, _: ReaderDep
+    library_id: IdPath, session: SessionDep, state: StateDep, _: ReaderDep
 ) -> PathLibraryOut:
     """The library in aviation units: per path its waypoints with altitude [ft] and ground
     speed [kt] ranges, distance [NM], nominal time [s] and nominal speed profile."""
@@ -141,7 +131,7 @@ def get_path_library(
     },
 )
 def put_path_library(
-    library_id: NewLibraryId,
+    library_id: IdPath,
     body: PathLibraryIn,
     response: Response,
     session: SessionDep,
@@ -178,7 +168,7 @@ def put_path_library(
     responses=responses(401, 403, 404, 409),
 )
 def delete_path_library(
-    library_id: str, session: SessionDep, state: StateDep, _: PlannerDep
+    library_id: IdPath, session: SessionDep, state: StateDep, _: PlannerDep
 ) -> Response:
     """Delete the library; 409 while an airport's configuration names it."""
     row = library_row(session, library_id)
@@ -205,7 +195,7 @@ def delete_path_library(
     responses=responses(401, 404),
 )
 def get_path_library_geojson(
-    library_id: str, session: SessionDep, state: StateDep, _: ReaderDep
+    library_id: IdPath, session: SessionDep, state: StateDep, _: ReaderDep
 ) -> PathFeatureCollection:
     """A FeatureCollection with one LineString per path (`[lon, lat]` through its waypoints);
     the properties carry distance [NM], nominal time [s], the waypoint names and the median
@@ -219,7 +209,7 @@ def get_path_library_geojson(
     responses=responses(401, 403, 404, 422),
 )
 def match_path(
-    library_id: str, body: MatchIn, session: SessionDep, state: StateDep, _: ViewerDep
+    library_id: IdPath, body: MatchIn, session: SessionDep, state: StateDep, _: ViewerDep
 ) -> MatchOut:
     """Only the paths of `runways_in_use` are candidates (all when omitted; an unknown runway
     is a 422 naming it). Open-end DTW of the track so far against the beginning of each

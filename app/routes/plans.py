@@ -8,6 +8,7 @@ from sqlalchemy.orm import Session
 from app.auth import ViewerDep
 from app.deps import AppState, SessionDep, StateDep
 from app.errors import NotFound, responses
+from app.routing import AmanRoute
 from app.schemas.plans import FlyAroundIn, PlanIn, PlanOut, geo_areas
 from app.services import path_library_store, weather_store
 from planner.errors import FlyAroundError, PlannerError
@@ -18,7 +19,7 @@ from planner.plan import plan_flight
 from planner.wind import CALM, WindProvider
 from weather.errors import OutsideGridError
 
-router = APIRouter(prefix="/v1/plans", tags=["planning"])
+router = APIRouter(prefix="/v1/plans", tags=["planning"], route_class=AmanRoute)
 
 
 def _library(session: Session, state: AppState, library_id: str) -> PathLibrary:

@@ -6,11 +6,12 @@ from fastapi import APIRouter
 
 from app.auth import ViewerDep
 from app.errors import responses
+from app.routing import AmanRoute
 from app.schemas.reroutes import RerouteIn, RerouteOut, http_loc
 from planner.errors import FlyAroundError
 from planner.flyaround import plan_reroutes
 
-router = APIRouter(prefix="/v1/reroutes", tags=["fly-around"])
+router = APIRouter(prefix="/v1/reroutes", tags=["fly-around"], route_class=AmanRoute)
 
 
 @router.post(

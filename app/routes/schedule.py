@@ -10,23 +10,23 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Annotated
 
 from fastapi import APIRouter, Response
-from fastapi import Path as PathParam
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app.auth import AdminDep, PlannerDep, ReaderDep, ViewerDep
 from app.deps import SessionDep, StateDep
 from app.errors import responses
+from app.routing import AmanRoute
+from app.schemas.ids import CallsignPath, IcaoPath, IcaoQuery
 from app.schemas.plans import PlanOut
 from app.schemas.schedule import (
     AirportIn,
     AirportOut,
-    FlightIn,
     FlightList,
     FlightOut,
+    FlightPut,
     ScheduleOut,
     SolveIn,
     SolveOut,
@@ -37,11 +37,7 @@ from app.store.models import Flight
 from app.store.repo import get_or_404
 from planner.scheduling.solve import solve
 
-router = APIRouter(tags=["scheduling"])
-
-# the store's key lengths (Airport.icao, Flight.callsign): longer ids are a 422, not a 500
-IcaoPath = Annotated[str, PathParam(min_length=4, max_length=4, description="ICAO code")]
-CallsignPath = Annotated[str, PathParam(min_length=1, max_length=16)]
+router = APIRouter(tags=["scheduling"], route_class=AmanRoute)
 
 
 @router.post(
@@ -95,7 +91,7 @@ def _flight_out(row: Flight) -> FlightOut:
     responses=responses(401, 403, 404, 409, 422),
 )
 def put_flight(
-    callsign: CallsignPath, body: FlightIn, session: SessionDep, state: StateDep, _: PlannerDep
+    callsign: CallsignPath, body: FlightPut, session: SessionDep, state: StateDep, _: PlannerDep
 ) -> FlightOut:
     """Store the flight and store a new schedule version of its airport."""
     data = schedule_updates.register_flight(session, state, callsign, body)
@@ -103,7 +99,7 @@ def put_flight(
 
 
 @router.get("/v1/flights", summary="All registered flights")
-def list_flights(session: SessionDep, _: ReaderDep, airport_icao: str | None = None) -> FlightList:
+def list_flights(session: SessionDep, _: ReaderDep, airport_icao: IcaoQuery = None) -> FlightList:
     """Every flight (optionally of one airport)."""
     q = select(Flight).order_by(Flight.callsign)
     if airport_icao:

@@ -7,10 +7,11 @@ from fastapi import APIRouter
 from app.auth import ViewerDep
 from app.deps import SessionDep, StateDep
 from app.errors import responses
+from app.routing import AmanRoute
 from app.schemas.simulations import SimulationIn, SimulationOut
 from app.services.simulations import run_simulation
 
-router = APIRouter(prefix="/v1/simulations", tags=["trajectories"])
+router = APIRouter(prefix="/v1/simulations", tags=["trajectories"], route_class=AmanRoute)
 
 
 @router.post(

@@ -15,11 +15,12 @@ from app.auth import PlannerDep, ReaderDep
 from app.deps import SessionDep, StateDep
 from app.errors import responses
 from app.routes.schedule import IcaoPath
+from app.routing import AmanRoute
 from app.schemas.schedule import RunwaysInUseIn, RunwaysInUseOut
 from app.schemas.surveillance import SurveillanceIn, SurveillanceOut
 from app.services import runways_in_use, surveillance
 
-router = APIRouter(tags=["scheduling"])
+router = APIRouter(tags=["scheduling"], route_class=AmanRoute)
 
 
 @router.post(

@@ -18,10 +18,11 @@ from app.deps import SessionDep, StateDep
 from app.errors import NotFound, responses
 from app.routes.pages import page
 from app.routes.schedule import IcaoPath
+from app.routing import AmanRoute
 from app.schemas.timeline import PositionList
 from app.services.positions import latest_positions
 
-router = APIRouter(tags=["scheduling"])
+router = APIRouter(tags=["scheduling"], route_class=AmanRoute)
 
 _ICAO = re.compile(r"^[A-Za-z0-9]{4}$")
 

@@ -18,13 +18,15 @@ from sqlalchemy.orm import Session
 from app.auth import PlannerDep, ReaderDep
 from app.deps import SessionDep
 from app.errors import responses
+from app.routing import AmanRoute
+from app.schemas.ids import IdPath
 from app.schemas.radar import PresetName, TrackSetList, TrackSetOut
 from app.services.track_store import find_track_set, store_track_set, track_set_out
 from app.store.blobs import delete_blob_if_unused, sha256_of
 from app.store.models import TrackSet
 from app.store.repo import commit_or_existing, get_or_404
 
-router = APIRouter(prefix="/v1/tracks", tags=["radar analysis"])
+router = APIRouter(prefix="/v1/tracks", tags=["radar analysis"], route_class=AmanRoute)
 
 DEMO_TRACK_SET_ID = "demo-esgg-tracks"
 DEMO_TRACK_FILE = "radar/ESGG_190410_actual_trajectories_with_IDs.csv.gz"
@@ -69,7 +71,7 @@ def list_tracks(session: SessionDep, _: ReaderDep) -> TrackSetList:
 
 
 @router.get("/{track_set_id}", summary="A track set", responses=responses(401, 404))
-def get_tracks(track_set_id: str, session: SessionDep, _: ReaderDep) -> TrackSetOut:
+def get_tracks(track_set_id: IdPath, session: SessionDep, _: ReaderDep) -> TrackSetOut:
     """A track set's contents summary and ingestion report."""
     row = get_or_404(
         session, TrackSet, track_set_id, what="track set", loc=("path", "track_set_id")
@@ -83,7 +85,7 @@ def get_tracks(track_set_id: str, session: SessionDep, _: ReaderDep) -> TrackSet
     summary="Delete a track set",
     responses=responses(401, 403, 404),
 )
-def delete_tracks(track_set_id: str, session: SessionDep, _: PlannerDep) -> Response:
+def delete_tracks(track_set_id: IdPath, session: SessionDep, _: PlannerDep) -> Response:
     """Delete the track set (and its bytes when no other track set uses them). Path libraries
     learnt from it are kept."""
     row = get_or_404(

@@ -6,11 +6,12 @@ from fastapi import APIRouter
 
 from app.auth import ViewerDep
 from app.errors import responses
+from app.routing import AmanRoute
 from app.schemas.trajectories import SynthesisIn, SynthesisOut, http_loc
 from planner.errors import PlannerError
 from planner.synthesis import sample, synthesize
 
-router = APIRouter(prefix="/v1/trajectories", tags=["trajectories"])
+router = APIRouter(prefix="/v1/trajectories", tags=["trajectories"], route_class=AmanRoute)
 
 
 @router.post(

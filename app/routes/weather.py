@@ -21,6 +21,7 @@ import weather
 from app.auth import PlannerDep, ReaderDep, ViewerDep
 from app.deps import SessionDep, StateDep
 from app.errors import responses
+from app.routing import AmanRoute
 from app.schemas.weather import GribList, GribOut, WindOut, WindQuery
 from app.services.weather_store import (
     field_cache,
@@ -35,7 +36,7 @@ from app.store.blobs import delete_blob_if_unused, sha256_of
 from app.store.models import GribFile
 from app.store.repo import commit_or_existing, get_or_404
 
-router = APIRouter(prefix="/v1/weather", tags=["weather"])
+router = APIRouter(prefix="/v1/weather", tags=["weather"], route_class=AmanRoute)
 
 DEMO_GRIB_ID = "demo-esgg-era5"
 DEMO_FILE = "weather/esgg_weather_190410.nc"

@@ -7,10 +7,12 @@ with ``planner.units``.
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field, model_validator
 
+from app.schemas.ids import ResourceId
+from app.schemas.limits import MAX_ROUTE_POINTS, MaxItems
 from app.schemas.plans import AircraftType, AltitudeFt, Mach, MassKg
 from planner.fuel.absorption import Advice
 from planner.fuel.model import EnergyModel
@@ -64,7 +66,9 @@ class MinFuelIn(BaseModel):
     aircraft_type: AircraftType
     mass_kg: MassKg | None = Field(None, description="Initial mass; default 80 % of MTOW")
     range_nm: float | None = Field(None, gt=0, le=4000)
-    route: list[RoutePointIn] | None = Field(None, min_length=2, max_length=200)
+    route: Annotated[list[RoutePointIn], MaxItems(MAX_ROUTE_POINTS, "route points")] | None = Field(
+        None, min_length=2
+    )
     track_deg: float = Field(0.0, ge=0, le=360, description="Track of a range-only flight")
     initial_altitude_ft: AltitudeFt = 1500.0
     initial_cas_kt: float = Field(180.0, ge=100, le=400)
@@ -76,7 +80,9 @@ class MinFuelIn(BaseModel):
         None, ge=-50, le=50, description="Time price [kg/s] (GD's lambda_t, lambda_m = -1)"
     )
     wind: UniformWindIn | None = None
-    grib_id: str | None = Field(None, description="Stored forecast for the wind along `route`")
+    grib_id: ResourceId | None = Field(
+        None, description="Stored forecast for the wind along `route`"
+    )
     departure_time: AwareDatetime | None = Field(None, description="For `grib_id`")
 
     model_config = {

@@ -16,12 +16,15 @@ import shapely.errors
 import shapely.geometry
 from pydantic import AwareDatetime, BaseModel, Field, field_validator, model_validator
 
+from app.schemas.ids import AircraftType, Callsign, ResourceId
+from app.schemas.limits import MAX_NO_GO_AREAS
 from app.schemas.reroutes import (
     CorridorWidthNm,
     GridStepNm,
     SafetyDistanceNm,
     area_velocity,
     check_lonlat,
+    check_vertices,
 )
 from planner.descent import DescentConditions, DescentSolution
 from planner.flyaround import FlyAroundParams, GeoArea
@@ -31,12 +34,6 @@ from planner.performance import AircraftPerformance
 from planner.plan import Candidate, EtaWindow, FlightPlan
 from planner.units import DEG, FT, KT, NM, from_posix, m_to_ft, m_to_nm, ms_to_kt, to_posix
 
-AircraftType = Annotated[
-    str,
-    Field(
-        min_length=2, max_length=4, pattern=r"^[A-Za-z0-9]+$", description="ICAO type, e.g. A320"
-    ),
-]
 AltitudeFt = Annotated[float, Field(ge=-1500, le=60000, description="Pressure altitude [ft]")]
 Mach = Annotated[float, Field(gt=0.1, lt=1.0, description="Mach number [-]")]
 MassKg = Annotated[
@@ -87,7 +84,14 @@ def geo_areas(collection: dict[str, Any]) -> list[GeoArea]:
         collection.get("features"), list
     ):
         raise Unprocessable("no_go_areas must be a GeoJSON FeatureCollection", loc=loc)
+    if len(collection["features"]) > MAX_NO_GO_AREAS:
+        raise Unprocessable(
+            f"too many no-go areas: at most {MAX_NO_GO_AREAS} are allowed, got "
+            f"{len(collection['features'])}",
+            loc=(*loc, "features"),
+        )
     out = []
+    vertices = 0
     for i, feat in enumerate(collection["features"]):
         floc = (*loc, "features", i)
         if not isinstance(feat, dict):
@@ -102,6 +106,7 @@ def geo_areas(collection: dict[str, Any]) -> list[GeoArea]:
                 loc=floc,
             )
         check_lonlat(geom, i, (*floc, "geometry"))
+        vertices += check_vertices(geom, vertices, i, (*floc, "geometry"))
         props = feat.get("properties") or {}
         if not isinstance(props, dict):
             raise Unprocessable(
@@ -114,10 +119,12 @@ def geo_areas(collection: dict[str, Any]) -> list[GeoArea]:
 class PlanIn(BaseModel):
     """A flight to plan: it enters the path library's paths at their first waypoint."""
 
-    callsign: str = Field(min_length=1, max_length=16)
+    callsign: Callsign
     aircraft_type: AircraftType
-    path_library_id: str
-    path_id: str | None = Field(default=None, description="Force a path; else Ma §4.3 selects")
+    path_library_id: ResourceId
+    path_id: ResourceId | None = Field(
+        default=None, description="Force a path; else Ma §4.3 selects"
+    )
     entry_time: AwareDatetime = Field(
         description="Time at the paths' first waypoint (UTC), from 1970 to 2999"
     )
@@ -125,7 +132,7 @@ class PlanIn(BaseModel):
     sta_gate: AwareDatetime | None = Field(
         default=None, description="STA at the gate (the paths' last waypoint), instead of sta"
     )
-    grib_id: str | None = Field(
+    grib_id: ResourceId | None = Field(
         default=None, description="Forecast to fly through; still air and ISA when absent"
     )
     tolerance_s: float = Field(default=1.0, gt=0, le=120, description="|ETA - STA| target [s]")

@@ -11,7 +11,7 @@ from __future__ import annotations
 import itertools
 import math
 from datetime import UTC, datetime
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import (
@@ -24,6 +24,25 @@ from pydantic import (
 )
 from pyproj import Geod
 
+from app.schemas.ids import (
+    ID_PATTERN,
+    FixName,
+    IcaoCode,
+    Label,
+    MemberId,
+    ResourceId,
+    RunwayId,
+)
+from app.schemas.limits import (
+    MAX_MEMBERS,
+    MAX_PATHS,
+    MAX_PROFILE_POINTS,
+    MAX_RUNWAYS_IN_USE,
+    MAX_TRACK_POINTS,
+    MAX_WAYPOINTS,
+    PATH_LIBRARY_BODY_BYTES,
+    MaxItems,
+)
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range, SpeedProfile
 from planner.units import FT, KT, NM, from_posix, to_posix
 from radar_analysis.predict import Candidate, Prediction
@@ -37,16 +56,14 @@ AltitudeFt = Annotated[float, Field(ge=-1500, le=60000, description="Pressure al
 GroundspeedKt = Annotated[float, Field(ge=0, le=1000, description="Ground speed [kt]")]
 LibraryId = Annotated[
     str,
-    Field(
-        min_length=1,
-        max_length=64,
-        pattern=r"^[A-Za-z0-9._-]+$",
-        description="Path-library id (letters, digits, '.', '_', '-')",
-    ),
+    Field(pattern=ID_PATTERN, description="Path-library id (letters, digits, '.', '_', '-')"),
 ]
-PathId = Annotated[str, Field(min_length=1, max_length=64, description="Path id, e.g. 'P1'")]
-Icao = Annotated[str, Field(pattern=r"^[A-Za-z]{4}$", description="ICAO airport code, e.g. ESGG")]
-RunwayId = Annotated[str, Field(min_length=1, max_length=8, description="Runway, e.g. '21'")]
+PathId = Annotated[str, Field(pattern=ID_PATTERN, description="Path id, e.g. 'P1'")]
+Icao = IcaoCode
+# Along-path distances [NM] and durations [s] a path can have: 2,000 NM is the longest
+# arrival crop (300 NM radius) many times over, 48 h the longest a track set spans.
+PathDistanceNm = Annotated[float, Field(ge=0, le=2000)]
+PathTimeS = Annotated[float, Field(ge=0, le=172800)]
 PresetName = Literal["opensky", "esgg", "eidw", "osn"]
 
 # Clustering keys stored in SI in the library document and shown in aviation units here.
@@ -156,7 +173,7 @@ def track_meta(preset: str, report: Any) -> dict[str, Any]:
 class PathLibraryBuildIn(BaseModel):
     """Learn an airport's approach paths from a stored track set (runs as a job)."""
 
-    track_set_id: str = Field(description="A track set from POST /v1/tracks")
+    track_set_id: ResourceId = Field(description="A track set from POST /v1/tracks")
     airport_icao: Icao
     runway: RunwayId | None = Field(
         None,
@@ -194,11 +211,6 @@ class PathLibraryBuildIn(BaseModel):
             "examples": [{"track_set_id": "demo-esgg-tracks", "airport_icao": "ESGG"}]
         }
     }
-
-    @field_validator("airport_icao")
-    @classmethod
-    def _upper(cls, v: str) -> str:
-        return v.upper()
 
 
 class JobAccepted(BaseModel):
@@ -260,12 +272,11 @@ class GroundspeedRangeKt(_Range):
 class WaypointDoc(BaseModel):
     """One waypoint: position, altitude and ground-speed ranges, distance to the path's end."""
 
-    name: str | None = Field(None, max_length=32, description="Named fix it was snapped to")
+    name: FixName | None = Field(None, description="Named fix it was snapped to")
     lat_deg: LatDeg
     lon_deg: LonDeg
-    distance_to_go_nm: float | None = Field(
+    distance_to_go_nm: PathDistanceNm | None = Field(
         None,
-        ge=0,
         description="Along the path to its last waypoint [NM]; on PUT give it for every "
         "waypoint or none (then computed along the great circles)",
     )
@@ -276,29 +287,39 @@ class WaypointDoc(BaseModel):
 class SpeedProfilePoint(BaseModel):
     """One sample of a path's nominal speed profile (median over its members)."""
 
-    distance_to_go_nm: float = Field(ge=0, description="Along the path to its end [NM]")
+    distance_to_go_nm: PathDistanceNm = Field(description="Along the path to its end [NM]")
     groundspeed_kt: GroundspeedKt
-    time_to_go_s: float = Field(ge=0, description="Nominal time to the path's end [s]")
+    time_to_go_s: PathTimeS = Field(description="Nominal time to the path's end [s]")
 
 
 class PathIn(BaseModel):
     """One flow's path as given on PUT (derived fields optional)."""
 
     id: PathId
-    n_tracks: int = Field(0, ge=0, description="Tracks (flights) in the flow's cluster")
+    n_tracks: int = Field(
+        0, ge=0, le=MAX_MEMBERS, description="Tracks (flights) in the flow's cluster"
+    )
     distance_nm: float | None = Field(
-        None, gt=0, description="Along-path length [NM]; omitted: from the waypoints"
+        None, gt=0, le=2000, description="Along-path length [NM]; omitted: from the waypoints"
     )
     nominal_time_s: float | None = Field(
         None,
         gt=0,
+        le=172800,
         description="Nominal time to fly the path [s]; omitted: from the speed profile, else "
         "from the waypoints' median ground speeds",
     )
     runway: RunwayId | None = None
-    member_ids: list[str] = Field(default_factory=list, description="Flights of the cluster")
-    waypoints: list[WaypointDoc] = Field(min_length=2)
-    speed_profile: list[SpeedProfilePoint] | None = Field(
+    member_ids: Annotated[list[MemberId], MaxItems(MAX_MEMBERS, "member ids")] = Field(
+        default_factory=list, description="Flights of the cluster"
+    )
+    waypoints: Annotated[list[WaypointDoc], MaxItems(MAX_WAYPOINTS, "waypoints")] = Field(
+        min_length=2
+    )
+    speed_profile: (
+        Annotated[list[SpeedProfilePoint], MaxItems(MAX_PROFILE_POINTS, "speed-profile points")]
+        | None
+    ) = Field(
         None,
         min_length=2,
         description="Nominal ground speed against distance to go (distance strictly "
@@ -509,9 +530,9 @@ class Clustering(BaseModel):
     """How the paths were learnt (``method`` "dtw-ward") or "manual" for a hand-made library;
     further keys (silhouettes per k, outlier ids, radius_nm, ...) are kept as given."""
 
-    method: str = "manual"
-    n_clusters: int | None = None
-    silhouette: float | None = None
+    method: Label = "manual"
+    n_clusters: int | None = Field(None, ge=0, le=MAX_PATHS)
+    silhouette: float | None = Field(None, ge=-1, le=1)
     time_model: TimeModelDoc | None = Field(
         None,
         description="Conditions a matched flight's time to go on its speed and altitude "
@@ -586,7 +607,9 @@ class PathLibraryIn(BaseModel):
     airport_icao: Icao
     runway: RunwayId | None = None
     clustering: Clustering = Field(default_factory=Clustering)
-    paths: list[PathIn] = Field(min_length=1)
+    paths: Annotated[list[PathIn], MaxItems(MAX_PATHS, "paths")] = Field(min_length=1)
+
+    MAX_BODY_BYTES: ClassVar[int] = PATH_LIBRARY_BODY_BYTES
 
     model_config = {
         "json_schema_extra": {
@@ -600,15 +623,10 @@ class PathLibraryIn(BaseModel):
         }
     }
 
-    @field_validator("airport_icao")
-    @classmethod
-    def _upper(cls, v: str) -> str:
-        return v.upper()
-
     @model_validator(mode="after")
     def _unique_paths(self) -> PathLibraryIn:
-        ids = [p.id for p in self.paths]
-        dup = sorted({i for i in ids if ids.count(i) > 1})
+        seen: set[str] = set()
+        dup = sorted({p.id for p in self.paths if p.id in seen or seen.add(p.id)})
         if dup:
             raise ValueError(f"duplicate path ids: {', '.join(dup)}")
         return self
@@ -815,12 +833,15 @@ _EXAMPLE_POINTS = [
 class MatchIn(BaseModel):
     """A live flight's track so far, in time order (at least two points)."""
 
-    points: list[TrackPoint] = Field(min_length=2, max_length=20000)
-    runways_in_use: list[RunwayId] | None = Field(
-        None,
-        max_length=20,
-        description="Only paths landing on these runways are candidates (e.g. ['03']); an "
-        "unknown runway is a 422 naming it. Omitted or empty: every path",
+    points: Annotated[list[TrackPoint], MaxItems(MAX_TRACK_POINTS, "track points")] = Field(
+        min_length=2
+    )
+    runways_in_use: Annotated[list[RunwayId], MaxItems(MAX_RUNWAYS_IN_USE, "runways")] | None = (
+        Field(
+            None,
+            description="Only paths landing on these runways are candidates (e.g. ['03']); an "
+            "unknown runway is a 422 naming it. Omitted or empty: every path",
+        )
     )
 
     model_config = {

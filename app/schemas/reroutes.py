@@ -21,6 +21,7 @@ from pydantic import BaseModel, Field, ValidationInfo, field_validator
 from shapely.geometry.base import BaseGeometry
 
 from app.errors import Unprocessable
+from app.schemas.limits import MAX_NO_GO_AREAS, MAX_NO_GO_VERTICES, MaxItems
 from planner.errors import FlyAroundError
 from planner.flyaround import Criterion, FlyAroundParams, GeoArea, RerouteResult
 from planner.units import DEG, KT, NM, uv_from_wind
@@ -69,6 +70,19 @@ def check_lonlat(geom: BaseGeometry, k: int, loc: tuple[str | int, ...]) -> None
         )
 
 
+def check_vertices(geom: BaseGeometry, before: int, k: int, loc: tuple[str | int, ...]) -> int:
+    """The vertex count of feature ``k``; Unprocessable when it takes the request's areas
+    (``before`` vertices so far) over the limit."""
+    n = int(shapely.get_num_coordinates(geom))
+    if before + n > MAX_NO_GO_VERTICES:
+        raise Unprocessable(
+            f"feature {k}: the no-go areas have more than {MAX_NO_GO_VERTICES} vertices in all; "
+            "simplify their outlines",
+            loc=loc,
+        )
+    return n
+
+
 def area_property(
     props: dict[str, Any],
     name: str,
@@ -89,6 +103,19 @@ def area_property(
             f"feature {k}: {name} must lie in {lo:g}..{hi:g}", loc=(*loc, "properties", name)
         )
     return value
+
+
+def area_name(props: dict[str, Any], k: int, loc: tuple[str | int, ...]) -> str:
+    """Feature ``k``'s ``name`` property: visible text of at most 64 characters."""
+    raw = props.get("name", "")
+    if raw is None:
+        return ""
+    if not isinstance(raw, str) or len(raw) > 64 or (raw and not raw.isprintable()):
+        raise Unprocessable(
+            f"feature {k}: name must be text of at most 64 visible characters",
+            loc=(*loc, "properties", "name"),
+        )
+    return raw
 
 
 def area_velocity(props: dict[str, Any], k: int, loc: tuple[str | int, ...]) -> tuple[float, float]:
@@ -118,7 +145,7 @@ class FeatureCollection(BaseModel):
     """A GeoJSON FeatureCollection of no-go areas."""
 
     type: Literal["FeatureCollection"]
-    features: list[Feature] = Field(max_length=200)
+    features: Annotated[list[Feature], MaxItems(MAX_NO_GO_AREAS, "no-go areas")]
 
 
 class Wind(BaseModel):
@@ -159,13 +186,17 @@ class RerouteIn(BaseModel):
     def areas(self) -> list[GeoArea]:
         """The no-go areas as library objects (422 naming a malformed feature)."""
         out = []
+        vertices = 0
         for k, f in enumerate(self.no_go_areas.features):
             loc: tuple[str | int, ...] = ("body", "no_go_areas", "features", k)
             try:
                 geom = shapely.geometry.shape(f.geometry)
             except Exception as exc:  # shapely raises several types for bad GeoJSON
+                # the library's own text stays in the log: it names C++ internals, not fields
                 raise Unprocessable(
-                    f"feature {k}: invalid GeoJSON geometry ({exc})", loc=loc
+                    f"feature {k}: not a valid GeoJSON geometry (a Polygon, MultiPolygon or "
+                    "Point with [lon, lat] coordinates)",
+                    loc=(*loc, "geometry"),
                 ) from exc
             props = f.properties or {}
             if geom.geom_type not in ("Polygon", "MultiPolygon", "Point"):
@@ -174,9 +205,10 @@ class RerouteIn(BaseModel):
                     loc=(*loc, "geometry"),
                 )
             check_lonlat(geom, k, (*loc, "geometry"))
+            vertices += check_vertices(geom, vertices, k, (*loc, "geometry"))
             radius = area_property(props, "radius_nm", 0.0, AREA_RADIUS_MAX_NM, k, loc) * NM
             velocity = area_velocity(props, k, loc)
-            out.append(GeoArea(geom, radius, velocity, str(props.get("name", ""))))
+            out.append(GeoArea(geom, radius, velocity, area_name(props, k, loc)))
         return out
 
     def params(self) -> FlyAroundParams:

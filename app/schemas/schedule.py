@@ -3,14 +3,41 @@
 from __future__ import annotations
 
 from datetime import UTC, datetime
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import AwareDatetime, BaseModel, Field, model_validator
+from pydantic import (
+    AwareDatetime,
+    BaseModel,
+    Field,
+    JsonValue,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from app.errors import Unprocessable
 from app.schemas.fuel import AdvisoryOut
+from app.schemas.ids import (
+    AircraftType,
+    FixName,
+    IcaoCode,
+    ResourceId,
+    RunwayId,
+    WakeCategory,
+)
+from app.schemas.limits import (
+    MAX_FEEDER_FIXES,
+    MAX_GATES,
+    MAX_RUNWAYS,
+    MAX_RUNWAYS_IN_USE,
+    MAX_SEPARATION_ROWS,
+    MAX_SOLVE_AIRCRAFT,
+    SOLVE_BODY_BYTES,
+    MaxItems,
+)
+from app.schemas.references import check_airport_references, unknown_runways
 from planner.scheduling.problem import LandingProblem, LandingSchedule, make_problem
 from planner.scheduling.separation import SeparationRules, final_groundspeed, runway_separation
 from planner.units import KT
@@ -29,13 +56,13 @@ _END = datetime(2200, 1, 1, tzinfo=UTC)
 class SolveAircraft(BaseModel):
     """One aircraft of a static landing problem (times in seconds on any common origin)."""
 
-    id: str
+    id: ResourceId
     earliest_s: ProblemTime = Field(description="Earliest landing time [s]")
     target_s: ProblemTime = Field(description="Target landing time [s]")
     latest_s: ProblemTime = Field(description="Latest landing time [s]")
     cost_early_per_s: CostRate = Field(1.0, description="Cost per second early [1/s]")
     cost_late_per_s: CostRate = Field(1.0, description="Cost per second late [1/s]")
-    wake_category: str | None = Field(
+    wake_category: WakeCategory | None = Field(
         None, description="ICAO J/H/M/L or RECAT-EU A..F; needed when `separation` is given"
     )
     groundspeed_kt: float | None = Field(
@@ -46,15 +73,23 @@ class SolveAircraft(BaseModel):
 class SolveIn(BaseModel):
     """Stateless what-if solver input."""
 
-    aircraft: list[SolveAircraft] = Field(min_length=1, max_length=1000)
-    separation_s: list[list[SeparationS]] | None = Field(
-        None, description="Full separation matrix [s], row = leader, column = follower"
+    aircraft: Annotated[list[SolveAircraft], MaxItems(MAX_SOLVE_AIRCRAFT, "aircraft")] = Field(
+        min_length=1
     )
+    separation_s: (
+        Annotated[
+            list[Annotated[list[SeparationS], MaxItems(MAX_SEPARATION_ROWS, "columns")]],
+            MaxItems(MAX_SEPARATION_ROWS, "rows"),
+        ]
+        | None
+    ) = Field(None, description="Full separation matrix [s], row = leader, column = follower")
     separation: Literal["icao", "recat_eu"] | None = None
     runways: int = Field(1, ge=1, le=10)
     method: Literal["fcfs", "cps", "optimal"] = "optimal"
     max_shift: int = Field(2, ge=0, le=6, description="CPS maximum position shift")
     time_limit_s: float = Field(10.0, gt=0, le=600, description="Solver time limit [s]")
+
+    MAX_BODY_BYTES: ClassVar[int] = SOLVE_BODY_BYTES
 
     model_config = {
         "json_schema_extra": {
@@ -155,7 +190,7 @@ class SolveOut(BaseModel):
 class RunwayConfig(BaseModel):
     """A landing runway."""
 
-    id: str
+    id: RunwayId
     threshold_lat_deg: float = Field(ge=-90, le=90)
     threshold_lon_deg: float = Field(ge=-180, le=180)
     heading_deg: float = Field(ge=0, lt=360, description="True heading of the landing direction")
@@ -170,26 +205,31 @@ class RunwayConfig(BaseModel):
 class FeederFix(BaseModel):
     """A feeder fix (metering fix) of an arrival flow."""
 
-    name: str
+    name: FixName
     lat_deg: float = Field(ge=-90, le=90)
     lon_deg: float = Field(ge=-180, le=180)
     distance_to_threshold_nm: float = Field(gt=0, le=300, description="Along the path [NM]")
-    runway: str | None = None
+    runway: RunwayId | None = Field(None, description="The runway its flow lands on")
 
 
 class AirportIn(BaseModel):
     """Airport configuration for the live schedule."""
 
-    runways: list[RunwayConfig] = Field(
+    runways: Annotated[list[RunwayConfig], MaxItems(MAX_RUNWAYS, "runways")] = Field(
         default_factory=list,
-        max_length=40,
         description="The landing runway ends; empty or left out on a PUT: the airport's runway "
         "ends from the registry data set (OurAirports, planner.aerodromes)",
     )
-    gates: list[dict[str, object]] = Field(default_factory=list)
-    feeder_fixes: list[FeederFix] = Field(default_factory=list)
+    gates: Annotated[list[dict[str, JsonValue]], MaxItems(MAX_GATES, "gates")] = Field(
+        default_factory=list,
+        description="Gates (merge points / final approach fixes) as kept with the "
+        "configuration; each runway's gate distance is its gate_distance_nm",
+    )
+    feeder_fixes: Annotated[list[FeederFix], MaxItems(MAX_FEEDER_FIXES, "feeder fixes")] = Field(
+        default_factory=list
+    )
     separation: Literal["icao", "recat_eu"] = "icao"
-    path_library_id: str | None = Field(
+    path_library_id: ResourceId | None = Field(
         None,
         description="Path library whose paths the arrivals fly: flights on one of its paths get "
         "their ETA windows and plans from the planner (else from the flight record)",
@@ -200,9 +240,10 @@ class AirportIn(BaseModel):
     plan_tolerance_s: float = Field(
         1.0, gt=0, le=30, description="|ETA - STA| the plans of scheduled flights reach [s]"
     )
-    runways_in_use: list[str] | None = Field(
+    runways_in_use: (
+        Annotated[list[RunwayId], MaxItems(MAX_RUNWAYS_IN_USE, "runways in use")] | None
+    ) = Field(
         None,
-        max_length=20,
         description="Ids of the runways arrivals land on now (null: every runway). A planner "
         "changes it with PUT /v1/airports/{icao}/runways-in-use; each change is a new schedule "
         "version. Surveillance-tracked flights are matched only to paths of these runways",
@@ -223,9 +264,9 @@ class AirportIn(BaseModel):
     )
 
     @model_validator(mode="after")
-    def _runways_in_use_known(self) -> AirportIn:
-        if self.runways_in_use is not None and self.runways:
-            unknown_runway(self.runways, self.runways_in_use, ("body", "runways_in_use"))
+    def _references_known(self) -> AirportIn:
+        if self.runways:
+            check_airport_references(self)
         return self
 
     def runways_active(self) -> list[RunwayConfig]:
@@ -237,20 +278,14 @@ class AirportIn(BaseModel):
 
 def unknown_runway(runways: list[RunwayConfig], ids: list[str], loc: tuple[str | int, ...]) -> None:
     """422 naming the first id of ``ids`` that is no runway of ``runways`` (and the known ones)."""
-    known = [r.id for r in runways]
-    for i, rid in enumerate(ids):
-        if rid not in known:
-            raise Unprocessable(
-                f"unknown runway {rid!r}; the airport's runways are {', '.join(known)}",
-                loc=(*loc, i),
-            )
+    unknown_runways(runways, ids, loc)
 
 
 class RunwaysInUseIn(BaseModel):
     """The runways arrivals land on now (a planner's change of the runway configuration)."""
 
-    runways: list[str] = Field(
-        min_length=1, max_length=20, description="Runway ids of the airport configuration"
+    runways: Annotated[list[RunwayId], MaxItems(MAX_RUNWAYS_IN_USE, "runways")] = Field(
+        min_length=1, description="Runway ids of the airport configuration"
     )
     time: AwareDatetime | None = Field(
         None,
@@ -288,6 +323,16 @@ class Position(BaseModel):
     lon_deg: float = Field(ge=-180, le=180)
 
 
+_INSTANTS = ("eta_feeder", "time", "eta_gate", "eta_runway", "gate_earliest", "gate_latest")
+# Which instants of a flight record each one may not precede.
+_NOT_BEFORE: dict[str, tuple[str, ...]] = {
+    "eta_gate": ("eta_feeder", "time"),
+    "eta_runway": ("eta_feeder", "time", "eta_gate"),
+    "gate_earliest": ("eta_feeder", "time"),
+    "gate_latest": ("eta_feeder", "time", "gate_earliest"),
+}
+
+
 class FlightIn(BaseModel):
     """A flight registered with an airport's live schedule.
 
@@ -302,27 +347,6 @@ class FlightIn(BaseModel):
     (-5 %/+15 % of the flight times).
     """
 
-    airport_icao: str = Field(min_length=4, max_length=4)
-    aircraft_type: str = Field(min_length=2, max_length=4)
-    wake_category: str | None = None
-    feeder_fix: str | None = None
-    position: Position | None = Field(
-        None, description="Where the flight is at `time` (instead of a feeder fix)"
-    )
-    path_id: str | None = Field(
-        None, description="The path of the airport's library the flight flies (else matched)"
-    )
-    runway: str | None = None
-    eta_feeder: AwareDatetime | None = Field(None, description="Time at the feeder fix")
-    time: AwareDatetime | None = Field(None, description="Time at `position` (or eta_feeder)")
-    eta_gate: AwareDatetime | None = None
-    eta_runway: AwareDatetime | None = None
-    gate_earliest: AwareDatetime | None = None
-    gate_latest: AwareDatetime | None = None
-    final_groundspeed_kt: float | None = Field(
-        None, ge=30, le=300, description="Final-approach ground speed [kt]; default per category"
-    )
-
     model_config = {
         "json_schema_extra": {
             "examples": [
@@ -336,15 +360,40 @@ class FlightIn(BaseModel):
         }
     }
 
+    airport_icao: IcaoCode
+    aircraft_type: AircraftType
+    wake_category: WakeCategory | None = None
+    feeder_fix: FixName | None = Field(None, description="One of the airport's feeder fixes")
+    position: Position | None = Field(
+        None, description="Where the flight is at `time` (instead of a feeder fix)"
+    )
+    path_id: ResourceId | None = Field(
+        None, description="The path of the airport's library the flight flies (else matched)"
+    )
+    runway: RunwayId | None = Field(None, description="One of the airport's runways")
+    eta_feeder: AwareDatetime | None = Field(None, description="Time at the feeder fix")
+    time: AwareDatetime | None = Field(None, description="Time at `position` (or eta_feeder)")
+    eta_gate: AwareDatetime | None = Field(None, description="Not before the entry time")
+    eta_runway: AwareDatetime | None = Field(
+        None, description="Not before eta_gate (nor the entry time)"
+    )
+    gate_earliest: AwareDatetime | None = Field(None, description="Not before the entry time")
+    gate_latest: AwareDatetime | None = Field(None, description="Not before gate_earliest")
+    final_groundspeed_kt: float | None = Field(
+        None, ge=30, le=300, description="Final-approach ground speed [kt]; default per category"
+    )
+
+    @field_validator(*_INSTANTS)
+    @classmethod
+    def _plausible(cls, t: datetime | None, info: ValidationInfo) -> datetime | None:
+        if t is not None and not _EPOCH <= t < _END:
+            raise ValueError(f"{info.field_name} must lie in 1970 .. 2200")
+        return t
+
     @model_validator(mode="after")
     def _one_time(self) -> FlightIn:
         if (self.eta_feeder is None) == (self.time is None):
             raise ValueError("give exactly one of eta_feeder and time")
-        instants = ("eta_feeder", "time", "eta_gate", "eta_runway", "gate_earliest", "gate_latest")
-        for name in instants:
-            t = getattr(self, name)
-            if t is not None and not _EPOCH <= t < _END:
-                raise ValueError(f"{name} must lie in 1970 .. 2200")
         return self
 
     @property
@@ -352,6 +401,26 @@ class FlightIn(BaseModel):
         """The time at the feeder fix or the position."""
         t = self.eta_feeder or self.time
         assert t is not None  # the validator guarantees one
+        return t
+
+
+class FlightPut(FlightIn):
+    """The body of ``PUT /v1/flights/{callsign}``: a flight record whose instants are in time
+    order (entry, then gate, then runway; the gate window after the entry), its runway and
+    feeder fix among the airport's (checked against the configuration when it is stored)."""
+
+    @field_validator("eta_gate", "eta_runway", "gate_earliest", "gate_latest")
+    @classmethod
+    def _in_time_order(cls, t: datetime | None, info: ValidationInfo) -> datetime | None:
+        # each instant against the ones declared before it (info.data holds those that passed)
+        if t is None:
+            return t
+        for before in _NOT_BEFORE[str(info.field_name)]:
+            b = info.data.get(before)
+            if b is not None and t < b:
+                raise ValueError(
+                    f"{info.field_name} ({t.isoformat()}) is before {before} ({b.isoformat()})"
+                )
         return t
 
 

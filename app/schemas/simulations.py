@@ -14,7 +14,8 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
-from app.schemas.plans import AircraftType, PlanIn
+from app.schemas.ids import AircraftType, ResourceId
+from app.schemas.plans import PlanIn
 from app.schemas.trajectories import EXAMPLE as SYNTHESIS_EXAMPLE
 from app.schemas.trajectories import SynthesisIn
 from planner.simulation import InitialOffset, SimulationResult, WindErrorSpec
@@ -67,7 +68,9 @@ class TruthWindIn(BaseModel):
     """The wind the aircraft actually meets: ``grib_id`` (another stored forecast/analysis;
     default: the reference's own wind) plus ``uniform_error`` and/or ``random_error``."""
 
-    grib_id: str | None = Field(None, description="Truth field; default: the reference's wind")
+    grib_id: ResourceId | None = Field(
+        None, description="Truth field; default: the reference's wind"
+    )
     uniform_error: UniformErrorIn | None = None
     random_error: RandomErrorIn | None = None
 

@@ -8,22 +8,13 @@ from typing import Annotated
 import numpy as np
 from pydantic import AwareDatetime, BaseModel, Field, field_validator
 
+from app.schemas.ids import Callsign
+from app.schemas.limits import MAX_REPORTS, MaxItems
 from planner.surveillance import Reports
 from planner.units import FT, KT, to_posix
 
-#: Largest batch: a feed adapter sends every few seconds what it saw since the last batch; 2,000
-#: reports are several per aircraft for the few hundred a terminal area holds at most.
-MAX_REPORTS = 2000
 _EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
 _END = datetime(2200, 1, 1, tzinfo=UTC)
-
-Callsign = Annotated[
-    str,
-    Field(
-        pattern=r"^[A-Z0-9]{2,8}$",
-        description="Aircraft identification (ICAO Doc 4444 item 7: up to 7 letters and digits)",
-    ),
-]
 
 
 class PositionReport(BaseModel):
@@ -62,7 +53,7 @@ class PositionReport(BaseModel):
 class SurveillanceIn(BaseModel):
     """A batch of position reports for one airport."""
 
-    reports: list[PositionReport] = Field(min_length=1, max_length=MAX_REPORTS)
+    reports: Annotated[list[PositionReport], MaxItems(MAX_REPORTS, "reports")] = Field(min_length=1)
 
     model_config = {
         "json_schema_extra": {

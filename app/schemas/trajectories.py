@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, Field, model_validator
 
+from app.schemas.limits import MAX_SYNTHESIS_WAYPOINTS, MAX_WIND_LEVELS, MaxItems
 from planner.synthesis import (
     RunwayFrame,
     SpeedChangeRule,
@@ -101,7 +102,9 @@ class SynthesisIn(BaseModel):
 
     model_config = {"json_schema_extra": {"examples": [EXAMPLE]}}
 
-    waypoints: list[WaypointIn] = Field(min_length=2, max_length=200)
+    waypoints: Annotated[list[WaypointIn], MaxItems(MAX_SYNTHESIS_WAYPOINTS, "waypoints")] = Field(
+        min_length=2
+    )
     initial_heading_deg: HeadingDeg = 0.0
     final_heading_deg: HeadingDeg = 0.0
     initial_airspeed_kt: SpeedKt
@@ -110,7 +113,7 @@ class SynthesisIn(BaseModel):
     fpa_min_deg: float = Field(-10.0, ge=-45, le=0)
     fpa_max_deg: float = Field(10.0, ge=0, le=45)
     wind: WindIn | None = None
-    wind_profile: list[WindLevelIn] | None = Field(
+    wind_profile: Annotated[list[WindLevelIn], MaxItems(MAX_WIND_LEVELS, "levels")] | None = Field(
         None, min_length=1, description="Wind by altitude (replaces `wind`), taken per segment"
     )
     runway: RunwayIn | None = None

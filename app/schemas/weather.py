@@ -9,12 +9,14 @@ from __future__ import annotations
 import json
 import math
 from datetime import datetime
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 from pydantic import AwareDatetime, BaseModel, Field
 
+from app.schemas.ids import ResourceId
+from app.schemas.limits import MAX_WIND_POINTS, WIND_QUERY_BODY_BYTES, MaxItems
 from planner.units import FT, from_posix, ms_to_kt, wind_from_uv
 from weather import FieldMetadata, WindSample
 from weather.metadata import VerticalCoordinate
@@ -28,7 +30,7 @@ LatDeg = Annotated[float, Field(ge=-90, le=90, description="Latitude [deg WGS-84
 LonDeg = Annotated[
     float, Field(ge=-360, le=360, description="Longitude [deg WGS-84], -180..180 or 0..360")
 ]
-MAX_POINTS = 100_000
+MAX_POINTS = MAX_WIND_POINTS
 
 
 class BBoxOut(BaseModel):
@@ -81,11 +83,13 @@ class WindPoint(BaseModel):
 class WindQuery(BaseModel):
     """Points to query; without ``grib_id`` the newest file covering them answers."""
 
-    grib_id: str | None = Field(
+    grib_id: ResourceId | None = Field(
         default=None,
         description="Forecast to use; else the newest whose time range and area cover every point",
     )
-    points: list[WindPoint] = Field(min_length=1, max_length=MAX_POINTS)
+    points: Annotated[list[WindPoint], MaxItems(MAX_WIND_POINTS, "points")] = Field(min_length=1)
+
+    MAX_BODY_BYTES: ClassVar[int] = WIND_QUERY_BODY_BYTES
 
     model_config = {
         "json_schema_extra": {

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
+from app.schemas.ids import RUNWAY_PATTERN
 from app.schemas.schedule import (
     AirportIn,
     RunwayConfig,
@@ -66,7 +69,7 @@ def with_registry_runways(icao: str, body: AirportIn) -> AirportIn:
     """
     if body.runways:
         return body
-    ends = runway_ends(icao.upper())
+    ends = [e for e in runway_ends(icao.upper()) if re.fullmatch(RUNWAY_PATTERN, e.ident)]
     if not ends:
         raise Unprocessable(
             f"the registry has no runway of {icao.upper()}: give runways",

@@ -15,6 +15,7 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
+from app.schemas.references import check_flight_references
 from app.schemas.schedule import AirportIn, FlightIn
 from app.services import path_library_store, schedule_store
 from app.services.live_schedule import store_schedule
@@ -49,6 +50,7 @@ def register_flight(
     code = body.airport_icao.upper()
     row = schedule_store.locked_flight(session, callsign, also=code)
     airport = schedule_store.airport_config(session, code)
+    check_flight_references(airport, body, code)
     data = body.model_dump(mode="json")
     data["airport_icao"] = code
     data["wake_category"] = _wake_category(airport, body)

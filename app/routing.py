@@ -1,0 +1,211 @@
+"""The route class of every API operation: JSON bodies bounded, decoded and validated off the
+event loop.
+
+FastAPI decodes a JSON body (``json.loads``) and validates it against the operation's model on
+the event loop, before the handler runs in the thread pool even when the handler is ``def``:
+one 54 MB body froze every other request of the process for minutes. :class:`AmanRoute`
+
+1. bounds the body in bytes (FastAPI's ``max_body_size``: the body model's ``MAX_BODY_BYTES``,
+   else :data:`app.schemas.limits.DEFAULT_BODY_BYTES`), so a declared ``Content-Length`` over
+   it is a 413 before a byte is read;
+2. decodes it with orjson in a worker thread, refusing NaN / Infinity (not JSON; the standard
+   library accepts them), numbers that overflow a double and nesting deeper than
+   :data:`~app.schemas.limits.MAX_JSON_DEPTH`, each a 422 naming where in the document;
+3. validates it against the model in the same thread and hands FastAPI the model instance,
+   which FastAPI's own validation then accepts as it is (pydantic does not revalidate
+   instances).
+
+Errors found in the thread are kept until FastAPI's own dependency solving reaches the body:
+authentication still answers first (a request without a key is a 401 whatever its body),
+then ``app.errors`` reports the kept errors.
+
+Written here because neither FastAPI nor Starlette offers decoding or validating off the loop;
+the hooks used (``APIRoute.get_route_handler``, ``Request._json``) are the ones FastAPI's
+"Custom Request and APIRoute class" documentation shows.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable, Coroutine
+from dataclasses import dataclass
+from typing import Any
+
+import orjson
+from fastapi import params
+from fastapi._body_limit import wrap_app_with_body_limit
+from fastapi.exceptions import RequestValidationError
+from fastapi.routing import APIRoute, request_response
+from starlette.concurrency import run_in_threadpool
+from starlette.requests import Request
+from starlette.responses import Response
+
+from app.errors import DEFERRED_BODY_ERROR, AppError
+from app.schemas.limits import DEFAULT_BODY_BYTES, MAX_JSON_DEPTH
+
+# Up to where in a refused body its JSON path is worked out for the message [bytes]: beyond,
+# the message gives the line and column only (the scan is Python, a few MB/s).
+_LOCATE_LIMIT = 4 * 1024 * 1024
+_TOKEN = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{},]')
+
+
+class _Refused:
+    """Stands in for a body refused in the thread: no model validates it."""
+
+    __slots__ = ()
+
+
+_REFUSED = _Refused()
+
+
+@dataclass
+class _Decoded:
+    value: Any
+    error: Exception | None = None
+
+
+def json_path_at(body: bytes, pos: int) -> list[str | int]:
+    """The keys and indices leading to byte ``pos`` of a (possibly broken) JSON document."""
+    stack: list[list[Any]] = []  # [kind, key or index, expecting a key]
+    for m in _TOKEN.finditer(body, 0, pos):
+        tok = m.group()
+        c = tok[:1]
+        if c == b"{":
+            stack.append(["o", None, True])
+        elif c == b"[":
+            stack.append(["a", 0, False])
+        elif c in b"}]":
+            if stack:
+                stack.pop()
+        elif c == b",":
+            if stack and stack[-1][0] == "a":
+                stack[-1][1] += 1
+            elif stack:
+                stack[-1][2] = True
+        elif stack and stack[-1][0] == "o" and stack[-1][2]:
+            try:
+                stack[-1][1] = json.loads(tok)
+            except ValueError:
+                stack[-1][1] = tok.decode("utf-8", "replace").strip('"')
+            stack[-1][2] = False
+    return [s[1] for s in stack if s[1] is not None]
+
+
+def _decode_error(body: bytes, exc: orjson.JSONDecodeError) -> RequestValidationError:
+    pos = exc.pos
+    where = f"line {exc.lineno}, column {exc.colno}"
+    ahead = body[pos : pos + 9].lstrip(b"-+")
+    if ahead.startswith((b"NaN", b"Infinity", b"nan", b"inf")):
+        msg = f"NaN and Infinity are not JSON numbers ({where}); send a finite number"
+    elif "infinity when parsed" in exc.msg:
+        msg = f"the number is too large for a double ({where}); send a finite number"
+    elif "depth limit" in exc.msg or "recursion" in exc.msg:
+        msg = f"the document is nested deeper than {MAX_JSON_DEPTH} levels ({where})"
+    elif "UTF-8" in exc.msg or "utf-8" in exc.msg:
+        msg = f"the body is not UTF-8 text ({where})"
+    else:
+        msg = f"not valid JSON: {exc.msg.split(':')[0]} ({where})"
+    loc: list[str | int] = ["body"]
+    if pos <= _LOCATE_LIMIT:
+        loc += json_path_at(body, pos)
+    return RequestValidationError([{"type": "json_invalid", "loc": tuple(loc), "msg": msg}])
+
+
+def too_deep(doc: Any, limit: int = MAX_JSON_DEPTH) -> list[str | int] | None:
+    """The path to the first container of ``doc`` nested deeper than ``limit``, or None."""
+
+    def walk(obj: Any, depth: int) -> list[str | int] | None:
+        items: Any
+        if isinstance(obj, dict):
+            items = obj.items()
+        elif isinstance(obj, list):
+            items = enumerate(obj)
+        else:
+            return None
+        if depth > limit:
+            return []
+        for k, v in items:
+            if isinstance(v, dict | list):
+                p = walk(v, depth + 1)
+                if p is not None:
+                    return [k, *p]
+        return None
+
+    return walk(doc, 1)
+
+
+def decode_and_validate(body: bytes, validate: Callable[[Any], Any] | None) -> _Decoded:
+    """Decode ``body`` (orjson) and validate it with ``validate``; errors are returned, not
+    raised (they are reported once authentication has passed)."""
+    try:
+        doc = orjson.loads(body)
+    except orjson.JSONDecodeError as exc:
+        return _Decoded(_REFUSED, _decode_error(body, exc))
+    deep = too_deep(doc)
+    if deep is not None:
+        msg = f"the document is nested deeper than {MAX_JSON_DEPTH} levels"
+        err = RequestValidationError([{"type": "json_invalid", "loc": ("body", *deep), "msg": msg}])
+        return _Decoded(_REFUSED, err)
+    if validate is None:
+        return _Decoded(doc)
+    try:
+        return _Decoded(validate(doc))
+    except (RequestValidationError, AppError) as exc:
+        return _Decoded(_REFUSED, exc)
+
+
+def _is_json(content_type: str | None) -> bool:
+    if not content_type:
+        return False
+    media = content_type.split(";", 1)[0].strip().lower()
+    return media.startswith("application/") and (
+        media == "application/json" or media.endswith("+json")
+    )
+
+
+class AmanRoute(APIRoute):
+    """An APIRoute whose JSON body is bounded, decoded and validated off the event loop."""
+
+    def __init__(self, path: str, endpoint: Callable[..., Any], **kwargs: Any) -> None:
+        super().__init__(path, endpoint, **kwargs)
+        field = self.body_field
+        self._json_body = field is not None and not isinstance(field.field_info, params.Form)
+        if self._json_body and self.max_body_size is None:
+            model = getattr(field, "field_info", None)
+            annotation = getattr(model, "annotation", None)
+            self.max_body_size = int(getattr(annotation, "MAX_BODY_BYTES", DEFAULT_BODY_BYTES))
+            # rebuilt with the limit (routes included into the app take it from the attribute)
+            self.app = wrap_app_with_body_limit(
+                request_response(self.get_route_handler()), self.max_body_size
+            )
+
+    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        """FastAPI's handler, after the body was decoded and validated in a worker thread."""
+        handler = super().get_route_handler()
+        field = self.body_field
+        if field is None or isinstance(field.field_info, params.Form):
+            return handler
+        validate = None if self._embed_body_fields else _validator(field)
+
+        async def off_loop(request: Request) -> Response:
+            if _is_json(request.headers.get("content-type")):
+                body = await request.body()
+                if body:
+                    decoded = await run_in_threadpool(decode_and_validate, body, validate)
+                    request._json = decoded.value
+                    if decoded.error is not None:
+                        request.scope.setdefault("state", {})[DEFERRED_BODY_ERROR] = decoded.error
+            return await handler(request)
+
+        return off_loop
+
+
+def _validator(field: Any) -> Callable[[Any], Any]:
+    def validate(doc: Any) -> Any:
+        value, errors = field.validate(doc, {}, loc=("body",))
+        if errors:
+            raise RequestValidationError(errors)
+        return value
+
+    return validate
