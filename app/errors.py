@@ -91,6 +91,20 @@ class Unprocessable(AppError):
     status = 422
 
 
+class ContentTooLarge(AppError):
+    """The request body is over the operation's limit."""
+
+    status = 413
+
+    def __init__(self, limit: int) -> None:
+        super().__init__(
+            f"the request body is too large: this operation takes at most {limit} bytes "
+            f"({limit / 1048576:g} MB)",
+            loc=("body",),
+            extra={"max_body_bytes": limit},
+        )
+
+
 class UnsupportedMediaType(AppError):
     """The body's media type is not accepted here."""
 

@@ -5,9 +5,9 @@ FastAPI decodes a JSON body (``json.loads``) and validates it against the operat
 the event loop, before the handler runs in the thread pool even when the handler is ``def``:
 one 54 MB body froze every other request of the process for minutes. :class:`AmanRoute`
 
-1. bounds the body in bytes (FastAPI's ``max_body_size``: the body model's ``MAX_BODY_BYTES``,
-   else :data:`app.schemas.limits.DEFAULT_BODY_BYTES`), so a declared ``Content-Length`` over
-   it is a 413 before a byte is read;
+1. bounds the body in bytes (the body model's ``MAX_BODY_BYTES``, else
+   :data:`app.schemas.limits.DEFAULT_BODY_BYTES`): a declared ``Content-Length`` over it is a
+   413 before a byte is read, a chunked body is cut off once it passes it;
 2. decodes it with orjson in a worker thread, refusing NaN / Infinity (not JSON; the standard
    library accepts them), numbers that overflow a double and nesting deeper than
    :data:`~app.schemas.limits.MAX_JSON_DEPTH`, each a 422 naming where in the document;
@@ -34,14 +34,13 @@ from typing import Any
 
 import orjson
 from fastapi import params
-from fastapi._body_limit import wrap_app_with_body_limit
 from fastapi.exceptions import RequestValidationError
-from fastapi.routing import APIRoute, request_response
+from fastapi.routing import APIRoute
 from starlette.concurrency import run_in_threadpool
 from starlette.requests import Request
 from starlette.responses import Response
 
-from app.errors import DEFERRED_BODY_ERROR, AppError
+from app.errors import DEFERRED_BODY_ERROR, AppError, ContentTooLarge
 from app.schemas.limits import DEFAULT_BODY_BYTES, MAX_JSON_DEPTH
 
 # Up to where in a refused body its JSON path is worked out for the message [bytes]: beyond,
@@ -50,13 +49,10 @@ _LOCATE_LIMIT = 4 * 1024 * 1024
 _TOKEN = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{},]')
 
 
-class _Refused:
-    """Stands in for a body refused in the thread: no model validates it."""
-
-    __slots__ = ()
-
-
-_REFUSED = _Refused()
+# Stands in for a body refused in the thread: bytes, which no model validates (an instance of
+# a class of ours would validate "from attributes" into a model whose fields all have
+# defaults); every JSON body of the API is a model (tests/app/test_limits.py checks).
+_REFUSED = b"\x00refused in the worker thread\x00"
 
 
 @dataclass
@@ -137,22 +133,27 @@ def too_deep(doc: Any, limit: int = MAX_JSON_DEPTH) -> list[str | int] | None:
 
 def decode_and_validate(body: bytes, validate: Callable[[Any], Any] | None) -> _Decoded:
     """Decode ``body`` (orjson) and validate it with ``validate``; errors are returned, not
-    raised (they are reported once authentication has passed)."""
+    raised (they are reported once authentication has passed).
+
+    The nesting is checked after the model accepted the document: a typed field refuses a
+    nested value at once, and a document over a list limit is refused without walking it.
+    """
     try:
         doc = orjson.loads(body)
     except orjson.JSONDecodeError as exc:
         return _Decoded(_REFUSED, _decode_error(body, exc))
+    value = doc
+    if validate is not None:
+        try:
+            value = validate(doc)
+        except (RequestValidationError, AppError) as exc:
+            return _Decoded(_REFUSED, exc)
     deep = too_deep(doc)
     if deep is not None:
         msg = f"the document is nested deeper than {MAX_JSON_DEPTH} levels"
         err = RequestValidationError([{"type": "json_invalid", "loc": ("body", *deep), "msg": msg}])
         return _Decoded(_REFUSED, err)
-    if validate is None:
-        return _Decoded(doc)
-    try:
-        return _Decoded(validate(doc))
-    except (RequestValidationError, AppError) as exc:
-        return _Decoded(_REFUSED, exc)
+    return _Decoded(value)
 
 
 def _is_json(content_type: str | None) -> bool:
@@ -165,32 +166,38 @@ def _is_json(content_type: str | None) -> bool:
 
 
 class AmanRoute(APIRoute):
-    """An APIRoute whose JSON body is bounded, decoded and validated off the event loop."""
+    """An APIRoute whose JSON body is bounded, decoded and validated off the event loop.
+
+    ``max_body_bytes``: the body model's ``MAX_BODY_BYTES``, else the default. Checked here
+    rather than with FastAPI's ``max_body_size``, whose Starlette responder replaces the
+    answer to a declared oversized body by a plain-text 413 (this one is problem+json and
+    names the limit).
+    """
 
     def __init__(self, path: str, endpoint: Callable[..., Any], **kwargs: Any) -> None:
         super().__init__(path, endpoint, **kwargs)
         field = self.body_field
-        self._json_body = field is not None and not isinstance(field.field_info, params.Form)
-        if self._json_body and self.max_body_size is None:
-            model = getattr(field, "field_info", None)
-            annotation = getattr(model, "annotation", None)
-            self.max_body_size = int(getattr(annotation, "MAX_BODY_BYTES", DEFAULT_BODY_BYTES))
-            # rebuilt with the limit (routes included into the app take it from the attribute)
-            self.app = wrap_app_with_body_limit(
-                request_response(self.get_route_handler()), self.max_body_size
-            )
+        annotation = getattr(getattr(field, "field_info", None), "annotation", None)
+        self.max_body_bytes: int | None = None
+        if field is not None and not isinstance(field.field_info, params.Form):
+            self.max_body_bytes = int(getattr(annotation, "MAX_BODY_BYTES", DEFAULT_BODY_BYTES))
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
-        """FastAPI's handler, after the body was decoded and validated in a worker thread."""
+        """FastAPI's handler, after the body was read within its limit, decoded and validated
+        in a worker thread."""
         handler = super().get_route_handler()
         field = self.body_field
         if field is None or isinstance(field.field_info, params.Form):
             return handler
         validate = None if self._embed_body_fields else _validator(field)
+        limit = int(getattr(field.field_info.annotation, "MAX_BODY_BYTES", DEFAULT_BODY_BYTES))
 
         async def off_loop(request: Request) -> Response:
+            declared = request.headers.get("content-length", "")
+            if declared.isdigit() and int(declared) > limit:
+                raise ContentTooLarge(limit)
             if _is_json(request.headers.get("content-type")):
-                body = await request.body()
+                body = await _read(request, limit)
                 if body:
                     decoded = await run_in_threadpool(decode_and_validate, body, validate)
                     request._json = decoded.value
@@ -199,6 +206,21 @@ class AmanRoute(APIRoute):
             return await handler(request)
 
         return off_loop
+
+
+async def _read(request: Request, limit: int) -> bytes:
+    """The body, refused (413) as soon as more than ``limit`` bytes arrived (chunked bodies
+    declare no length)."""
+    chunks = []
+    n = 0
+    async for chunk in request.stream():
+        n += len(chunk)
+        if n > limit:
+            raise ContentTooLarge(limit)
+        chunks.append(chunk)
+    body = b"".join(chunks)
+    request._body = body  # what FastAPI reads next
+    return body
 
 
 def _validator(field: Any) -> Callable[[Any], Any]:

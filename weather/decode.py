@@ -135,8 +135,10 @@ def scan_grib(path: str) -> GribScan:
             try:
                 gid = eccodes.codes_grib_new_from_file(f)
             except eccodes.GribInternalError as exc:
+                # ecCodes' own text ("Memory allocation error", "End of resource") says
+                # nothing to the user; it is kept as the exception's cause for the log
                 raise GribDecodeError(
-                    f"truncated or corrupt GRIB: message {count + 1} cannot be read ({exc})",
+                    f"truncated or corrupt GRIB: message {count + 1} cannot be read",
                     extra={"reason": "truncated", "messages_read": count},
                 ) from exc
             if gid is None:

@@ -72,9 +72,12 @@ MAX_SEPARATION_ROWS = MAX_SOLVE_AIRCRAFT
 #: JSON body of an operation whose model names no limit of its own [bytes]: the largest of
 #: these documents within the list limits (a surveillance batch of 2,000 reports is 0.4 MB).
 DEFAULT_BODY_BYTES = 4 * MB
-#: A path library: 200 paths of a learnt library's size (a few dozen waypoints, a 1,000-point
-#: speed profile, thousands of member ids) plus its learnt ETA model's trees.
-PATH_LIBRARY_BODY_BYTES = 32 * MB
+#: A path library: 200 paths of a learnt library's size (a few dozen waypoints, a speed profile
+#: of a few hundred points, thousands of member ids: 20-80 kB each) plus its learnt ETA
+#: model's trees. Decoding holds the interpreter (orjson creates every object with the GIL
+#: held, about 20 MB/s for such dense documents), so a larger bound would stall other
+#: requests for more than a second; a larger library is split by runway.
+PATH_LIBRARY_BODY_BYTES = 16 * MB
 #: A wind query of 100,000 points (about 90 bytes each).
 WIND_QUERY_BODY_BYTES = 12 * MB
 #: A landing problem of 1,000 aircraft with its full separation matrix (1e6 numbers).

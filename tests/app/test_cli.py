@@ -82,9 +82,9 @@ def test_fresh_serve_has_demo_docs_and_demo_key(tmp_path: Path) -> None:
 def test_no_demo_key_when_keys_are_configured(tmp_path: Path) -> None:
     proc, url = _serve(tmp_path, {"AMAN_API_KEYS": '{"real-key": "planner"}'})
     try:
-        r = httpx.delete(f"{url}/v1/flights/X", headers={"Authorization": f"Bearer {DEMO_KEY}"})
+        r = httpx.delete(f"{url}/v1/flights/XX", headers={"Authorization": f"Bearer {DEMO_KEY}"})
         assert r.status_code == 401
-        r = httpx.delete(f"{url}/v1/flights/X", headers={"Authorization": "Bearer real-key"})
+        r = httpx.delete(f"{url}/v1/flights/XX", headers={"Authorization": "Bearer real-key"})
         assert r.status_code == 404
     finally:
         _stop(proc)

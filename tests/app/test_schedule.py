@@ -165,7 +165,7 @@ def test_live_schedule_flow(client, admin_headers, planner_headers):
     assert png.status_code == 200 and png.content[:8] == b"\x89PNG\r\n\x1a\n"
     assert (
         client.put(
-            "/v1/flights/X",
+            "/v1/flights/XX",
             headers=planner_headers,
             json={
                 "airport_icao": "NONE",
