@@ -14,7 +14,12 @@ from fastapi.routing import APIRoute
 from app import demo, errors
 from app.deps import AppState
 from app.jobs import JobRunner, recover_interrupted
-from app.middleware import RequestLogMiddleware, UploadLimitMiddleware
+from app.logqueue import start_queue_logging
+from app.middleware import (
+    RequestLogMiddleware,
+    SecurityHeadersMiddleware,
+    UploadLimitMiddleware,
+)
 from app.routes import ROUTER_MODULES
 from app.services import demo_traffic
 from app.settings import Settings, get_settings
@@ -71,7 +76,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         s = settings or get_settings()
-        logging.basicConfig(level=s.log_level.upper(), format="%(message)s")
+        start_queue_logging(s.log_level)
         state = build_state(s)
         app.state.aman = state
         if s.load_demo:
@@ -107,6 +112,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return int((settings or get_settings()).max_upload_mb * 1024 * 1024)
 
     app.add_middleware(UploadLimitMiddleware, max_bytes=max_bytes)
+    app.add_middleware(SecurityHeadersMiddleware)
     app.add_middleware(RequestLogMiddleware)
     return app
 

@@ -136,3 +136,55 @@ class UploadLimitMiddleware:
         except _BodyTooLarge:
             if not seen["started"]:
                 await self._reject(scope, send)
+
+
+# Pages (Swagger UI, ReDoc, the timeline) load everything from this service (app/routes/pages.py):
+# scripts only from files of 'self', never inline. Styles may be inline: Swagger UI sets style
+# attributes and ReDoc injects <style> elements (styled-components) at run time. ReDoc's search
+# runs in a worker it starts from a blob: URL; the favicon of ReDoc's footer is a data: image.
+PAGE_CSP = (
+    "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+    "img-src 'self' data:; font-src 'self'; connect-src 'self'; worker-src 'self' blob:; "
+    "object-src 'none'; base-uri 'none'; form-action 'self'; frame-ancestors 'none'"
+)
+# API answers are data, never a document to render (OWASP REST Security cheat sheet).
+API_CSP = "default-src 'none'; frame-ancestors 'none'"
+
+_ALWAYS = (
+    (b"x-content-type-options", b"nosniff"),
+    (b"referrer-policy", b"no-referrer"),
+    (b"x-frame-options", b"DENY"),
+)
+
+
+class SecurityHeadersMiddleware:
+    """Security headers on every answer: ``nosniff``, ``no-referrer``, no framing, a content
+    security policy (:data:`PAGE_CSP` for HTML pages, :data:`API_CSP` otherwise) and
+    ``Cache-Control: no-store`` where the route set no caching of its own (API answers are
+    live data and may carry what a shared cache must not keep; static assets set theirs)."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+
+        async def _send(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                headers = list(message.get("headers", []))
+                names = {k.lower() for k, _ in headers}
+                html = any(
+                    k.lower() == b"content-type" and v.startswith(b"text/html") for k, v in headers
+                )
+                headers.extend(h for h in _ALWAYS if h[0] not in names)
+                if b"content-security-policy" not in names:
+                    csp = PAGE_CSP if html else API_CSP
+                    headers.append((b"content-security-policy", csp.encode()))
+                if b"cache-control" not in names:
+                    headers.append((b"cache-control", b"no-store"))
+                message["headers"] = headers
+            await send(message)
+
+        await self.app(scope, receive, _send)

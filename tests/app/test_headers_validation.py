@@ -290,3 +290,48 @@ def test_messages_carry_no_numpy_reprs() -> None:
 
     assert clean_message("got np.float64(nan) and np.int64(3)") == "got nan and 3"
     assert len(clean_message("x" * 5000)) == 400
+
+
+def test_api_answers_carry_the_security_headers_and_no_store(client: TestClient) -> None:
+    for r in (
+        client.get("/healthz"),
+        client.get("/v1/flights"),
+        client.get("/v1/flights/NOBODY"),
+        client.post("/v1/schedule/solve", json={}),
+        client.get("/openapi.json"),
+    ):
+        assert r.headers["x-content-type-options"] == "nosniff"
+        assert r.headers["referrer-policy"] == "no-referrer"
+        assert r.headers["x-frame-options"] == "DENY"
+        assert r.headers["content-security-policy"] == "default-src 'none'; frame-ancestors 'none'"
+        assert r.headers["cache-control"] == "no-store"
+
+
+@pytest.mark.parametrize("path", ["/docs", "/redoc", "/timeline/ESGG"])
+def test_pages_carry_a_csp_of_local_assets_and_revalidate(client: TestClient, path: str) -> None:
+    r = client.get(path)
+    assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
+    csp = dict(
+        [*d.split(" ", 1), ""][:2] for d in r.headers["content-security-policy"].split("; ")
+    )
+    assert csp["default-src"] == "'self'" and csp["script-src"] == "'self'"
+    assert csp["frame-ancestors"] == "'none'" and csp["object-src"] == "'none'"
+    assert "http" not in r.headers["content-security-policy"]  # nothing from elsewhere
+    assert r.headers["cache-control"] == "no-cache"
+    assert r.headers["x-content-type-options"] == "nosniff"
+
+
+def test_static_assets_keep_their_own_caching(client: TestClient) -> None:
+    r = client.get("/static/vendor/swagger-ui-bundle.js")
+    assert r.status_code == 200
+    assert r.headers["cache-control"] == "public, max-age=86400"
+    assert r.headers["x-content-type-options"] == "nosniff"
+    assert client.get("/static/docs.js").headers["cache-control"] == "no-cache"
+
+
+def test_logging_goes_through_a_queue_to_a_writer_thread(client: TestClient) -> None:
+    import logging
+    from logging.handlers import QueueHandler
+
+    assert any(isinstance(h, QueueHandler) for h in logging.getLogger().handlers)
+    assert not any(type(h) is logging.StreamHandler for h in logging.getLogger().handlers)
