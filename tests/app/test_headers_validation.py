@@ -311,9 +311,7 @@ def test_api_answers_carry_the_security_headers_and_no_store(client: TestClient)
 def test_pages_carry_a_csp_of_local_assets_and_revalidate(client: TestClient, path: str) -> None:
     r = client.get(path)
     assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
-    csp = dict(
-        [*d.split(" ", 1), ""][:2] for d in r.headers["content-security-policy"].split("; ")
-    )
+    csp = dict([*d.split(" ", 1), ""][:2] for d in r.headers["content-security-policy"].split("; "))
     assert csp["default-src"] == "'self'" and csp["script-src"] == "'self'"
     assert csp["frame-ancestors"] == "'none'" and csp["object-src"] == "'none'"
     assert "http" not in r.headers["content-security-policy"]  # nothing from elsewhere

@@ -181,7 +181,7 @@ def test_timeline_moves_a_flight_when_its_sta_moves(
 
     # the page notices the new version by itself (it polls every 2 s)
     w.page.wait_for_function(
-        f"document.body.dataset.version === '{after['version']}'", timeout=60_000
+        f"() => document.body.dataset.version === '{after['version']}'", timeout=60_000
     )
     mark = ladder_marks(w)["SAS922"]
     assert mark["sta"] == moved["sta_runway"]
@@ -229,7 +229,7 @@ def test_timeline_moves_a_flight_when_a_surveillance_batch_moves_its_sta(
     assert moved["sta_runway"] < before["sta_runway"]
 
     w.page.wait_for_function(
-        f"document.body.dataset.version === '{after['version']}'", timeout=60_000
+        f"() => document.body.dataset.version === '{after['version']}'", timeout=60_000
     )
     mark = ladder_marks(w)["FIN5TE"]
     assert mark["sta"] == moved["sta_runway"]
@@ -278,8 +278,8 @@ def test_positions_of_each_kind_of_flight_record(
     )
     at = "2026-12-17T08:00:00Z"
     flights = {
-        "AT_FIX": {"feeder_fix": "EAST", "eta_feeder": at},
-        "AT_POS": {"position": {"lat_deg": 57.9, "lon_deg": 12.1}, "time": at},
+        "ATFIX": {"feeder_fix": "EAST", "eta_feeder": at},
+        "ATPOS": {"position": {"lat_deg": 57.9, "lon_deg": 12.1}, "time": at},
     }
     for cs, extra in flights.items():
         body = {"airport_icao": ICAO, "aircraft_type": "A320", **extra}
@@ -288,11 +288,11 @@ def test_positions_of_each_kind_of_flight_record(
     r = client.get(f"/v1/airports/{ICAO.lower()}/positions")
     assert r.status_code == 200
     items = {p["callsign"]: p for p in r.json()["items"]}
-    assert items["AT_FIX"]["source"] == "feeder_fix"
-    assert (items["AT_FIX"]["lat_deg"], items["AT_FIX"]["lon_deg"]) == (57.75, 13.30)
-    assert items["AT_POS"]["source"] == "flight_record"
-    assert (items["AT_POS"]["lat_deg"], items["AT_POS"]["lon_deg"]) == (57.9, 12.1)
-    assert items["AT_POS"]["time"] == at
+    assert items["ATFIX"]["source"] == "feeder_fix"
+    assert (items["ATFIX"]["lat_deg"], items["ATFIX"]["lon_deg"]) == (57.75, 13.30)
+    assert items["ATPOS"]["source"] == "flight_record"
+    assert (items["ATPOS"]["lat_deg"], items["ATPOS"]["lon_deg"]) == (57.9, 12.1)
+    assert items["ATPOS"]["time"] == at
 
 
 def test_positions_of_an_unknown_airport_is_404(client: TestClient) -> None:
