@@ -32,6 +32,6 @@ def start_queue_logging(level: str, fmt: str = "%(message)s") -> None:
     for h in list(root.handlers):
         if type(h) is logging.StreamHandler:  # a basicConfig's direct writer (not a test's)
             root.removeHandler(h)
-    root.addHandler(QueueHandler(records))  # type: ignore[arg-type]
+    root.addHandler(QueueHandler(records))
     _listener.start()
     atexit.register(_listener.stop)  # writes what is still queued

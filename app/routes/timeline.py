@@ -17,8 +17,8 @@ from app.auth import ReaderDep
 from app.deps import SessionDep, StateDep
 from app.errors import NotFound, responses
 from app.routes.pages import page
-from app.routes.schedule import IcaoPath
 from app.routing import AmanRoute
+from app.schemas.ids import IcaoPath
 from app.schemas.timeline import PositionList
 from app.services.positions import latest_positions
 

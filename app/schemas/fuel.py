@@ -11,9 +11,9 @@ from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field, model_validator
 
-from app.schemas.ids import ResourceId
+from app.schemas.ids import AircraftType, ResourceId
 from app.schemas.limits import MAX_ROUTE_POINTS, MaxItems
-from app.schemas.plans import AircraftType, AltitudeFt, Mach, MassKg
+from app.schemas.plans import AltitudeFt, Mach, MassKg
 from planner.fuel.absorption import Advice
 from planner.fuel.model import EnergyModel
 from planner.fuel.optimum import MinFuelProblem, MinFuelProfile, default_limits

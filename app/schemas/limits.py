@@ -102,9 +102,9 @@ class MaxItems:
         self, source: Any, handler: GetCoreSchemaHandler
     ) -> core_schema.CoreSchema:
         """The list's schema with ``max_length``, behind a length check of the raw input."""
-        inner = handler(source)
+        inner: dict[str, Any] = dict(handler(source))
         if inner.get("type") in ("list", "tuple", "set"):
-            inner["max_length"] = self.n  # type: ignore[typeddict-unknown-key]
+            inner["max_length"] = self.n
         return core_schema.no_info_before_validator_function(self._check, inner)
 
     def _check(self, value: Any) -> Any:

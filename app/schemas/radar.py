@@ -626,9 +626,11 @@ class PathLibraryIn(BaseModel):
     @model_validator(mode="after")
     def _unique_paths(self) -> PathLibraryIn:
         seen: set[str] = set()
-        dup = sorted({p.id for p in self.paths if p.id in seen or seen.add(p.id)})
+        dup: set[str] = set()
+        for p in self.paths:
+            (dup if p.id in seen else seen).add(p.id)
         if dup:
-            raise ValueError(f"duplicate path ids: {', '.join(dup)}")
+            raise ValueError(f"duplicate path ids: {', '.join(sorted(dup))}")
         return self
 
     def to_domain(self) -> PathLibrary:
