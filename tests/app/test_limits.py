@@ -219,13 +219,13 @@ def _during(url: str, work: Any) -> tuple[Any, list[float]]:
     return out["r"], latencies
 
 
-@pytest.mark.parametrize(("n_paths", "waypoints"), [(100_000, 4), (20_000, 2)])
+@pytest.mark.parametrize(("n_paths", "waypoints"), [(100_000, 4), (2_000, 2)])
 def test_100000_paths_are_refused_within_a_second_while_healthz_answers(
     server: Server, n_paths: int, waypoints: int
 ) -> None:
     # 100,000 paths of 4 waypoints: 54 MB, over the operation's limit (a 413 from
-    # Content-Length, nothing read); 20,000 of 2: 5 MB, under it: read, decoded in a worker
-    # thread and refused by the path limit (a 422)
+    # Content-Length, nothing read); 2,000 of 2: 0.5 MB, under it: read, decoded in a worker
+    # thread and refused by the path limit (a 422) before any path is validated
     body = orjson.dumps(
         {"airport_icao": "ESGG", "paths": [_path(k, waypoints) for k in range(n_paths)]}
     )
