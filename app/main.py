@@ -23,6 +23,7 @@ from app.middleware import (
     UploadLimitMiddleware,
 )
 from app.routes import ROUTER_MODULES
+from app.services import pending_plans
 from app.settings import Settings, get_settings
 from app.store.db import make_engine, make_sessionmaker
 
@@ -95,6 +96,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         try:
             yield
         finally:
+            pending_plans.stop(state)
             state.jobs.shutdown()
             state.engine.dispose()
 
