@@ -16,6 +16,7 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
+from app.schemas.references import check_flight_references
 from app.schemas.schedule import AirportIn, FlightIn
 from app.services import path_library_store
 from app.services.airport_updates import (
@@ -93,6 +94,7 @@ class _PutFlight(Change):
         if config is None:
             raise NotFound(f"no airport {code}", loc=("path", "icao"))
         airport = AirportIn.model_validate(config)
+        check_flight_references(airport, body, code)
         data = body.model_dump(mode="json")
         data["airport_icao"] = code
         data["wake_category"] = _wake_category(airport, body)
