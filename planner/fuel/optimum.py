@@ -11,12 +11,14 @@ found along the flight.
 ``lambda_t`` and the top of descent are then found so that the two terminal conditions of
 eq. 4 hold: ``x(T) = L`` by the cruise length (the top of descent lies where the descent
 programme needs the remaining range), and the required time ``T`` by a root of the flight
-time in ``lambda_t`` (scipy ``brentq``; time decreases as the price of time rises). The grids
-make the time a step function of ``lambda_t``; the last seconds are closed by the cruise
-speed on the optimum's cruise altitude (GD §4's cruise-speed correction). When the climb and
-descent alone need more than the range, the top-of-climb energy is lowered until they fit
-(no cruise). The reachable window is the flight time at a very high and a very low time price
-(the fastest and slowest programmes within the cruise limits).
+time in ``lambda_t`` (time decreases as the price of time rises). The grids make the time a
+step function of ``lambda_t``: the required time is met by the mix of the two programmes on
+either side of the step (see :func:`_meet`); at the ends of the window the last seconds are
+closed by the cruise speed on the optimum's cruise altitude (GD §4's cruise-speed
+correction). When the climb and descent alone need more than the range, the top-of-climb
+energy is lowered until they fit (no cruise). The reachable window is the flight time at a
+very high and a very low time price (the fastest and slowest programmes within the cruise
+limits).
 """
 
 from __future__ import annotations
@@ -25,7 +27,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import brentq
 
 from planner.errors import InfeasibleTimeError, PlannerError
 from planner.fuel.model import EnergyModel, specific_energy, tas_to_mach_inv
@@ -172,12 +173,6 @@ class _Candidate:
         return self.cruise.fuel_flow * self.cruise_time
 
 
-def _cover(edges: FloatArray, lo: float, hi: float) -> FloatArray:
-    """Share of each energy cell inside [lo, hi]."""
-    de = np.diff(edges)
-    return np.asarray(np.clip((np.minimum(edges[1:], hi) - np.maximum(edges[:-1], lo)) / de, 0, 1))
-
-
 class _Solver:
     """The decomposed problem at one set of mass estimates."""
 
@@ -188,6 +183,16 @@ class _Solver:
         # it each second of flight costs more fuel than it saves, and the programmes turn to
         # climbing for hours at the CAS floor: a later arrival is holding's business
         self.lambda_slow = -float(np.nanmin(grids.cr_f))
+        # what every join needs of the energy grid and the end states, once
+        edges = grids.energy
+        self._de = np.diff(edges)
+        self._lo_c = np.maximum(edges[:-1], p.e0)
+        self._lo_d = np.maximum(edges[:-1], p.ef)
+        self._wc0 = np.clip((edges[1:] - self._lo_c) / self._de, 0.0, 1.0)
+        self._wd0 = np.clip((edges[1:] - self._lo_d) / self._de, 0.0, 1.0)
+        self._above_c = edges[1:] > p.e0
+        self._above_d = edges[1:] > p.ef
+        self._used = np.zeros(edges.size)
 
     def evaluate(self, lambda_t: float) -> _Candidate:
         """The programmes at ``lambda_t``, joined at the top energy and closed on the range."""
@@ -223,19 +228,32 @@ class _Solver:
         cl = climb_programme(g, lambda_t, k)
         de = descent_programme(g, lambda_t, k)
         e0, ef, edges = p.e0, p.ef, g.energy
-        e_top = float(specific_energy(cr.altitude, cr.tas))
-        e_top = max(min(e_top, _reach(edges, cl, e0), _reach(edges, de, ef)), e0, ef)
+        e_top = cr.altitude + cr.tas * cr.tas / (2.0 * G0)
+        e_top = max(
+            min(
+                e_top,
+                _reach(edges, cl.ok, self._above_c, e0),
+                _reach(edges, de.ok, self._above_d, ef),
+            ),
+            e0,
+            ef,
+        )
         # distance flown by climb + descent as a function of the top energy: piecewise linear
         # between cell edges (each cell is covered linearly), so a root is an interpolation
-        used_edges = _used_at_edges(edges, cl, de, e0, ef)
+        used_edges = self._used.copy()
+        np.cumsum(self._wc0 * cl.dx + self._wd0 * de.dx, out=used_edges[1:])
         used = float(np.interp(e_top, edges, used_edges))
         if used > p.range:
-            ok = edges <= e_top
-            if used_edges[0] >= p.range or not np.any(ok):
+            if used_edges[0] >= p.range:
                 return None
-            e_top = float(np.interp(p.range, used_edges[ok], edges[ok]))
+            n_ok = int(np.searchsorted(edges, e_top, side="right"))
+            if n_ok == 0:
+                return None
+            e_top = float(np.interp(p.range, used_edges[:n_ok], edges[:n_ok]))
             used = p.range
-        wc, wd = _cover(edges, e0, e_top), _cover(edges, ef, e_top)
+        top = np.minimum(edges[1:], e_top)
+        wc = np.clip((top - self._lo_c) / self._de, 0.0, 1.0)
+        wd = np.clip((top - self._lo_d) / self._de, 0.0, 1.0)
         return _Candidate(
             lambda_t=lambda_t,
             cruise=cr,
@@ -256,29 +274,21 @@ class _Solver:
 _K_FACTORS = (0.85, 1.1, 1.25, 1.5)
 
 
-def _used_at_edges(
-    edges: FloatArray, cl: Programme, de: Programme, e0: float, ef: float
-) -> FloatArray:
-    """Climb + descent distance [m] when the top energy is each cell edge (monotone)."""
-    wc = np.clip((edges[1:] - np.maximum(edges[:-1], e0)) / np.diff(edges), 0.0, 1.0)
-    wd = np.clip((edges[1:] - np.maximum(edges[:-1], ef)) / np.diff(edges), 0.0, 1.0)
-    per_cell = wc * cl.dx + wd * de.dx
-    return np.concatenate(([0.0], np.cumsum(per_cell)))
-
-
-def _reach(edges: FloatArray, prog: Programme, start: float) -> float:
-    """Highest energy [m] the programme reaches from ``start`` without an infeasible cell."""
-    above = edges[1:] > start
-    ok_above = prog.ok & above
-    if not np.any(ok_above):
+def _reach(
+    edges: FloatArray, ok: NDArray[np.bool_], above: NDArray[np.bool_], start: float
+) -> float:
+    """Highest energy [m] a programme (feasible cells ``ok``) reaches from ``start`` (``above``:
+    the cells above it) without an infeasible cell."""
+    ok_above = ok & above
+    if not ok_above.any():
         return start
     # cells below the first feasible one (an end state slower than the CAS floor: take-off
     # and landing are not modelled) are skipped, not a wall
     first = int(np.argmax(ok_above))
-    bad = ~prog.ok & above & (np.arange(prog.ok.size) > first)
-    if not np.any(bad):
+    bad = ~ok[first:] & above[first:]
+    if not bad.any():
         return float(edges[-1])
-    return float(max(edges[int(np.argmax(bad))], start))
+    return float(max(edges[first + int(np.argmax(bad))], start))
 
 
 def _energy_grid(p: MinFuelProblem, n: int = 80) -> FloatArray:
@@ -312,7 +322,11 @@ def _masses(
 def _solver(p: MinFuelProblem, c: _Candidate | None) -> _Solver:
     edges = _energy_grid(p)
     m_cl, m_cr, m_de = _masses(p, c, edges)
-    return _Solver(p, build_grids(p.model, p.wind, p.limits, edges, m_cl, float(m_cr), m_de))
+    # the climb and descent stay above the lower end state (GD's h_min1, eq. 6): neither
+    # dips below where it starts or ends
+    floor = min(p.initial_altitude, p.final_altitude)
+    grids = build_grids(p.model, p.wind, p.limits, edges, m_cl, float(m_cr), m_de, h_floor=floor)
+    return _Solver(p, grids)
 
 
 def solve(
@@ -330,23 +344,30 @@ def solve(
     if required_time is not None and lambda_t is not None:
         raise PlannerError("give a required time or lambda_t, not both", loc=("lambda_t",))
     s = _solver(p, None)
-    c = s.evaluate(0.0 if lambda_t is None else lambda_t)
-    if required_time is not None:
-        # first pass: only the masses are wanted, a loose lambda_t will do
-        c = _meet(s, required_time, (-np.inf, np.inf), xtol=0.3) or c
-    s = _solver(p, c)
-    window = _window(s)
     if required_time is None:
+        s = _solver(p, s.evaluate(0.0 if lambda_t is None else lambda_t))
         c = s.evaluate(0.0 if lambda_t is None else lambda_t)
-        return _profile(p, s.g, c, window, None)
-    c2 = _meet(s, required_time, (-np.inf, np.inf))
+        return _profile(p, s.g, c, _window(s), None)
+    # first pass: only the masses are wanted, a loose time will do
+    c = _meet(s, required_time, t_tol=60.0) or s.evaluate(0.0)
+    guesses = (c.lambda_t,) if c.time == required_time else (c.lambda_t - 0.005, c.lambda_t + 0.005)
+    s = _solver(p, c)
+    c2 = _meet(s, required_time, guesses=guesses)
+    window = _window(s)
     if c2 is None:
         # the window at these mass estimates differs from the self-consistent one by the
         # change of fuel burnt (tens of seconds): decide on the latter
         full = reachable_window(p)
         if full[0] - 1.0 <= required_time <= full[1] + 1.0:
+            # one more mass pass, from the end of the window the time lies beyond (the
+            # masses reachable_window uses for that end)
             lam = s.lambda_slow if required_time > window[1] else LAMBDA_FAST
-            return _profile(p, s.g, s.evaluate(lam), full, required_time)
+            s3 = _solver(p, s.evaluate(lam))
+            c3 = _meet(s3, required_time)
+            if c3 is not None:
+                return _profile(p, s3.g, c3, full, required_time)
+            lam = s3.lambda_slow if required_time > window[1] else LAMBDA_FAST
+            return _profile(p, s3.g, s3.evaluate(lam), full, required_time)
         window = full
         raise InfeasibleTimeError(
             f"required time {required_time:.0f} s outside the reachable window "
@@ -373,26 +394,142 @@ def _window(s: _Solver) -> tuple[float, float]:
 
 
 def _meet(
-    s: _Solver, t_req: float, window: tuple[float, float], xtol: float = 1e-4
+    s: _Solver,
+    t_req: float,
+    *,
+    guesses: tuple[float, ...] = (0.0,),
+    t_tol: float = 30.0,
 ) -> _Candidate | None:
-    """The candidate whose time is ``t_req`` (None outside ``window`` or not bracketed)."""
-    lo, hi = window
+    """The flight whose time is ``t_req`` (None outside the window of ``s``).
+
+    The flight time falls with ``lambda_t`` but, on grids, in steps: each programme's
+    choice jumps from one grid point to the next. We bracket ``t_req`` between a slower
+    candidate ``a`` (lower ``lambda_t``) and a faster one ``b``, from the ``guesses`` outward
+    in growing steps, then narrow it by regula falsi with the Illinois modification (scipy's
+    brentq assumes a continuous function) until the two are ``t_tol`` [s] apart or adjacent
+    in ``lambda_t``. The flight is then the convex combination of the two meeting the time
+    exactly (GD's energy-state problem admits it: each energy cell is crossed partly with
+    either programme; fuel, time and distance mix linearly, so the range still holds). Both
+    lie on the convex fuel(T) front a few seconds apart, so the mix is within a chord's sag
+    of it (about 0.1 kg at 30 s on an airliner's front: fuel''(T) ~ 1e-3 kg/s^2).
+    """
     tol = 1.0
-    if not lo - tol <= t_req <= hi + tol:
-        return None
+    lo_end, hi_end = s.lambda_slow, LAMBDA_FAST
+    a: _Candidate | None = None  # slower than required (time >= t_req), highest lambda_t
+    b: _Candidate | None = None  # faster, lowest lambda_t
 
-    def gap(x: float) -> float:
-        return s.evaluate(x).time - t_req
+    def take(c: _Candidate) -> None:
+        nonlocal a, b
+        if c.time >= t_req:
+            if a is None or c.lambda_t > a.lambda_t:
+                a = c
+        elif b is None or c.lambda_t < b.lambda_t:
+            b = c
 
-    g_slow, g_fast = gap(s.lambda_slow), gap(LAMBDA_FAST)
-    if g_slow < -tol or g_fast > tol:
-        return None
-    if g_slow <= 0.0:
-        return s.evaluate(s.lambda_slow)
-    if g_fast >= 0.0:
-        return s.evaluate(LAMBDA_FAST)
-    lam = float(brentq(gap, s.lambda_slow, LAMBDA_FAST, xtol=xtol, rtol=1e-5))
-    return s.evaluate(lam)
+    for g in guesses:
+        take(s.evaluate(min(max(float(g), lo_end), hi_end)))
+    step = 0.01
+    while a is None or b is None:
+        if a is None:
+            assert b is not None
+            if b.lambda_t <= lo_end:
+                return b if b.time >= t_req - tol else None
+            take(s.evaluate(max(b.lambda_t - step, lo_end)))
+        else:
+            if a.lambda_t >= hi_end:
+                return a if a.time <= t_req + tol else None
+            take(s.evaluate(min(a.lambda_t + step, hi_end)))
+        step *= 4.0
+    assert a is not None and b is not None
+    fa, fb = a.time - t_req, b.time - t_req
+    last = repeats = 0
+    for _ in range(60):
+        if a.time - b.time <= t_tol or b.lambda_t - a.lambda_t < 1e-5:
+            break
+        span = b.lambda_t - a.lambda_t
+        lam = (a.lambda_t * fb - b.lambda_t * fa) / (fb - fa)
+        lam = min(max(lam, a.lambda_t + 1e-3 * span), b.lambda_t - 1e-3 * span)
+        if repeats >= 2:
+            # a plateau of the staircase on one side: bisect
+            lam, repeats = a.lambda_t + 0.5 * span, 0
+        c = s.evaluate(float(lam))
+        fc = c.time - t_req
+        if fc == 0.0:
+            return c
+        side = 1 if fc > 0.0 else -1
+        repeats = repeats + 1 if side == last else 0
+        if side == 1:
+            a, fa = c, fc
+            if last == 1:
+                fb *= 0.5  # Illinois: the same end twice, halve the other's weight
+        else:
+            b, fb = c, fc
+            if last == -1:
+                fa *= 0.5
+        last = side
+    return _blend(a, b, t_req)
+
+
+def _blend(a: _Candidate, b: _Candidate, t_req: float) -> _Candidate:
+    """The mix of ``a`` (slower) and ``b`` (faster) flying ``t_req`` [s] (see :func:`_meet`):
+    per energy cell the time, distance and fuel mix linearly; altitudes and speeds are the
+    time-weighted means (what a profile can show of a mix)."""
+    if a.time - b.time <= 1e-9:
+        return a
+    w = float(np.clip((t_req - b.time) / (a.time - b.time), 0.0, 1.0))
+
+    def prog(pa: Programme, wa: FloatArray, pb: Programme, wb: FloatArray) -> Programme:
+        ta, tb = w * wa * pa.dt, (1.0 - w) * wb * pb.dt
+        dt = ta + tb
+        with np.errstate(invalid="ignore", divide="ignore"):
+            alt = np.where(dt > 0, (ta * pa.altitude + tb * pb.altitude) / dt, pa.altitude)
+            tas = np.where(dt > 0, (ta * pa.tas + tb * pb.tas) / dt, pa.tas)
+        return Programme(
+            ok=pa.ok | pb.ok,
+            altitude=np.nan_to_num(alt),
+            tas=np.nan_to_num(tas),
+            dt=dt,
+            dx=w * wa * pa.dx + (1.0 - w) * wb * pb.dx,
+            df=w * wa * pa.df + (1.0 - w) * wb * pb.df,
+        )
+
+    cl = prog(a.climb, a.w_climb, b.climb, b.w_climb)
+    de = prog(a.descent, a.w_descent, b.descent, b.w_descent)
+    t_cr_a, t_cr_b = w * a.cruise_time, (1.0 - w) * b.cruise_time
+    t_cr = t_cr_a + t_cr_b
+    dist = w * a.cruise_distance + (1.0 - w) * b.cruise_distance
+    fuel = w * a.cruise_fuel + (1.0 - w) * b.cruise_fuel
+    ca, cb = a.cruise, b.cruise
+    if t_cr > 0.0:
+
+        def mix(x: float, y: float) -> float:
+            return (t_cr_a * x + t_cr_b * y) / t_cr
+
+        cruise = Cruise(
+            k=w * ca.k + (1.0 - w) * cb.k,
+            altitude=mix(ca.altitude, cb.altitude),
+            tas=mix(ca.tas, cb.tas),
+            mach=mix(ca.mach, cb.mach),
+            groundspeed=dist / t_cr,
+            fuel_flow=fuel / t_cr,
+            index=ca.index if t_cr_a >= t_cr_b else cb.index,
+        )
+    else:
+        cruise = ca if w >= 0.5 else cb
+    return _Candidate(
+        lambda_t=w * a.lambda_t + (1.0 - w) * b.lambda_t,
+        cruise=cruise,
+        climb=cl,
+        descent=de,
+        w_climb=(cl.dt > 0).astype(np.float64),
+        w_descent=(de.dt > 0).astype(np.float64),
+        cruise_distance=dist,
+        climb_time=float(np.sum(cl.dt)),
+        climb_fuel=float(np.sum(cl.df)),
+        descent_time=float(np.sum(de.dt)),
+        descent_fuel=float(np.sum(de.df)),
+        lambda_x=w * a.lambda_x + (1.0 - w) * b.lambda_x,
+    )
 
 
 def _row_at(g: Grids, i: int, vg: float) -> tuple[float, float] | None:
@@ -425,7 +562,8 @@ def _profile(
     tas_cr, ff_cr = c.cruise.tas, c.cruise_fuel_flow
     time_error = 0.0
     t_cr = c.cruise_time
-    if t_req is not None:
+    if t_req is not None and abs(c.time - t_req) > 1e-3:
+        # an end of the window: the last seconds by the cruise speed on its altitude
         t_cr_need = t_req - c.climb_time - c.descent_time
         at = None
         if c.cruise_distance > 0.0 and t_cr_need > 0.0:

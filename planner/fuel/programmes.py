@@ -27,12 +27,14 @@ what makes the solve fast enough for an AMAN.
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from planner.fuel.model import EnergyModel, speed_at, tas_to_mach_inv
+from planner.fuel.model import EnergyModel, drag_polar, fuel_table, speed_at, tas_to_mach_inv
 from planner.fuel.wind import RouteWind
 from planner.units import G0
 
@@ -42,6 +44,10 @@ IntArray = NDArray[np.intp]
 # Climb thrust as fractions of the maximum (GD's P control of eq. 8 on a grid); the optimum is
 # nearly always the largest, the others catch short flights with a high time price.
 CLIMB_THRUST = np.array([0.6, 0.8, 1.0])
+# Descent thrust between idle and the drag (GD's P control of eq. 9): idle + share of the
+# (drag - idle) gap. GD's §2 optimises eq. 9 over h_bar and P; only the sub-optimal law of §3
+# descends at idle. With a time price the optimum may hold some thrust to descend shallower.
+DESCENT_THRUST = np.array([0.0, 0.25, 0.5, 0.75])
 # openap-top's margin: the maximum thrust must exceed the drag by 5 % where the aircraft flies.
 THRUST_MARGIN = 0.95
 
@@ -96,13 +102,128 @@ class Grids:
         for ph in ("cl", "de"):
             nv = getattr(self, f"{ph}_nv")
             ok = np.isfinite(nv)
-            if ph == "cl":
-                ok = ok & np.isfinite(self.cl_vg)[:, :, None]
-            else:
-                ok = ok & np.isfinite(self.de_vg)
+            ok = ok & np.isfinite(getattr(self, f"{ph}_vg"))[:, :, None]
             object.__setattr__(self, f"{ph}_inv", np.where(ok, 1.0 / np.where(ok, nv, 1.0), 0.0))
             object.__setattr__(self, f"{ph}_pen", np.where(ok, 0.0, np.inf))
             object.__setattr__(self, f"{ph}_vg0", np.nan_to_num(getattr(self, f"{ph}_vg")))
+
+
+@dataclass(frozen=True)
+class _Base:
+    """The mass-independent part of the grids (per type, wind, limits and energy grid)."""
+
+    e_mid: FloatArray
+    h: FloatArray
+    v: FloatArray
+    ok: NDArray[np.bool_]
+    qs: FloatArray
+    mach: FloatArray
+    pmax: FloatArray
+    idle: FloatArray
+    thrust_cl: FloatArray
+    f_cl: FloatArray
+    cl_vg: FloatArray
+    de_vg: FloatArray
+    cr_h: FloatArray
+    cr_v: FloatArray
+    cr_mach: FloatArray
+    cr_ok: NDArray[np.bool_]
+    cr_qs: FloatArray
+    cr_pmax: FloatArray
+    cr_vg: FloatArray
+
+
+_BASES: OrderedDict[tuple[object, ...], _Base] = OrderedDict()
+_BASES_LOCK = threading.Lock()
+_BASES_MAX = 64
+
+
+def _base(
+    m: EnergyModel,
+    wind: RouteWind,
+    limits: Limits,
+    energy: FloatArray,
+    n_h: int,
+    n_hc: int,
+    n_m: int,
+    h_floor: float,
+) -> _Base:
+    """The cached :class:`_Base`: openap's thrusts, speeds and wind on the (E, h) and cruise
+    grids do not depend on the mass, so a solve's mass passes and every later solve of the
+    same type, wind, limits and energy grid share them."""
+    key = (
+        m.model,
+        wind.altitudes.tobytes(),
+        wind.along.tobytes(),
+        wind.cross.tobytes(),
+        limits,
+        energy.tobytes(),
+        n_h,
+        n_hc,
+        n_m,
+        h_floor,
+    )
+    with _BASES_LOCK:
+        b = _BASES.get(key)
+        if b is not None:
+            _BASES.move_to_end(key)
+            return b
+    b = _make_base(m, wind, limits, energy, n_h, n_hc, n_m, h_floor)
+    with _BASES_LOCK:
+        _BASES[key] = b
+        while len(_BASES) > _BASES_MAX:
+            _BASES.popitem(last=False)
+    return b
+
+
+def _make_base(
+    m: EnergyModel,
+    wind: RouteWind,
+    limits: Limits,
+    energy: FloatArray,
+    n_h: int,
+    n_hc: int,
+    n_m: int,
+    h_floor: float,
+) -> _Base:
+    e_mid = 0.5 * (energy[1:] + energy[:-1])
+    frac = np.linspace(0.0, 1.0, n_h)
+    # GD eq. 6's h_min1..h_max1: from the altitude floor up to the ceiling (or E: V >= 0)
+    top = np.minimum(e_mid, m.ceiling)
+    h = h_floor + np.maximum(top - h_floor, 0.0)[:, None] * frac[None, :]
+    v = speed_at(e_mid[:, None], h)
+    lo, hi = m.speed_limits(h)
+    ok = (v >= lo) & (v <= hi * 1.0001)
+    vv = np.where(ok, v, np.nan)
+    v_safe = np.nan_to_num(vv, nan=100.0)
+    pmax = m.max_thrust(v_safe, h)
+    thrust_cl = pmax[:, :, None] * CLIMB_THRUST[None, None, :]
+    hc = np.linspace(limits.altitude_min, min(limits.altitude_max, m.ceiling), n_hc)
+    mach = np.linspace(limits.mach_min, limits.mach_max, n_m)
+    vc = tas_to_mach_inv(hc)[:, None] * mach[None, :]
+    hcc = np.broadcast_to(hc[:, None], vc.shape)
+    lo_c, hi_c = m.speed_limits(hcc)
+    return _Base(
+        e_mid=e_mid,
+        h=h,
+        v=vv,
+        ok=ok,
+        qs=m.dynamic_pressure_area(v_safe, h),
+        mach=v_safe / tas_to_mach_inv(h),
+        pmax=pmax,
+        idle=m.idle_thrust(v_safe, h),
+        thrust_cl=thrust_cl,
+        f_cl=fuel_table(m.model)(thrust_cl),
+        cl_vg=wind.groundspeed(0, vv, h),
+        de_vg=wind.groundspeed(2, vv, h),
+        cr_h=hcc,
+        cr_v=vc,
+        cr_mach=np.broadcast_to(mach[None, :], vc.shape),
+        cr_ok=(vc >= lo_c) & (vc <= hi_c * 1.0001),
+        cr_qs=m.dynamic_pressure_area(vc, hcc),
+        cr_pmax=m.max_thrust(vc, hcc),
+        cr_vg=wind.groundspeed(1, vc, hcc),
+    )
 
 
 def build_grids(
@@ -117,55 +238,43 @@ def build_grids(
     n_h: int = 40,
     n_hc: int = 27,
     n_mach: int = 41,
+    h_floor: float = 0.0,
 ) -> Grids:
-    """The grids of GD eqs. 8-10 at the given masses [kg] (per energy cell for climb/descent)."""
-    e_mid = 0.5 * (energy[1:] + energy[:-1])
-    frac = np.linspace(0.0, 1.0, n_h)
-    h = np.minimum(e_mid, m.ceiling)[:, None] * frac[None, :]
-    v = speed_at(e_mid[:, None], h)
-    lo, hi = m.speed_limits(h)
-    ok = (v >= lo) & (v <= hi * 1.0001)
-    vv = np.where(ok, v, np.nan)
-    drag_cl = m.drag(climb_mass[:, None], np.nan_to_num(vv, nan=100.0), h)
-    drag_de = m.drag(descent_mass[:, None], np.nan_to_num(vv, nan=100.0), h)
-    pmax = m.max_thrust(np.nan_to_num(vv, nan=100.0), h)
-    ok_cl = ok & (THRUST_MARGIN * pmax > drag_cl)
-    thrust = pmax[:, :, None] * CLIMB_THRUST[None, None, :]
-    w_cl = (climb_mass * G0)[:, None, None]
-    nv_cl = (thrust - drag_cl[:, :, None]) / w_cl * vv[:, :, None]
+    """The grids of GD eqs. 8-10 at the given masses [kg] (per energy cell for climb/descent),
+    the climb and descent no lower than ``h_floor`` [m] (GD's h_min1 of eq. 6)."""
+    b = _base(m, wind, limits, energy, n_h, n_hc, n_mach, h_floor)
+    polar, fuel = drag_polar(m.model), fuel_table(m.model)
+    w_cl = climb_mass * G0
+    w_de = descent_mass * G0
+    drag_cl = polar.drag(climb_mass[:, None], b.qs, b.mach)
+    drag_de = polar.drag(descent_mass[:, None], b.qs, b.mach)
+    ok_cl = b.ok & (THRUST_MARGIN * b.pmax > drag_cl)
+    nv_cl = (b.thrust_cl - drag_cl[:, :, None]) * (b.v / w_cl[:, None])[:, :, None]
     nv_cl = np.where(ok_cl[:, :, None] & (nv_cl > 1e-3), nv_cl, np.nan)
-    f_cl = m.fuel_flow(thrust)
-    idle = m.idle_thrust(np.nan_to_num(vv, nan=100.0), h)
-    nv_de = (idle - drag_de) / (descent_mass * G0)[:, None] * vv
-    nv_de = np.where(ok & (nv_de < -1e-3), nv_de, np.nan)
-    f_de = m.fuel_flow(idle)
-
-    hc = np.linspace(limits.altitude_min, min(limits.altitude_max, m.ceiling), n_hc)
-    mach = np.linspace(limits.mach_min, limits.mach_max, n_mach)
-    vc = tas_to_mach_inv(hc)[:, None] * mach[None, :]
-    hcc = np.broadcast_to(hc[:, None], vc.shape)
-    lo_c, hi_c = m.speed_limits(hcc)
-    d_cr = m.drag(cruise_mass, vc, hcc)
-    ok_cr = (vc >= lo_c) & (vc <= hi_c * 1.0001) & (THRUST_MARGIN * m.max_thrust(vc, hcc) > d_cr)
-    f_cr = np.where(ok_cr, m.fuel_flow(d_cr), np.nan)
+    gap = np.maximum(drag_de - b.idle, 0.0)
+    thrust_de = b.idle[:, :, None] + gap[:, :, None] * DESCENT_THRUST[None, None, :]
+    nv_de = (thrust_de - drag_de[:, :, None]) * (b.v / w_de[:, None])[:, :, None]
+    nv_de = np.where(b.ok[:, :, None] & (nv_de < -1e-3), nv_de, np.nan)
+    d_cr = polar.drag(cruise_mass, b.cr_qs, b.cr_mach)
+    ok_cr = b.cr_ok & (THRUST_MARGIN * b.cr_pmax > d_cr)
     return Grids(
         energy=energy,
-        e_mid=e_mid,
-        cl_h=h,
-        cl_v=vv,
-        cl_vg=wind.groundspeed(0, vv, h),
+        e_mid=b.e_mid,
+        cl_h=b.h,
+        cl_v=b.v,
+        cl_vg=b.cl_vg,
         cl_nv=nv_cl,
-        cl_f=f_cl,
-        de_h=h,
-        de_v=vv,
-        de_vg=wind.groundspeed(2, vv, h),
+        cl_f=b.f_cl,
+        de_h=b.h,
+        de_v=b.v,
+        de_vg=b.de_vg,
         de_nv=nv_de,
-        de_f=f_de,
-        cr_h=hcc,
-        cr_v=vc,
-        cr_mach=np.broadcast_to(mach[None, :], vc.shape),
-        cr_vg=wind.groundspeed(1, vc, hcc),
-        cr_f=f_cr,
+        de_f=fuel(thrust_de),
+        cr_h=b.cr_h,
+        cr_v=b.cr_v,
+        cr_mach=b.cr_mach,
+        cr_vg=b.cr_vg,
+        cr_f=np.where(ok_cr, fuel(d_cr), np.nan),
     )
 
 
@@ -258,20 +367,22 @@ def climb_programme(g: Grids, lambda_t: float, k: float) -> Programme:
 
 
 def descent_programme(g: Grids, lambda_t: float, k: float) -> Programme:
-    """GD eq. 9: at each energy the h (idle thrust) maximising the eq. 8 ratio (n_xa < 0)."""
+    """GD eq. 9: at each energy the (h, P) maximising the eq. 8 ratio where ``n_xa < 0``."""
     # maximum of the ratio = minimum of its negative
-    neg = -(g.de_f + lambda_t - k * g.de_vg0) * g.de_inv + g.de_pen
-    best = np.argmin(neg, axis=1)
-    r = np.arange(neg.shape[0])
-    ok = np.isfinite(neg[r, best])
+    neg = -(g.de_f + (lambda_t - k * g.de_vg0)[:, :, None]) * g.de_inv + g.de_pen
+    flat = neg.reshape(neg.shape[0], -1)
+    best = np.argmin(flat, axis=1)
+    r = np.arange(flat.shape[0])
+    ok = np.isfinite(flat[r, best])
+    jh, jp = np.unravel_index(best, neg.shape[1:])
     de = np.diff(g.energy)
-    nv = np.where(ok, g.de_nv[r, best], np.inf)
+    nv = np.where(ok, g.de_nv[r, jh, jp], np.inf)
     dt = de / np.abs(nv)
     return Programme(
         ok=ok,
-        altitude=g.de_h[r, best],
-        tas=g.de_v[r, best],
+        altitude=g.de_h[r, jh],
+        tas=g.de_v[r, jh],
         dt=dt,
-        dx=np.where(ok, g.de_vg[r, best] * dt, 0.0),
-        df=np.where(ok, g.de_f[r, best] * dt, 0.0),
+        dx=np.where(ok, g.de_vg[r, jh] * dt, 0.0),
+        df=np.where(ok, g.de_f[r, jh, jp] * dt, 0.0),
     )

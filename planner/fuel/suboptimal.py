@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 from planner.atmosphere import R_AIR, cas_to_tas, isa_pressure, isa_temperature, tas_to_mach
 from planner.fuel.model import energy_model, specific_energy, speed_at
 from planner.fuel.optimum import MinFuelProblem, _Candidate, _solver
-from planner.fuel.programmes import CLIMB_THRUST
+from planner.fuel.programmes import CLIMB_THRUST, DESCENT_THRUST
 from planner.units import G0
 
 FloatArray = NDArray[np.float64]
@@ -244,7 +244,17 @@ def fly(
                 captured, phase, sin_n = True, 1, sin_cr
             thrust = float(np.clip(mass * G0 * nx_n + drag, ph.idle_thrust(v, h), pmax))
         else:
-            thrust = ph.idle_thrust(v, h)
+            # eq. 9's thrust at the current state, as eq. 22 for the climb: the level between
+            # idle and the drag maximising (f + lambda_x V_g + lambda_t)/(n_xa V), n_xa < 0
+            idle = ph.idle_thrust(v, h)
+            thrusts = idle + max(drag - idle, 0.0) * DESCENT_THRUST
+            nx_levels = (thrusts - drag) / (mass * G0)
+            f_levels = np.array([ph.fuel_flow(float(x)) for x in thrusts])
+            crit = np.where(
+                nx_levels < -1e-4, (f_levels + lam_x * vg + lambda_t) / (nx_levels * v), -np.inf
+            )
+            best = int(np.argmax(crit)) if np.isfinite(crit).any() else 0
+            thrust = float(thrusts[best])
             nx_n = (thrust - drag) / (mass * G0)
             sin_n = _sin_needed(tab.h_descent, e, h, v, nx_n, k, -1)
             sin_n = max(sin_n, _sin_cas_limit(ph, h, v, nx_n, k), k.k_h1 * (h_floor - h) / v)
