@@ -1,13 +1,32 @@
 """Minimum fuel within a given time: planner.fuel against openap-top (issue 15, acceptance 2).
 
 openap-top (TU Delft, CasADi + IPOPT direct collocation on openap's models) solves a whole
-flight (100 ft to 100 ft) for an objective. It has no required-time constraint, so we give it
-ours as a price: the objective ``fuel + lambda * t`` with a time price ``lambda`` [kg/s]
-(lambda = 0: free time). Its optimum then is the minimum-fuel flight for the time it found
-(Lagrangian duality), and we ask planner.fuel for that same required time, range, mass,
-boundary speeds and wind, and compare the fuel. A uniform wind is given to openap-top as a
-constant-field object with its ``calc_u``/``calc_v`` interface (its ``PolyWind`` fits a
-regression whose intercept it then leaves out, so a uniform field would vanish).
+flight (100 ft to 100 ft) for an objective. Each case here is the same minimum-fuel problem
+for both: type, mass (openap-top's 0.83 MTOW), range, a required flight time and a uniform
+wind. The required time is a factor of our own free-time optimum's (our window runs from the
+fastest flight, ~0.87 of it, to maximum endurance); openap-top gets it as its final time,
+pinned by its final-state bounds (:class:`_TimedFlight`), and minimises fuel. A uniform wind is
+given to openap-top as a constant-field object with its ``calc_u``/``calc_v`` interface (its
+``PolyWind`` fits a regression whose intercept it then leaves out, so a uniform field would
+vanish).
+
+Two differences of the reference are measured, not tuned away:
+
+- openap-top's aircraft flies Mach as a control: its fuel flow is openap's
+  ``FuelFlow.enroute(..., acc=0)`` and its thrust bound ``(T_max - D) V >= m g h'``, so its
+  kinetic energy is free (an energy-state model pays it: GD eq. 2 counts it in E). Re-costed
+  per interval with the thrust ``T = D + m g dE/dt / V``, E = h + V^2/2g from its node states,
+  its climb needs up to 1.3 T_max (``intervals_over_max_thrust``, ``peak_thrust_ratio``).
+  Each case is therefore solved twice by openap-top: as published, and with its acceleration
+  paid (:func:`_paying_acceleration`: its own NLP with, per interval, the thrust bound
+  ``(T_max - D) V - m g h' - m V a >= 0`` and the objective's fuel at ``enroute(..., acc=a)``,
+  ``a`` the speed change between nodes over the interval). The second is the same physics as
+  ours.
+- Its collocation grid: 20 intervals at 500 km (one per 50 km, at least 20). ``--convergence``
+  solves the 500 km cases again on twice as many.
+
+Fuel is openap-top's objective at its solution (its collocation quadrature of the fuel flow,
+plus the acceleration's fuel when paid).
 
 Needs the ``bench`` extra (``pip install -e '.[bench]'``: openap-top, casadi). Prints
 ``name: value unit`` lines, one block per case, then the medians; ``--json PATH`` also writes
@@ -17,46 +36,51 @@ the cases.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import statistics
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+import openap
 from pyproj import Geod
 
 from planner.atmosphere import cas_to_tas
-from planner.errors import InfeasibleTimeError
 from planner.fuel.model import energy_model
 from planner.fuel.optimum import MinFuelProblem, default_limits, solve
 from planner.fuel.wind import RouteWind
+from planner.units import FT, G0, KT
 
 _GEOD = Geod(ellps="WGS84")
+MASS_FRACTION = 0.83  # of MTOW, openap-top's m0
+END_ALTITUDE = 100.0 * FT  # openap-top's h_min, where it starts and ends
 
 
 @dataclass(frozen=True)
 class Case:
     actype: str
     range_km: float
-    lambda_t: float  # openap-top's time price [kg/s]
+    time_factor: float  # required time / our free-time optimum's
     wind_u: float  # uniform wind towards the east [m/s]; the route flies east
-    mass_frac: float = 0.83  # of MTOW
 
 
 CASES = [
-    Case("A320", 500, 0.0, 0.0),
-    Case("A320", 1000, 0.0, 0.0),
-    Case("A320", 1000, 0.5, 0.0),
-    Case("A320", 1000, -0.3, 0.0),
-    Case("A320", 1500, 0.0, 0.0),
-    Case("A320", 1000, 0.0, 20.0),
-    Case("A320", 1000, 0.3, -20.0),
-    Case("B738", 500, 0.5, 0.0),
-    Case("B738", 1000, 0.0, 0.0),
-    Case("B738", 1500, -0.3, 0.0),
-    Case("B738", 1000, 0.0, 20.0),
-    Case("B738", 1500, 0.5, -20.0),
+    Case("A320", 500, 0.95, 0.0),
+    Case("A320", 500, 1.0, 0.0),
+    Case("A320", 500, 1.08, 0.0),
+    Case("A320", 1000, 0.95, 0.0),
+    Case("A320", 1000, 1.0, 20.0),
+    Case("A320", 1500, 1.05, -20.0),
+    Case("B738", 500, 1.0, 0.0),
+    Case("B738", 500, 1.08, -20.0),
+    Case("B738", 1000, 0.95, 0.0),
+    Case("B738", 1000, 1.05, 20.0),
+    Case("B738", 1500, 1.0, 0.0),
+    Case("B738", 1500, 0.95, 0.0),
 ]
 
 
@@ -73,67 +97,46 @@ class _ConstantWind:
         return self.v + 0.0 * h
 
 
-def run_openap_top(c: Case) -> dict[str, Any]:
-    """openap-top's optimum of ``fuel + lambda t`` for the case."""
+def _timed_flight_class() -> Any:
     from openap import top  # the bench extra
 
-    lat0, lon0 = 50.0, 5.0
-    lon1, lat1, _ = _GEOD.fwd(lon0, lat0, 90.0, c.range_km * 1000.0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        opt = top.CompleteFlight(c.actype, (lat0, lon0), (lat1, lon1), m0=c.mass_frac)
-        if c.wind_u:
-            opt.wind = _ConstantWind(c.wind_u, 0.0)
+    class _TimedFlight(top.CompleteFlight):  # type: ignore[misc]
+        """openap-top's complete flight with its final time pinned to ``required_time``."""
 
-        def objective(x: Any, u: Any, dt: Any, **kw: Any) -> Any:
-            return opt.obj_fuel(x, u, dt, **kw) + c.lambda_t * dt
+        required_time: float = 0.0
 
-        t0 = time.perf_counter()
-        df = opt.trajectory(objective=objective, return_failed=True)
-        elapsed = time.perf_counter() - t0
-    ok = bool(opt.solver.stats()["success"])
-    return {
-        "elapsed_s": elapsed,
-        "success": ok,
-        "fuel_kg": float(df.mass.iloc[0] - df.mass.iloc[-1]),
-        "time_s": float(df.ts.iloc[-1]),
-        "range_m": float(opt.range),
-        "mass_kg": float(df.mass.iloc[0]),
-        "tas0": float(df.tas.iloc[0]) * 1852 / 3600,
-        "tasf": float(df.tas.iloc[-1]) * 1852 / 3600,
-        "h0": float(df.h.iloc[0]),
-        "hf": float(df.h.iloc[-1]),
-        "max_alt_ft": float(df.altitude.max()),
-        "cruise_mach": float(df.mach.iloc[len(df) // 2]),
-    }
+        def init_conditions(self, **kwargs: Any) -> None:
+            super().init_conditions(**kwargs)
+            self.x_f_lb[4] = self.x_f_ub[4] = self.required_time
+
+    return _TimedFlight
 
 
-def run_ours(c: Case, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
-    """planner.fuel for openap-top's time, range, mass, boundary states and wind."""
+def _problem(c: Case) -> MinFuelProblem:
     m = energy_model(c.actype)
+    mtow = float(openap.prop.aircraft(c.actype)["mtow"])
     # our programmes fly no slower than the CAS floor (openap-top starts and ends at Mach
-    # 0.1-0.3 at 100 ft): the end speeds are raised to it, a few kg of kinetic energy
-    floor0 = float(cas_to_tas(m.cas_min, ref["h0"]))
-    floorf = float(cas_to_tas(m.cas_min, ref["hf"]))
-    p = MinFuelProblem(
+    # 0.1-0.3 at 100 ft, its own choice): both ends at that floor
+    v_end = float(cas_to_tas(m.cas_min, END_ALTITUDE))
+    return MinFuelProblem(
         m,
-        ref["mass_kg"],
-        ref["range_m"],
+        MASS_FRACTION * mtow,
+        c.range_km * 1000.0,
         default_limits(m),
         RouteWind.uniform(along=c.wind_u),
-        initial_altitude=ref["h0"],
-        initial_tas=max(ref["tas0"], floor0),
-        final_altitude=ref["hf"],
-        final_tas=max(ref["tasf"], floorf),
+        initial_altitude=END_ALTITUDE,
+        initial_tas=v_end,
+        final_altitude=END_ALTITUDE,
+        final_tas=v_end,
     )
-    t_req = ref["time_s"]
-    try:
-        r = solve(p, required_time=t_req)
-    except InfeasibleTimeError as e:
-        # openap-top flew faster (or slower) than our window: compare at its nearer end
-        w = e.extra["window"]
-        t_req = min(max(t_req, w["earliest_s"]), w["latest_s"])
-        r = solve(p, required_time=t_req)
+
+
+def run_ours(c: Case, repeat: int = 5) -> dict[str, Any]:
+    """planner.fuel: the free-time optimum, then the case's required time (timed)."""
+    p = _problem(c)
+    free = solve(p)
+    t_req = c.time_factor * free.time
+    r = solve(p, required_time=t_req)
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -141,13 +144,143 @@ def run_ours(c: Case, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
         times.append(time.perf_counter() - t0)
     return {
         "elapsed_s": statistics.median(times),
+        "required_time_s": t_req,
+        "free_time_s": free.time,
         "fuel_kg": r.fuel,
         "time_s": r.time,
         "lambda_t": r.lambda_t,
-        "cruise_alt_ft": r.cruise_altitude / 0.3048,
-        "cruise_mach": r.cruise_mach,
+        "max_alt_ft": float(np.max(r.altitude)) / FT,
+        "cruise_alt_ft": r.cruise_altitude / FT if r.cruise_time > 0 else None,
+        "cruise_mach": r.cruise_mach if r.cruise_time > 0 else None,
         "window_s": r.window,
+        "mass_kg": p.mass,
     }
+
+
+@contextlib.contextmanager
+def _paying_acceleration(opt: Any) -> Iterator[None]:
+    """Within the block, openap-top's NLP pays its kinetic energy.
+
+    openap-top builds its NLP and calls ``casadi.nlpsol`` inside one method; we intercept that
+    call, find its node states ``X_k`` and interval controls ``U_k`` by name, and add per
+    interval ``k`` (speed ``V_k`` = its Mach at node ``k``, ``a_k = (V_{k+1} - V_k) / dt`` with
+    the next interval's Mach at node ``k+1``): the thrust bound
+    ``(T_max - D) V_k - m g vs_k - m V_k a_k >= 0`` and, to the objective,
+    ``[enroute(acc=a_k) - enroute(acc=0)] dt``. The mass state keeps openap-top's own fuel
+    flow (a few tens of kg: a second-order change of the drag).
+    """
+    import casadi as ca
+    import openap.casadi as oc
+    from openap.aero import fpm, ft, kts
+
+    real = ca.nlpsol
+
+    def nlpsol(name: str, plugin: str, nlp: dict[str, Any], opts: dict[str, Any]) -> Any:
+        syms = {x.name(): x for x in ca.symvar(nlp["x"])}
+        n = int(opt.nodes)
+        xs = [syms["X0"]] + [syms[f"X_{k}"] for k in range(1, n + 1)]
+        us = [syms[f"U_{k}"] for k in range(n)]
+        dt = syms["ts_final"] / n
+        g, extra = [], 0
+        for k in range(n):
+            h, m, mach, vs = xs[k][2], xs[k][3], us[k][0], us[k][1]
+            v = oc.aero.mach2tas(mach, h)
+            v1 = oc.aero.mach2tas(us[k + 1][0] if k + 1 < n else mach, xs[k + 1][2])
+            acc = (v1 - v) / dt
+            tmax = opt.thrust.cruise(v / kts, h / ft)
+            drag = opt.drag.clean(m, v / kts, h / ft)
+            g.append((tmax - drag) * v - m * oc.aero.g0 * vs - m * v * acc)
+            ff = opt.fuelflow.enroute
+            extra = (
+                extra
+                + (ff(m, v / kts, h / ft, vs / fpm, acc=acc) - ff(m, v / kts, h / ft, vs / fpm))
+                * dt
+            )
+        solver = real(name, plugin, dict(nlp, f=nlp["f"] + extra, g=ca.vertcat(nlp["g"], *g)), opts)
+
+        class _Solver:
+            def __call__(self, **kw: Any) -> Any:
+                kw["lbg"] = np.concatenate([kw["lbg"], np.zeros(n)])
+                kw["ubg"] = np.concatenate([kw["ubg"], np.full(n, np.inf)])
+                return solver(**kw)
+
+            def stats(self) -> Any:
+                return solver.stats()
+
+        return _Solver()
+
+    ca.nlpsol = nlpsol
+    try:
+        yield
+    finally:
+        ca.nlpsol = real
+
+
+def run_openap_top(
+    c: Case, required_time: float, nodes: int | None = None, pay_acceleration: bool = False
+) -> dict[str, Any]:
+    """openap-top's minimum fuel for the case at ``required_time`` [s]."""
+    lat0, lon0 = 50.0, 5.0
+    lon1, lat1, _ = _GEOD.fwd(lon0, lat0, 90.0, c.range_km * 1000.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        opt = _timed_flight_class()(c.actype, (lat0, lon0), (lat1, lon1), m0=MASS_FRACTION)
+        opt.required_time = float(required_time)
+        if nodes is not None:
+            opt.setup(nodes=nodes, max_nodes=max(nodes, 120))
+        if c.wind_u:
+            opt.wind = _ConstantWind(c.wind_u, 0.0)
+        hook = _paying_acceleration(opt) if pay_acceleration else contextlib.nullcontext()
+        t0 = time.perf_counter()
+        with hook:
+            df = opt.trajectory(objective="fuel", return_failed=True)
+        elapsed = time.perf_counter() - t0
+    stats = opt.solver.stats()
+    _, over, peak = _acceleration_cost(c.actype, df)
+    return {
+        "elapsed_s": elapsed,
+        "success": bool(stats["success"]),
+        "status": str(stats.get("return_status")),
+        "nodes": int(opt.nodes),
+        "fuel_kg": float(opt.solution["f"]),
+        "mass_fuel_kg": float(df.mass.iloc[0] - df.mass.iloc[-1]),
+        "intervals_over_max_thrust": over,
+        "intervals": len(df) - 1,
+        "peak_thrust_ratio": peak,
+        "time_s": float(df.ts.iloc[-1]),
+        "range_m": float(opt.range),
+        "max_alt_ft": float(df.altitude.max()),
+        "mass_kg": float(df.mass.iloc[0]),
+    }
+
+
+def _acceleration_cost(actype: str, df: Any) -> tuple[float, int, float]:
+    """Fuel [kg] openap-top's solution would add by paying its kinetic energy, the number of
+    its intervals whose thrust would then exceed the maximum, and the peak T/T_max.
+
+    Per interval between nodes (its controls are constant on each): the drag at the mean
+    state, the thrust with and without the kinetic-energy rate, openap's fuel law on both.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        drag = openap.Drag(actype, wave_drag=True, use_synonym=True)
+        thrust = openap.Thrust(actype, use_synonym=True)
+        ff = openap.FuelFlow(actype, use_synonym=True)
+    t = df.ts.to_numpy()
+    h = df.h.to_numpy()
+    v = df.tas.to_numpy() * KT
+    m = df.mass.to_numpy()
+    dt = np.diff(t)
+    vm = 0.5 * (v[1:] + v[:-1])
+    hm = 0.5 * (h[1:] + h[:-1])
+    d = drag.clean(m[:-1], vm / KT, hm / FT)
+    dh = np.diff(h)
+    dke = np.diff(v * v) / (2.0 * G0)
+    t_no = d + m[:-1] * G0 * dh / (dt * vm)
+    t_ke = t_no + m[:-1] * G0 * dke / (dt * vm)
+    extra = float(np.sum((ff.at_thrust(t_ke) - ff.at_thrust(t_no)) * dt))
+    ratio = t_ke / thrust.cruise(vm / KT, hm / FT)
+    return extra, int(np.sum(ratio > 1.0)), float(np.max(ratio))
 
 
 def main() -> None:
@@ -155,33 +288,56 @@ def main() -> None:
     ap.add_argument("--json", default=None, help="write the cases to this file")
     ap.add_argument("--cases", type=int, default=len(CASES), help="run the first N cases")
     ap.add_argument("--skip", type=int, default=0, help="skip the first N cases")
+    ap.add_argument(
+        "--convergence", action="store_true", help="500 km cases again on twice the nodes"
+    )
     args = ap.parse_args()
     rows = []
     for i, c in enumerate(CASES[: args.cases]):
         if i < args.skip:
             continue
-        ref = run_openap_top(c)
-        ours = run_ours(c, ref)
+        ours = run_ours(c)
+        ref = run_openap_top(c, ours["required_time_s"])
+        paid = run_openap_top(c, ours["required_time_s"], pay_acceleration=True)
         d = 100.0 * (ours["fuel_kg"] / ref["fuel_kg"] - 1.0)
-        rows.append({"case": c.__dict__, "openap_top": ref, "ours": ours, "fuel_diff_pct": d})
-        tag = f"case{i:02d}.{c.actype}.{c.range_km:.0f}km.lam{c.lambda_t:+.1f}.wind{c.wind_u:+.0f}"
-        print(f"{tag}.openap_top.fuel: {ref['fuel_kg']:.1f} kg (success {ref['success']})")
-        print(f"{tag}.openap_top.time: {ref['time_s']:.0f} s")
-        print(f"{tag}.openap_top.max_alt: {ref['max_alt_ft']:.0f} ft")
-        print(f"{tag}.ours.fuel: {ours['fuel_kg']:.1f} kg (lambda_t {ours['lambda_t']:.4f} kg/s)")
-        print(f"{tag}.ours.time: {ours['time_s']:.0f} s (window {ours['window_s'][0]:.0f}.."
-              f"{ours['window_s'][1]:.0f} s)")  # fmt: skip
-        print(f"{tag}.ours.cruise: {ours['cruise_alt_ft']:.0f} ft M{ours['cruise_mach']:.3f}")
+        d_paid = 100.0 * (ours["fuel_kg"] / paid["fuel_kg"] - 1.0)
+        row = {"case": c.__dict__, "openap_top": ref, "openap_top_paid": paid, "ours": ours}
+        row.update(fuel_diff_pct=d, fuel_diff_paid_pct=d_paid)
+        tag = f"case{i:02d}.{c.actype}.{c.range_km:.0f}km.t{c.time_factor:.2f}.wind{c.wind_u:+.0f}"
+        print(f"{tag}.required_time: {ours['required_time_s']:.0f} s "
+              f"(our free optimum {ours['free_time_s']:.0f} s, window "
+              f"{ours['window_s'][0]:.0f}..{ours['window_s'][1]:.0f} s)")  # fmt: skip
+        for name, r in (("openap_top", ref), ("openap_top_acceleration_paid", paid)):
+            print(f"{tag}.{name}.fuel: {r['fuel_kg']:.1f} kg ({r['status']}, {r['nodes']} "
+                  f"nodes, time {r['time_s']:.0f} s, max {r['max_alt_ft']:.0f} ft; "
+                  f"{r['intervals_over_max_thrust']}/{r['intervals']} intervals over the "
+                  f"maximum thrust with the acceleration paid, peak "
+                  f"{r['peak_thrust_ratio']:.2f})")  # fmt: skip
+        print(f"{tag}.ours.fuel: {ours['fuel_kg']:.1f} kg (lambda_t {ours['lambda_t']:.4f} kg/s, "
+              f"time {ours['time_s']:.0f} s, max {ours['max_alt_ft']:.0f} ft)")  # fmt: skip
         print(f"{tag}.fuel_diff: {d:+.2f} %")
+        print(f"{tag}.fuel_diff_acceleration_paid: {d_paid:+.2f} %")
         print(f"{tag}.elapsed: openap-top {ref['elapsed_s']:.2f} s, ours "
               f"{ours['elapsed_s'] * 1e3:.1f} ms")  # fmt: skip
+        if args.convergence and c.range_km <= 500:
+            for pay in (False, True):
+                fine = run_openap_top(
+                    c, ours["required_time_s"], nodes=2 * ref["nodes"], pay_acceleration=pay
+                )
+                row[f"openap_top_fine{'_paid' if pay else ''}"] = fine
+                print(f"{tag}.openap_top{'_acceleration_paid' if pay else ''}_{fine['nodes']}"
+                      f"_nodes.fuel: {fine['fuel_kg']:.1f} kg ({fine['status']})")  # fmt: skip
+        rows.append(row)
     diffs = [abs(r["fuel_diff_pct"]) for r in rows]
+    paid = [abs(r["fuel_diff_paid_pct"]) for r in rows]
     t_ref = statistics.median(r["openap_top"]["elapsed_s"] for r in rows)
     t_ours = statistics.median(r["ours"]["elapsed_s"] for r in rows)
     print(f"fuel_anchor.cases: {len(rows)}")
     print(f"fuel_anchor.max_abs_fuel_diff: {max(diffs):.2f} %")
     print(f"fuel_anchor.median_abs_fuel_diff: {statistics.median(diffs):.2f} %")
     print(f"fuel_anchor.within_2pct: {sum(d <= 2.0 for d in diffs)}/{len(rows)}")
+    print(f"fuel_anchor.max_abs_fuel_diff_acceleration_paid: {max(paid):.2f} %")
+    print(f"fuel_anchor.within_2pct_acceleration_paid: {sum(d <= 2.0 for d in paid)}/{len(rows)}")
     print(f"fuel_anchor.median_elapsed.openap_top: {t_ref:.2f} s")
     print(f"fuel_anchor.median_elapsed.ours: {t_ours * 1e3:.1f} ms")
     print(f"fuel_anchor.speedup_median: {t_ref / t_ours:.0f} x")

@@ -581,13 +581,17 @@ def _profile(
     alt = np.concatenate(([p.initial_altitude], cl.altitude[ic]))
     tas = np.concatenate(([p.initial_tas], cl.tas[ic]))
     phase = np.zeros(alt.size)
-    # cruise: two points
+    # cruise: two points; without cruise (climb and descent fill the range) they sit at the
+    # top of climb, where the flight turns, not at eq. 10's optimum it never reached
+    h_cr = c.cruise.altitude
+    if c.cruise_distance <= 0.0 and t_cr <= 0.0:
+        h_cr, tas_cr = float(alt[-1]), float(tas[-1])
     x_toc, t_toc, b_toc = dist[-1], tt[-1], burnt[-1]
     x_tod, t_tod, b_tod = x_toc + c.cruise_distance, t_toc + t_cr, b_toc + f_cr
     dist = np.concatenate((dist, [x_toc, x_tod], x_tod + np.cumsum(dx_d)))
     tt = np.concatenate((tt, [t_toc, t_tod], t_tod + np.cumsum(dt_d)))
     burnt = np.concatenate((burnt, [b_toc, b_tod], b_tod + np.cumsum(df_d)))
-    alt = np.concatenate((alt, [c.cruise.altitude] * 2, de.altitude[idd]))
+    alt = np.concatenate((alt, [h_cr] * 2, de.altitude[idd]))
     tas = np.concatenate((tas, [tas_cr] * 2, de.tas[idd]))
     phase = np.concatenate((phase, [1.0, 1.0], np.full(idd.size, 2.0)))
     dist[-1], alt[-1], tas[-1] = p.range, p.final_altitude, p.final_tas
@@ -605,9 +609,9 @@ def _profile(
         descent_time=c.descent_time,
         top_of_climb=float(x_toc),
         top_of_descent=float(x_tod),
-        cruise_altitude=c.cruise.altitude,
+        cruise_altitude=h_cr,
         cruise_tas=float(tas_cr),
-        cruise_mach=float(tas_cr * tas_to_mach_inv(c.cruise.altitude) ** -1),
+        cruise_mach=float(tas_cr * tas_to_mach_inv(h_cr) ** -1),
         window=window,
         time_error=time_error,
         distance=dist,
