@@ -10,23 +10,27 @@ given to openap-top as a constant-field object with its ``calc_u``/``calc_v`` in
 ``PolyWind`` fits a regression whose intercept it then leaves out, so a uniform field would
 vanish).
 
-Two differences of the reference are measured, not tuned away:
+Three differences of the reference are measured, not tuned away:
 
 - openap-top's aircraft flies Mach as a control: its fuel flow is openap's
   ``FuelFlow.enroute(..., acc=0)`` and its thrust bound ``(T_max - D) V >= m g h'``, so its
   kinetic energy is free (an energy-state model pays it: GD eq. 2 counts it in E). Re-costed
   per interval with the thrust ``T = D + m g dE/dt / V``, E = h + V^2/2g from its node states,
   its climb needs up to 1.3 T_max (``intervals_over_max_thrust``, ``peak_thrust_ratio``).
-  Each case is therefore solved twice by openap-top: as published, and with its acceleration
-  paid (:func:`_paying_acceleration`: its own NLP with, per interval, the thrust bound
-  ``(T_max - D) V - m g h' - m V a >= 0`` and the objective's fuel at ``enroute(..., acc=a)``,
-  ``a`` the speed change between nodes over the interval). The second is the same physics as
-  ours.
+- Its thrust has no lower bound: in the descent it goes below idle (to zero and below, the
+  fuel law floored at 3 % of the maximum), i.e. free drag devices; ours descends at idle or
+  more (GD §3; openap's ``descent_idle``).
 - Its collocation grid: 20 intervals at 500 km (one per 50 km, at least 20). ``--convergence``
   solves the 500 km cases again on twice as many.
 
-Fuel is openap-top's objective at its solution (its collocation quadrature of the fuel flow,
-plus the acceleration's fuel when paid).
+Each case is therefore solved twice by openap-top: as published, and energy-consistent
+(:func:`_energy_consistent`: its own NLP with the acceleration paid and the thrust held above
+idle), the second being the same physics as ours. openap-top chooses its first and last Mach
+(0.1-0.3 at 100 ft; its controls are constant over an interval, so pinning them would hold a
+whole 140 s interval at that speed); we are then solved again from its start speed to its
+end speed (no slower than our CAS floor), at the same required time. Fuel is openap-top's
+objective at its solution (its collocation quadrature of the fuel flow, plus the
+acceleration's fuel when paid).
 
 Needs the ``bench`` extra (``pip install -e '.[bench]'``: openap-top, casadi). Prints
 ``name: value unit`` lines, one block per case, then the medians; ``--json PATH`` also writes
@@ -101,7 +105,8 @@ def _timed_flight_class() -> Any:
     from openap import top  # the bench extra
 
     class _TimedFlight(top.CompleteFlight):  # type: ignore[misc]
-        """openap-top's complete flight with its final time pinned to ``required_time``."""
+        """openap-top's complete flight with its final time pinned to ``required_time`` and its
+        first and last Mach to ``end_mach``."""
 
         required_time: float = 0.0
 
@@ -112,12 +117,12 @@ def _timed_flight_class() -> Any:
     return _TimedFlight
 
 
-def _problem(c: Case) -> MinFuelProblem:
+def _problem(c: Case, tas0: float = 0.0, tasf: float = 0.0) -> MinFuelProblem:
+    """The case for planner.fuel, starting at ``tas0`` and ending at ``tasf`` [m/s] at 100 ft,
+    no slower than our CAS floor (the programmes fly no slower)."""
     m = energy_model(c.actype)
     mtow = float(openap.prop.aircraft(c.actype)["mtow"])
-    # our programmes fly no slower than the CAS floor (openap-top starts and ends at Mach
-    # 0.1-0.3 at 100 ft, its own choice): both ends at that floor
-    v_end = float(cas_to_tas(m.cas_min, END_ALTITUDE))
+    floor = float(cas_to_tas(m.cas_min, END_ALTITUDE))
     return MinFuelProblem(
         m,
         MASS_FRACTION * mtow,
@@ -125,17 +130,22 @@ def _problem(c: Case) -> MinFuelProblem:
         default_limits(m),
         RouteWind.uniform(along=c.wind_u),
         initial_altitude=END_ALTITUDE,
-        initial_tas=v_end,
+        initial_tas=max(tas0, floor),
         final_altitude=END_ALTITUDE,
-        final_tas=v_end,
+        final_tas=max(tasf, floor),
     )
 
 
-def run_ours(c: Case, repeat: int = 5) -> dict[str, Any]:
-    """planner.fuel: the free-time optimum, then the case's required time (timed)."""
-    p = _problem(c)
-    free = solve(p)
-    t_req = c.time_factor * free.time
+def required_time(c: Case) -> tuple[float, float, tuple[float, float]]:
+    """The case's required time [s]: its factor of our free-time optimum's (from the CAS floor
+    to the CAS floor), with that optimum's time and our window."""
+    free = solve(_problem(c))
+    return c.time_factor * free.time, free.time, free.window
+
+
+def run_ours(c: Case, t_req: float, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
+    """planner.fuel at ``t_req`` from openap-top's (``ref``) start speed to its end speed."""
+    p = _problem(c, ref["tas0"], ref["tasf"])
     r = solve(p, required_time=t_req)
     times = []
     for _ in range(repeat):
@@ -144,30 +154,28 @@ def run_ours(c: Case, repeat: int = 5) -> dict[str, Any]:
         times.append(time.perf_counter() - t0)
     return {
         "elapsed_s": statistics.median(times),
-        "required_time_s": t_req,
-        "free_time_s": free.time,
         "fuel_kg": r.fuel,
         "time_s": r.time,
         "lambda_t": r.lambda_t,
         "max_alt_ft": float(np.max(r.altitude)) / FT,
-        "cruise_alt_ft": r.cruise_altitude / FT if r.cruise_time > 0 else None,
-        "cruise_mach": r.cruise_mach if r.cruise_time > 0 else None,
-        "window_s": r.window,
-        "mass_kg": p.mass,
+        "tas0": p.initial_tas,
+        "tasf": p.final_tas,
     }
 
 
 @contextlib.contextmanager
-def _paying_acceleration(opt: Any) -> Iterator[None]:
-    """Within the block, openap-top's NLP pays its kinetic energy.
+def _energy_consistent(opt: Any) -> Iterator[None]:
+    """Within the block, openap-top's NLP pays its kinetic energy and keeps thrust >= idle.
 
     openap-top builds its NLP and calls ``casadi.nlpsol`` inside one method; we intercept that
     call, find its node states ``X_k`` and interval controls ``U_k`` by name, and add per
     interval ``k`` (speed ``V_k`` = its Mach at node ``k``, ``a_k = (V_{k+1} - V_k) / dt`` with
     the next interval's Mach at node ``k+1``): the thrust bound
-    ``(T_max - D) V_k - m g vs_k - m V_k a_k >= 0`` and, to the objective,
-    ``[enroute(acc=a_k) - enroute(acc=0)] dt``. The mass state keeps openap-top's own fuel
-    flow (a few tens of kg: a second-order change of the drag).
+    ``(T_max - D) V_k - m g vs_k - m V_k a_k >= 0``, the idle bound
+    ``D + m g sin(gamma_k) + m a_k >= T_idle`` (openap's ``descent_idle``, ours: openap-top's
+    thrust otherwise goes to zero in the descent, its fuel law floored at 3 %) and, to the
+    objective, ``[enroute(acc=a_k) - enroute(acc=0)] dt``. The mass state keeps openap-top's
+    own fuel flow (a few tens of kg: a second-order change of the drag).
     """
     import casadi as ca
     import openap.casadi as oc
@@ -190,6 +198,10 @@ def _paying_acceleration(opt: Any) -> Iterator[None]:
             tmax = opt.thrust.cruise(v / kts, h / ft)
             drag = opt.drag.clean(m, v / kts, h / ft)
             g.append((tmax - drag) * v - m * oc.aero.g0 * vs - m * v * acc)
+            # and no lower than idle: descending steeper takes drag devices, not less thrust
+            gamma = ca.arctan2(vs, v)
+            thrust = drag + m * oc.aero.g0 * ca.sin(gamma) + m * acc
+            g.append(thrust - opt.thrust.descent_idle(v / kts, h / ft))
             ff = opt.fuelflow.enroute
             extra = (
                 extra
@@ -200,8 +212,8 @@ def _paying_acceleration(opt: Any) -> Iterator[None]:
 
         class _Solver:
             def __call__(self, **kw: Any) -> Any:
-                kw["lbg"] = np.concatenate([kw["lbg"], np.zeros(n)])
-                kw["ubg"] = np.concatenate([kw["ubg"], np.full(n, np.inf)])
+                kw["lbg"] = np.concatenate([kw["lbg"], np.zeros(2 * n)])
+                kw["ubg"] = np.concatenate([kw["ubg"], np.full(2 * n, np.inf)])
                 return solver(**kw)
 
             def stats(self) -> Any:
@@ -217,7 +229,7 @@ def _paying_acceleration(opt: Any) -> Iterator[None]:
 
 
 def run_openap_top(
-    c: Case, required_time: float, nodes: int | None = None, pay_acceleration: bool = False
+    c: Case, required_time: float, nodes: int | None = None, consistent: bool = False
 ) -> dict[str, Any]:
     """openap-top's minimum fuel for the case at ``required_time`` [s]."""
     lat0, lon0 = 50.0, 5.0
@@ -230,7 +242,7 @@ def run_openap_top(
             opt.setup(nodes=nodes, max_nodes=max(nodes, 120))
         if c.wind_u:
             opt.wind = _ConstantWind(c.wind_u, 0.0)
-        hook = _paying_acceleration(opt) if pay_acceleration else contextlib.nullcontext()
+        hook = _energy_consistent(opt) if consistent else contextlib.nullcontext()
         t0 = time.perf_counter()
         with hook:
             df = opt.trajectory(objective="fuel", return_failed=True)
@@ -251,6 +263,8 @@ def run_openap_top(
         "range_m": float(opt.range),
         "max_alt_ft": float(df.altitude.max()),
         "mass_kg": float(df.mass.iloc[0]),
+        "tas0": float(df.tas.iloc[0]) * KT,
+        "tasf": float(df.tas.iloc[-1]) * KT,
     }
 
 
@@ -296,48 +310,61 @@ def main() -> None:
     for i, c in enumerate(CASES[: args.cases]):
         if i < args.skip:
             continue
-        ours = run_ours(c)
-        ref = run_openap_top(c, ours["required_time_s"])
-        paid = run_openap_top(c, ours["required_time_s"], pay_acceleration=True)
+        t_req, t_free, window = required_time(c)
+        ref = run_openap_top(c, t_req)
+        cons = run_openap_top(c, t_req, consistent=True)
+        ours = run_ours(c, t_req, ref)
+        ours_c = run_ours(c, t_req, cons, repeat=1)
         d = 100.0 * (ours["fuel_kg"] / ref["fuel_kg"] - 1.0)
-        d_paid = 100.0 * (ours["fuel_kg"] / paid["fuel_kg"] - 1.0)
-        row = {"case": c.__dict__, "openap_top": ref, "openap_top_paid": paid, "ours": ours}
-        row.update(fuel_diff_pct=d, fuel_diff_paid_pct=d_paid)
+        d_c = 100.0 * (ours_c["fuel_kg"] / cons["fuel_kg"] - 1.0)
+        row = {
+            "case": c.__dict__,
+            "required_time_s": t_req,
+            "openap_top": ref,
+            "openap_top_energy_consistent": cons,
+            "ours": ours,
+            "ours_energy_consistent": ours_c,
+            "fuel_diff_pct": d,
+            "fuel_diff_energy_consistent_pct": d_c,
+        }
         tag = f"case{i:02d}.{c.actype}.{c.range_km:.0f}km.t{c.time_factor:.2f}.wind{c.wind_u:+.0f}"
-        print(f"{tag}.required_time: {ours['required_time_s']:.0f} s "
-              f"(our free optimum {ours['free_time_s']:.0f} s, window "
-              f"{ours['window_s'][0]:.0f}..{ours['window_s'][1]:.0f} s)")  # fmt: skip
-        for name, r in (("openap_top", ref), ("openap_top_acceleration_paid", paid)):
-            print(f"{tag}.{name}.fuel: {r['fuel_kg']:.1f} kg ({r['status']}, {r['nodes']} "
-                  f"nodes, time {r['time_s']:.0f} s, max {r['max_alt_ft']:.0f} ft; "
+        print(f"{tag}.required_time: {t_req:.0f} s (our free optimum {t_free:.0f} s, window "
+              f"{window[0]:.0f}..{window[1]:.0f} s)")  # fmt: skip
+        for name, r, o in (("", ref, ours), ("energy_consistent.", cons, ours_c)):
+            print(f"{tag}.{name}openap_top.fuel: {r['fuel_kg']:.1f} kg ({r['status']}, "
+                  f"{r['nodes']} nodes, time {r['time_s']:.0f} s, max {r['max_alt_ft']:.0f} ft, "
+                  f"Mach {r['tas0'] / 340.3:.2f}..{r['tasf'] / 340.3:.2f} at the ends; "
                   f"{r['intervals_over_max_thrust']}/{r['intervals']} intervals over the "
                   f"maximum thrust with the acceleration paid, peak "
                   f"{r['peak_thrust_ratio']:.2f})")  # fmt: skip
-        print(f"{tag}.ours.fuel: {ours['fuel_kg']:.1f} kg (lambda_t {ours['lambda_t']:.4f} kg/s, "
-              f"time {ours['time_s']:.0f} s, max {ours['max_alt_ft']:.0f} ft)")  # fmt: skip
+            print(f"{tag}.{name}ours.fuel: {o['fuel_kg']:.1f} kg (lambda_t {o['lambda_t']:.4f} "
+                  f"kg/s, time {o['time_s']:.0f} s, max {o['max_alt_ft']:.0f} ft)")  # fmt: skip
         print(f"{tag}.fuel_diff: {d:+.2f} %")
-        print(f"{tag}.fuel_diff_acceleration_paid: {d_paid:+.2f} %")
+        print(f"{tag}.fuel_diff_energy_consistent: {d_c:+.2f} %")
         print(f"{tag}.elapsed: openap-top {ref['elapsed_s']:.2f} s, ours "
               f"{ours['elapsed_s'] * 1e3:.1f} ms")  # fmt: skip
         if args.convergence and c.range_km <= 500:
-            for pay in (False, True):
-                fine = run_openap_top(
-                    c, ours["required_time_s"], nodes=2 * ref["nodes"], pay_acceleration=pay
-                )
-                row[f"openap_top_fine{'_paid' if pay else ''}"] = fine
-                print(f"{tag}.openap_top{'_acceleration_paid' if pay else ''}_{fine['nodes']}"
-                      f"_nodes.fuel: {fine['fuel_kg']:.1f} kg ({fine['status']})")  # fmt: skip
+            for cons_ in (False, True):
+                fine = run_openap_top(c, t_req, nodes=2 * ref["nodes"], consistent=cons_)
+                o = run_ours(c, t_req, fine, repeat=1)
+                name = "energy_consistent." if cons_ else ""
+                row[f"openap_top_{'energy_consistent_' if cons_ else ''}fine"] = fine
+                dd = 100 * (o["fuel_kg"] / fine["fuel_kg"] - 1)
+                print(f"{tag}.{name}openap_top_{fine['nodes']}_nodes.fuel: "
+                      f"{fine['fuel_kg']:.1f} kg ({fine['status']}; ours from its end speeds "
+                      f"{o['fuel_kg']:.1f} kg, {dd:+.2f} %)")  # fmt: skip
         rows.append(row)
     diffs = [abs(r["fuel_diff_pct"]) for r in rows]
-    paid = [abs(r["fuel_diff_paid_pct"]) for r in rows]
+    paid = [abs(r["fuel_diff_energy_consistent_pct"]) for r in rows]
     t_ref = statistics.median(r["openap_top"]["elapsed_s"] for r in rows)
     t_ours = statistics.median(r["ours"]["elapsed_s"] for r in rows)
     print(f"fuel_anchor.cases: {len(rows)}")
     print(f"fuel_anchor.max_abs_fuel_diff: {max(diffs):.2f} %")
     print(f"fuel_anchor.median_abs_fuel_diff: {statistics.median(diffs):.2f} %")
     print(f"fuel_anchor.within_2pct: {sum(d <= 2.0 for d in diffs)}/{len(rows)}")
-    print(f"fuel_anchor.max_abs_fuel_diff_acceleration_paid: {max(paid):.2f} %")
-    print(f"fuel_anchor.within_2pct_acceleration_paid: {sum(d <= 2.0 for d in paid)}/{len(rows)}")
+    print(f"fuel_anchor.max_abs_fuel_diff_energy_consistent: {max(paid):.2f} %")
+    print(f"fuel_anchor.median_abs_fuel_diff_energy_consistent: {statistics.median(paid):.2f} %")
+    print(f"fuel_anchor.within_2pct_energy_consistent: {sum(d <= 2.0 for d in paid)}/{len(rows)}")
     print(f"fuel_anchor.median_elapsed.openap_top: {t_ref:.2f} s")
     print(f"fuel_anchor.median_elapsed.ours: {t_ours * 1e3:.1f} ms")
     print(f"fuel_anchor.speedup_median: {t_ref / t_ours:.0f} x")

@@ -35,13 +35,14 @@ from functools import lru_cache
 import numpy as np
 import openap
 from numpy.typing import NDArray
+from scipy.optimize import brentq
 
 from planner.atmosphere import cas_to_tas, tas_to_mach
 from planner.descent import DescentConditions, descent_profile, min_drag_cas
 from planner.errors import PlannerError
 from planner.fuel.model import energy_model
-from planner.fuel.optimum import MinFuelProblem, _solver, default_limits
-from planner.fuel.programmes import Limits
+from planner.fuel.optimum import LAMBDA_FAST, MinFuelProblem, _solver, default_limits
+from planner.fuel.programmes import Limits, cruise_optimum
 from planner.fuel.wind import RouteWind
 from planner.performance import performance
 from planner.units import DEG, FT, KT, NM
@@ -203,9 +204,9 @@ def _cruise_curve(
     """GD's fuel(T) front from the horizon to the fix, from the nominal time to the window."""
     em = energy_model(m.model)  # type: ignore[attr-defined]
     lim = default_limits(em)
-    lim = Limits(
-        lim.mach_min, lim.mach_max, max(lim.altitude_min, s.fix_altitude), lim.altitude_max
-    )
+    # the flight keeps its cruise level or goes lower (GD's "given flight level"): an arrival
+    # 200 NM out is not advised to climb
+    lim = Limits(lim.mach_min, lim.mach_max, max(lim.altitude_min, s.fix_altitude), h_cr)
     p = MinFuelProblem(
         em,
         mass,
@@ -219,25 +220,33 @@ def _cruise_curve(
     )
     first = _solver(p, None)
     sv = _solver(p, first.evaluate(0.0))
-    # nominal: the programme whose cruise Mach is the WRAP one (the flight as planned)
+    # nominal: the time price whose cruise Mach (eq. 10) is the WRAP one, the flight as
+    # planned (eq. 10 alone is cheap: no programme to run); the front from there down to
+    # maximum endurance
     m_nom = float(v_cr * tas_to_mach(1.0, h_cr))
-    lams = np.concatenate((np.linspace(sv.lambda_slow, 0.0, 12), np.linspace(0.05, 3.0, 10)))
-    cands = [sv.evaluate(float(x)) for x in lams]
+
+    def mach_gap(lam: float) -> float:
+        return cruise_optimum(sv.g, lam).mach - m_nom
+
+    lo, hi = sv.lambda_slow, LAMBDA_FAST
+    if mach_gap(lo) >= 0.0:
+        lam_nom = lo
+    elif mach_gap(hi) <= 0.0:
+        lam_nom = hi
+    else:
+        lam_nom = float(brentq(mach_gap, lo, hi, xtol=1e-4))
+    nom = sv.evaluate(lam_nom)
+    cands = [sv.evaluate(float(x)) for x in np.linspace(lo, lam_nom, 11)[:-1]]
+    t_nom, f_nom = nom.time, nom.climb_fuel + nom.cruise_fuel + nom.descent_fuel
     t = np.array([c.time for c in cands])
     f = np.array([c.climb_fuel + c.cruise_fuel + c.descent_fuel for c in cands])
     mach = np.array([c.cruise.mach for c in cands])
     order = np.argsort(t)
     t, f, mach = t[order], f[order], mach[order]
-    keep = np.concatenate(([True], np.diff(t) > 1e-6))
-    t, f, mach = t[keep], f[keep], mach[keep]
-    # the nominal time: where the front's cruise Mach crosses the planned one
-    by_mach = np.argsort(mach)
-    t_nom = float(np.interp(m_nom, mach[by_mach], t[by_mach]))
-    f_nom = float(np.interp(t_nom, t, f))
-    sel = t > t_nom
+    sel = np.concatenate((np.diff(t) > 1e-6, [True])) & (t > t_nom + 1e-6)
     tt = np.concatenate(([0.0], t[sel] - t_nom))
     ff = np.concatenate(([0.0], f[sel] - f_nom))
-    mm = np.concatenate(([m_nom], mach[sel]))
+    mm = np.concatenate(([nom.cruise.mach], mach[sel]))
     return Curve("cruise_speed", tt, _convex(tt, ff), mm)
 
 

@@ -207,14 +207,25 @@ class _Solver:
         if c is not None and c.cruise_distance > 0.0:
             return c
         # No cruise: the range ends the climb before the cruise energy, and lambda_x is no
-        # longer fixed by eq. 10 but by the range (GD eq. 4 with two free constants). We
-        # take the lambda_x (a multiple of the cruise one) that minimises fuel + lambda_t T
-        # among those whose climb and descent programmes fill the range.
-        best = c
-        for f in _K_FACTORS:
+        # longer fixed by eq. 10 but by the range (GD eq. 4 with two free constants). Each
+        # lambda_x (a multiple of the cruise one) gives a flight whose climb and descent fill
+        # the range; we take the one minimising fuel + lambda_t T, searching from eq. 10's
+        # value in the direction that improves it (the optimum is mostly 1.0-1.1 of it).
+        def cost(f: float) -> tuple[float, _Candidate | None]:
             ck = self._join(lambda_t, cr, cr.k * f if cr.k > 0 else cr.k / f)
-            if ck is not None and (best is None or ck.cost < best.cost):
-                best = ck
+            return (np.inf if ck is None else ck.cost), ck
+
+        best = c
+        best_cost = np.inf if c is None else c.cost
+        for ladder in (_K_UP, _K_DOWN):
+            improved = False
+            for f in ladder:
+                cf, ck = cost(f)
+                if cf >= best_cost:
+                    break
+                best, best_cost, improved = ck, cf, True
+            if improved:
+                break
         if best is None:
             raise PlannerError(
                 "the range is too short for the climb and descent between the given states",
@@ -270,8 +281,10 @@ class _Solver:
         )
 
 
-# lambda_x candidates of a flight without cruise, as multiples of the cruise value
-_K_FACTORS = (0.85, 1.1, 1.25, 1.5)
+# lambda_x candidates of a flight without cruise, as multiples of the cruise value: up from
+# it, else down
+_K_UP = (1.1, 1.2, 1.35, 1.5)
+_K_DOWN = (0.92, 0.85, 0.75)
 
 
 def _reach(

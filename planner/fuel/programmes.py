@@ -188,8 +188,9 @@ def _make_base(
 ) -> _Base:
     e_mid = 0.5 * (energy[1:] + energy[:-1])
     frac = np.linspace(0.0, 1.0, n_h)
-    # GD eq. 6's h_min1..h_max1: from the altitude floor up to the ceiling (or E: V >= 0)
-    top = np.minimum(e_mid, m.ceiling)
+    # GD eq. 6's h_min1..h_max1: from the altitude floor up to the ceiling or the highest
+    # altitude the limits allow (GD's "given flight level"), and E (V >= 0)
+    top = np.minimum(e_mid, min(m.ceiling, limits.altitude_max))
     h = h_floor + np.maximum(top - h_floor, 0.0)[:, None] * frac[None, :]
     v = speed_at(e_mid[:, None], h)
     lo, hi = m.speed_limits(h)
