@@ -23,7 +23,7 @@ from app.middleware import (
     UploadLimitMiddleware,
 )
 from app.routes import ROUTER_MODULES
-from app.services import pending_plans
+from app.services import fuel_advice, pending_plans
 from app.settings import Settings, get_settings
 from app.store.db import make_engine, make_sessionmaker
 
@@ -89,6 +89,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         start_queue_logging(s.log_level)
         state = build_state(s)
         app.state.aman = state
+        fuel_advice.start_warm_up(state)  # fuel curves off the write path
         # A worker under a supervisor (uvicorn --workers N) stops, gracefully, when its
         # supervisor dies: its jobs are handed back rather than left to an orphan.
         exit_with_parent(lambda: os.kill(os.getpid(), signal.SIGTERM))
@@ -97,6 +98,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             yield
         finally:
             pending_plans.stop(state)
+            fuel_advice.stop_warm_up(state)
             state.jobs.shutdown()
             state.engine.dispose()
 

@@ -4,11 +4,15 @@
    optimum (EA) and GD §3's sub-optimal law (SO) flown on a point mass, first without a
    time constraint (lambda_t = 0 for both, GD Fig. 1), then for a required time 76/78.5 of
    the free one (GD's ratio: 76 min against 78.5); each with its own lambda_t.
-2. Speed (acceptance 5): one min-fuel profile (median of 20); advisories for 50 flights.
+2. Speed (acceptance 5): one min-fuel profile (median of 20); the fuel curves of one type
+   (what a type first seen on the write path costs once), the start-up warm-up
+   (app.services.fuel_advice, a background thread) and advisories for 50 flights with the
+   curves ready and with every type unseen.
 3. Fuel-priced absorption (acceptance 4): the ESGG demo schedule (the service, real demo
    bundle) and 200 random arrivals at one runway: advised vs the current rule vs all
    holding, per flight and in total, beside the published ESGG anchor (Smetanova et al.,
-   OpenSky Symposium 2024: 90 arrivals, "Fuel = 8281.11").
+   OpenSky Symposium 2024: 90 arrivals, "Fuel = 8281.11"; benchmarks/fuel_day.py replays
+   that day itself).
 
 Prints ``name: value unit`` lines. The machine is shared by other jobs: times are wall-clock
 medians, read them as orders of magnitude.
@@ -23,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from app.services.fuel_advice import COMMON_TYPES, warm_up
+from benchmarks.fuel_day import anchor
 from planner.fuel import absorption
 from planner.fuel.absorption import ArrivalSetting, advise
 from planner.fuel.model import energy_model
@@ -31,15 +37,6 @@ from planner.fuel.suboptimal import calibrated_offset, fly, fly_to_time
 from planner.scheduling.live import LiveFlight, default_window, reschedule
 from planner.scheduling.separation import SeparationRules, wake_category
 from planner.units import FT, KT, NM
-
-# The published anchor (/work/shared/data/scheduling/esgg_opt_2024.*, see PROVENANCE.md there):
-# the objective of the authors' optimised schedule, the sum over its 90 arrivals of the fuel of
-# each one's cheapest candidate profile (our reading of the .dat: FUEL of the profiles in
-# AP[a]), and the mean flight time of the chosen profiles (TT).
-ANCHOR_FUEL = 8281.11
-ANCHOR_MIN_FUEL = 8127.98
-ANCHOR_ARRIVALS = 90
-ANCHOR_MEAN_TT = 590.1
 
 
 def table1() -> None:
@@ -93,14 +90,35 @@ def speed() -> None:
     print(f"speed.min_fuel_profile.median: {statistics.median(times) * 1e3:.1f} ms")
     print(f"speed.min_fuel_profile.max: {max(times) * 1e3:.1f} ms")
     flights = _random_arrivals(50, seed=50)
-    for label, clear in (("cold_curves", True), ("warm", False)):
-        if clear:
-            absorption.mechanisms.cache_clear()
-        t0 = time.perf_counter()
-        for f in flights:
-            advise(f["type"], f["delay"], f["split"], SETTING)
-        el = time.perf_counter() - t0
-        print(f"speed.advisories_50.{label}: {el:.3f} s")
+    types = sorted({f["type"] for f in flights})
+    # the write path after start-up: app.services.fuel_advice.start_warm_up built the curves
+    absorption._core.cache_clear()
+    absorption.mechanisms.cache_clear()
+    t0 = time.perf_counter()
+    warm_up(list(COMMON_TYPES))
+    print(f"speed.warm_up_{len(COMMON_TYPES)}_types: {time.perf_counter() - t0:.2f} s (background)")
+    per_type = []
+    for t in types:
+        absorption._core.cache_clear()
+        t1 = time.perf_counter()
+        absorption.prepare(t)
+        per_type.append(time.perf_counter() - t1)
+    print(f"speed.curves_one_type.median: {statistics.median(per_type) * 1e3:.0f} ms")
+    print(f"speed.curves_one_type.max: {max(per_type) * 1e3:.0f} ms")
+    warm_up(types)
+    t0 = time.perf_counter()
+    for f in flights:
+        advise(f["type"], f["delay"], f["split"], SETTING)
+    el = time.perf_counter() - t0
+    print(f"speed.advisories_50.curves_ready: {el:.3f} s ({len(types)} types)")
+    # the worst write: every type first seen on it (openap's data already read)
+    absorption._core.cache_clear()
+    absorption.mechanisms.cache_clear()
+    t0 = time.perf_counter()
+    for f in flights:
+        advise(f["type"], f["delay"], f["split"], SETTING)
+    el = time.perf_counter() - t0
+    print(f"speed.advisories_50.all_types_unseen: {el:.3f} s ({len(types)} types built)")
 
 
 SETTING = ArrivalSetting()
@@ -204,10 +222,11 @@ def main() -> None:
     rnd = _random_arrivals(200, seed=15)
     r_adv, r_rule, r_hold = _report("random200", rnd)
     _per_flight("random200.flight", rnd, limit=10)
-    print(f"anchor.esgg_opt_2024.fuel: {ANCHOR_FUEL:.2f} kg ({ANCHOR_ARRIVALS} arrivals)")
-    print(f"anchor.esgg_opt_2024.min_fuel: {ANCHOR_MIN_FUEL:.2f} kg (each arrival's cheapest)")
-    print(f"anchor.esgg_opt_2024.delay_fuel: {ANCHOR_FUEL - ANCHOR_MIN_FUEL:.2f} kg")
-    print(f"anchor.esgg_opt_2024.per_arrival: {ANCHOR_FUEL / ANCHOR_ARRIVALS:.1f} kg")
+    an = anchor()
+    print(f"anchor.esgg_opt_2024.fuel: {an['objective']:.2f} kg ({an['arrivals']:.0f} arrivals)")
+    print(f"anchor.esgg_opt_2024.min_fuel: {an['cheapest']:.2f} kg (each arrival's cheapest)")
+    print(f"anchor.esgg_opt_2024.delay_fuel: {an['delay_fuel']:.2f} kg")
+    print(f"anchor.esgg_opt_2024.per_arrival: {an['fuel'] / an['arrivals']:.1f} kg")
     if plan_fuel:
         print(f"demo.plan_fuel.per_arrival: {statistics.mean(plan_fuel):.1f} kg (planner.plan)")
     print(f"random200.delay_fuel.per_arrival.advised: {r_adv / len(rnd):.2f} kg")

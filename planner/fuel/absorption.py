@@ -29,7 +29,7 @@ below cruise; beyond that curve's window the rest is priced as holding).
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -134,7 +134,50 @@ class _Mechanisms:
 
 @lru_cache(maxsize=256)
 def mechanisms(aircraft_type: str, setting: ArrivalSetting) -> _Mechanisms:
-    """The four fuel curves of ``aircraft_type`` in ``setting`` (cached: per type and setting)."""
+    """The four fuel curves of ``aircraft_type`` in ``setting`` (cached: per type and setting).
+
+    The costly part (GD's front and the descent law) does not depend on the path-stretch
+    window, which differs per airport: it is :func:`prepare`'s, cached per type and the rest
+    of the setting.
+    """
+    core = _core(aircraft_type, replace(setting, path_stretch_window=0.0))
+    curves = dict(core.curves)
+    w = setting.path_stretch_window
+    curves["path_stretch"] = Curve(
+        "path_stretch", np.array([0.0, w]), np.array([0.0, core.stretch_flow * w]), np.zeros(2)
+    )
+    big = 86400.0
+    curves["holding"] = Curve(
+        "holding", np.array([0.0, big]), np.array([0.0, core.hold_flow * big]), np.zeros(2)
+    )
+    return _Mechanisms(
+        curves, core.hold_cas, core.stretch_cas, core.fix_altitude, core.cruise_altitude, core.mass
+    )
+
+
+def prepare(aircraft_type: str, setting: ArrivalSetting | None = None) -> None:
+    """Build and cache the costly curves of ``aircraft_type`` (any path-stretch window).
+
+    A fraction of a second per type (GD's front and the CAS - M* - CAS law); what a service
+    does at start-up, off its write path. Raises like :func:`advise` for an unknown type.
+    """
+    _core(aircraft_type, replace(setting or ArrivalSetting(), path_stretch_window=0.0))
+
+
+@dataclass(frozen=True)
+class _Core:
+    curves: dict[str, Curve]  # cruise_speed, descent_mach
+    hold_cas: float
+    stretch_cas: float
+    hold_flow: float  # kg/s
+    stretch_flow: float  # kg/s
+    fix_altitude: float
+    cruise_altitude: float
+    mass: float
+
+
+@lru_cache(maxsize=256)
+def _core(aircraft_type: str, setting: ArrivalSetting) -> _Core:
     perf = performance(aircraft_type)
     m = energy_model(aircraft_type)
     mass = setting.mass if setting.mass is not None else perf.masses.typical_landing
@@ -149,23 +192,22 @@ def mechanisms(aircraft_type: str, setting: ArrivalSetting) -> _Mechanisms:
         "descent_mach": _descent_curve(perf, mass, setting, h_cr, m_cr, fix_cas),
     }
     h_fix = setting.fix_altitude
-    stretch_cas = fix_cas
     hold_cas = min(230.0 * KT, min_drag_cas(_dc(perf, mass, h_cr, m_cr, h_fix, fix_cas)))
-    f_stretch = _level_fuel_flow(m, mass, h_fix, stretch_cas, 1.0)
     n_turn = 1.0 / np.cos(25.0 * DEG)
     f_hold = 0.5 * (
         _level_fuel_flow(m, mass, h_fix, hold_cas, 1.0)
         + _level_fuel_flow(m, mass, h_fix, hold_cas, n_turn)
     )
-    w = setting.path_stretch_window
-    curves["path_stretch"] = Curve(
-        "path_stretch", np.array([0.0, w]), np.array([0.0, f_stretch * w]), np.zeros(2)
+    return _Core(
+        curves=curves,
+        hold_cas=hold_cas,
+        stretch_cas=fix_cas,
+        hold_flow=f_hold,
+        stretch_flow=_level_fuel_flow(m, mass, h_fix, fix_cas, 1.0),
+        fix_altitude=h_fix,
+        cruise_altitude=h_cr,
+        mass=mass,
     )
-    big = 86400.0
-    curves["holding"] = Curve(
-        "holding", np.array([0.0, big]), np.array([0.0, f_hold * big]), np.zeros(2)
-    )
-    return _Mechanisms(curves, hold_cas, stretch_cas, h_fix, h_cr, mass)
 
 
 @lru_cache(maxsize=64)
@@ -389,4 +431,13 @@ def _part(mech: _Mechanisms, kind: str, t: float) -> Part:
     return Part(kind, t, c.at(t), None, cas, mech.fix_altitude, dist)
 
 
-__all__ = ["KINDS", "Advice", "ArrivalSetting", "Curve", "Part", "advise", "mechanisms"]
+__all__ = [
+    "KINDS",
+    "Advice",
+    "ArrivalSetting",
+    "Curve",
+    "Part",
+    "advise",
+    "mechanisms",
+    "prepare",
+]

@@ -206,6 +206,7 @@ class _Solver:
         c = self._join(lambda_t, cr, cr.k)
         if c is not None and c.cruise_distance > 0.0:
             return c
+
         # No cruise: the range ends the climb before the cruise energy, and lambda_x is no
         # longer fixed by eq. 10 but by the range (GD eq. 4 with two free constants). Each
         # lambda_x (a multiple of the cruise one) gives a flight whose climb and descent fill

@@ -102,3 +102,18 @@ def test_schedule_entries_carry_advisory_and_fuel(client, admin_headers, planner
         for a in adv["actions"]:
             assert a["time_s"] <= adv["windows_s"][a["action"]] + 1e-6
             assert "F1" in a["where"]
+
+
+def test_fuel_curves_are_warmed_up_off_the_write_path(client):
+    from app.services import fuel_advice
+    from planner.fuel import absorption
+
+    th, stop = client.app.state.aman.caches["fuel_warm_up"]
+    assert th.daemon and th.name == "aman-fuel-curves"
+    stop.set()  # the test's own warm-up below is enough
+    th.join(timeout=120)
+    fuel_advice.warm_up(["A320", "ZZZZ"])  # an unknown type is skipped, not an error
+    before = absorption._core.cache_info().misses
+    f = fuel_advice.advisory_fields("A320", 300.0, (0.0, 0.0, 300.0), max_path_stretch_s=90.0)
+    assert f["fuel_kg"] is not None and f["advisory"]["windows_s"]["path_stretch"] == 90.0
+    assert absorption._core.cache_info().misses == before  # priced, nothing built

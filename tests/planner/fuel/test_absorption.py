@@ -54,3 +54,15 @@ def test_bad_delay_or_type():
         advise("A320", -5.0)
     with pytest.raises(PlannerError):
         advise("ZZZZ", 60.0)
+
+
+def test_the_costly_curves_are_shared_by_every_path_stretch_window():
+    from planner.fuel import absorption
+
+    absorption.prepare("A320")
+    before = absorption._core.cache_info().misses
+    a = advise("A320", 400.0, (0.0, 0.0, 400.0), ArrivalSetting(path_stretch_window=60.0))
+    b = advise("A320", 400.0, (0.0, 0.0, 400.0), ArrivalSetting(path_stretch_window=300.0))
+    assert absorption._core.cache_info().misses == before
+    assert a.windows["path_stretch"] == 60.0 and b.windows["path_stretch"] == 300.0
+    assert b.fuel <= a.fuel + 1e-9  # a wider window can only help

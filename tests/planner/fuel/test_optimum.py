@@ -98,3 +98,28 @@ def test_profile_invariants(rng, wind):
     assert np.all(np.diff(r.mass) <= 1e-9)
     e = specific_energy(r.altitude, r.tas)
     assert np.all(e <= specific_energy(M.ceiling, M.mmo * 295.1) + 1.0)
+
+
+def test_flight_keeps_between_its_end_altitudes_floor_and_the_altitude_limit():
+    lim = default_limits(M)
+    low = type(lim)(lim.mach_min, lim.mach_max, lim.altitude_min, 9000.0)
+    p = MinFuelProblem(M, 65000.0, 800e3, low, initial_altitude=900.0, final_altitude=600.0)
+    r = solve(p)
+    assert r.altitude.max() <= 9000.0 + 1e-6  # GD's given flight level (h_max1)
+    assert r.altitude.min() >= 600.0 - 1e-6  # GD's h_min1: no dip below the lower end state
+    assert r.cruise_altitude <= 9000.0 + 1e-6
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.floats(0.02, 0.95))
+def test_any_time_in_the_window_is_met_exactly(share):
+    # the grids make the flight time a staircase of lambda_t; the mix of the programmes on
+    # either side of a step meets any time (range and fuel stay consistent)
+    p = _problem(rng=600e3)
+    lo, hi = solve(p).window
+    t = lo + share * (hi - lo)
+    r = solve(p, required_time=t)
+    assert r.time == pytest.approx(t, abs=1e-3)
+    assert r.distance[-1] == pytest.approx(600e3)
+    assert r.fuel == pytest.approx(r.climb_fuel + r.cruise_fuel + r.descent_fuel)
+    assert r.mass[0] - r.mass[-1] == pytest.approx(r.fuel, rel=1e-9)
