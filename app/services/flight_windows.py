@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -96,6 +97,46 @@ def flight_window(
             return _planner_window(airport, callsign, category, d, tie, planned, prev)
     flight, runway_id, public = record_window(airport, callsign, category, d, note)
     return FlightWindow(flight, runway_id, public)
+
+
+class WindowMemo:
+    """One airport's flight windows as last computed, by callsign, for the next version.
+
+    A window depends on the flight's record, the airport's configuration and the planning
+    inputs (library version, stored forecasts): while the inputs' ``signature`` is the same and
+    the record is the very object the window was computed from (records are never changed in
+    place: a change stores a new one), the window is the same, so an update computes only the
+    flights it changed instead of validating and keying every record again.
+    """
+
+    def __init__(self) -> None:
+        self.signature: str | None = None
+        self._items: dict[str, tuple[dict[str, Any], FlightWindow]] = {}
+
+    def windows(
+        self,
+        signature: str,
+        inputs: PlanningInputs,
+        airport: AirportIn,
+        rows: Sequence[tuple[str, dict[str, Any]]],
+        before: dict[str, dict[str, Any]],
+    ) -> list[FlightWindow]:
+        """:func:`flight_window` of every (callsign, record) of ``rows``, reused when it can."""
+        if signature != self.signature:
+            self._items.clear()
+            self.signature = signature
+        items: dict[str, tuple[dict[str, Any], FlightWindow]] = {}
+        out = []
+        for cs, data in rows:
+            hit = self._items.get(cs)
+            if hit is not None and hit[0] is data:
+                w = hit[1]
+            else:
+                w = flight_window(inputs, airport, cs, data, before.get(cs))
+            items[cs] = (data, w)
+            out.append(w)
+        self._items = items
+        return out
 
 
 def runway_of(airport: AirportIn, d: FlightIn) -> tuple[int, RunwayConfig, FeederFix | None]:

@@ -34,7 +34,7 @@ from app.schemas.schedule import AirportIn
 from app.services import schedule_store
 from app.services.encoding import iso, key, utc
 from app.services.flight_plans import PlanSummaries, entry_plan, plan_summaries
-from app.services.flight_windows import FlightWindow, flight_window
+from app.services.flight_windows import FlightWindow, WindowMemo, flight_window
 from app.services.fuel_advice import advisory_fields
 from app.services.planning_inputs import PlanningInputs
 from app.store.models import Flight
@@ -42,6 +42,8 @@ from planner.scheduling.blocking import BlockingSchedule
 from planner.scheduling.live import reschedule
 from planner.scheduling.separation import SeparationRules, runway_separation
 from planner.units import NM, to_posix
+
+_WINDOWS = "schedule.windows"  # state.caches: {icao: WindowMemo}
 
 
 def clock() -> float:
@@ -98,7 +100,14 @@ def compute_schedule(
     before = {e["callsign"]: e for e in last[1].get("sequence", [])} if last is not None else {}
     inputs = PlanningInputs(session, state, airport)
     rules = SeparationRules(airport.separation, gate_spacing=airport.gate_spacing_nm * NM)
-    windows = [flight_window(inputs, airport, cs, data, before.get(cs)) for cs, data in rows]
+    if state is None:
+        windows = [flight_window(inputs, airport, cs, data, before.get(cs)) for cs, data in rows]
+    else:  # (the caller holds the airport's lock: its memo is this batch's alone)
+        memo = state.caches.setdefault(_WINDOWS, {}).setdefault(icao, WindowMemo())
+        signature = key(
+            airport.model_dump_json(), inputs.library_id, inputs.library_version, inputs.forecasts
+        )
+        windows = memo.windows(signature, inputs, airport, rows, before)
     now = clock() if now is None else now
     live = reschedule(
         [w.flight for w in windows],

@@ -1,18 +1,24 @@
 """Engine, sessions and migrations.
 
 SQLite (the embedded default) runs in WAL mode with ``synchronous=FULL`` so that a commit that
-returned is on disk even if the process is killed right after; PostgreSQL is used as is.
+returned is on disk even if the process is killed right after, and a ``busy_timeout``: a
+writer waits for the single write lock instead of failing (the live write path takes it with
+``BEGIN IMMEDIATE`` for one short transaction, app/services/airport_updates.py); PostgreSQL is
+used as is. JSON columns are encoded with orjson: a schedule version of 50 flights is 150 kB,
+which the standard library takes ~7 ms to write and orjson 0.3 ms.
 Migrations are Alembic's, applied at start-up (under an advisory lock on PostgreSQL so that
 several replicas starting together do not race).
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import orjson
 from alembic import command
 from alembic.config import Config
 from alembic.runtime.migration import MigrationContext
@@ -35,7 +41,7 @@ def make_engine(url: str) -> Engine:
     elif url.startswith("postgresql://"):
         # Make the psycopg 3 driver explicit; plain postgresql:// would mean psycopg2.
         url = "postgresql+psycopg://" + url[len("postgresql://") :]
-    engine = create_engine(url, **kwargs)
+    engine = create_engine(url, json_serializer=json_dumps, json_deserializer=json_loads, **kwargs)
     if engine.dialect.name == "sqlite":
 
         @event.listens_for(engine, "connect")
@@ -48,6 +54,26 @@ def make_engine(url: str) -> Engine:
             cur.close()
 
     return engine
+
+
+def json_dumps(obj: Any) -> str:
+    """JSON text of a column's document: orjson, the standard library for what orjson refuses.
+
+    (Non-finite floats are written as null, where the standard library writes the ``NaN``
+    that PostgreSQL refuses anyway.)
+    """
+    try:
+        return orjson.dumps(obj, option=orjson.OPT_NON_STR_KEYS).decode()
+    except TypeError:
+        return json.dumps(obj)
+
+
+def json_loads(data: str | bytes | bytearray | memoryview) -> Any:
+    """A column's document: orjson, the standard library for the ``NaN`` of older rows."""
+    try:
+        return orjson.loads(data)
+    except orjson.JSONDecodeError:
+        return json.loads(bytes(data) if isinstance(data, memoryview) else data)
 
 
 def make_sessionmaker(engine: Engine) -> sessionmaker[Session]:

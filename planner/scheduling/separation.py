@@ -18,6 +18,7 @@ consecutive aircraft.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -132,16 +133,12 @@ def wake_category(aircraft_type: str, scheme: str = "icao") -> str:
     Raises:
         UnknownAircraftError: when openap does not know the type.
     """
-    from openap import prop  # local import: openap loads its tables on import
-
-    try:
-        data = prop.aircraft(aircraft_type.lower(), use_synonym=True)
-    except Exception as exc:  # openap raises bare ValueError/KeyError variants
+    found = _mtow_span(aircraft_type.lower())
+    if found is None:
         raise UnknownAircraftError(
             f"unknown aircraft type {aircraft_type!r}", loc=("aircraft_type",)
-        ) from exc
-    mtow = float(data["mtow"])  # [kg]
-    span = float(data.get("wing", {}).get("span", 0.0) or 0.0)  # [m]
+        )
+    mtow, span = found
     if scheme == "icao":
         if span > 72.0:
             return "J"
@@ -155,6 +152,22 @@ def wake_category(aircraft_type: str, scheme: str = "icao") -> str:
     if span > 32.0:
         return "D"
     return "E" if mtow >= 15000.0 else "F"
+
+
+@functools.lru_cache(maxsize=1024)
+def _mtow_span(aircraft_type: str) -> tuple[float, float] | None:
+    """(MTOW [kg], wing span [m]) of a lower-case type from openap, None if it has none.
+
+    Cached, unknown types included: openap parses the type's YAML file on every call (about
+    25 ms), and a live feed asks for the same few types all the time.
+    """
+    from openap import prop  # local import: openap loads its tables on import
+
+    try:
+        data = prop.aircraft(aircraft_type, use_synonym=True)
+    except Exception:  # openap raises bare ValueError/KeyError variants
+        return None
+    return float(data["mtow"]), float(data.get("wing", {}).get("span", 0.0) or 0.0)
 
 
 def along_track_wind(

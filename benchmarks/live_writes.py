@@ -1,0 +1,233 @@
+"""The live write path under load (issue 11, acceptance 1): PUT /v1/flights latency of one
+writer and of 8 concurrent writers x 50 updates to one airport, on SQLite and PostgreSQL.
+
+Each database gets a real server (``uvicorn app.main:app``, one worker, on 127.0.0.1) with the
+demo bundle (ESGG, library ``demo-esgg``, ERA5 day; no demo traffic) and 48 arrivals PUT
+first, one every 2 min from 08:30Z on the five entry fixes (A320/B738/E190/A321 in turn: a
+saturated single runway, so an update moves the STAs behind it). Then:
+
+- ``single``: one client, 50 PUTs in a row, each moving one flight's entry by a few seconds
+  (the plans of the moved flights follow in the background, as in service);
+- ``burst``: 8 threads x 50 PUTs, each thread to its own 6 callsigns in turn.
+
+Figures (``name: value unit``): p50/p99/max latency [ms], responses >= 500 and other non-200s,
+versions stored (a burst coalesces), the burst's wall time and the time until no plan is
+pending any more. ``--baseline`` also runs them on the service as of ``BASELINE_REF`` (before
+issue 11; slow: every PUT re-flies plans inside the write lock). PostgreSQL:
+``AMAN_TEST_POSTGRES_URL`` or the local default; a fresh schema, dropped afterwards.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+from typing import Any
+
+import httpx
+from sqlalchemy import create_engine, text
+
+from benchmarks.serving import BASELINE_REF, _baseline_tree, _free_port
+
+ROOT = Path(__file__).resolve().parents[1]
+KEY = "bench-key"
+HEADERS = {"Authorization": f"Bearer {KEY}"}
+FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
+TYPES = ["A320", "B738", "E190", "A321"]
+T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)
+N_FLIGHTS = 48
+WRITERS, UPDATES, PER_WRITER = 8, 50, 6
+PG_DEFAULT = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
+
+
+def flight(k: int, shift_s: int = 0) -> dict[str, Any]:
+    """Arrival ``k``: one every 2 min from T0, its entry moved by ``shift_s``."""
+    t = T0 + timedelta(seconds=120 * k + shift_s)
+    return {
+        "airport_icao": "ESGG",
+        "aircraft_type": TYPES[k % len(TYPES)],
+        "feeder_fix": FIXES[k % len(FIXES)],
+        "eta_feeder": t.isoformat().replace("+00:00", "Z"),
+    }
+
+
+@contextmanager
+def postgres_schema() -> Iterator[str]:
+    """A fresh schema on the configured PostgreSQL (dropped at the end); yields its URL."""
+    base = os.environ.get("AMAN_TEST_POSTGRES_URL") or PG_DEFAULT
+    schema = f"aman_bench_{uuid.uuid4().hex[:10]}"
+    admin = create_engine(base)
+    with admin.begin() as conn:
+        conn.execute(text(f'CREATE SCHEMA "{schema}"'))
+    sep = "&" if "?" in base else "?"
+    try:
+        yield f"{base}{sep}options=-csearch_path%3D{schema}"
+    finally:
+        with admin.begin() as conn:
+            conn.execute(text(f'DROP SCHEMA "{schema}" CASCADE'))
+        admin.dispose()
+
+
+@contextmanager
+def served(root: Path, database_url: str, workdir: Path) -> Iterator[str]:
+    """uvicorn serving ``app.main:app`` from ``root`` on 127.0.0.1; yields its URL (stopped
+    by its pid at the end)."""
+    port = _free_port()
+    env = {k: v for k, v in os.environ.items() if not k.startswith("AMAN_")}
+    env.update(
+        {
+            "PYTHONPATH": str(root),
+            "AMAN_DATA_DIR": str(workdir),
+            "AMAN_DATABASE_URL": database_url,
+            "AMAN_API_KEYS": json.dumps({KEY: "planner"}),
+            "AMAN_LOAD_DEMO": "true",
+            "AMAN_DEMO_TRAFFIC": "false",
+            "AMAN_LOG_LEVEL": "warning",
+        }
+    )
+    code = (
+        "import uvicorn; uvicorn.run('app.main:app', host='127.0.0.1', "
+        f"port={port}, workers=1, log_level='warning', access_log=False)"
+    )
+    log = (workdir / "server.log").open("wb")
+    proc = subprocess.Popen([sys.executable, "-c", code], cwd=workdir, env=env, stdout=log,
+                            stderr=subprocess.STDOUT)  # fmt: skip
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 300
+        while True:
+            if proc.poll() is not None:
+                raise RuntimeError((workdir / "server.log").read_text()[-2000:])
+            try:
+                if httpx.get(f"{url}/readyz", timeout=2).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                pass
+            if time.monotonic() > deadline:
+                raise RuntimeError("the server did not start")
+            time.sleep(0.2)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        log.close()
+
+
+def version(c: httpx.Client) -> int:
+    return int(c.get("/v1/airports/ESGG/schedule").json()["version"])
+
+
+def settle(c: httpx.Client, timeout_s: float = 300.0) -> float:
+    """Seconds until no plan of the schedule is pending."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout_s:
+        seq = c.get("/v1/airports/ESGG/schedule").json()["sequence"]
+        if not any((e.get("plan_note") or "").startswith("pending:") for e in seq):
+            break
+        time.sleep(0.05)
+    return time.perf_counter() - t0
+
+
+def _pct(xs: list[float], q: float) -> float:
+    return statistics.quantiles(xs, n=100, method="inclusive")[q - 1] if len(xs) > 1 else xs[0]
+
+
+def report(prefix: str, ms: list[float], status: dict[int, int]) -> None:
+    print(f"{prefix}_p50: {_pct(ms, 50):.1f} ms")
+    print(f"{prefix}_p99: {_pct(ms, 99):.1f} ms")
+    print(f"{prefix}_max: {max(ms):.1f} ms")
+    print(f"{prefix}_5xx: {sum(n for s, n in status.items() if s >= 500)} responses")
+    print(f"{prefix}_non_200: {sum(n for s, n in status.items() if s != 200)} responses")
+
+
+def run(name: str, root: Path, database_url: str) -> None:
+    """Setup, then the single writer and the burst against one server."""
+    with tempfile.TemporaryDirectory(prefix="aman-live-writes-") as tmp, served(
+        root, database_url, Path(tmp)
+    ) as url, httpx.Client(base_url=url, headers=HEADERS, timeout=120) as c:
+        for k in range(N_FLIGHTS):
+            c.put(f"/v1/flights/WP{k:03d}", json=flight(k)).raise_for_status()
+        settle(c)
+        # one writer
+        ms: list[float] = []
+        status: dict[int, int] = {}
+        v0 = version(c)
+        for i in range(UPDATES):
+            k = (i * 7) % N_FLIGHTS
+            t = time.perf_counter()
+            r = c.put(f"/v1/flights/WP{k:03d}", json=flight(k, 10 * (i % 2) - 5))
+            ms.append((time.perf_counter() - t) * 1e3)
+            status[r.status_code] = status.get(r.status_code, 0) + 1
+        report(f"{name}_single", ms, status)
+        print(f"{name}_single_versions: {version(c) - v0}")
+        print(f"{name}_single_plans_settled_after: {settle(c):.2f} s")
+        # 8 writers
+        ms, status = [], {}
+        lock = threading.Lock()
+
+        def writer(w: int) -> None:
+            with httpx.Client(base_url=url, headers=HEADERS, timeout=120) as wc:
+                for i in range(UPDATES):
+                    k = (w * PER_WRITER + i % PER_WRITER) % N_FLIGHTS
+                    body = flight(k, 7 * ((i * 13 + w) % 9) - 28)
+                    t = time.perf_counter()
+                    try:
+                        code = wc.put(f"/v1/flights/WP{k:03d}", json=body).status_code
+                    except httpx.HTTPError:
+                        code = 599  # no answer at all
+                    with lock:
+                        ms.append((time.perf_counter() - t) * 1e3)
+                        status[code] = status.get(code, 0) + 1
+
+        v0 = version(c)
+        threads = [threading.Thread(target=writer, args=(w,)) for w in range(WRITERS)]
+        t0 = time.perf_counter()
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+        wall = time.perf_counter() - t0
+        report(f"{name}_8x50", ms, status)
+        print(f"{name}_8x50_versions: {version(c) - v0} for {WRITERS * UPDATES} updates")
+        print(f"{name}_8x50_wall: {wall:.2f} s")
+        print(f"{name}_8x50_plans_settled_after: {settle(c):.2f} s")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--baseline", action="store_true", help=f"also run {BASELINE_REF}")
+    ap.add_argument("--no-postgres", action="store_true", help="SQLite only")
+    args = ap.parse_args(sys.argv[1:])
+    print(f"load_average_before: {os.getloadavg()[0]:.2f}")
+    trees = [("", ROOT)]
+    with tempfile.TemporaryDirectory(prefix="aman-baseline-") as base_dir:
+        if args.baseline:
+            tree = _baseline_tree(BASELINE_REF, Path(base_dir))
+            if tree is not None:
+                trees.append(("baseline_", tree))
+        for tag, root in trees:
+            with tempfile.TemporaryDirectory(prefix="aman-sqlite-") as d:
+                run(f"{tag}sqlite", root, f"sqlite:///{Path(d) / 'aman.db'}")
+            if not args.no_postgres:
+                with postgres_schema() as url:
+                    run(f"{tag}postgresql", root, url)
+    print(f"load_average_after: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
