@@ -11,8 +11,10 @@ saturated single runway, so an update moves the STAs behind it). Then:
 - ``burst``: 8 threads x 50 PUTs, each thread to its own 6 callsigns in turn.
 
 Figures (``name: value unit``): p50/p99/max latency [ms], responses >= 500 and other non-200s,
-versions stored (a burst coalesces), the burst's wall time and the time until no plan is
-pending any more. ``--baseline`` also runs them on the service as of ``BASELINE_REF`` (before
+versions stored (a burst coalesces), the burst's wall time, the time until no plan is pending
+any more, and the server process's CPU time per update (while the writers ran; ``..._with_plans``
+until the plans followed): on a shared machine steadier than the latencies. PostgreSQL's own
+CPU is not counted. ``--baseline`` also runs them on the service as of ``BASELINE_REF`` (before
 issue 11; slow: every PUT re-flies plans inside the write lock). PostgreSQL:
 ``AMAN_TEST_POSTGRES_URL`` or the local default; a fresh schema, dropped afterwards.
 """
@@ -79,10 +81,16 @@ def postgres_schema() -> Iterator[str]:
         admin.dispose()
 
 
+def cpu_s(pid: int) -> float:
+    """CPU time (user + system) of process ``pid`` so far [s] (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 @contextmanager
-def served(root: Path, database_url: str, workdir: Path) -> Iterator[str]:
-    """uvicorn serving ``app.main:app`` from ``root`` on 127.0.0.1; yields its URL (stopped
-    by its pid at the end)."""
+def served(root: Path, database_url: str, workdir: Path) -> Iterator[tuple[str, int]]:
+    """uvicorn serving ``app.main:app`` from ``root`` on 127.0.0.1; yields its URL and pid
+    (stopped by its pid at the end)."""
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if not k.startswith("AMAN_")}
     env.update(
@@ -117,7 +125,7 @@ def served(root: Path, database_url: str, workdir: Path) -> Iterator[str]:
             if time.monotonic() > deadline:
                 raise RuntimeError("the server did not start")
             time.sleep(0.2)
-        yield url
+        yield url, proc.pid
     finally:
         proc.terminate()
         try:
@@ -157,9 +165,11 @@ def report(prefix: str, ms: list[float], status: dict[int, int]) -> None:
 
 def run(name: str, root: Path, database_url: str) -> None:
     """Setup, then the single writer and the burst against one server."""
-    with tempfile.TemporaryDirectory(prefix="aman-live-writes-") as tmp, served(
-        root, database_url, Path(tmp)
-    ) as url, httpx.Client(base_url=url, headers=HEADERS, timeout=120) as c:
+    with (
+        tempfile.TemporaryDirectory(prefix="aman-live-writes-") as tmp,
+        served(root, database_url, Path(tmp)) as (url, pid),
+        httpx.Client(base_url=url, headers=HEADERS, timeout=120) as c,
+    ):
         for k in range(N_FLIGHTS):
             c.put(f"/v1/flights/WP{k:03d}", json=flight(k)).raise_for_status()
         settle(c)
@@ -167,15 +177,19 @@ def run(name: str, root: Path, database_url: str) -> None:
         ms: list[float] = []
         status: dict[int, int] = {}
         v0 = version(c)
+        cpu0 = cpu_s(pid)
         for i in range(UPDATES):
             k = (i * 7) % N_FLIGHTS
             t = time.perf_counter()
             r = c.put(f"/v1/flights/WP{k:03d}", json=flight(k, 10 * (i % 2) - 5))
             ms.append((time.perf_counter() - t) * 1e3)
             status[r.status_code] = status.get(r.status_code, 0) + 1
+        cpu = cpu_s(pid) - cpu0
         report(f"{name}_single", ms, status)
         print(f"{name}_single_versions: {version(c) - v0}")
         print(f"{name}_single_plans_settled_after: {settle(c):.2f} s")
+        print(f"{name}_single_server_cpu: {cpu / UPDATES * 1e3:.1f} ms per update")
+        print(f"{name}_single_server_cpu_with_plans: {(cpu_s(pid) - cpu0) / UPDATES * 1e3:.1f} ms")
         # 8 writers
         ms, status = [], {}
         lock = threading.Lock()
@@ -195,6 +209,7 @@ def run(name: str, root: Path, database_url: str) -> None:
                         status[code] = status.get(code, 0) + 1
 
         v0 = version(c)
+        cpu0 = cpu_s(pid)
         threads = [threading.Thread(target=writer, args=(w,)) for w in range(WRITERS)]
         t0 = time.perf_counter()
         for th in threads:
@@ -202,10 +217,12 @@ def run(name: str, root: Path, database_url: str) -> None:
         for th in threads:
             th.join()
         wall = time.perf_counter() - t0
+        cpu = cpu_s(pid) - cpu0
         report(f"{name}_8x50", ms, status)
         print(f"{name}_8x50_versions: {version(c) - v0} for {WRITERS * UPDATES} updates")
         print(f"{name}_8x50_wall: {wall:.2f} s")
         print(f"{name}_8x50_plans_settled_after: {settle(c):.2f} s")
+        print(f"{name}_8x50_server_cpu: {cpu / (WRITERS * UPDATES) * 1e3:.1f} ms per update")
 
 
 def main() -> None:

@@ -41,7 +41,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from sqlalchemy import delete, func, insert, select, text, update
+from sqlalchemy import delete, insert, select, text, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -54,6 +54,7 @@ from app.store.models import Airport, Flight, ScheduleVersion
 
 MAX_BATCH = 64  # changes coalesced into one version at most (bounds one batch's latency)
 OPTIMISTIC_TRIES = 3  # plans that another process's commit made stale before locking first
+REHOMES = 3  # times a change is queued again on an airport its flight turned out to be at
 _PG_NAMESPACE = 0x414D414E  # "AMAN": the advisory locks' first key (the second: the airport)
 _HUB = "airport_updates.hub"
 _FLIGHTS = "airport_updates.flights"  # state.caches: {icao: (version, config, {cs: record})}
@@ -96,14 +97,13 @@ class Draft:
     after_commit: list[Callable[[], None]] = field(default_factory=list)
 
     def airport(self, code: str) -> AirportDraft:
-        """The batch's draft of ``code`` (409 if the batch does not hold it: a flight moved
-        to another airport by another process since the change was queued)."""
+        """The batch's draft of ``code``; one the batch does not hold (its flight is at
+        another airport than the change was queued for) sends the change back to be queued
+        on that airport too."""
         try:
             return self.airports[code]
         except KeyError:
-            raise Conflict(
-                "the flight is being moved between airports concurrently; retry"
-            ) from None
+            raise _Rehome(frozenset({code})) from None
 
     def where(self, callsign: str) -> str | None:
         """The airport of the flight now (None: no such flight)."""
@@ -269,6 +269,23 @@ def writers_busy(state: AppState, icao: str) -> bool:
 def apply_airport_update(state: AppState, change: Change) -> Outcome:
     """Apply ``change`` (see the module doc): returns once the version containing it is
     committed; raises the change's own error (a refused change) or the batch's."""
+    for _ in range(REHOMES):
+        try:
+            return _apply_once(state, change)
+        except _Rehome as exc:  # its flight is (now) elsewhere too: hold that airport as well
+            change.airports = change.airports | exc.airports
+    raise Conflict("the flight is being moved between airports concurrently; retry")
+
+
+def cached_airport_of(state: AppState, callsign: str) -> str | None:
+    """The airport this process last committed or read the flight at (None: none known)."""
+    for code, (_, _, flights) in list(state.caches.get(_FLIGHTS, {}).items()):
+        if callsign in flights:
+            return str(code)
+    return None
+
+
+def _apply_once(state: AppState, change: Change) -> Outcome:
     hub = _hub(state)
     ticket = _Ticket(change)
     codes = sorted(change.airports)
@@ -290,6 +307,14 @@ def apply_airport_update(state: AppState, change: Change) -> Outcome:
 
 class _Stale(Exception):
     """Another process committed to an airport of the batch since it was read."""
+
+
+class _Rehome(Exception):
+    """The change touches ``airports`` its batch does not hold."""
+
+    def __init__(self, airports: frozenset[str]) -> None:
+        super().__init__(sorted(airports))
+        self.airports = airports
 
 
 def _expected(exc: BaseException) -> bool:
@@ -357,7 +382,7 @@ def _plan(
         try:
             results[id(t)] = t.change.apply(ctx, draft)
         except Exception as exc:
-            if not _expected(exc):
+            if not (_expected(exc) or isinstance(exc, _Rehome)):
                 raise
             _restore(draft, saved)
             errors[id(t)] = exc
@@ -405,19 +430,12 @@ def _restore(draft: Draft, saved: tuple[Any, ...]) -> None:
     del draft.writes[n_writes:], draft.checks[n_checks:], draft.after_commit[n_after:]
 
 
-def _head(session: Session, code: str) -> int | None:
-    v = session.scalar(
-        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == code)
-    )
-    return None if v is None else int(v)
-
-
 def _load(state: AppState, session: Session, codes: list[str], callsigns: set[str]) -> Draft:
     """The committed state of the airports (head version read first: see :func:`_current`)."""
     cache = state.caches.setdefault(_FLIGHTS, {})
     airports = {}
     for code in codes:
-        head = _head(session, code)
+        head = schedule_store.head_version(session, code)
         cached = cache.get(code)
         if head is not None and cached is not None and cached[0] == head:
             config, flights = cached[1], dict(cached[2])
@@ -427,7 +445,7 @@ def _load(state: AppState, session: Session, codes: list[str], callsigns: set[st
                 select(Flight.callsign, Flight.data).where(Flight.airport_icao == code)
             ).all()
             flights = {cs: data for cs, data in rows}
-        last = schedule_store.last_document(session, state, code) if head is not None else None
+        last = None if head is None else schedule_store.last_document(session, state, code, head)
         version, doc = (last[0], last[1]) if last is not None else (None, None)
         airports[code] = AirportDraft(code, config, flights, version, doc)
     base: dict[str, str | None] = dict.fromkeys(callsigns)
@@ -468,7 +486,7 @@ def _lock_key(code: str) -> int:
 def _current(session: Session, draft: Draft) -> bool:
     """Whether what the batch was planned from is still the committed state."""
     for code, ad in draft.airports.items():
-        if _head(session, code) != ad.version:
+        if schedule_store.head_version(session, code) != ad.version:
             return False
     touched = [cs for cs in draft.placement if cs in draft.base]
     if touched:
@@ -518,12 +536,13 @@ def _write(
             session.execute(
                 insert(ScheduleVersion).values(airport_icao=code, version=version, document=doc)
             )
-            session.execute(
-                delete(ScheduleVersion).where(
-                    ScheduleVersion.airport_icao == code,
-                    ScheduleVersion.version <= version - kept,
+            if version > kept:
+                session.execute(
+                    delete(ScheduleVersion).where(
+                        ScheduleVersion.airport_icao == code,
+                        ScheduleVersion.version <= version - kept,
+                    )
                 )
-            )
             stored[code] = (version, doc)
     return stored
 

@@ -27,8 +27,13 @@ from weather.errors import WeatherError
 
 log = logging.getLogger("aman.plans")
 
+# An airport's plans are flown once its versions came QUIET_S apart, MAX_WAIT_S after the
+# first one asked for them at the latest: plans flown for a version that the next one moves
+# again are wasted, and a feed's burst comes faster than that.
+QUIET_S = 0.25
+MAX_WAIT_S = 1.0
 YIELD_S = 0.01  # how long the thread steps aside while a writer of the airport is busy [s]
-MAX_YIELD_S = 2.0  # ... at most before it flies one plan anyway, under a continuous feed [s]
+MAX_YIELD_S = 1.0  # ... at most before it flies one plan anyway, under a continuous feed [s]
 _FILLER = "schedule.pending_plans"
 
 
@@ -53,13 +58,14 @@ def with_plans(state: AppState, icao: str, doc: dict[str, Any]) -> dict[str, Any
                 e = {**{k: v for k, v in e.items() if k != "_plan_pending"}, **flown}
         sequence.append(e)
     if missing:
-        request(state, icao)
+        request(state, icao, committed=False)
     return {**doc, "sequence": sequence}
 
 
-def request(state: AppState, icao: str) -> None:
-    """Fly the pending plans of ``icao``'s latest version (in the background)."""
-    _filler(state).request(icao)
+def request(state: AppState, icao: str, *, committed: bool = True) -> None:
+    """Fly the pending plans of ``icao``'s latest version (in the background); ``committed``:
+    asked by a new version (the airport is not quiet yet), else by a reader."""
+    _filler(state).request(icao, committed)
 
 
 def stop(state: AppState, timeout_s: float = 5.0) -> None:
@@ -77,6 +83,8 @@ class _Filler:
         self._lock = threading.Lock()
         self._airports: list[str] = []
         self._thread: threading.Thread | None = None
+        self._first: dict[str, float] = {}  # airport -> when its plans were first asked for
+        self._last: dict[str, float] = {}  # airport -> its newest version's request
         self.stopped = False
 
     def stop(self, timeout_s: float) -> None:
@@ -88,25 +96,45 @@ class _Filler:
         if thread is not None:
             thread.join(timeout_s)
 
-    def request(self, icao: str) -> None:
+    def request(self, icao: str, committed: bool) -> None:
+        now = time.monotonic()
         with self._lock:
             if self.stopped:
                 return
+            if committed:
+                self._last[icao] = now
             if icao not in self._airports:
                 self._airports.append(icao)
+                self._first[icao] = now
             if self._thread is None:
                 self._thread = threading.Thread(
                     target=self._run, name="aman-pending-plans", daemon=True
                 )
                 self._thread.start()
 
-    def _run(self) -> None:
+    def _next(self) -> str | None:
+        """The airport to fly now: the first quiet one (or waiting too long); sleeps until
+        one is; None when none is asked for."""
         while True:
             with self._lock:
-                if not self._airports:
+                if not self._airports or self.stopped:
                     self._thread = None
-                    return
-                icao = self._airports.pop(0)
+                    return None
+                now, due = time.monotonic(), []
+                for icao in self._airports:
+                    quiet = self._last.get(icao, 0.0) + QUIET_S
+                    due.append((min(quiet, self._first[icao] + MAX_WAIT_S), icao))
+                at, icao = min(due)
+                if at <= now:
+                    self._airports.remove(icao)
+                    return icao
+            time.sleep(min(at - now, QUIET_S))
+
+    def _run(self) -> None:
+        while True:
+            icao = self._next()
+            if icao is None:
+                return
             try:
                 fill(self.state, icao)
             except Exception:  # the entries stay pending; GET .../plan still flies them
@@ -122,8 +150,8 @@ def _filler(state: AppState) -> _Filler:
 
 
 def fill(state: AppState, icao: str) -> int:
-    """Fly the pending plans of ``icao``'s latest version not flown yet, nearest STA first;
-    again for a newer version committed meanwhile. Returns the number flown."""
+    """Fly the pending plans of ``icao``'s latest version not flown yet, nearest STA first
+    (until this process commits a newer version). Returns the number flown."""
     from app.services.airport_updates import writers_busy  # it imports this module
 
     summaries = flight_plans.plan_summaries(state)
@@ -159,8 +187,10 @@ def fill(state: AppState, icao: str) -> int:
                 summaries.put(e["_plan_key"], _fly(inputs, e["_plan_inputs"]))
                 flown += 1
                 if schedule_store.cached_version(state, icao) not in (None, version):
-                    break  # a newer version: fly its pending plans (the flown ones count)
-            session.rollback()  # read the next version afresh
+                    # a newer version: if it left plans pending it asked for them itself
+                    # (the flown ones count), once the airport is quiet again
+                    return flown
+            session.rollback()  # read the version afresh: another process may have stored one
 
 
 def _fly(inputs: PlanningInputs, replay: dict[str, Any]) -> dict[str, Any]:

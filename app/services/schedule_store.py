@@ -52,17 +52,25 @@ def latest_version(session: Session, icao: str) -> ScheduleVersion:
     return last
 
 
+def head_version(session: Session, icao: str) -> int | None:
+    """The number of the latest stored version of ``icao``, if any."""
+    v = session.scalar(
+        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == icao)
+    )
+    return None if v is None else int(v)
+
+
 def last_document(
-    session: Session, state: AppState | None, icao: str
+    session: Session, state: AppState | None, icao: str, head: int | None = None
 ) -> tuple[int, dict[str, Any]] | None:
     """(version, document) of the latest stored version, from the cache when it is current.
 
     A committed version is never changed and ``(airport, version)`` is unique, so a cached
-    document is valid as long as it is still the latest: only the number is read then.
+    document is valid as long as it is still the latest: only the number is read then (or
+    given: ``head``, read by the caller in this transaction).
     """
-    head = session.scalar(
-        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == icao)
-    )
+    if head is None:
+        head = head_version(session, icao)
     if head is None:
         return None
     cached = state.caches.get(_LATEST, {}).get(icao) if state is not None else None

@@ -24,6 +24,7 @@ from app.services.airport_updates import (
     Draft,
     Outcome,
     apply_airport_update,
+    cached_airport_of,
 )
 from app.services.live_schedule import store_schedule
 from app.store.models import Airport, Flight, PathLibraryRow
@@ -47,8 +48,7 @@ def register_flight(state: AppState, callsign: str, body: FlightIn) -> tuple[dic
     know.
     """
     code = body.airport_icao.upper()
-    with state.sessions() as session:  # where it is now: that airport changes too
-        current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
+    current = cached_airport_of(state, callsign)  # (if it is elsewhere, the batch finds out)
     airports = frozenset({code} | ({current} if current else set()))
     out = apply_airport_update(state, _PutFlight(airports, callsign, body))
     data: dict[str, Any] = out.result
@@ -58,8 +58,10 @@ def register_flight(state: AppState, callsign: str, body: FlightIn) -> tuple[dic
 def remove_flight(state: AppState, callsign: str) -> int | None:
     """Delete the flight (404 if unknown); the new version of its airport (None: the airport
     is not configured)."""
-    with state.sessions() as session:
-        current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
+    current = cached_airport_of(state, callsign)
+    if current is None:
+        with state.sessions() as session:
+            current = session.scalar(select(Flight.airport_icao).where(Flight.callsign == callsign))
     if current is None:
         raise NotFound(f"no flight {callsign}", loc=("path", "callsign"))
     out = apply_airport_update(state, _DeleteFlight(frozenset({current}), callsign))

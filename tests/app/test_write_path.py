@@ -137,3 +137,88 @@ def test_two_instances_on_one_database(tmp_path: Path, database_url: str) -> Non
     (SQLite's single writer, PostgreSQL's advisory lock) makes one plan again."""
     with _apps(tmp_path, database_url, 2) as clients:
         _burst(clients, writers=4, updates=20, per_writer=4)
+
+
+def test_a_refused_change_leaves_the_others_of_its_burst(
+    client: TestClient, admin_headers: dict[str, str]
+) -> None:
+    """Changes coalesced into one version are applied one by one: a refused one (422, 404)
+    is refused alone and the burst's others are stored."""
+    airport = {
+        "runways": [
+            {"id": "03", "threshold_lat_deg": 57.66, "threshold_lon_deg": 12.28, "heading_deg": 30}
+        ]
+    }
+    assert client.put("/v1/airports/ESGG", json=airport, headers=admin_headers).status_code == 200
+    status: dict[str, int] = {}
+    lock = threading.Lock()
+
+    def writer(w: int) -> None:
+        for i in range(10):
+            callsign = f"R{w}X{i}"
+            body: dict[str, Any] = {
+                "airport_icao": "ESGG",
+                "aircraft_type": "A320",
+                "eta_feeder": f"2019-04-10T08:{10 * w + i:02d}:00Z",
+            }
+            if i % 3 == 1:
+                body["wake_category"] = "Q"  # not a category: 422
+            if i % 3 == 2:
+                body["airport_icao"] = "NONE"  # no such airport: 404
+            r = client.put(f"/v1/flights/{callsign}", json=body, headers=PLANNER)
+            with lock:
+                status[callsign] = r.status_code
+
+    threads = [threading.Thread(target=writer, args=(w,)) for w in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    expected = {f"R{w}X{i}": (200, 422, 404)[i % 3] for w in range(4) for i in range(10)}
+    assert status == expected
+    seq = client.get("/v1/airports/ESGG/schedule").json()["sequence"]
+    assert {e["callsign"] for e in seq} == {c for c, s in expected.items() if s == 200}
+
+
+def test_a_flight_moved_to_another_airport_changes_both(
+    client: TestClient, admin_headers: dict[str, str]
+) -> None:
+    airport = {
+        "runways": [
+            {"id": "03", "threshold_lat_deg": 57.66, "threshold_lon_deg": 12.28, "heading_deg": 30}
+        ]
+    }
+    for code in ("AAAA", "BBBB"):
+        r = client.put(f"/v1/airports/{code}", json=airport, headers=admin_headers)
+        assert r.status_code == 200 and r.headers["AMAN-Schedule-Version"] == "1"
+    body = {"airport_icao": "AAAA", "aircraft_type": "A320", "eta_feeder": "2019-04-10T08:00:00Z"}
+    r = client.put("/v1/flights/MOVE1", json=body, headers=PLANNER)
+    assert r.status_code == 200 and r.headers["AMAN-Schedule-Version"] == "2"
+    r = client.put("/v1/flights/MOVE1", json={**body, "airport_icao": "bbbb"}, headers=PLANNER)
+    assert r.status_code == 200 and r.headers["AMAN-Schedule-Version"] == "2"  # BBBB's
+    a = client.get("/v1/airports/AAAA/schedule").json()
+    b = client.get("/v1/airports/BBBB/schedule").json()
+    assert (a["version"], [e["callsign"] for e in a["sequence"]]) == (3, [])
+    assert (b["version"], [e["callsign"] for e in b["sequence"]]) == (2, ["MOVE1"])
+    assert client.get("/v1/flights/MOVE1").json()["airport_icao"] == "BBBB"
+    r = client.delete("/v1/flights/MOVE1", headers=PLANNER)
+    assert r.status_code == 204 and r.headers["AMAN-Schedule-Version"] == "3"
+    assert client.get("/v1/airports/BBBB/schedule").json()["sequence"] == []
+
+
+def test_the_plan_of_a_moved_sta_is_there_at_once(tmp_path: Path) -> None:
+    """The version stores the new STAs first; GET /v1/flights/{callsign}/plan flies the plan
+    meeting them at once, and the schedule shows the same plan once it followed."""
+    with _apps(tmp_path, f"sqlite:///{tmp_path / 'aman.db'}", 1) as (c,):
+        r = c.put("/v1/flights/NEW1", json=_flight(0, 0), headers=PLANNER)
+        assert r.status_code == 200, r.text
+        version = int(r.headers["AMAN-Schedule-Version"])
+        plan = c.get("/v1/flights/NEW1/plan")
+        assert plan.status_code == 200, plan.text
+        schedule = settled_schedule(c, "ESGG")
+        assert schedule["version"] == version  # the plans followed in the same version
+        e = next(x for x in schedule["sequence"] if x["callsign"] == "NEW1")
+        out = plan.json()
+        end = datetime.fromisoformat(out["trajectory"][-1]["time"])
+        assert abs((end - datetime.fromisoformat(e["sta_runway"])).total_seconds()) <= 1.0 + 1e-6
+        assert (out["sap"], out["iterations"]) == (e["plan"]["sap"], e["plan"]["iterations"])
