@@ -54,8 +54,8 @@ DECEL_DEVICES = 0.3
 FLAP_FACTOR = 1.25  # landing configuration below 1.25 x WRAP's default final-approach CAS
 
 # Thrust tables: altitude 0..13 km every 500 m, TAS 40..340 m/s every 10 m/s.
-_ALT = np.arange(0.0, 13000.0 + 1.0, 500.0)
-_TAS = np.arange(40.0, 340.0 + 1.0, 10.0)
+THRUST_ALT = np.arange(0.0, 13000.0 + 1.0, 500.0)
+THRUST_TAS = np.arange(40.0, 340.0 + 1.0, 10.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,8 +103,9 @@ class AircraftModel:
     def thrust_limits(self, tas: FloatArray, altitude: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Idle and maximum thrust [N] of each aircraft at its ``tas`` [m/s], ``altitude`` [m]
         (bilinear in the tables; clamped to their ranges)."""
-        fa = np.clip((altitude - _ALT[0]) / (_ALT[1] - _ALT[0]), 0.0, _ALT.size - 1.000001)
-        fv = np.clip((tas - _TAS[0]) / (_TAS[1] - _TAS[0]), 0.0, _TAS.size - 1.000001)
+        ga, gv = THRUST_ALT, THRUST_TAS
+        fa = np.clip((altitude - ga[0]) / (ga[1] - ga[0]), 0.0, ga.size - 1.000001)
+        fv = np.clip((tas - gv[0]) / (gv[1] - gv[0]), 0.0, gv.size - 1.000001)
         ia, iv = fa.astype(np.intp), fv.astype(np.intp)
         wa, wv = fa - ia, fv - iv
         rows = np.arange(self.n)
@@ -204,7 +205,7 @@ def from_types(types: Sequence[str], masses: Sequence[float | None] | None = Non
 
 def _thrust_tables(icao: str) -> tuple[FloatArray, FloatArray]:
     p = performance(icao)
-    a, v = np.meshgrid(_ALT, _TAS, indexing="ij")
+    a, v = np.meshgrid(THRUST_ALT, THRUST_TAS, indexing="ij")
     return p.idle_thrust(v, a), p.max_thrust(v, a)
 
 

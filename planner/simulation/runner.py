@@ -37,12 +37,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from planner.atmosphere import R_AIR
 from planner.errors import PlannerError
 from planner.kinematics import radii_of_curvature
-from planner.simulation.aircraft import DECEL_DEVICES, AircraftModel, fuel_burnt
+from planner.simulation import kernel
+from planner.simulation.aircraft import (
+    DECEL_DEVICES,
+    THRUST_ALT,
+    THRUST_TAS,
+    AircraftModel,
+    fuel_burnt,
+)
 from planner.simulation.autopilot import E72_AUTOPILOT, Autopilot
-from planner.simulation.guidance import E72_GAINS, Gains, control_law
+from planner.simulation.guidance import E72_GAINS, Gains
 from planner.simulation.reference import (
     AE,
     ALT,
@@ -50,7 +56,6 @@ from planner.simulation.reference import (
     DIST,
     LAT,
     LON,
-    TAS,
     VE,
     VN,
     VZ,
@@ -149,70 +154,6 @@ def _per_aircraft(v: bool | tuple[bool, ...], n: int, name: str) -> BoolArray:
     return a
 
 
-def _wrap(a: FloatArray) -> FloatArray:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-# Columns of the lookup table beyond the reference's own: the reference controls taken ahead
-# of time by the autopilot lags (see simulate).
-PN, PE, PAN, PAE = 10, 11, 12, 13  # ground velocity and acceleration at t + 1/k_phi
-QN, QE, QZ, QT = 14, 15, 16, 17  # ground velocity, vertical speed and TAS at t + 1/k_v
-CN, CE, GS = 18, 19, 20  # unit ground-track vector (north, east) and ground speed
-
-
-class _Lookup:
-    """Linear interpolation of the reference table at per-aircraft times (one gather)."""
-
-    def __init__(self, ref: Reference, lead_phi: float, lead_v: float) -> None:
-        tab = ref.table
-        ahead_phi = _shifted(tab[:, :, [VN, VE, AN, AE]], lead_phi / ref.dt)
-        ahead_v = _shifted(tab[:, :, [VN, VE, VZ, TAS]], lead_v / ref.dt)
-        gs = np.maximum(np.hypot(tab[:, :, VN], tab[:, :, VE]), 1e-3)
-        track = np.stack((tab[:, :, VN] / gs, tab[:, :, VE] / gs, gs), axis=-1)
-        full = np.concatenate((tab, ahead_phi, ahead_v, track), axis=2)
-        self.m = full.shape[1]
-        self.flat = np.ascontiguousarray(full.reshape(-1, full.shape[2]))
-        self.base = np.arange(ref.n) * self.m
-        self.hi = self.m - 1 - 1e-9
-        self.inv_dt = 1.0 / ref.dt
-
-    def at(self, tau: FloatArray) -> FloatArray:
-        f = np.minimum(np.maximum(tau * self.inv_dt, 0.0), self.hi)
-        i = f.astype(np.intp)
-        w = (f - i)[:, None]
-        idx = self.base + i
-        a = self.flat[idx]
-        return np.asarray(a + w * (self.flat[idx + 1] - a))
-
-    def column_at(self, c: int, tau: FloatArray) -> FloatArray:
-        f = np.minimum(np.maximum(tau * self.inv_dt, 0.0), self.hi)
-        i = f.astype(np.intp)
-        idx = self.base + i
-        a = self.flat[idx, c]
-        return np.asarray(a + (f - i) * (self.flat[idx + 1, c] - a))
-
-
-def _shifted(cols: FloatArray, shift: float) -> FloatArray:
-    """``cols`` (n, m, k) sampled ``shift`` samples later (the last sample held)."""
-    m = cols.shape[1]
-    f = np.minimum(np.arange(m) + shift, m - 1)
-    i = np.minimum(f.astype(np.intp), m - 2)
-    w = (f - i)[None, :, None]
-    return np.asarray(cols[:, i] + w * (cols[:, i + 1] - cols[:, i]))
-
-
-def _errors(
-    lat: FloatArray, lon: FloatArray, r: FloatArray, r_mh: FloatArray, r_th: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Along (x, ahead) and cross (y, right) errors [m] of the aircraft against reference
-    rows ``r`` in the moving target frame; ``r_mh``, ``r_th`` the metric (R_M + h,
-    (R_T + h) cos(lat)) of Ma eqs. 9-10 at the aircraft."""
-    d_n = (lat - r[:, LAT]) * r_mh
-    d_e = (lon - r[:, LON]) * r_th
-    cn, ce = r[:, CN], r[:, CE]
-    return d_n * cn + d_e * ce, d_e * cn - d_n * ce
-
-
 def _winds(
     truth: WindProvider,
     forecast: WindProvider,
@@ -234,18 +175,6 @@ def _winds(
     tu, tv = (np.asarray(x, float) for x in truth.wind(lat, lon, h, t))
     fu, fv = (np.asarray(x, float) for x in forecast.wind(lat, lon, h, t))
     return tu, tv, fu, fv
-
-
-def _density(h: FloatArray) -> FloatArray:
-    """ISA density [kg/m^3] at pressure altitude ``h`` [m] (troposphere and the isothermal
-    layer above; drag's dependence on the forecast temperature is second order)."""
-    t = np.maximum(288.15 - 0.0065 * h, 216.65)
-    p = np.where(
-        h <= 11000.0,
-        101325.0 * (t / 288.15) ** 5.255876,
-        22632.06 * np.exp(-(h - 11000.0) * G0 / (R_AIR * 216.65)),
-    )
-    return np.asarray(p / (R_AIR * t))
 
 
 def simulate(
@@ -291,236 +220,110 @@ def simulate(
     lat = r[:, LAT] + np.degrees(d_n / (r_m + h))
     lon = r[:, LON] + np.degrees(d_e / ((r_t + h) * np.cos(np.radians(r[:, LAT]))))
     t_abs0 = ref.start_time
-    wt_u, wt_v, wf_u, wf_v = _winds(truth, forecast, lat, lon, h, t_abs0)
+    wind = np.empty((kernel.N_WIND, n))
+    wind[:] = _winds(truth, forecast, lat, lon, h, t_abs0)
+    wf_u, wf_v = wind[kernel.W_FU], wind[kernel.W_FV]
     van, vae = r[:, VN] - wf_v, r[:, VE] - wf_u
     vh0 = np.maximum(np.hypot(van, vae), 1.0)
     gamma = np.arctan2(r[:, VZ], vh0)
-    tas = vh0 / np.cos(gamma) + o["airspeed"]
-    chi = np.arctan2(vae, van) + o["heading"]
     psidot0 = (van * r[:, AE] - vae * r[:, AN]) / (vh0 * vh0)
     phi = np.clip(np.arctan(vh0 * psidot0 / G0), -aircraft.bank_max, aircraft.bank_max)
-    p = np.zeros(n)
-    vdot = np.zeros(n)
-    bias_u, bias_v = np.zeros(n), np.zeros(n)
-    tau = np.zeros(n)
-    s_prev = r[:, DIST] + o["along"]
+    st = np.zeros((kernel.N_STATE, n))
+    st[kernel.S_LAT], st[kernel.S_LON], st[kernel.S_H] = lat, lon, h
+    st[kernel.S_CHI] = np.arctan2(vae, van) + o["heading"]
+    st[kernel.S_PHI], st[kernel.S_GAMMA] = phi, gamma
+    st[kernel.S_TAS] = vh0 / np.cos(gamma) + o["airspeed"]
+    st[kernel.S_PREV] = r[:, DIST] + o["along"]
+    st[kernel.S_GATE] = st[kernel.S_END] = np.nan
+    st[kernel.S_MAX_BANK] = np.abs(phi)
 
-    m_rec = steps // config.record_every + 1
-    rec = {k: np.zeros((m_rec, n)) for k in (
-        "lat", "lon", "altitude", "tas", "groundspeed", "bank", "thrust", "throttle",
-        "along_error", "cross_error", "altitude_error")}  # fmt: skip
-    thrust_all = np.zeros((steps, n))
-    live_all = np.zeros((steps, n), dtype=bool)
-    gate_cross = np.full(n, np.nan)
-    end_cross = np.full(n, np.nan)
-    bank_limited = np.zeros(n)
-    speed_limited = np.zeros(n)
-    max_bank = np.abs(phi)
     forces = aircraft.has_forces
-    any_forces = bool(forces.any())
-    all_forces = bool(forces.all())
-    all_tc, no_tc = bool(tc.all()), bool(not tc.any())
-    any_est = bool(est.any())
-    k_h = config.altitude_gain
-    bank_max, roll_max = aircraft.bank_max, aircraft.roll_rate_max
+    ac = np.empty((kernel.N_AIRCRAFT, n))
+    for row, val in (
+        (kernel.A_BANK, aircraft.bank_max), (kernel.A_ROLL, aircraft.roll_rate_max),
+        (kernel.A_ACCEL, aircraft.accel_max), (kernel.A_FPA_MIN, aircraft.fpa_min),
+        (kernel.A_FPA_MAX, aircraft.fpa_max), (kernel.A_LOAD, aircraft.load_factor_margin),
+        (kernel.A_QC_LO, kernel.impact_pressure(aircraft.cas_min)),
+        (kernel.A_QC_HI, kernel.impact_pressure(aircraft.cas_max)),
+        (kernel.A_FLAP_CAS, aircraft.flap_cas), (kernel.A_MASS, aircraft.mass),
+        (kernel.A_CD0, aircraft.cd0), (kernel.A_K, aircraft.k),
+        (kernel.A_CD0_L, aircraft.cd0_landing), (kernel.A_K_L, aircraft.k_landing),
+        (kernel.A_WING, aircraft.wing_area), (kernel.A_FORCES, forces),
+        (kernel.A_TC, tc), (kernel.A_EST, est),
+        (kernel.A_GATE_D, ref.gate_distance), (kernel.A_END_D, ref.end_distance),
+    ):  # fmt: skip
+        ac[row] = val
+    if forces.any():
+        idle = np.ascontiguousarray(aircraft.idle_thrust, dtype=np.float64)
+        tmax = np.ascontiguousarray(aircraft.max_thrust, dtype=np.float64)
+    else:
+        idle = tmax = np.zeros((n, 2, 2))
+    ap = config.autopilot
     # E72: "commands are applied slightly in advance ... to minimize errors due to the finite
     # rates": a second-order lag k/(tau s^2 + s + k) follows a ramp 1/k seconds late, so the
     # reference bank and airspeed are taken 1/k_phi and 1/k_v seconds ahead.
-    lead_phi = 0.0 if ideal else 1.0 / config.autopilot.roll.k
-    lead_v = 0.0 if ideal else 1.0 / config.autopilot.speed.k
-    look = _Lookup(ref, lead_phi, lead_v)
-    mass = aircraft.mass
-    t_idle = t_max = np.zeros(n)
-    zeros = np.zeros(n)
-    j_rec = 0
-    k = 0
-    for k in range(steps):
-        t = k * dt
-        if k % wind_every == 0:
-            t_abs = t_abs0 + t
-            if k:
-                wt_u, wt_v, wf_u, wf_v = _winds(truth, forecast, lat, lon, h, t_abs)
-            # quantities that change over kilometres, refreshed with the winds
-            r_m, r_t = radii_of_curvature(lat)
-            r_mh, r_th = r_m + h, (r_t + h) * np.cos(np.radians(lat))
-            r_mh_deg, r_th_deg = r_mh * (math.pi / 180.0), r_th * (math.pi / 180.0)
-            rho = _density(h)
-            tas_lo, tas_hi = aircraft.tas_limits(h)
-            if any_forces:
-                t_idle, t_max = aircraft.thrust_limits(tas, h)
-                # configuration (flaps/gear below flap_cas) and the polar it selects
-                landing = tas * np.sqrt(rho / 1.225) < aircraft.flap_cas
-                cd0 = np.where(landing, aircraft.cd0_landing, aircraft.cd0)
-                k_ind = np.where(landing, aircraft.k_landing, aircraft.k)
-                half_rho_s = 0.5 * rho * aircraft.wing_area
-                weight = mass * G0
-        if any_est:
-            # wind estimate: forecast + filtered (truth - forecast) where the estimator is on
-            bias_u = np.where(est, bias_u + alpha * (wt_u - wf_u - bias_u), 0.0)
-            bias_v = np.where(est, bias_v + alpha * (wt_v - wf_v - bias_v), 0.0)
-            we_u, we_v = wf_u + bias_u, wf_v + bias_v
-        else:
-            we_u, we_v = wf_u, wf_v
+    lead_phi = 0.0 if ideal else 1.0 / ap.roll.k
+    lead_v = 0.0 if ideal else 1.0 / ap.speed.k
+    const = np.zeros(kernel.N_CONST)
+    for row, v in (
+        (kernel.C_DT, dt), (kernel.C_INV_DT_REF, 1.0 / ref.dt),
+        (kernel.C_SHIFT_PHI, lead_phi / ref.dt), (kernel.C_SHIFT_V, lead_v / ref.dt),
+        (kernel.C_ALPHA, alpha), (kernel.C_K_H, config.altitude_gain),
+        (kernel.C_FPA_TC, config.fpa_time_constant), (kernel.C_IDEAL, float(ideal)),
+        (kernel.C_KPY, gains.k_phi_y), (kernel.C_KPP, gains.k_phi_psi),
+        (kernel.C_KPX, gains.k_phi_x), (kernel.C_KVX, gains.k_v_x), (kernel.C_KVY, gains.k_v_y),
+        (kernel.C_RA00, roll_a[0, 0]), (kernel.C_RA01, roll_a[0, 1]),
+        (kernel.C_RA10, roll_a[1, 0]), (kernel.C_RA11, roll_a[1, 1]),
+        (kernel.C_RB0, roll_b[0]), (kernel.C_RB1, roll_b[1]),
+        (kernel.C_SA00, spd_a[0, 0]), (kernel.C_SA01, spd_a[0, 1]),
+        (kernel.C_SA10, spd_a[1, 0]), (kernel.C_SA11, spd_a[1, 1]),
+        (kernel.C_SB0, spd_b[0]), (kernel.C_SB1, spd_b[1]), (kernel.C_DECEL, DECEL_DEVICES),
+        (kernel.C_ALT0, THRUST_ALT[0]), (kernel.C_DALT, THRUST_ALT[1] - THRUST_ALT[0]),
+        (kernel.C_TAS0, THRUST_TAS[0]), (kernel.C_DTAS, THRUST_TAS[1] - THRUST_TAS[0]),
+    ):  # fmt: skip
+        const[row] = v
 
-        # reference time: the clock (time control) or the point abeam (x = 0)
-        tau = np.full(n, t) if all_tc else np.where(tc, t, tau + dt)
-        r = look.at(tau)
-        x, y = _errors(lat, lon, r, r_mh_deg, r_th_deg)
-        if not all_tc:
-            tau = np.where(tc, tau, np.maximum(tau + x / np.maximum(r[:, GS], 1.0), 0.0))
-            r = look.at(tau)
-            x, y = _errors(lat, lon, r, r_mh_deg, r_th_deg)
-        s_now = r[:, DIST] + x
-        # along-track error against the clock's reference, for the record
-        x_sched = x if all_tc else np.where(tc, x, s_now - look.column_at(DIST, np.full(n, t)))
-
-        # reference airspeed, air heading and heading rate from the estimated wind (E72)
-        van, vae = r[:, VN] - we_v, r[:, VE] - we_u
-        vh = np.maximum(np.hypot(van, vae), 1.0)
-        psi_r = np.arctan2(vae, van)
-        psidot_r = (van * r[:, AE] - vae * r[:, AN]) / (vh * vh)
-        v_r = np.hypot(vh, r[:, VZ])  # along the path: V_h / cos(gamma_r)
-        # reference controls, taken ahead by the lags
-        pn, pe = r[:, PN] - we_v, r[:, PE] - we_u
-        ph = np.maximum(np.hypot(pn, pe), 1.0)
-        phi_r = np.arctan((pn * r[:, PAE] - pe * r[:, PAN]) / (ph * G0))
-        qn, qe = r[:, QN] - we_v, r[:, QE] - we_u
-        qh = np.maximum(np.hypot(qn, qe), 1.0)
-        v_ff_clock = np.hypot(qh, r[:, QZ])
-        v_ff = v_ff_clock if all_tc else np.where(tc, v_ff_clock, r[:, QT])
-
-        psi = _wrap(chi - psi_r)
-        x_ctl = x if all_tc else (zeros if no_tc else np.where(tc, x, 0.0))
-        phi_p, v_p = control_law(gains, x_ctl, y, psi, v_r, psidot_r)
-        phi_cmd = np.minimum(np.maximum(phi_r + phi_p, -bank_max), bank_max)
-        v_cmd = np.minimum(np.maximum(v_ff + v_p, tas_lo), tas_hi)
-
-        # altitude channel
-        sin_gc = (r[:, VZ] - k_h * (h - r[:, ALT])) / tas
-        gamma_c = np.arcsin(np.minimum(np.maximum(sin_gc, -0.5), 0.5))
-        gamma_c = np.minimum(np.maximum(gamma_c, aircraft.fpa_min), aircraft.fpa_max)
-        gdot_lim = aircraft.load_factor_margin * G0 / tas
-        gdot = np.minimum(np.maximum((gamma_c - gamma) / config.fpa_time_constant, -gdot_lim),
-                          gdot_lim)  # fmt: skip
-
-        # roll channel (eq. 47) with bank and roll-rate limits
-        step_lim = roll_max * dt
-        if ideal:
-            phi_new = phi + np.minimum(np.maximum(phi_cmd - phi, -step_lim), step_lim)
-            p = (phi_new - phi) / dt
-        else:
-            phi_new = roll_a[0, 0] * phi + roll_a[0, 1] * p + roll_b[0] * phi_cmd
-            p = roll_a[1, 0] * phi + roll_a[1, 1] * p + roll_b[1] * phi_cmd
-            phi_new = phi + np.minimum(np.maximum(phi_new - phi, -step_lim), step_lim)
-            p = np.minimum(np.maximum(p, -roll_max), roll_max)
-        at_limit = np.abs(phi_new) >= bank_max - 1e-9
-        phi_new = np.minimum(np.maximum(phi_new, -bank_max), bank_max)
-        p = np.where(at_limit, 0.0, p)
-
-        # speed channel (eq. 48), airspeed-rate and thrust limits (Ma eq. 12)
-        if ideal:
-            v_free, vd_free = v_cmd, (v_cmd - tas) / dt
-        else:
-            v_free = spd_a[0, 0] * tas + spd_a[0, 1] * vdot + spd_b[0] * v_cmd
-            vd_free = spd_a[1, 0] * tas + spd_a[1, 1] * vdot + spd_b[1] * v_cmd
-        cos_g = np.cos(gamma)
-        load = (cos_g + tas * gdot / G0) / np.cos(phi)
-        sin_g = np.sin(gamma)
-        a_hi = aircraft.accel_max
-        a_lo = -a_hi
-        if any_forces:
-            # drag of the polar (planner.simulation.aircraft.drag, inlined for speed)
-            q_s = half_rho_s * tas * tas
-            cl = load * weight / q_s
-            d = q_s * (cd0 + k_ind * cl * cl)
-            g_sin = G0 * sin_g
-            a_max = np.minimum(a_hi, (t_max - d) / mass - g_sin)
-            a_idle = np.maximum(a_lo, np.minimum((t_idle - d) / mass - g_sin, -DECEL_DEVICES))
-            if all_forces:
-                a_hi, a_lo = a_max, np.minimum(a_idle, a_max)
-            else:
-                d = np.where(forces, d, 0.0)
-                a_hi = np.where(forces, a_max, a_hi)
-                a_lo = np.minimum(np.where(forces, a_idle, a_lo), a_hi)
-        a_free = (v_free - tas) / dt
-        a = np.minimum(np.maximum(a_free, a_lo), a_hi)
-        tas_new = tas + a * dt
-        vdot = np.minimum(np.maximum(vd_free, a_lo), a_hi)
-        if any_forces:
-            thrust = d + mass * (a + g_sin)
-            span = np.maximum(t_max - t_idle, 1.0)
-            throttle = np.minimum(np.maximum((thrust - t_idle) / span, 0.0), 1.0)
-            if not all_forces:
-                thrust = np.where(forces, thrust, 0.0)
-                throttle = np.where(forces, throttle, 0.0)
-        else:
-            thrust = throttle = zeros
-
-        # kinematics (Ma eqs. 9-14), midpoint values over the step
-        gamma_new = np.minimum(np.maximum(gamma + gdot * dt, aircraft.fpa_min), aircraft.fpa_max)
-        phi_m = 0.5 * (phi + phi_new)
-        v_m = 0.5 * (tas + tas_new)
-        g_m = 0.5 * (gamma + gamma_new)
-        chidot = G0 * load * np.sin(phi_m) / (v_m * np.cos(g_m))
-        chi_m = chi + 0.5 * chidot * dt
-        vh_m = v_m * np.cos(g_m)
-        vn_g = vh_m * np.cos(chi_m) + wt_v
-        ve_g = vh_m * np.sin(chi_m) + wt_u
-
-        # crossings of the gate and the end (between the previous and this step's distance)
+    record_every = int(config.record_every)
+    m_rec = steps // record_every + 1
+    rec = np.zeros((kernel.N_RECORD, m_rec, n))
+    thrust_all = np.zeros((steps, n))
+    live_all = np.zeros((steps, n), dtype=bool)
+    table = np.ascontiguousarray(ref.table, dtype=np.float64)
+    check_done = config.duration is None
+    k, j_rec = 0, 0
+    while k < steps:
         if k:
-            for target, out in ((ref.gate_distance, gate_cross), (ref.end_distance, end_cross)):
-                hit = (s_prev < target) & (s_now >= target) & np.isnan(out)
-                if hit.any():
-                    frac = (target - s_prev) / np.maximum(s_now - s_prev, 1e-9)
-                    out[hit] = (t - dt + frac * dt)[hit]
-        s_prev = s_now
-        live = np.isnan(end_cross)
-        live_all[k] = live
-
-        if k % config.record_every == 0:
-            for name, val in (
-                ("lat", lat), ("lon", lon), ("altitude", h), ("tas", tas),
-                ("groundspeed", np.hypot(vn_g, ve_g)), ("bank", phi), ("thrust", thrust),
-                ("throttle", throttle), ("along_error", x_sched), ("cross_error", y),
-                ("altitude_error", h - r[:, ALT]),
-            ):  # fmt: skip
-                rec[name][j_rec] = val
-            j_rec += 1
-        thrust_all[k] = thrust
-        bank_limited += at_limit * live * dt
-        speed_limited += (a != a_free) * live * dt
-        max_bank = np.maximum(max_bank, np.abs(phi_new) * live)
-
-        lat = lat + np.degrees(vn_g * dt / r_mh)
-        lon = lon + np.degrees(ve_g * dt / r_th)
-        h = h + v_m * np.sin(g_m) * dt
-        chi, phi, tas, gamma = chi + chidot * dt, phi_new, tas_new, gamma_new
-        if config.duration is None and k % 20 == 0 and not live.any():
+            st_lat, st_lon, st_h = st[kernel.S_LAT], st[kernel.S_LON], st[kernel.S_H]
+            wind[:] = _winds(truth, forecast, st_lat, st_lon, st_h, t_abs0 + k * dt)
+        k, j_rec, stopped = kernel.advance(
+            k, min(k + wind_every, steps), check_done, record_every, j_rec, table, idle, tmax,
+            st, ac, wind, const, rec, thrust_all, live_all,
+        )  # fmt: skip
+        if stopped:
             break
 
-    steps_done = k + 1
-    n_rec = j_rec
-    rec = {key: np.ascontiguousarray(val[:n_rec].T) for key, val in rec.items()}
+    steps_done = k
+    out = {key: np.ascontiguousarray(rec[i, :j_rec].T) for i, key in
+           enumerate(kernel.RECORD_NAMES)}  # fmt: skip
     fuel = fuel_burnt(aircraft, thrust_all[:steps_done].T, dt, live_all[:steps_done].T)
     return SimulationResult(
-        time=np.arange(n_rec, dtype=np.float64) * (dt * config.record_every),
-        gate_time_error=gate_cross - ref.gate_time,
-        end_time_error=end_cross - ref.end_time,
+        time=np.arange(j_rec, dtype=np.float64) * (dt * record_every),
+        gate_time_error=st[kernel.S_GATE] - ref.gate_time,
+        end_time_error=st[kernel.S_END] - ref.end_time,
         fuel=fuel,
-        bank_limited=bank_limited,
-        speed_limited=speed_limited,
-        max_bank=max_bank,
+        bank_limited=st[kernel.S_BANK_LIM].copy(),
+        speed_limited=st[kernel.S_SPEED_LIM].copy(),
+        max_bank=st[kernel.S_MAX_BANK].copy(),
         steps=steps_done,
-        lat=rec["lat"],
-        lon=rec["lon"],
-        altitude=rec["altitude"],
-        tas=rec["tas"],
-        groundspeed=rec["groundspeed"],
-        bank=rec["bank"],
-        thrust=rec["thrust"],
-        throttle=rec["throttle"],
-        along_error=rec["along_error"],
-        cross_error=rec["cross_error"],
-        altitude_error=rec["altitude_error"],
+        lat=out["lat"],
+        lon=out["lon"],
+        altitude=out["altitude"],
+        tas=out["tas"],
+        groundspeed=out["groundspeed"],
+        bank=out["bank"],
+        thrust=out["thrust"],
+        throttle=out["throttle"],
+        along_error=out["along_error"],
+        cross_error=out["cross_error"],
+        altitude_error=out["altitude_error"],
     )
