@@ -22,10 +22,14 @@ Prints ``name: value unit`` lines:
    schedule only) and closed loop (E72 time control), against the anchors: Descent Advisor
    field test sigma 14.3 s at the metering fix; FMS RTA +-10 s.
 5. Speed: 100 aircraft x 30 min at 1 s steps (ERA5 truth + correlated-error forecast), wall
-   and process time, side by side with a bare numpy loop of the same length that only
-   integrates positions (the floor any vectorised Python loop pays).
+   and process time (best of 3, each with the load average), side by side with a bare numpy
+   loop of the same length that only integrates positions (the floor any vectorised Python
+   loop pays) and with the numpy loop the compiled kernel replaced (commit ``BASELINE_REF``,
+   extracted with ``git archive`` and run in a subprocess on the same case, in this run),
+   and the largest difference between their results.
 
-Usage: ``.venv/bin/python -m benchmarks simulation`` (``--quick`` runs 40 plans in 4).
+Usage: ``.venv/bin/python -m benchmarks simulation`` (``--quick`` runs 40 plans in 4;
+``--speed`` only the speed figures; ``--no-baseline`` without the baseline run).
 """
 
 from __future__ import annotations
@@ -33,7 +37,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import shutil
+import subprocess
 import sys
+import tempfile
 import time
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
@@ -312,26 +320,117 @@ def _stats(era5: weather.WindField, n: int) -> list[Reference]:
     return refs
 
 
-def _speed(era5: weather.WindField, refs: list[Reference]) -> None:
+# The numpy loop before the compiled kernel (issue 14, speed): flown side by side on one case.
+BASELINE_REF = "2fca4e7"
+_BASELINE_SCRIPT = """
+import json, sys, time
+import numpy as np
+import weather
+from planner.simulation import (CorrelatedWindError, Reference, SimulationConfig,
+                                WindErrorSpec, from_types, simulate)
+case = np.load(sys.argv[1])
+ref = Reference(float(case["dt"]), case["start_time"], case["table"], case["gate_time"],
+                case["gate_distance"], case["end_time"], case["end_distance"])
+era5 = weather.load(sys.argv[2])
+fc = CorrelatedWindError(era5, WindErrorSpec(sigma=2.0, seed=5, lat0=57.7, lon0=12.3))
+ac = from_types([str(t) for t in case["types"]])
+cfg = SimulationConfig(dt=1.0, duration=float(case["steps"]), wind_interval=10.0)
+simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))
+t0, c0 = time.perf_counter(), time.process_time()
+r = simulate(ref, ac, era5, fc, cfg)
+wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+np.savez(sys.argv[3], gate=r.gate_time_error, end=r.end_time_error, lat=r.lat, fuel=r.fuel)
+print(json.dumps({"wall": wall, "cpu": cpu}))
+"""
+
+
+def _loadavg() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def _baseline_tree(ref: str, dest: Path) -> Path | None:
+    """The project as of ``ref`` (``git archive``), or None without git or that commit."""
+    if shutil.which("git") is None:
+        return None
+    try:
+        archive = subprocess.run(
+            ["git", "-C", str(ROOT), "archive", "--format=tar", ref], capture_output=True,
+            check=True,
+        ).stdout  # fmt: skip
+    except subprocess.CalledProcessError:
+        return None
+    dest.mkdir(parents=True)
+    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+    return dest
+
+
+def _speed(era5: weather.WindField, refs: list[Reference], baseline: str | None) -> None:
     n, steps = 100, 1800
     rows = [refs[i % len(refs)] for i in range(n)]
     ref = stack(rows)
+    types = [TYPES[i % len(TYPES)] for i in range(n)]
     fc = CorrelatedWindError(era5, WindErrorSpec(sigma=2.0, seed=5, lat0=57.7, lon0=12.3))
-    ac = from_types([TYPES[i % len(TYPES)] for i in range(n)])
+    ac = from_types(types)
     cfg = SimulationConfig(dt=1.0, duration=float(steps), wind_interval=10.0)
-    simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))  # warm caches
-    t0, c0 = time.perf_counter(), time.process_time()
-    r = simulate(ref, ac, era5, fc, cfg)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0 = time.perf_counter()
+    simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))
+    first = time.perf_counter() - t0
+    print(f"speed_first_call_wall: {first:.2f} s (compiled kernel loaded from numba's cache, "
+          "or compiled when the source changed)")  # fmt: skip
+    runs = []
+    for _ in range(3):
+        t0, c0 = time.perf_counter(), time.process_time()
+        r = simulate(ref, ac, era5, fc, cfg)
+        runs.append((time.perf_counter() - t0, time.process_time() - c0, _loadavg()))
     t0, c0 = time.perf_counter(), time.process_time()
     _bare(n, steps)
     bwall, bcpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"speed_steps: {r.steps} x {n} aircraft at 1 s")
-    print(f"speed_wall: {wall:.3f} s (target <= 1 s; shared 2-core machine)")
+    for k, (wall, cpu, load) in enumerate(runs):
+        print(f"speed_run{k + 1}: wall {wall:.3f} s, cpu {cpu:.3f} s (load average {load})")
+    wall, cpu = min(x[0] for x in runs), min(x[1] for x in runs)
+    print(f"speed_wall: {wall:.3f} s (best of 3; target <= 1 s; shared 2-core machine)")
     print(f"speed_cpu: {cpu:.3f} s")
     print(f"speed_bare_numpy_loop_cpu: {bcpu:.3f} s (wall {bwall:.3f} s)")
     print(f"speed_ratio_to_bare_loop: {cpu / max(bcpu, 1e-9):.1f} x")
     print(f"speed_per_aircraft_step: {cpu / (n * steps) * 1e6:.2f} us")
+    if baseline is None:
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        tree = _baseline_tree(baseline, Path(tmp) / "src")
+        if tree is None:
+            print(f"speed_baseline: commit {baseline} not available (no git or no such commit)")
+            return
+        case = Path(tmp) / "case.npz"
+        np.savez(
+            case, dt=ref.dt, start_time=ref.start_time, table=ref.table,
+            gate_time=ref.gate_time, gate_distance=ref.gate_distance, end_time=ref.end_time,
+            end_distance=ref.end_distance, types=np.array(types), steps=steps,
+        )  # fmt: skip
+        script = Path(tmp) / "baseline_speed.py"
+        script.write_text(_BASELINE_SCRIPT)
+        out = Path(tmp) / "baseline_out.npz"
+        env = {**os.environ, "PYTHONPATH": str(tree)}
+        proc = subprocess.run(
+            [sys.executable, str(script), str(case), str(DATA / "weather" /
+             "esgg_weather_190410.nc"), str(out)], cwd=tree, env=env, capture_output=True,
+            text=True, check=True,
+        )  # fmt: skip
+        load = _loadavg()
+        base = json.loads(proc.stdout.strip().splitlines()[-1])
+        b = np.load(out)
+        d_end = float(np.nanmax(np.abs(b["end"] - r.end_time_error)))
+        d_gate = float(np.nanmax(np.abs(b["gate"] - r.gate_time_error)))
+        d_lat = float(np.max(np.abs(b["lat"] - r.lat)))
+        same_nan = bool(np.array_equal(np.isnan(b["end"]), np.isnan(r.end_time_error)))
+    print(f"speed_baseline_numpy_loop: commit {baseline}, same case, this run "
+          f"(load average {load})")  # fmt: skip
+    print(f"speed_baseline_wall: {base['wall']:.3f} s")
+    print(f"speed_baseline_cpu: {base['cpu']:.3f} s")
+    print(f"speed_ratio_baseline_to_kernel_cpu: {base['cpu'] / max(cpu, 1e-9):.1f} x")
+    print(f"speed_ratio_baseline_to_kernel_wall: {base['wall'] / max(wall, 1e-9):.1f} x")
+    print(f"speed_results_vs_baseline: max |diff| end {d_end:.2e} s, gate {d_gate:.2e} s, "
+          f"lat {d_lat:.2e} deg, same unreached {same_nan}")  # fmt: skip
 
 
 def _bare(n: int, steps: int) -> None:
@@ -347,13 +446,21 @@ def _bare(n: int, steps: int) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="40 plans instead of 200")
+    ap.add_argument("--speed", action="store_true", help="only the speed figures (20 plans)")
+    ap.add_argument("--baseline-ref", default=BASELINE_REF, help="numpy loop to compare with")
+    ap.add_argument("--no-baseline", action="store_true", help="no side-by-side baseline run")
     args = ap.parse_args()
+    era5 = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
+    baseline = None if args.no_baseline else args.baseline_ref
+    if args.speed:
+        refs, _, _ = _esgg_plans(era5, 20)
+        _speed(era5, refs, baseline)
+        return
     _fig9()
     _e72()
-    era5 = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
     _ma(era5)
     refs = _stats(era5, 40 if args.quick else 200)
-    _speed(era5, refs)
+    _speed(era5, refs, baseline)
 
 
 if __name__ == "__main__":

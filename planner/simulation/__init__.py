@@ -4,10 +4,12 @@ Erzberger & Pecsvaradi (1972) "Perturbation Equations and Control Law": a refere
 (an Erzberger command table or a 4-D plan's samples) is tracked by the linear feedback law of
 eqs. 45-50 through the autopilot/autothrottle response of eqs. 47-48; the aircraft is Ma's
 point-mass model (eqs. 9-14) on WGS-84 with openap forces; the truth wind may differ from the
-forecast the plan (and the guidance) believe. Vectorised over aircraft with numpy.
+forecast the plan (and the guidance) believe. The step loop over many aircraft is compiled
+with numba (``kernel``); the winds come from any WindProvider between its calls.
 
 Modules: ``aircraft`` (limits, forces), ``autopilot`` (eqs. 47-48), ``guidance`` (eqs. 45-50),
-``reference`` (what is tracked), ``winds`` (truth = forecast + error), ``runner`` (the loop).
+``reference`` (what is tracked), ``winds`` (truth = forecast + error), ``runner`` (the run),
+``kernel`` (its compiled steps).
 """
 
 from __future__ import annotations

@@ -35,7 +35,7 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 
 def _jit(f: F) -> F:
-    # cache=True: compiled once per source version into __pycache__, loaded in ~0.1 s after
+    # cache=True: compiled once per source version (~10 s) into __pycache__, loaded after
     return cast(F, numba.njit(cache=True, nogil=True)(f))
 
 

@@ -27,6 +27,10 @@ Each step (``dt`` s, all aircraft as numpy arrays):
 Arrival-time errors: the along-path distance flown is the reference distance at the
 aircraft's reference time plus ``x``; the time it crosses the gate and the end distances minus
 the reference's times there.
+
+Steps 2-5 (and the refresh of step 1's slowly varying quantities) run compiled, per aircraft,
+in :mod:`planner.simulation.kernel`; this module sets up the run, asks the wind providers
+every ``wind_interval`` (any Python :class:`WindProvider`) and assembles the result.
 """
 
 from __future__ import annotations

@@ -64,6 +64,11 @@ def test_time_control_meets_the_sta_in_the_truth_wind(era5, case) -> None:  # ty
     assert np.abs(res.altitude_error).max() < 60.0
     assert np.all((res.fuel > 300.0) & (res.fuel < 2000.0))  # an A320 over ~190 km at 1 km
     assert np.isfinite(res.throttle).all() and (res.throttle >= 0).all()
+    # as flown by the numpy loop before the compiled kernel (main at 2fca4e7), to float noise
+    assert res.end_time_error == pytest.approx([0.7401648473196474, 15.074428191850757], abs=1e-6)
+    assert res.gate_time_error == pytest.approx([0.6581197894722663, 9.126076877925243], abs=1e-6)
+    assert res.fuel == pytest.approx([857.8232561999394, 862.4848307625408], abs=1e-6)
+    assert res.steps == 1441
 
 
 def test_violations_name_time_and_quantity(case) -> None:  # type: ignore[no-untyped-def]
