@@ -44,13 +44,18 @@ def speed_of_sound(temperature: ArrayLike) -> FloatArray:
 
 
 def cas_to_tas(
-    cas: ArrayLike, altitude: ArrayLike, temperature: ArrayLike | None = None
+    cas: ArrayLike,
+    altitude: ArrayLike,
+    temperature: ArrayLike | None = None,
+    *,
+    pressure: ArrayLike | None = None,
 ) -> FloatArray:
     """True airspeed [m/s] from ``cas`` [m/s] at ``altitude`` [m, pressure altitude].
 
-    ``temperature`` [K] is the static air temperature (ISA when None).
+    ``temperature`` [K] is the static air temperature (ISA when None); ``pressure`` [Pa] the
+    ISA pressure at ``altitude`` when the caller has it already (a path flown many times).
     """
-    p = isa_pressure(altitude)
+    p = isa_pressure(altitude) if pressure is None else np.asarray(pressure, dtype=np.float64)
     rho = p / (R_AIR * _temperature(altitude, temperature))
     cas = np.asarray(cas, dtype=np.float64)
     qc = P0 * ((1.0 + RHO0 * cas * cas / (7.0 * P0)) ** 3.5 - 1.0)

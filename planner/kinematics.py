@@ -23,9 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from planner.atmosphere import cas_to_tas, tas_to_mach
+from planner.atmosphere import cas_to_tas, isa_pressure, isa_temperature, tas_to_mach
 from planner.errors import PathGeometryError
-from planner.wind import WindProvider, wind_and_temperature
+from planner.wind import PointWinds, WindProvider, winds_at
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -193,6 +193,53 @@ def _wind_triangle(
     return gs, heading, vh / root
 
 
+@dataclass(frozen=True)
+class FlightGeometry:
+    """What :func:`fly` needs of a path flown at an altitude profile, whatever the speeds and
+    the wind.
+
+    ``lat``, ``lon``, ``altitude``, ``course`` [deg, deg, m, rad] per sample, broadcast to one
+    shape (a leading path axis when several paths are flown at once); ``seg_air`` [m] the
+    segment lengths at altitude (``R + h`` in Ma eqs. 9-10), ``seg_ground`` [m] along the
+    ground, ``cos_gamma`` [-] per sample from the altitude profile, ``pressure`` [Pa] and
+    ``isa_temperature`` [K] the ISA at each sample's (pressure) altitude.
+    """
+
+    lat: FloatArray
+    lon: FloatArray
+    altitude: FloatArray
+    course: FloatArray
+    seg_air: FloatArray
+    seg_ground: FloatArray
+    cos_gamma: FloatArray
+    pressure: FloatArray
+    isa_temperature: FloatArray
+
+
+def flight_geometry(path: SampledPath, altitude: FloatArray) -> FlightGeometry:
+    """The speed- and wind-independent part of flying ``path`` at ``altitude`` [m]."""
+    alt = np.asarray(altitude, dtype=np.float64)
+    shape = np.broadcast_shapes(alt.shape, path.lat.shape)
+    alt = np.broadcast_to(alt, shape)
+    seg_air, _ = _segment_lengths(path.lat, path.lon, alt)
+    d_h = np.diff(alt, axis=-1)
+    # flight-path angle from the altitude profile (zero-length padding segments: level)
+    hyp = np.hypot(seg_air, d_h)
+    cos_gamma = np.where(hyp > 0.0, seg_air / np.where(hyp > 0.0, hyp, 1.0), 1.0)
+    cos_gamma = np.concatenate((cos_gamma, cos_gamma[..., -1:]), axis=-1)
+    return FlightGeometry(
+        lat=np.broadcast_to(path.lat, shape),
+        lon=np.broadcast_to(path.lon, shape),
+        altitude=alt,
+        course=np.broadcast_to(path.course, shape),
+        seg_air=seg_air,
+        seg_ground=np.diff(np.broadcast_to(path.distance, shape), axis=-1),
+        cos_gamma=cos_gamma,
+        pressure=isa_pressure(alt),
+        isa_temperature=isa_temperature(alt),
+    )
+
+
 def fly(
     path: SampledPath,
     altitude: FloatArray,
@@ -203,6 +250,8 @@ def fly(
     speed_scaled: NDArray[np.bool_] | FloatArray | None = None,
     time_guess: FloatArray | None = None,
     passes: int = 2,
+    geometry: FlightGeometry | None = None,
+    winds: PointWinds | None = None,
 ) -> Trajectory:
     """Fly ``path`` at the commanded ``cas`` [m/s] and ``altitude`` [m] (one per sample).
 
@@ -216,35 +265,38 @@ def fly(
     the result's ``d_time_d_speed_scale`` [s] is the time's sensitivity to a relative change of
     those speeds, the sum over legs of ``-LegTime / GndSpd * dGndSpd`` of Ma eq. 4 (per unit
     relative airspeed change), accumulated along the path.
+
+    ``geometry`` (:func:`flight_geometry` of this path and altitude) and ``winds``
+    (:func:`planner.wind.winds_at` of ``wind`` at its samples) save recomputing them when the
+    same path is flown several times.
     """
     if passes < 1:
         raise ValueError("passes must be >= 1")
+    geo = geometry if geometry is not None else flight_geometry(path, altitude)
+    if winds is None:
+        winds = winds_at(wind, geo.lat, geo.lon, geo.altitude)
     cas = np.asarray(cas, dtype=np.float64)
-    shape = np.broadcast_shapes(cas.shape, path.lat.shape)
+    shape = np.broadcast_shapes(cas.shape, geo.lat.shape)
     cas = np.broadcast_to(cas, shape)
-    alt = np.broadcast_to(np.asarray(altitude, dtype=np.float64), shape)
-    lat = np.broadcast_to(path.lat, shape)
-    lon = np.broadcast_to(path.lon, shape)
-    course = np.broadcast_to(path.course, shape)
-    # Segment lengths at altitude (R + h in Ma eqs. 9-10), ground lengths from the sampling.
-    seg_air, _ = _segment_lengths(path.lat, path.lon, alt)
-    seg_ground = np.diff(path.distance, axis=-1)
-    d_h = np.diff(alt, axis=-1)
-    # flight-path angle from the altitude profile (zero-length padding segments: level)
-    hyp = np.hypot(seg_air, d_h)
-    cos_gamma = np.where(hyp > 0.0, seg_air / np.where(hyp > 0.0, hyp, 1.0), 1.0)
-    cos_gamma = np.concatenate((cos_gamma, cos_gamma[..., -1:]), axis=-1)
+    alt = np.broadcast_to(geo.altitude, shape)
+    lat = np.broadcast_to(geo.lat, shape)
+    lon = np.broadcast_to(geo.lon, shape)
+    course = np.broadcast_to(geo.course, shape)
+    seg_air = np.broadcast_to(geo.seg_air, (*shape[:-1], shape[-1] - 1))
+    seg_ground = np.broadcast_to(geo.seg_ground, (*shape[:-1], shape[-1] - 1))
+    cos_gamma = np.broadcast_to(geo.cos_gamma, shape)
+    pressure = np.broadcast_to(geo.pressure, shape)
 
     if time_guess is None:
-        tas0 = cas_to_tas(cas, alt)
+        tas0 = cas_to_tas(cas, alt, geo.isa_temperature, pressure=pressure)
         dt0 = seg_air * 0.5 * (1.0 / tas0[..., 1:] + 1.0 / tas0[..., :-1])
         time = entry_time + np.concatenate((np.zeros((*shape[:-1], 1)), np.cumsum(dt0, -1)), -1)
     else:
         time = np.broadcast_to(np.asarray(time_guess, dtype=np.float64), shape)
 
     for _ in range(passes):
-        u, v, temp = wind_and_temperature(wind, lat, lon, alt, time)
-        tas = cas_to_tas(cas, alt, temp)
+        u, v, temp = winds(time)
+        tas = cas_to_tas(cas, alt, temp, pressure=pressure)
         gs, heading, dgs_dvh = _wind_triangle(tas * cos_gamma, course, u, v)
         if np.any(gs <= 1.0):
             i = int(np.argmin(gs.reshape(-1)) % shape[-1])

@@ -37,12 +37,20 @@ from pyproj import Geod
 from planner.aerodromes import RunwayEnd, UnknownRunwayError, runway_end
 from planner.atmosphere import mach_to_tas, tas_to_cas
 from planner.errors import InfeasibleTimeError, PathGeometryError, PlannerError
-from planner.kinematics import SampledPath, Trajectory, fly, sample_path, stack_paths
+from planner.kinematics import (
+    FlightGeometry,
+    SampledPath,
+    Trajectory,
+    flight_geometry,
+    fly,
+    sample_path,
+    stack_paths,
+)
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint
 from planner.performance import AircraftPerformance, performance
 from planner.sap import SapResult, solve_sap
 from planner.units import FT, NM, from_posix, to_posix
-from planner.wind import WindProvider
+from planner.wind import WindProvider, winds_at
 
 FloatArray = NDArray[np.float64]
 Target = Literal["runway", "gate"]
@@ -55,7 +63,7 @@ MAX_FINAL_ANGLE = math.radians(11.0)
 _GEOD = Geod(ellps="WGS84")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PreparedPath:
     """A path sampled for flight, with its per-sample altitude [m] and CAS schedule [m/s].
 
@@ -158,7 +166,8 @@ def prepare_path(
     which need not be aligned with the runway when the path ends before the turn to final).
     Nominal and bounding speeds per waypoint follow the module docstring (Ma §4.2, eq. 6);
     between waypoints altitude and CAS are linear in distance. The result is cached (its
-    arrays are read-only): a live AMAN plans the same few paths for every arrival.
+    arrays are read-only; it compares by identity): a live AMAN plans the same few paths for
+    every arrival.
 
     A path ending above the field but so close to ``aim`` that no final fits (it would be
     steeper than :data:`MAX_FINAL_ANGLE`, e.g. a last waypoint at the reference point 3000 ft
@@ -343,7 +352,15 @@ def _window(
     # effect (a minute or two on a TMA path), over which a forecast's wind changes by a few
     # cm/s: < 0.2 s on the window. The chosen path's SAP iteration re-reads the winds at its
     # own times, so the plan's ETA carries no such error.
-    traj = fly(prepared.sampled, prepared.altitude, cas, entry, wind, passes=passes)
+    traj = fly(
+        prepared.sampled,
+        prepared.altitude,
+        cas,
+        entry,
+        wind,
+        passes=passes,
+        geometry=_geometry((prepared,)),
+    )
     return _window_from_times(prepared, entry, traj.time), traj.time
 
 
@@ -363,12 +380,22 @@ def _window_from_times(prepared: PreparedPath, entry: float, t: FloatArray) -> E
     )
 
 
-def _windows(
-    prepared: Sequence[PreparedPath], entry: float, wind: WindProvider
-) -> list[tuple[EtaWindow, Any]]:
-    """``_window`` of several paths in one vectorised flight (one wind query for all)."""
+@lru_cache(maxsize=256)
+def _geometry(prepared: tuple[PreparedPath, ...]) -> FlightGeometry:
+    """:func:`flight_geometry` of one prepared path, or of several stacked for one flight."""
     if len(prepared) == 1:
-        return [_window(prepared[0], entry, wind)]
+        return flight_geometry(prepared[0].sampled, prepared[0].altitude)
+    stacked, _, alt = _stacked(prepared)
+    return flight_geometry(stacked, alt)
+
+
+@lru_cache(maxsize=256)
+def _stacked(
+    prepared: tuple[PreparedPath, ...],
+) -> tuple[SampledPath, FloatArray, FloatArray]:
+    """Several prepared paths as one flight: the stacked samples (path, 1, sample), the CAS of
+    their nominal, fastest and slowest schedules (path, 3, sample) and the altitudes
+    (path, 1, sample), shorter paths padded by repeating their last sample."""
     n = max(pp.sampled.lat.size for pp in prepared)
 
     def pad(a: FloatArray) -> FloatArray:
@@ -386,7 +413,20 @@ def _windows(
         [pad(np.stack([pp.cas(0.0), pp.cas(pp.sap_max), pp.cas(pp.sap_min)])) for pp in prepared]
     )
     alt = np.stack([pad(pp.altitude) for pp in prepared])[:, None, :]
-    traj = fly(stacked, alt, cas, entry, wind, passes=1)
+    for a in (cas, alt):
+        a.flags.writeable = False
+    return stacked, cas, alt
+
+
+def _windows(
+    prepared: Sequence[PreparedPath], entry: float, wind: WindProvider
+) -> list[tuple[EtaWindow, Any]]:
+    """``_window`` of several paths in one vectorised flight (one wind query for all)."""
+    if len(prepared) == 1:
+        return [_window(prepared[0], entry, wind)]
+    key = tuple(prepared)
+    stacked, cas, alt = _stacked(key)
+    traj = fly(stacked, alt, cas, entry, wind, passes=1, geometry=_geometry(key))
     out = []
     for k, pp in enumerate(prepared):
         t = traj.time[k, :, : pp.sampled.lat.size]
@@ -602,6 +642,8 @@ def plan_flight(
     k = chosen.gate if target == "gate" else chosen.runway
     state: dict[str, Trajectory] = {}
     guess = {"time": times0[0]}
+    geometry = _geometry((chosen,))
+    winds = winds_at(wind, geometry.lat, geometry.lon, geometry.altitude)
 
     def eta_of(sap: float) -> tuple[float, float]:
         traj = fly(
@@ -613,6 +655,8 @@ def plan_flight(
             speed_scaled=chosen.active(sap),
             time_guess=guess["time"],
             passes=1,
+            geometry=geometry,
+            winds=winds,
         )
         state["traj"] = traj
         guess["time"] = traj.time

@@ -11,6 +11,7 @@ will do (a decoded GRIB forecast, a steady wind, an altitude profile). Conventio
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -95,3 +96,40 @@ def wind_and_temperature(
         np.asarray(v, dtype=np.float64),
         np.asarray(temp, dtype=np.float64),
     )
+
+
+PointWinds = Callable[[ArrayLike], tuple[FloatArray, FloatArray, FloatArray]]
+
+
+def winds_at(
+    provider: WindProvider, lat: FloatArray, lon: FloatArray, altitude: FloatArray
+) -> PointWinds:
+    """``time -> (u, v, temperature)`` at fixed points (``time`` their shape or one they
+    broadcast to), for flying the same samples many times.
+
+    A provider with ``at_points(lat, lon, altitude)`` (``weather.WindField``: interpolated in
+    space once, then only in time) answers through it; any other through
+    :func:`wind_and_temperature` at each call.
+    """
+    at_points = getattr(provider, "at_points", None)
+    if callable(at_points):
+        series = at_points(lat, lon, altitude)
+
+        def from_series(time: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+            s = series.sample(time)
+            return s.u, s.v, s.temperature
+
+        return from_series
+
+    def direct(time: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        t = np.asarray(time, dtype=np.float64)
+        shape = np.broadcast_shapes(np.shape(lat), t.shape)
+        return wind_and_temperature(
+            provider,
+            np.broadcast_to(lat, shape),
+            np.broadcast_to(lon, shape),
+            np.broadcast_to(altitude, shape),
+            t,
+        )
+
+    return direct

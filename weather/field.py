@@ -28,6 +28,9 @@ first offending point.
 
 from __future__ import annotations
 
+import hashlib
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -46,8 +49,10 @@ from weather.grid import (
     regular_step,
 )
 from weather.metadata import FieldMetadata, VerticalCoordinate
+from weather.points import PointSeries
 
 Bounds = Literal["raise", "nan"]
+POINT_SERIES_BYTES = 32 * 2**20  # point sets kept per field (many paths x aircraft types)
 
 
 @dataclass(frozen=True)
@@ -92,6 +97,12 @@ class WindField:
     metadata: FieldMetadata
     _steps: tuple[float | None, float | None] = field(
         default=(None, None), init=False, compare=False, repr=False
+    )
+    _points: OrderedDict[bytes, PointSeries] = field(
+        default_factory=OrderedDict, init=False, compare=False, repr=False
+    )
+    _points_lock: threading.Lock = field(
+        default_factory=threading.Lock, init=False, compare=False, repr=False
     )
 
     def __post_init__(self) -> None:
@@ -196,6 +207,42 @@ class WindField:
         out, alt, inside = self._evaluate(lat, lon, altitude, time, variables, bounds)
         temp = out[2] if self.has_temperature else _isa_temperature(alt, inside)
         return WindSample(u=out[0], v=out[1], temperature=temp)
+
+    @property
+    def time_step(self) -> float | None:
+        """Spacing of the valid times [s], or None when irregular or a single time."""
+        return self._steps[0]
+
+    def at_points(self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike) -> PointSeries:
+        """The field at fixed points for any time (:mod:`weather.points`): interpolated in
+        space once, then per query only in time. ``lat``, ``lon`` [deg], ``altitude`` [m]
+        broadcast to one shape.
+
+        Kept per field, least recently used first out beyond :data:`POINT_SERIES_BYTES`,
+        keyed by the points' content (a planned path's samples), so that the next plan along
+        the same path reuses them; they go when the field goes.
+        """
+        arrays = np.broadcast_arrays(
+            *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude))
+        )
+        la, lo, al = (np.ascontiguousarray(a) for a in arrays)
+        h = hashlib.blake2b(digest_size=16)
+        h.update(repr(la.shape).encode())
+        for a in (la, lo, al):
+            h.update(a.data)
+        key = h.digest()
+        with self._points_lock:
+            series = self._points.get(key)
+            if series is not None:
+                self._points.move_to_end(key)
+                return series
+        series = PointSeries.build(self, la, lo, al)
+        with self._points_lock:
+            self._points[key] = series
+            held = sum(p.nbytes for p in self._points.values())
+            while held > POINT_SERIES_BYTES and len(self._points) > 1:
+                held -= self._points.popitem(last=False)[1].nbytes
+        return series
 
     # ---- internals -----------------------------------------------------------------------
 
