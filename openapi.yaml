@@ -5332,6 +5332,17 @@ components:
           - $ref: '#/components/schemas/FlyAroundIn'
           - type: 'null'
           description: Fly-around parameters (defaults when no_go_areas is given)
+        trajectory_interval_s:
+          anyOf:
+          - type: number
+            maximum: 3600.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Trajectory Interval S
+          description: 'Sampling of the answer''s trajectory [s]: the first sample
+            at or after each multiple of this from the entry, plus the entry, the
+            gate and the threshold; omitted: every sample of the integration (about
+            one a kilometre)'
       type: object
       required:
       - callsign

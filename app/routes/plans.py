@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from fastapi import APIRouter
+from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from app.auth import ViewerDep
 from app.deps import AppState, SessionDep, StateDep
 from app.errors import NotFound, responses
+from app.schemas.plan_json import plan_json, sample_indices
 from app.schemas.plans import FlyAroundIn, PlanIn, PlanOut, geo_areas
 from app.services import path_library_store, weather_store
 from planner.errors import FlyAroundError, PlannerError
@@ -47,9 +49,10 @@ def body_loc(exc: PlannerError) -> PlannerError:
 @router.post(
     "",
     summary="Plan a 4-D trajectory that meets an STA",
+    response_model=PlanOut,
     responses=responses(401, 403, 404, 422),
 )
-def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep) -> PlanOut:
+def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep) -> Response:
     """Select a path (Ma §4.3) and iterate the SAP (Ma eqs. 1-8) until the ETA meets the STA.
 
     The flight enters the library's paths at their first waypoint at ``entry_time``; winds and
@@ -84,7 +87,10 @@ def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep
         raise body_loc(exc) from None
     except OutsideGridError as exc:
         raise _outside_forecast(exc, body) from None
-    return PlanOut.from_domain(body, plan, perf, source, applied)
+    out = PlanOut.from_domain(body, plan, perf, source, applied, with_trajectory=False)
+    index = sample_indices(plan.trajectory.time, body.trajectory_interval_s, (plan.gate_index,))
+    # written directly (app.schemas.plan_json): per-sample models cost more than the planning
+    return Response(plan_json(out, plan.trajectory, index), media_type="application/json")
 
 
 def _outside_forecast(exc: OutsideGridError, body: PlanIn) -> OutsideGridError:

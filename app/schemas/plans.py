@@ -139,6 +139,14 @@ class PlanIn(BaseModel):
     fly_around: FlyAroundIn | None = Field(
         default=None, description="Fly-around parameters (defaults when no_go_areas is given)"
     )
+    trajectory_interval_s: float | None = Field(
+        default=None,
+        gt=0,
+        le=3600,
+        description="Sampling of the answer's trajectory [s]: the first sample at or after "
+        "each multiple of this from the entry, plus the entry, the gate and the threshold; "
+        "omitted: every sample of the integration (about one a kilometre)",
+    )
 
     model_config = {
         "json_schema_extra": {
@@ -336,8 +344,11 @@ class PlanOut(BaseModel):
         perf: AircraftPerformance,
         wind_source: str,
         no_go_applied: bool = False,
+        *,
+        with_trajectory: bool = True,
     ) -> PlanOut:
-        """From a planner FlightPlan."""
+        """From a planner FlightPlan (``with_trajectory=False``: its trajectory left empty,
+        for ``app.schemas.plan_json`` to write)."""
         e, n, lt = plan.window.at(plan.target)
         return cls(
             callsign=body.callsign,
@@ -364,7 +375,7 @@ class PlanOut(BaseModel):
             mass_kg=plan.mass,
             wind_source=wind_source,
             no_go_areas_applied=no_go_applied,
-            trajectory=trajectory_out(plan.trajectory),
+            trajectory=trajectory_out(plan.trajectory) if with_trajectory else [],
         )
 
 

@@ -330,3 +330,19 @@ def test_a_path_ending_above_the_airport_is_a_422_naming_it(
     assert "path 'ARP'" in problem["detail"] and "last waypoint 'ARP' (index 1" in problem["detail"]
     assert "wind" not in problem["detail"]
     assert problem["last_waypoint"]["index"] == 1
+
+
+def test_the_client_chooses_the_trajectory_sampling(
+    stored: TestClient, viewer_headers: dict[str, str]
+) -> None:
+    full = _plan(stored, viewer_headers, sta_gate="2019-04-10T13:13:00Z", tolerance_s=3)
+    thin = _plan(stored, viewer_headers, sta_gate="2019-04-10T13:13:00Z", tolerance_s=3,
+                 trajectory_interval_s=60)  # fmt: skip
+    assert full.status_code == thin.status_code == 200, thin.text
+    a, b = full.json()["trajectory"], thin.json()["trajectory"]
+    assert len(b) < len(a) / 4
+    assert b[0] == a[0] and b[-1] == a[-1]  # the entry and the threshold
+    assert any(p["time"] == thin.json()["eta_gate"].replace("+00:00", "Z") for p in b)
+    assert {tuple(p.items()) for p in b} <= {tuple(p.items()) for p in a}  # samples, as they are
+    r = _plan(stored, viewer_headers, sta_gate="2019-04-10T13:13:00Z", trajectory_interval_s=0)
+    assert r.status_code == 422 and r.json()["errors"][0]["loc"][-1] == "trajectory_interval_s"
