@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import hmac
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
 from typing import Annotated
 
@@ -70,10 +70,11 @@ def _settings(request: Request) -> Settings:
     return state.settings if state is not None else get_settings()
 
 
-def require_role(role: Role) -> Callable[..., Principal]:
+def require_role(role: Role) -> Callable[..., Awaitable[Principal]]:
     """A dependency that admits keys of ``role`` or above (401/403 otherwise)."""
 
-    def _dep(
+    # async: a few microseconds of work, not worth a hop to the thread pool per request
+    async def _dep(
         request: Request,
         credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
     ) -> Principal:
@@ -88,7 +89,7 @@ def require_role(role: Role) -> Callable[..., Principal]:
     return _dep
 
 
-def optional_read_key(
+async def optional_read_key(
     request: Request,
     credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
 ) -> Principal | None:

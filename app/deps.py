@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from dataclasses import dataclass, field
 from typing import Annotated, Any
 
 from fastapi import Depends, Request
 from sqlalchemy import Engine
 from sqlalchemy.orm import Session, sessionmaker
+from starlette.concurrency import run_in_threadpool
 
 from app.jobs import JobRunner
 from app.settings import Settings
@@ -25,20 +26,31 @@ class AppState:
     caches: dict[str, Any] = field(default_factory=dict)
 
 
-def get_state(request: Request) -> AppState:
+# Both dependencies are async, though they do no I/O of their own: a sync dependency costs
+# a hop to the thread pool and back per request (two for a generator), more than the work.
+
+
+async def get_state(request: Request) -> AppState:
     """The process state (built by the lifespan)."""
     state: AppState = request.app.state.aman
     return state
 
 
-def get_session(request: Request) -> Iterator[Session]:
-    """A session for one request; routes commit what they accept before answering."""
-    state = get_state(request)
+async def get_session(request: Request) -> AsyncIterator[Session]:
+    """A session for one request; routes commit what they accept before answering.
+
+    Creating a session opens nothing; closing one that still holds a connection (a read that
+    did not commit) rolls back, which is I/O, so that close runs in the thread pool.
+    """
+    state: AppState = request.app.state.aman
     session = state.sessions()
     try:
         yield session
     finally:
-        session.close()
+        if session.in_transaction():
+            await run_in_threadpool(session.close)
+        else:
+            session.close()
 
 
 StateDep = Annotated[AppState, Depends(get_state)]

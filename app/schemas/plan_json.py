@@ -17,6 +17,7 @@ threshold.
 from __future__ import annotations
 
 import numpy as np
+import orjson
 
 from app.schemas.plans import PlanOut
 from planner.kinematics import Trajectory
@@ -24,7 +25,7 @@ from planner.units import m_to_ft, m_to_nm, ms_to_kt
 
 FIELDS = ("lat_deg", "lon_deg", "altitude_ft", "distance_nm", "tas_kt", "cas_kt", "mach",
           "groundspeed_kt", "heading_deg", "track_deg", "wind_u_kt", "wind_v_kt")  # fmt: skip
-_ROW = '{"time":"%s",' + ",".join(f'"{k}":%r' for k in FIELDS) + "}"
+_KEYS = ("time", *FIELDS)
 
 
 def sample_indices(time: np.ndarray, interval: float | None, keep: tuple[int, ...]) -> np.ndarray:
@@ -50,7 +51,7 @@ def iso_instants(posix: np.ndarray) -> list[str]:
     return [s[:-7] + "Z" if s.endswith(".000000") else s + "Z" for s in text.tolist()]
 
 
-def trajectory_json(tr: Trajectory, index: np.ndarray) -> str:
+def trajectory_json(tr: Trajectory, index: np.ndarray) -> bytes:
     """The trajectory's samples ``index`` as a JSON array of ``TrajectoryPointOut`` rows."""
     cols = (tr.lat, tr.lon, m_to_ft(tr.altitude), m_to_nm(tr.distance), ms_to_kt(tr.tas),
             ms_to_kt(tr.cas), tr.mach, ms_to_kt(tr.groundspeed), tr.heading, tr.course,
@@ -58,16 +59,14 @@ def trajectory_json(tr: Trajectory, index: np.ndarray) -> str:
     table = np.round(np.column_stack([np.asarray(c)[index] for c in cols]), 6)
     if not np.all(np.isfinite(table)):  # never from the planner; JSON has no NaN
         raise ValueError("trajectory with non-finite values")
-    times = iso_instants(tr.time[index])
-    values = table.tolist()
-    args: list[object] = []
-    for t, row in zip(times, values, strict=True):
-        args.append(t)
-        args.extend(row)
-    return "[" + ",".join([_ROW] * len(times)) % tuple(args) + "]"
+    rows = [
+        dict(zip(_KEYS, (t, *row), strict=True))
+        for t, row in zip(iso_instants(tr.time[index]), table.tolist(), strict=True)
+    ]
+    return orjson.dumps(rows)
 
 
 def plan_json(out: PlanOut, tr: Trajectory, index: np.ndarray) -> bytes:
     """``out`` (its ``trajectory`` left empty) with the trajectory's samples ``index``."""
-    head = out.model_dump_json(exclude={"trajectory"})
-    return f'{head[:-1]},"trajectory":{trajectory_json(tr, index)}}}'.encode()
+    head = out.model_dump_json(exclude={"trajectory"}).encode()
+    return head[:-1] + b',"trajectory":' + trajectory_json(tr, index) + b"}"
