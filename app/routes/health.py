@@ -29,10 +29,14 @@ class Ready(BaseModel):
     migration_head: str | None
 
 
+_OK = Health(status="ok")
+
+
 @router.get("/healthz", operation_id="healthz", summary="Liveness: the process answers")
-def healthz() -> Health:
+async def healthz() -> Health:
     """Alive (says nothing about the database)."""
-    return Health(status="ok")
+    # async and constant: a liveness probe must not queue behind work in the thread pool
+    return _OK
 
 
 @router.get(
