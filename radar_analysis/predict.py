@@ -18,7 +18,8 @@ what probability, and its time to go to the threshold as P10 / P50 / P90.
 4. times run to the runway threshold: a library learnt from tracks that end on final (a data
    set's declared ``track_end="final"``) has paths ending short of it, and the rest of the final
    (the path end to the threshold, :func:`final_leg`) is added, flown at the path end's median
-   ground speed.
+   ground speed times what is left there of the flight's own speed deviation
+   (:func:`end_speed_factor`).
 """
 
 from __future__ import annotations
@@ -174,10 +175,11 @@ def candidate_probabilities(
     return np.asarray(p / p.sum(), dtype=np.float64)
 
 
-def final_leg(path: ApproachPath, ends: Iterable[RunwayEnd]) -> float:
+def final_leg(path: ApproachPath, ends: Iterable[RunwayEnd], speed_factor: float = 1.0) -> float:
     """Time [s] from the path's end to its runway's threshold (among ``ends``) at the end's
-    median ground speed; 0 when the path reaches the threshold (within 0.5 NM) or its runway is
-    not known."""
+    median ground speed times ``speed_factor`` (the flight's own deviation from the flow that
+    is left at the path's end, :func:`end_speed_factor`); 0 when the path reaches the
+    threshold (within 0.5 NM) or its runway is not known."""
     if not path.runway or not path.waypoints:
         return 0.0
     try:
@@ -188,7 +190,17 @@ def final_leg(path: ApproachPath, ends: Iterable[RunwayEnd]) -> float:
     _, _, d = _GEOD.inv(last.lon, last.lat, end.lon, end.lat)
     if d <= 0.5 * NM:
         return 0.0
-    return float(d) / max(last.groundspeed.median, 30.0)
+    return float(d) / max(last.groundspeed.median * speed_factor, 30.0)
+
+
+def end_speed_factor(speed_ratio: float, distance_to_go: float, model: TimeToGoModel) -> float:
+    """The flight's speed over the flow's still left at the path's end: its ratio now decays
+    over ``model.speed_decay`` as in the conditioned nominal (Ma eq. 3, module
+    :mod:`radar_analysis.time_to_go`); 1 when speed is ignored. A flight 2 NM from the path's
+    end flies its final at nearly its own speed, one 40 NM out at nearly the flow's."""
+    if model.speed_decay <= 0.0 or not np.isfinite(speed_ratio):
+        return 1.0
+    return float(1.0 + (speed_ratio - 1.0) * np.exp(-max(distance_to_go, 0.0) / model.speed_decay))
 
 
 def _nominal_interval(library: PathLibrary, t: float) -> TimeToGo:
@@ -260,8 +272,9 @@ def predict(
     else:
         times = [_nominal_interval(library, c.time_to_go) for c in m.candidates]
     cands: list[Candidate] = []
+    tm = time_model or _time_model(library)
     for c, p, path, ttg in zip(m.candidates, probs, paths, times, strict=True):
-        leg = final_leg(path, ends)
+        leg = final_leg(path, ends, end_speed_factor(c.speed_ratio, c.distance_to_go, tm))
         if leg > 0.0:
             ttg = TimeToGo(p10=ttg.p10 + leg, p50=ttg.p50 + leg, p90=ttg.p90 + leg)
         cands.append(
@@ -288,6 +301,12 @@ def predict(
         runways_considered=considered,
         match=m,
     )
+
+
+def _time_model(library: PathLibrary) -> TimeToGoModel:
+    """The library's learnt conditioned-nominal model, else the default."""
+    stored = library.clustering.get("time_model")
+    return TimeToGoModel.from_dict(stored) if isinstance(stored, dict) else TimeToGoModel()
 
 
 def _center(library: PathLibrary) -> tuple[float, float]:
