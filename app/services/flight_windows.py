@@ -13,7 +13,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -257,14 +257,18 @@ def _planned(
         pw = PlannedWindow.from_json(w)
         return _Planned(pw, window_key, w.get("grib_id"), str(w["wind_source"]), True)
     elev, icao = inputs.elevation, inputs.airport_icao
-    still = planned_window(
-        tie.path, d.aircraft_type, entry, CALM, elevation=elev, airport_icao=icao
-    )
-    t1 = still.runway_latest + FORECAST_MARGIN_S
+
+    def still_air() -> PlannedWindow:
+        return planned_window(
+            tie.path, d.aircraft_type, entry, CALM, elevation=elev, airport_icao=icao
+        )
+
+    t1 = to_posix(entry) + _still_air_span(inputs, tie, d.aircraft_type, still_air)
+    t1 += FORECAST_MARGIN_S
     row = inputs.covering(tie.path, to_posix(entry), t1)
     if row is None:
         source = f"calm air, ISA: no stored forecast covers {entry.isoformat()} .. {utc(t1)}"
-        return _Planned(still, window_key, None, source, False)
+        return _Planned(still_air(), window_key, None, source, False)
     try:
         wind = inputs.wind(row.id)
         pw = planned_window(
@@ -273,8 +277,40 @@ def _planned(
     except (WeatherError, NotFound) as exc:
         reason = getattr(exc, "message", None) or getattr(exc, "detail", str(exc))
         source = f"calm air, ISA: forecast {row.id} unusable ({reason})"
-        return _Planned(still, window_key, None, source, False)
+        return _Planned(still_air(), window_key, None, source, False)
     return _Planned(pw, window_key, row.id, f"grib:{row.id}", False)
+
+
+_SPANS = "schedule.still_air_spans"  # state.caches: {key: still-air entry -> latest landing}
+
+
+def _still_air_span(
+    inputs: PlanningInputs,
+    tie: PathTie,
+    aircraft_type: str,
+    still_air: Callable[[], PlannedWindow],
+) -> float:
+    """Still-air latest landing - entry on the tie's path [s]: in calm air and the ISA the
+    window does not depend on the entry time, so this process flies it once per path and
+    type (the forecast that covers the flight is chosen with it)."""
+    if inputs.state is None:
+        w = still_air()
+        return w.runway_latest - w.eta_feeder
+    spans: dict[str, float] = inputs.state.caches.setdefault(_SPANS, {})
+    k = key(
+        inputs.library_id,
+        inputs.library_version,
+        tie.path.id,
+        aircraft_type.upper(),
+        inputs.elevation,
+        inputs.airport_icao,
+    )
+    if k not in spans:
+        if len(spans) > 4096:  # libraries replaced many times: start again
+            spans.clear()
+        w = still_air()
+        spans[k] = w.runway_latest - w.eta_feeder
+    return spans[k]
 
 
 def record_window(
