@@ -41,7 +41,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from sqlalchemy import delete, insert, select, text, update
+from sqlalchemy import Connection, bindparam, delete, insert, select, text, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -430,9 +430,38 @@ def _restore(draft: Draft, saved: tuple[Any, ...]) -> None:
     del draft.writes[n_writes:], draft.checks[n_checks:], draft.after_commit[n_after:]
 
 
+# The write path's statements, built once: building a statement costs more than running it
+# (SQLite answers these in ~10 us), and they run on the session's connection, without the ORM.
+_CONFIG = select(Airport.config).where(Airport.icao == bindparam("b_icao"))
+_AIRPORT_EXISTS = select(Airport.icao).where(Airport.icao == bindparam("b_icao"))
+_FLIGHTS_OF = select(Flight.callsign, Flight.data).where(Flight.airport_icao == bindparam("b_icao"))
+_PLACED = select(Flight.callsign, Flight.airport_icao).where(
+    Flight.callsign.in_(bindparam("b_callsigns", expanding=True))
+)
+_INSERT_AIRPORT = insert(Airport)
+_UPDATE_AIRPORT = update(Airport).where(Airport.icao == bindparam("b_icao"))
+_INSERT_FLIGHT = insert(Flight)
+_UPDATE_FLIGHT = update(Flight).where(Flight.callsign == bindparam("b_callsign"))
+_DELETE_FLIGHT = delete(Flight).where(Flight.callsign == bindparam("b_callsign"))
+_INSERT_VERSION = insert(ScheduleVersion)
+_PRUNE = delete(ScheduleVersion).where(
+    ScheduleVersion.airport_icao == bindparam("b_icao"),
+    ScheduleVersion.version <= bindparam("b_oldest"),
+)
+_PG_LOCK = text("SELECT pg_advisory_xact_lock(:ns, :key)")
+_BEGIN_IMMEDIATE = text("BEGIN IMMEDIATE")
+
+
+def _placed(conn: Connection, callsigns: Iterable[str]) -> dict[str, str]:
+    """{callsign: airport} of the stored flights among ``callsigns``."""
+    rows = conn.execute(_PLACED, {"b_callsigns": list(callsigns)}).all()
+    return {cs: code for cs, code in rows}
+
+
 def _load(state: AppState, session: Session, codes: list[str], callsigns: set[str]) -> Draft:
     """The committed state of the airports (head version read first: see :func:`_current`)."""
     cache = state.caches.setdefault(_FLIGHTS, {})
+    conn = session.connection()
     airports = {}
     for code in codes:
         head = schedule_store.head_version(session, code)
@@ -440,20 +469,15 @@ def _load(state: AppState, session: Session, codes: list[str], callsigns: set[st
         if head is not None and cached is not None and cached[0] == head:
             config, flights = cached[1], dict(cached[2])
         else:
-            config = session.scalar(select(Airport.config).where(Airport.icao == code))
-            rows = session.execute(
-                select(Flight.callsign, Flight.data).where(Flight.airport_icao == code)
-            ).all()
+            config = conn.execute(_CONFIG, {"b_icao": code}).scalar()
+            rows = conn.execute(_FLIGHTS_OF, {"b_icao": code}).all()
             flights = {cs: data for cs, data in rows}
         last = None if head is None else schedule_store.last_document(session, state, code, head)
         version, doc = (last[0], last[1]) if last is not None else (None, None)
         airports[code] = AirportDraft(code, config, flights, version, doc)
     base: dict[str, str | None] = dict.fromkeys(callsigns)
     if callsigns:
-        rows = session.execute(
-            select(Flight.callsign, Flight.airport_icao).where(Flight.callsign.in_(callsigns))
-        ).all()
-        base.update({cs: code for cs, code in rows})
+        base.update(_placed(conn, callsigns))
     draft = Draft(airports, base)
     for cs, at in base.items():  # a flight of a held airport is read with it
         if at is not None and at in airports and cs not in airports[at].flights:
@@ -463,16 +487,14 @@ def _load(state: AppState, session: Session, codes: list[str], callsigns: set[st
 
 def _lock(session: Session, codes: list[str]) -> None:
     """Start the write transaction holding the airports (see the module doc, 3)."""
-    if session.get_bind().dialect.name == "sqlite":
+    conn = session.connection()
+    if conn.dialect.name == "sqlite":
         # pysqlite opens its transaction at the first write; take the write lock now (waiting
         # busy_timeout), so that the checks below and the writes see one state.
-        session.execute(text("BEGIN IMMEDIATE"))
+        conn.execute(_BEGIN_IMMEDIATE)
         return
     for code in codes:  # sorted: two batches of the same airports cannot deadlock
-        session.execute(
-            text("SELECT pg_advisory_xact_lock(:ns, :key)"),
-            {"ns": _PG_NAMESPACE, "key": _lock_key(code)},
-        )
+        conn.execute(_PG_LOCK, {"ns": _PG_NAMESPACE, "key": _lock_key(code)})
 
 
 def _lock_key(code: str) -> int:
@@ -490,12 +512,8 @@ def _current(session: Session, draft: Draft) -> bool:
             return False
     touched = [cs for cs in draft.placement if cs in draft.base]
     if touched:
-        rows = dict(
-            session.execute(
-                select(Flight.callsign, Flight.airport_icao).where(Flight.callsign.in_(touched))
-            ).all()
-        )
-        if any(rows.get(cs) != draft.base[cs] for cs in touched):
+        now = _placed(session.connection(), touched)
+        if any(now.get(cs) != draft.base[cs] for cs in touched):
             return False
     return all(check(session) for check in draft.checks)
 
@@ -504,28 +522,24 @@ def _write(
     session: Session, state: AppState, draft: Draft
 ) -> dict[str, tuple[int, dict[str, Any]]]:
     """The batch's statements (inside the write transaction); the versions stored."""
+    conn = session.connection()
     for code, ad in draft.airports.items():
         if ad.config_changed and ad.config is not None:
-            exists = session.scalar(select(Airport.icao).where(Airport.icao == code))
-            if exists is None:
-                session.execute(insert(Airport).values(icao=code, config=ad.config))
+            if conn.execute(_AIRPORT_EXISTS, {"b_icao": code}).scalar() is None:
+                conn.execute(_INSERT_AIRPORT, {"icao": code, "config": ad.config})
             else:
-                session.execute(
-                    update(Airport).where(Airport.icao == code).values(config=ad.config)
-                )
+                conn.execute(_UPDATE_AIRPORT, {"b_icao": code, "config": ad.config})
     for cs, to in draft.placement.items():
         before = draft.base.get(cs)
         if to is None:
             if before is not None:
-                session.execute(delete(Flight).where(Flight.callsign == cs))
+                conn.execute(_DELETE_FLIGHT, {"b_callsign": cs})
             continue
-        data = draft.airports[to].flights[cs]
+        row = {"airport_icao": to, "data": draft.airports[to].flights[cs]}
         if before is None:
-            session.execute(insert(Flight).values(callsign=cs, airport_icao=to, data=data))
+            conn.execute(_INSERT_FLIGHT, {"callsign": cs, **row})
         else:
-            session.execute(
-                update(Flight).where(Flight.callsign == cs).values(airport_icao=to, data=data)
-            )
+            conn.execute(_UPDATE_FLIGHT, {"b_callsign": cs, **row})
     for write in draft.writes:
         write(session)
     stored: dict[str, tuple[int, dict[str, Any]]] = {}
@@ -533,16 +547,11 @@ def _write(
     for code, ad in draft.airports.items():
         if ad.new is not None:
             version, doc = ad.new
-            session.execute(
-                insert(ScheduleVersion).values(airport_icao=code, version=version, document=doc)
+            conn.execute(
+                _INSERT_VERSION, {"airport_icao": code, "version": version, "document": doc}
             )
             if version > kept:
-                session.execute(
-                    delete(ScheduleVersion).where(
-                        ScheduleVersion.airport_icao == code,
-                        ScheduleVersion.version <= version - kept,
-                    )
-                )
+                conn.execute(_PRUNE, {"b_icao": code, "b_oldest": version - kept})
             stored[code] = (version, doc)
     return stored
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-from sqlalchemy import delete, func, select
+from sqlalchemy import bindparam, delete, func, select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
@@ -52,11 +52,19 @@ def latest_version(session: Session, icao: str) -> ScheduleVersion:
     return last
 
 
+# built once (building costs more than SQLite's answer); run on the connection, without the ORM
+_HEAD = select(func.max(ScheduleVersion.version)).where(
+    ScheduleVersion.airport_icao == bindparam("b_icao")
+)
+_DOCUMENT = select(ScheduleVersion.document).where(
+    ScheduleVersion.airport_icao == bindparam("b_icao"),
+    ScheduleVersion.version == bindparam("b_version"),
+)
+
+
 def head_version(session: Session, icao: str) -> int | None:
     """The number of the latest stored version of ``icao``, if any."""
-    v = session.scalar(
-        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == icao)
-    )
+    v = session.connection().execute(_HEAD, {"b_icao": icao}).scalar()
     return None if v is None else int(v)
 
 
@@ -76,10 +84,8 @@ def last_document(
     cached = state.caches.get(_LATEST, {}).get(icao) if state is not None else None
     if cached is not None and cached[0] == head:
         return int(cached[0]), dict(cached[1])
-    doc: dict[str, Any] | None = session.scalar(
-        select(ScheduleVersion.document).where(
-            ScheduleVersion.airport_icao == icao, ScheduleVersion.version == head
-        )
+    doc: dict[str, Any] | None = (
+        session.connection().execute(_DOCUMENT, {"b_icao": icao, "b_version": head}).scalar()
     )
     if doc is None:
         return None

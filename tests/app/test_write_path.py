@@ -3,9 +3,10 @@ PostgreSQL: 8 threads x 50 flight PUTs to one airport - no answer >= 500, every 
 write readable at once, the versions consecutive - and two app instances on one database
 (two replicas: each its own in-process queues) writing to the same airport.
 
-The airport is the demo's ESGG (library ``demo-esgg``, ERA5 forecast), so every PUT moves a
-flight on a learnt path: its window is the planner's and the plans of the flights whose STAs
-moved follow the version (app/services/pending_plans.py), checked once the burst is over."""
+In the second the airport is the demo's ESGG (library ``demo-esgg``, ERA5 forecast), so every
+PUT moves a flight on a learnt path: its window is the planner's and the plans of the flights
+whose STAs moved follow the version (app/services/pending_plans.py), checked once the burst
+is over."""
 
 from __future__ import annotations
 
@@ -25,6 +26,28 @@ from tests.app.schedules import settled_schedule
 from tests.conftest import make_settings
 
 PLANNER = {"Authorization": "Bearer planner-key"}
+ADMIN = {"Authorization": "Bearer admin-key"}
+# ESGG runway 03 and its five entry fixes, without a path library (the demo's, app/demo)
+AIRPORT = {
+    "runways": [
+        {
+            "id": "03",
+            "threshold_lat_deg": 57.6547,
+            "threshold_lon_deg": 12.2707,
+            "heading_deg": 30.0,
+        }
+    ],
+    "feeder_fixes": [
+        {"name": name, "lat_deg": lat, "lon_deg": lon, "distance_to_threshold_nm": 40.0}
+        for name, lat, lon in [
+            ("ENTRY-SW", 57.3, 11.6),
+            ("ENTRY-NE", 58.2, 13.0),
+            ("ENTRY-S", 57.0, 12.3),
+            ("ENTRY-N", 58.3, 12.2),
+            ("ENTRY-W", 57.7, 11.3),
+        ]
+    ],
+}
 FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
 TYPES = ["A320", "B738", "E190", "A321"]
 T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)  # after the demo's own flights, in its forecast
@@ -40,18 +63,24 @@ def database_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str
 
 
 @contextmanager
-def _apps(tmp_path: Path, database_url: str, n: int) -> Iterator[list[TestClient]]:
-    """``n`` app instances (each its own process state) on one database with the demo."""
+def _apps(
+    tmp_path: Path, database_url: str, n: int, *, demo: bool = True
+) -> Iterator[list[TestClient]]:
+    """``n`` app instances (each its own process state) on one database, with the demo or
+    with ESGG configured without a path library (every window from the flight record)."""
     with ExitStack() as stack:
         clients = []
         for k in range(n):
             settings = make_settings(
                 tmp_path / f"app{k}",
                 database_url=database_url,
-                load_demo=True,
+                load_demo=demo,
                 demo_traffic=False,
             )
             clients.append(stack.enter_context(TestClient(create_app(settings))))
+        if not demo:
+            r = clients[0].put("/v1/airports/ESGG", json=AIRPORT, headers=ADMIN)
+            assert r.status_code == 200, r.text
         yield clients
 
 
@@ -66,9 +95,11 @@ def _flight(k: int, shift_s: int) -> dict[str, Any]:
     }
 
 
-def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: int) -> None:
+def _burst(
+    clients: list[TestClient], writers: int, updates: int, per_writer: int, *, plans: bool
+) -> None:
     """``writers`` threads (spread over ``clients``), each PUTting ``updates`` times to its
-    own ``per_writer`` callsigns in turn; then the invariants."""
+    own ``per_writer`` callsigns in turn; then the invariants (``plans``: and the plans)."""
     start = clients[0].get("/v1/airports/ESGG/schedule").json()["version"]
     status: collections.Counter[int] = collections.Counter()
     versions: set[int] = set()
@@ -111,6 +142,11 @@ def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: in
         assert stored[callsign]["eta_feeder"].replace("+00:00", "Z") == body["eta_feeder"]
     entries = {e["callsign"]: e for e in schedule["sequence"]}
     assert set(last) <= set(entries)
+    if plans:
+        _check_plans(entries, last)
+
+
+def _check_plans(entries: dict[str, dict[str, Any]], last: dict[str, Any]) -> None:
     planned = 0
     for callsign in last:  # the plans followed the last STAs (none is pending any more)
         e = entries[callsign]
@@ -128,15 +164,17 @@ def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: in
 
 
 def test_eight_writers_fifty_puts_each(tmp_path: Path, database_url: str) -> None:
-    with _apps(tmp_path, database_url, 1) as clients:
-        _burst(clients, writers=8, updates=50, per_writer=6)
+    """(ESGG without a library: the write path itself, not the planner, is under test; the
+    next test has the library and the plans.)"""
+    with _apps(tmp_path, database_url, 1, demo=False) as clients:
+        _burst(clients, writers=8, updates=50, per_writer=6, plans=False)
 
 
 def test_two_instances_on_one_database(tmp_path: Path, database_url: str) -> None:
     """Each instance serialises its own writers; between them the write transaction's check
     (SQLite's single writer, PostgreSQL's advisory lock) makes one plan again."""
     with _apps(tmp_path, database_url, 2) as clients:
-        _burst(clients, writers=4, updates=20, per_writer=4)
+        _burst(clients, writers=4, updates=20, per_writer=4, plans=True)
 
 
 def test_a_refused_change_leaves_the_others_of_its_burst(
