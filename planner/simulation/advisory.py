@@ -17,7 +17,7 @@ import numpy as np
 
 from planner.plan import FlightPlan
 from planner.simulation.aircraft import from_types
-from planner.simulation.reference import from_trajectory, violations
+from planner.simulation.reference import DEFAULT_ACCEL, from_trajectory, violations
 from planner.simulation.runner import SimulationConfig, simulate
 from planner.units import to_posix
 from planner.wind import WindProvider
@@ -29,7 +29,8 @@ RTA_TOLERANCE = 10.0  # s: what FMS required-time-of-arrival functions hold
 class PlanCheck:
     """Outcome of :func:`check_plan`. Errors [s] are flown minus STA (late > 0), None when the
     point was not reached; ``flyable`` False with ``reason`` when the reference asks for more
-    bank or speed than the aircraft has; ``max_cross_track`` [m], ``fuel`` [kg],
+    bank or speed than the aircraft has, or when the plan's speed changes, flown at the
+    airspeed-rate limit, make it late at its target point; ``max_cross_track`` [m], ``fuel`` [kg],
     ``speed_limited`` [s] flown with the airspeed rate at a limit."""
 
     meets_sta: bool
@@ -66,6 +67,19 @@ def check_plan(
     tas_lo, tas_hi = ac.tas_limits(ref.table[0, :, 2])
     bad = violations(ref, ac.bank_max, tas_lo[None, :] * 0.98, tas_hi[None, :] * 1.02)
     res = simulate(ref, ac, truth, forecast, SimulationConfig(dt=dt, time_control=True))
+    # the plan's own times where its speed changes are flown at the airspeed-rate limit
+    if plan.target == "runway":
+        delay = float(ref.reached_end[0] - ref.end_time[0])
+    else:
+        delay = float(ref.reached_gate[0] - ref.gate_time[0])
+    reason = bad[0].message() if bad else None
+    if reason is None and delay > 1.0:
+        point = "threshold" if plan.target == "runway" else "gate"
+        reason = (
+            f"the plan changes speed faster than {DEFAULT_ACCEL:g} m/s^2 (its final starts at "
+            f"the approach speed): flown at that rate it reaches the {point} {delay:.0f} s "
+            "late"
+        )
     start = float(ref.start_time[0])
     # errors against the STA rather than the plan's own ETA (they differ by the SAP tolerance)
     sta = to_posix(plan.sta)
@@ -84,8 +98,8 @@ def check_plan(
         time_error=err,
         gate_time_error=gate_err,
         threshold_time_error=end_err,
-        flyable=not bad,
-        reason=bad[0].message() if bad else None,
+        flyable=not bad and delay <= 1.0,
+        reason=reason,
         max_cross_track=float(np.abs(res.cross_error[0]).max()),
         fuel=float(res.fuel[0]),
         speed_limited=float(res.speed_limited[0]),

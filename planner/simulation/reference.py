@@ -15,6 +15,15 @@ relation), and re-timed so the reference still passes the gate and the end at th
 times (the arcs shorten the path by a few hundred metres; that time is spread evenly over the
 entry->gate and gate->end sections, a ground-speed change of ~1 %).
 
+A plan's speeds also have to be flyable: the kinematic planner changes speed from one sample
+to the next without an acceleration limit - in particular its final starts at the approach
+speed, so at the gate the speed drops by up to ~50 m/s (100 kt) at once. The reference limits
+the airspeed rate to ``accel`` (0.25 m/s^2: the aircraft model always has 0.3 m/s^2 of
+deceleration, speedbrakes included, and the feedback needs the rest), decelerating early
+enough and re-timing each section to keep the plan's times where its speeds allow; where they
+do not, the reference keeps the threshold time (the STA) and passes the gate late, by
+``Reference.gate_delay`` (:func:`from_trajectory`).
+
 Past the end the reference continues straight at its last velocity for ``tail`` seconds so a
 late aircraft still has something to track until it crosses the threshold.
 """
@@ -28,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from pyproj import Transformer
+from scipy.optimize import brentq
 
 from planner.errors import OutOfEnvelopeError, PlannerError
 from planner.kinematics import Trajectory, radii_of_curvature
@@ -42,7 +52,10 @@ LAT, LON, ALT, VN, VE, AN, AE, VZ, DIST, TAS = range(10)
 N_COLUMNS = 10
 DEFAULT_TURN_BANK = 20.0 * DEG  # fly-by turns of a rounded plan (transport practice 15-25 deg)
 DEFAULT_TAIL = 180.0  # s of straight reference past the end
-DEFAULT_ACCEL = 0.3  # m/s^2 speed ramps of a plan: what a clean transport decelerates level
+# m/s^2 airspeed rate of a plan's reference: below the 0.3 m/s^2 the aircraft model always
+# has (planner.simulation.aircraft.DECEL_DEVICES), leaving margin for the feedback; a clean
+# transport decelerates ~0.5 m/s^2 level at idle, about half that descending
+DEFAULT_ACCEL = 0.25
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,8 +66,13 @@ class Reference:
     east [m/s], ground acceleration north, east [m/s^2], vertical speed [m/s], distance along
     the path [m], planned true airspeed [m/s] (columns ``LAT`` ... ``TAS``). Sample ``j`` is at
     ``j * dt`` [s] after ``start_time`` [POSIX s]; rows shorter than ``m`` repeat their straight
-    tail. ``gate_time``/``end_time`` [s after start] and ``gate_distance``/``end_distance`` [m]
-    mark the gate and the threshold (the gate is the end when there is none).
+    tail. ``gate_time``/``end_time`` [s after start] are the times the plan (or synthesis) is
+    at the gate and the threshold, ``gate_distance``/``end_distance`` [m] where they are along
+    the path (the gate is the end when there is none). ``gate_delay``/``end_delay`` [s] say how
+    much later the reference itself passes them: 0 (to a microsecond) unless the plan asks for
+    speed changes faster than the aircraft's airspeed rate and cannot be re-timed within its
+    speeds (:func:`from_trajectory`); the simulation's arrival-time errors are against the
+    plan's times.
     """
 
     dt: float
@@ -64,6 +82,26 @@ class Reference:
     gate_distance: FloatArray
     end_time: FloatArray
     end_distance: FloatArray
+    gate_delay: FloatArray | None = None
+    end_delay: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("gate_delay", "end_delay"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(self.table.shape[0]))
+
+    @property
+    def reached_gate(self) -> FloatArray:
+        """Time [s after start] the reference itself passes the gate (``gate_time`` plus
+        ``gate_delay``)."""
+        assert self.gate_delay is not None
+        return np.asarray(self.gate_time + self.gate_delay)
+
+    @property
+    def reached_end(self) -> FloatArray:
+        """Time [s after start] the reference itself reaches the end."""
+        assert self.end_delay is not None
+        return np.asarray(self.end_time + self.end_delay)
 
     @property
     def n(self) -> int:
@@ -139,6 +177,9 @@ def _from_grid(
     start_time: float,
     gate_time: float | None,
     end_time: float,
+    *,
+    gate_delay: float = 0.0,
+    end_delay: float = 0.0,
 ) -> Reference:
     ve, vn = np.gradient(e, dt), np.gradient(n, dt)
     ae, an = np.gradient(ve, dt), np.gradient(vn, dt)
@@ -152,9 +193,11 @@ def _from_grid(
         start_time=np.array([start_time]),
         table=table,
         gate_time=np.array([g_t]),
-        gate_distance=np.array([np.interp(g_t, grid, dist)]),
+        gate_distance=np.array([np.interp(g_t + gate_delay, grid, dist)]),
         end_time=np.array([end_time]),
-        end_distance=np.array([np.interp(end_time, grid, dist)]),
+        end_distance=np.array([np.interp(end_time + end_delay, grid, dist)]),
+        gate_delay=np.array([gate_delay]),
+        end_delay=np.array([end_delay]),
     )
 
 
@@ -251,6 +294,7 @@ def from_trajectory(
     dt: float = 1.0,
     turn_bank: float = DEFAULT_TURN_BANK,
     accel: float = DEFAULT_ACCEL,
+    cas_max: float | None = None,
     tail: float = DEFAULT_TAIL,
 ) -> Reference:
     """The reference of a 4-D plan's trajectory (planner.kinematics.Trajectory, one path).
@@ -261,7 +305,12 @@ def from_trajectory(
     check of :func:`violations` then reports it). The plan's speed steps (its kinematic model
     changes speed at a sample, e.g. to the approach speed at the gate) become ramps of at most
     ``accel`` [m/s^2], placed before a deceleration and after an acceleration, and each section
-    (entry->gate, gate->end) is then re-timed to keep the plan's gate and end times.
+    (entry->gate, gate->end) flies the plan's airspeeds times a factor that keeps its time,
+    at most ``cas_max`` [m/s] CAS (None: the plan's own highest CAS in that section, which the
+    planner keeps within the type's VMO/MMO). A deceleration into the gate that the first
+    section cannot make up for continues past the gate so that the threshold time holds; the
+    gate is then passed ``gate_delay`` late (:func:`_flyable_timing`). ``gate_time`` and
+    ``end_time`` stay the plan's.
     """
     if traj.time.ndim != 1:
         raise PlannerError("from_trajectory takes one trajectory (1-D arrays)")
@@ -293,61 +342,128 @@ def from_trajectory(
     t_new = np.interp(s_map, s_old, t_old)
     alt = np.interp(s_map, s_old, traj.altitude)
     tas = np.interp(s_map, s_old, traj.tas)
-    t_new, tas = _rate_limited(s_new, t_new, tas, accel, int(np.searchsorted(s_new, s_gate_new)))
-    end_t = float(t_new[-1])
+    cas = np.interp(s_map, s_old, traj.cas)
+    wind = np.interp(s_map, s_old, traj.groundspeed - traj.tas)
+    g_new = int(np.searchsorted(s_new, s_gate_new))
+    t_ref, tas = _flyable_timing(s_new, t_new, tas, cas, wind, accel, g_new, cas_max)
+    end_t = float(t_ref[-1])
     grid = np.arange(0.0, end_t + tail + 0.5 * dt, dt)
-    sg = np.interp(np.minimum(grid, end_t), t_new, s_new)
+    sg = np.interp(np.minimum(grid, end_t), t_ref, s_new)
     ge, gn = np.interp(sg, s_new, pe), np.interp(sg, s_new, pn)
     gh, gv = np.interp(sg, s_new, alt), np.interp(sg, s_new, tas)
-    ve_end = (pe[-1] - pe[-2]) / max(t_new[-1] - t_new[-2], 1e-9)
-    vn_end = (pn[-1] - pn[-2]) / max(t_new[-1] - t_new[-2], 1e-9)
+    ve_end = (pe[-1] - pe[-2]) / max(t_ref[-1] - t_ref[-2], 1e-9)
+    vn_end = (pn[-1] - pn[-2]) / max(t_ref[-1] - t_ref[-2], 1e-9)
     extra = np.maximum(grid - end_t, 0.0)
     ge, gn = ge + ve_end * extra, gn + vn_end * extra
     gate_t = float(np.interp(s_gate_old, s_old, t_old))
+    end_plan = float(t_old[-1])
+    gate_delay = float(np.interp(s_gate_new, s_new, t_ref)) - gate_t
     return _from_grid(
-        proj, grid, ge, gn, gh, gv, dt, float(traj.time[0]), gate_t, end_t
+        proj, grid, ge, gn, gh, gv, dt, float(traj.time[0]), gate_t, end_plan,
+        gate_delay=gate_delay, end_delay=end_t - end_plan,
     )  # fmt: skip
 
 
-def _rate_limited(
-    s: FloatArray, t: FloatArray, tas: FloatArray, accel: float, gate: int
+def _flyable_timing(
+    s: FloatArray,
+    t: FloatArray,
+    tas: FloatArray,
+    cas: FloatArray,
+    wind: FloatArray,
+    accel: float,
+    gate: int,
+    cas_max: float | None,
 ) -> tuple[FloatArray, FloatArray]:
-    """Times [s] and TAS [m/s] along distances ``s`` with the speed changes limited to
-    ``accel`` [m/s^2] (a backward pass for decelerations, a forward one for accelerations: the
-    ``v^2 = v0^2 + 2 a ds`` envelope, on the ground speed for the times and on the TAS for the
-    airspeed), each section before/after sample ``gate`` rescaled in time to keep its end
-    time (its speeds scaled by the same factor)."""
+    """Times [s] and TAS [m/s] at the distances ``s`` [m] of a plan (its times ``t``, ``tas``,
+    ``cas`` [m/s] and ground speed minus TAS ``wind`` [m/s] there) flown with the airspeed
+    changing by at most ``accel`` [m/s^2]; point ``gate`` starts the final section.
+
+    Each section (entry->gate, gate->end) flies the plan's TAS times a factor (the plan's
+    wind kept), capped at ``cas_max`` CAS (None: the plan's highest CAS in the section), held
+    within the ``v^2 = v0^2 + 2 a ds`` envelope of the ground speed (decelerations start
+    early enough, accelerations end late enough); the factors are found so both sections
+    keep their durations. When the entry->gate section cannot (the plan's speed drops at the
+    gate - the planner's final starts at approach speed - faster than ``accel`` allows, and
+    the time the earlier deceleration loses cannot be made up below the cap), part of the
+    deceleration moves past the gate: the gate is passed at the ground speed ``v_g`` that
+    keeps the threshold time, decelerating at ``accel`` on both sides of it, and the gate is
+    passed late (the threshold, where the STA is, takes precedence).
+    """
     ds = np.diff(s)
     ok = ds > 0
-    gs_seg = np.where(ok, ds / np.maximum(np.diff(t), 1e-9), 0.0)
-    v = _at_points(np.maximum(gs_seg, 1.0))
-    lim = _envelope(v, ds, accel)
-    tas_lim = _envelope(np.asarray(tas, float), ds, accel)
-    seg_v = 0.5 * (lim[1:] + lim[:-1])
-    tf = np.concatenate(([0.0], np.cumsum(np.where(ok, ds / np.maximum(seg_v, 1.0), 0.0))))
-    gate = int(min(max(gate, 1), len(s) - 1))
-    out = tf.copy()
-    scale = np.ones_like(tf)
-    if tf[gate] > 0:
-        f = (t[gate] - t[0]) / tf[gate]
-        out[: gate + 1] = tf[: gate + 1] * f + t[0]
-        scale[: gate + 1] = 1.0 / f
-    if tf[-1] > tf[gate]:
-        f = (t[-1] - t[gate]) / (tf[-1] - tf[gate])
-        out[gate:] = t[gate] + (tf[gate:] - tf[gate]) * f
-        scale[gate + 1 :] = 1.0 / f
-    return out, tas_lim * scale
+    g = int(min(max(gate, 1), len(s) - 1))
+    sec = np.arange(len(s)) >= g
+    ratio = tas / np.maximum(cas, 1.0)
+    cap = np.empty_like(tas)
+    for k in (False, True):
+        c = float(np.max(cas[sec == k])) if cas_max is None else cas_max
+        cap[sec == k] = np.maximum(c * ratio[sec == k], tas[sec == k])
+    top = [max(1.0, float(np.max((cap / np.maximum(tas, 1.0))[sec == k]))) for k in (0, 1)]
+    target = (t[g] - t[0], t[-1] - t[g])
+    two_a = 2.0 * accel
+    d_gate = s - s[g]
+
+    def flown(f0: float, f1: float, v_g: float | None) -> tuple[FloatArray, FloatArray]:
+        v = np.minimum(np.where(sec, f1, f0) * tas, cap) + wind
+        if v_g is not None:
+            ramp = np.sqrt(np.maximum(v_g * v_g - two_a * d_gate, 0.0))
+            v = np.where(sec, np.maximum(v, ramp), np.minimum(v, ramp))
+        v = _envelope(np.maximum(v, 1.0), s, accel)
+        seg_v = 0.5 * (v[1:] + v[:-1])
+        return np.concatenate(([0.0], np.cumsum(np.where(ok, ds / seg_v, 0.0)))), v
+
+    def late(f: list[float], k: int, v_g: float | None) -> float:
+        tt = flown(f[0], f[1], v_g)[0]
+        return float(tt[g] - target[0] if k == 0 else tt[-1] - tt[g] - target[1])
+
+    def solve(f: list[float], k: int, v_g: float | None) -> None:
+        """Factor of section ``k`` keeping its duration (the cap when none does)."""
+
+        def of(x: float) -> float:
+            trial = [x, f[1]] if k == 0 else [f[0], x]
+            return late(trial, k, v_g)
+
+        if of(top[k]) >= 0.0:
+            f[k] = top[k]
+        elif of(0.25) <= 0.0:
+            f[k] = 0.25
+        else:
+            f[k] = float(brentq(of, 0.25, top[k], xtol=1e-10))
+
+    f = [1.0, 1.0]
+    for _ in range(3):  # the sections meet at the gate: alternate until both settle
+        solve(f, 1, None)
+        solve(f, 0, None)
+    v_g: float | None = None
+    if late(f, 0, None) > 1e-3:
+        # the gate cannot be kept: find the gate speed that keeps the threshold
+        lo = float(flown(f[0], f[1], None)[1][g])
+        hi = float((np.minimum(top[0] * tas, cap) + wind)[g - 1])
+        f_pre = f[0]
+
+        def end_late(x: float) -> float:
+            trial = [f_pre, f[1]]
+            solve(trial, 0, x)
+            tt = flown(trial[0], trial[1], x)[0]
+            return float(tt[-1] - (target[0] + target[1]))
+
+        if hi > lo:
+            v_g = hi if end_late(hi) >= 0.0 else float(brentq(end_late, lo, hi, xtol=1e-6))
+            solve(f, 0, v_g)
+    tt, v = flown(f[0], f[1], v_g)
+    return tt + t[0], v - wind
 
 
-def _envelope(v: FloatArray, ds: FloatArray, accel: float) -> FloatArray:
+def _envelope(v: FloatArray, s: FloatArray, accel: float) -> FloatArray:
     """``v`` per point lowered so that it changes by at most ``accel`` [m/s^2] along the
-    distances ``ds`` between points (decelerations end where the slower speed starts)."""
-    lim = v.copy()
-    for i in range(len(lim) - 2, -1, -1):
-        lim[i] = min(lim[i], math.sqrt(lim[i + 1] ** 2 + 2 * accel * ds[i]))
-    for i in range(1, len(lim)):
-        lim[i] = min(lim[i], math.sqrt(lim[i - 1] ** 2 + 2 * accel * ds[i - 1]))
-    return lim
+    distances ``s`` [m] (``v^2`` within ``2 accel`` per metre: decelerations end where the
+    slower speed starts, accelerations start where the faster one ends). The backward pass
+    is ``min_j>=i (v_j^2 + 2 a (s_j - s_i))``, a reversed running minimum; the forward pass
+    likewise."""
+    two_a = 2.0 * accel
+    back = np.minimum.accumulate((v * v + two_a * s)[::-1])[::-1] - two_a * s
+    v2 = np.minimum.accumulate(back - two_a * s) + two_a * s
+    return np.sqrt(np.maximum(v2, 0.0))
 
 
 def _at_points(seg: FloatArray) -> FloatArray:
@@ -462,6 +578,8 @@ def stack(refs: Sequence[Reference]) -> Reference:
         gate_distance=np.concatenate([r.gate_distance for r in refs]),
         end_time=np.concatenate([r.end_time for r in refs]),
         end_distance=np.concatenate([r.end_distance for r in refs]),
+        gate_delay=np.concatenate([r.reached_gate - r.gate_time for r in refs]),
+        end_delay=np.concatenate([r.reached_end - r.end_time for r in refs]),
     )
 
 
@@ -502,7 +620,7 @@ def violations(
     (n,) or (n, m) to follow the altitude); only samples up to the end (no tail)."""
     m = ref.table.shape[1]
     t = np.arange(m) * ref.dt
-    live = t[None, :] <= ref.end_time[:, None] + 1e-9
+    live = t[None, :] <= ref.reached_end[:, None] + 1e-9
     out: list[Violation] = []
     bank = np.abs(ref.bank())
     lim = np.broadcast_to(np.asarray(bank_max, float).reshape(ref.n, -1), (ref.n, m)) - margin

@@ -203,7 +203,7 @@ def simulate(
     gains = config.gains
     duration = config.duration
     if duration is None:
-        duration = min(ref.duration, float(np.max(ref.end_time)) + 0.5 * ref.duration)
+        duration = min(ref.duration, float(np.max(ref.reached_end)) + 0.5 * ref.duration)
     steps = max(1, math.ceil(duration / dt - 1e-9))
     wind_every = max(1, round(config.wind_interval / dt))
     alpha = 1.0 - math.exp(-dt / config.estimator_time_constant)

@@ -4,8 +4,7 @@ The pinned figures are those of the numpy formulation (main at 2fca4e7, before t
 to float noise: Fig. 9's circle from the two initial offsets (E72 response and ideal command
 following, calm and with the 5 kt wind error, with and without the estimator), a run stopping
 by itself once every aircraft has crossed its end (records every 7 steps), and the E72 worked
-example with and without time control and the estimator. Every branch of the loop but the
-openap forces is used here; those are pinned in test_plans.py (Ma's example).
+example with and without time control and the estimator, and an openap type (forces).
 """
 
 from __future__ import annotations
@@ -21,6 +20,7 @@ from planner.simulation import (
     UniformWindError,
     circle,
     from_synthesis,
+    from_types,
     simulate,
     stack,
     stol,
@@ -98,3 +98,19 @@ def test_e72_example_as_before() -> None:
     assert res.gate_time_error == pytest.approx(
         [3.7885802695185475, 7.231496786489629, -0.3010363143653194], abs=S_NOISE
     )
+
+
+def test_forces_as_before() -> None:
+    # an E190 flying E72's STOL reference (slower than its envelope: the speed command is
+    # clamped, so it is early) exercises the envelope, thrust and idle limits and the fuel
+    ref = from_synthesis(run(), dt=0.5)
+    fc = SteadyWind(*uv_from_wind(25.0 * FT, 0.0))
+    truth = UniformWindError(fc, *uv_from_wind(10.0 * KT, 90.0))
+    cfg = SimulationConfig(dt=0.5, time_control=(True, False))
+    res = simulate(stack([ref, ref]), from_types(["E190", "E190"]), truth, fc, cfg)
+    assert res.end_time_error == pytest.approx(
+        [-16.820110614026532, -32.050346706087964], abs=S_NOISE
+    )
+    assert res.fuel == pytest.approx([253.5790424483904, 239.33288163839552], abs=1e-6)
+    assert res.throttle[:, 200] == pytest.approx([0.46854813993062167, 0.5742375959135684])
+    assert res.speed_limited.tolist() == [65.0, 48.0]

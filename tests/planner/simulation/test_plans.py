@@ -23,6 +23,7 @@ from planner.simulation import (
     stack,
     violations,
 )
+from planner.simulation.reference import TAS
 from planner.units import DEG
 
 DATA = Path(__file__).resolve().parents[2] / "data"
@@ -51,6 +52,17 @@ def test_reference_keeps_the_plans_times_and_is_flyable(case) -> None:  # type: 
     # rounded corners at 20 deg of bank (< 25 deg with the re-timing), within the 30 deg limit
     assert np.degrees(np.abs(ref.bank()).max()) < 25.0
     check_flyable(ref, np.array([30.0 * DEG]))
+    # the plan's final starts at approach speed: its CAS drops ~50 m/s at the gate
+    g = plan.gate_index
+    assert plan.trajectory.cas[g - 1] - plan.trajectory.cas[g + 1] > 40.0
+    # the reference slows down at 0.25 m/s^2 (plus what the wind's change along the path adds
+    # to the airspeed at a steady ground-speed rate) and keeps the threshold time; the part
+    # of the deceleration the entry->gate section cannot absorb puts it at the gate late
+    m = int(ref.reached_end[0] / ref.dt)
+    rate = np.diff(ref.column(TAS)[0, :m]) / ref.dt
+    assert rate.min() > -0.35 and rate.max() < 0.35
+    assert abs(ref.end_delay[0]) < 1e-3
+    assert 5.0 < ref.gate_delay[0] < 20.0
 
 
 def test_time_control_meets_the_sta_in_the_truth_wind(era5, case) -> None:  # type: ignore[no-untyped-def]
@@ -64,10 +76,12 @@ def test_time_control_meets_the_sta_in_the_truth_wind(era5, case) -> None:  # ty
     assert np.abs(res.altitude_error).max() < 60.0
     assert np.all((res.fuel > 300.0) & (res.fuel < 2000.0))  # an A320 over ~190 km at 1 km
     assert np.isfinite(res.throttle).all() and (res.throttle >= 0).all()
-    # as flown by the numpy loop before the compiled kernel (main at 2fca4e7), to float noise
-    assert res.end_time_error == pytest.approx([0.7401648473196474, 15.074428191850757], abs=1e-6)
-    assert res.gate_time_error == pytest.approx([0.6581197894722663, 9.126076877925243], abs=1e-6)
-    assert res.fuel == pytest.approx([857.8232561999394, 862.4848307625408], abs=1e-6)
+    # the gate is passed late by the reference itself (the plan's speed drop at the gate
+    # flown at 0.25 m/s^2), the threshold on time; figures pinned (regression)
+    assert res.gate_time_error[0] == pytest.approx(ref.gate_delay[0], abs=1.0)
+    assert res.end_time_error == pytest.approx([0.7388303639984315, 20.34285185112026], abs=1e-6)
+    assert res.gate_time_error == pytest.approx([12.149625722778183, 26.711597173487462], abs=1e-6)
+    assert res.fuel == pytest.approx([858.7597583564243, 862.6732489435649], abs=1e-6)
     assert res.steps == 1441
 
 
