@@ -31,6 +31,7 @@ from planner.units import G0
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int64]
 F = TypeVar("F", bound=Callable[..., Any])
 
 
@@ -65,6 +66,10 @@ RECORD_NAMES = (
  C_SA11, C_SB0, C_SB1, C_DECEL, C_ALT0, C_DALT, C_TAS0, C_DTAS) = range(30)  # fmt: skip
 N_CONST = 30
 
+# columns the bank lead (ground velocity, acceleration) and the speed lead (ground velocity,
+# vertical speed, TAS) read ahead
+_COLS_PHI = np.array([VN, VE, AN, AE], dtype=np.int64)
+_COLS_V = np.array([VN, VE, VZ, TAS], dtype=np.int64)
 DEG2RAD = math.pi / 180.0  # numpy's radians/degrees use these constants
 RAD2DEG = 180.0 / math.pi
 # openap.aero's ISA (planner.atmosphere.cas_to_tas goes through it)
@@ -82,14 +87,17 @@ def _row(tab: FloatArray, i: int, j: int, w: float, out: FloatArray) -> None:
 
 
 @_jit
-def _row_ahead(tab: FloatArray, i: int, j: int, w: float, shift: float, out: FloatArray) -> None:
-    """As :func:`_row` in the table shifted ``shift`` samples later (the last sample held):
-    each sample is first taken linearly between the two around it plus ``shift``."""
+def _row_ahead(
+    tab: FloatArray, i: int, j: int, w: float, shift: float, cols: IntArray, out: FloatArray
+) -> None:
+    """As :func:`_row` for columns ``cols`` of the table shifted ``shift`` samples later (the
+    last sample held): each sample is first taken linearly between the two around it plus
+    ``shift``."""
     m = tab.shape[1]
     f0, f1 = min(j + shift, m - 1.0), min(j + 1 + shift, m - 1.0)
     k0, k1 = min(int(f0), m - 2), min(int(f1), m - 2)
     w0, w1 = f0 - k0, f1 - k1
-    for c in range(out.size):
+    for c in cols:
         v0 = tab[i, k0, c]
         a = v0 + w0 * (tab[i, k0 + 1, c] - v0)
         v1 = tab[i, k1, c]
@@ -269,8 +277,8 @@ def advance(
                 jc, wc = _index(t, inv_dt, m)
                 dist_c = tab[i, jc, DIST]
                 x_sched = s_now - (dist_c + wc * (tab[i, jc + 1, DIST] - dist_c))
-            _row_ahead(tab, i, j, w, sh_phi, rp)
-            _row_ahead(tab, i, j, w, sh_v, rq)
+            _row_ahead(tab, i, j, w, sh_phi, _COLS_PHI, rp)
+            _row_ahead(tab, i, j, w, sh_v, _COLS_V, rq)
 
             # reference airspeed, air heading and heading rate from the estimated wind (E72)
             van = r[VN] - we_v
