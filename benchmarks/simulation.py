@@ -20,7 +20,11 @@ Prints ``name: value unit`` lines:
    2 km, 3 h: short-range forecast errors of the lower troposphere) and flown through ERA5:
    sigma and P95 of |arrival-time error| at the gate and the threshold, open loop (speed
    schedule only) and closed loop (E72 time control), against the anchors: Descent Advisor
-   field test sigma 14.3 s at the metering fix; FMS RTA +-10 s.
+   field test sigma 14.3 s at the metering fix; FMS RTA +-10 s. The plans' references are
+   flyable (airspeed rate <= 0.25 m/s^2, planner.simulation.reference): where a plan's speed
+   drop at the gate cannot be flown on time the reference keeps the threshold time and passes
+   the gate late; those plans are counted and their gate errors given three ways (against
+   the plan, against the flyable reference, and over the plans flyable on time).
 5. Speed: 100 aircraft x 30 min at 1 s steps (ERA5 truth + correlated-error forecast), wall
    and process time (best of 3, each with the load average), side by side with a bare numpy
    loop of the same length that only integrates positions (the floor any vectorised Python
@@ -70,6 +74,7 @@ from planner.simulation import (
     stack,
     stol,
 )
+from planner.simulation.reference import DEFAULT_ACCEL
 from planner.synthesis import SynthesisParams, Waypoint, WaypointKind, synthesize
 from planner.units import DEG, FT, KT, uv_from_wind
 from planner.wind import CALM, SteadyWind
@@ -224,11 +229,14 @@ def _ma(era5: weather.WindField) -> None:
         )
 
 
-def _esgg_plans(era5: weather.WindField, n: int) -> tuple[list[Reference], list[object], list[str]]:
+def _esgg_plans(
+    era5: weather.WindField, n: int
+) -> tuple[list[Reference], list[object], list[str], list[float]]:
+    """``n`` plans (references, forecasts, types) and each plan's CAS drop at its gate [m/s]."""
     with (DATA / "planner" / "esgg_path_library.json").open() as f:
         lib = library_from_dict(json.load(f))
     rng = np.random.default_rng(14)
-    refs, forecasts, types = [], [], []
+    refs, forecasts, types, drops = [], [], [], []
     start = datetime(2019, 4, 10, 6, 0, tzinfo=UTC)
     i = 0
     while len(refs) < n and i < 3 * n:
@@ -247,9 +255,12 @@ def _esgg_plans(era5: weather.WindField, n: int) -> tuple[list[Reference], list[
             refs.append(from_trajectory(plan.trajectory, gate_index=plan.gate_index))
         except PlannerError:
             continue
+        g = plan.gate_index
+        cas = plan.trajectory.cas
+        drops.append(float(cas[max(g - 1, 0)] - cas[min(g + 1, cas.size - 1)]))
         forecasts.append(fc)
         types.append(ac)
-    return refs, forecasts, types
+    return refs, forecasts, types, drops
 
 
 class _PerRow:
@@ -277,9 +288,18 @@ class _PerRow:
         return self.p[0].base.temperature(lat, lon, alt, t)  # type: ignore[attr-defined]
 
 
+def _line(name: str, errs: np.ndarray) -> None:
+    ok = errs[np.isfinite(errs)]
+    print(
+        f"{name}: sigma {np.std(ok):.1f} s, P95 |err| {np.percentile(np.abs(ok), 95):.1f} s, "
+        f"mean {np.mean(ok):+.1f} s, within 10 s {np.mean(np.abs(ok) <= 10.0) * 100:.0f} % "
+        f"(n {ok.size} of {errs.size})"
+    )
+
+
 def _stats(era5: weather.WindField, n: int) -> list[Reference]:
     t0 = time.perf_counter()
-    refs, forecasts, types = _esgg_plans(era5, n)
+    refs, forecasts, types, drops = _esgg_plans(era5, n)
     print(f"stats_plans: {len(refs)} ESGG plans ({time.perf_counter() - t0:.1f} s to plan)")
     ref = stack(refs + refs)
     fc = _PerRow(forecasts + forecasts)
@@ -288,35 +308,39 @@ def _stats(era5: weather.WindField, n: int) -> list[Reference]:
     t0 = time.perf_counter()
     r = simulate(ref, from_types(list(types) * 2), era5, fc, cfg)  # type: ignore[arg-type]
     print(f"stats_simulation_wall: {time.perf_counter() - t0:.1f} s for {2 * k} aircraft")
+    # The plans' own speeds first: the kinematic planner's final starts at the approach
+    # speed, so the CAS drops at the gate; the reference flies it at <= 0.25 m/s^2, keeping
+    # the threshold time and passing the gate late where the first section cannot absorb it.
+    gate_delay, end_delay = ref.gate_delay[:k], ref.end_delay[:k]
+    assert gate_delay is not None and end_delay is not None
+    late = gate_delay > 1.0
+    print(
+        f"stats_plan_gate_cas_drop: median {np.median(drops):.0f} m/s, max {np.max(drops):.0f} "
+        f"m/s (the planner's step from the path's gate speed to the approach speed)"
+    )
+    print(
+        f"stats_plans_gate_not_flyable_on_time: {int(late.sum())} of {k} (flown at "
+        f"{DEFAULT_ACCEL:g} m/s^2 the reference passes the gate later than planned: median "
+        f"{np.median(gate_delay[late]) if late.any() else 0.0:.1f} s, max "
+        f"{np.max(gate_delay):.1f} s; the threshold time is kept)"
+    )
+    print(
+        f"stats_plans_threshold_not_flyable_on_time: {int((end_delay > 1.0).sum())} of {k} "
+        f"(max reference delay {np.max(end_delay):.2f} s)"
+    )
     for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
-        for where, errs in (
-            ("gate", r.gate_time_error[rows]),
-            ("threshold", r.end_time_error[rows]),
-        ):
-            ok = errs[np.isfinite(errs)]
-            print(
-                f"stats_{label}_{where}: sigma {np.std(ok):.1f} s, P95 |err| "
-                f"{np.percentile(np.abs(ok), 95):.1f} s, mean {np.mean(ok):+.1f} s, "
-                f"within 10 s {np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
-            )
-    # plans at the fast end of their windows ask for decelerations an idle descent cannot
-    # give (the kinematic planner has no acceleration limit): split them out
-    hard = r.speed_limited[k:] > 60.0
-    print(f"stats_plans_speed_limited_over_60s: {int(hard.sum())} of {k}")
-    for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
-        for where, errs in (
-            ("gate", r.gate_time_error[rows]),
-            ("threshold", r.end_time_error[rows]),
-        ):
-            ok = errs[~hard & np.isfinite(errs)]
-            print(
-                f"stats_{label}_{where}_flyable_plans: sigma {np.std(ok):.1f} s, P95 |err| "
-                f"{np.percentile(np.abs(ok), 95):.1f} s, within 10 s "
-                f"{np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
-            )
+        _line(f"stats_{label}_gate_vs_plan", r.gate_time_error[rows])
+        _line(f"stats_{label}_gate_vs_flyable_reference", r.gate_time_error[rows] - gate_delay)
+        _line(f"stats_{label}_gate_plans_flyable_on_time", r.gate_time_error[rows][~late])
+        _line(f"stats_{label}_threshold_vs_plan", r.end_time_error[rows])
     print("stats_anchor_descent_advisor_field_test: sigma 14.3 s at the metering fix")
     print("stats_anchor_fms_rta: +-10 s")
     print(f"stats_closed_loop_max_cross_track: {np.abs(r.cross_error[k:]).max():.0f} m")
+    sl = r.speed_limited[k:]
+    print(
+        f"stats_closed_loop_speed_limited: median {np.median(sl):.0f} s, P95 "
+        f"{np.percentile(sl, 95):.0f} s per flight (airspeed rate at a limit)"
+    )
     return refs
 
 
@@ -453,7 +477,7 @@ def main() -> None:
     era5 = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
     baseline = None if args.no_baseline else args.baseline_ref
     if args.speed:
-        refs, _, _ = _esgg_plans(era5, 20)
+        refs = _esgg_plans(era5, 20)[0]
         _speed(era5, refs, baseline)
         return
     _fig9()

@@ -82,6 +82,9 @@ class CorrelatedWindError:
     spec: WindErrorSpec
     _k: FloatArray = field(init=False, repr=False)  # (2, 4, M) wavenumbers per component
     _phase: FloatArray = field(init=False, repr=False)  # (2, M)
+    _k_both: FloatArray = field(init=False, repr=False)  # (4, 2M)
+    _phase_both: FloatArray = field(init=False, repr=False)  # (2M,)
+    _metric: tuple[float, float] = field(init=False, repr=False)  # R_M, R_T cos(lat0) [m]
 
     def __post_init__(self) -> None:
         s = self.spec
@@ -94,6 +97,12 @@ class CorrelatedWindError:
         k = rng.standard_normal((2, 4, s.modes)) * scale[None, :, None]
         object.__setattr__(self, "_k", k)
         object.__setattr__(self, "_phase", rng.uniform(0.0, 2 * math.pi, (2, s.modes)))
+        # both components' modes side by side: one product and one cosine per query
+        object.__setattr__(self, "_k_both", np.ascontiguousarray(np.concatenate(k, axis=1)))
+        object.__setattr__(self, "_phase_both", self._phase.reshape(-1).copy())
+        r_m, r_t = radii_of_curvature(np.asarray(s.lat0))
+        metric = (float(r_m), float(r_t) * math.cos(math.radians(s.lat0)))
+        object.__setattr__(self, "_metric", metric)
 
     def error(
         self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike
@@ -103,16 +112,16 @@ class CorrelatedWindError:
         la, lo, h, t = np.broadcast_arrays(
             *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
         )
-        r_m, r_t = radii_of_curvature(np.asarray(s.lat0))
+        r_m, r_t_cos = self._metric
         north = r_m * np.radians(la - s.lat0)
-        east = r_t * math.cos(math.radians(s.lat0)) * np.radians(lo - s.lon0)
+        east = r_t_cos * np.radians(lo - s.lon0)
         p = np.stack((east, north, h, t), axis=-1)  # (..., 4)
+        arg = p @ self._k_both
+        arg += self._phase_both
+        np.cos(arg, out=arg)
+        total = arg.reshape((*arg.shape[:-1], 2, s.modes)).sum(axis=-1)
         amp = s.sigma * math.sqrt(2.0 / s.modes)
-        out = []
-        for c in range(2):
-            arg = p @ self._k[c] + self._phase[c]
-            out.append(amp * np.cos(arg).sum(axis=-1))
-        return out[0], out[1]
+        return amp * total[..., 0], amp * total[..., 1]
 
     def wind(
         self, lat: ArrayLike, lon: ArrayLike, altitude: ArrayLike, time: ArrayLike

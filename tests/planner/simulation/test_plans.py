@@ -23,6 +23,7 @@ from planner.simulation import (
     stack,
     violations,
 )
+from planner.simulation.advisory import check_plan
 from planner.simulation.reference import TAS
 from planner.units import DEG
 
@@ -92,3 +93,18 @@ def test_violations_name_time_and_quantity(case) -> None:  # type: ignore[no-unt
     assert kinds == {"bank", "airspeed"}
     assert all(0.0 <= v.time <= ref.end_time[0] for v in bad)
     assert "deg of bank" in next(v for v in bad if v.quantity == "bank").message()
+
+
+def test_advisory_names_a_gate_time_the_aircraft_cannot_meet(era5, case) -> None:  # type: ignore[no-untyped-def]
+    forecast, plan, _ = case
+    # the same flight planned for its gate time: the planner's speed drop at the gate cannot
+    # be flown at the airspeed-rate limit without passing the gate late
+    at_gate = plan_flight(table2_library(), "A320", ENTRY, forecast, sta_gate=plan.eta_gate)
+    check = check_plan(at_gate, "A320", forecast, forecast)
+    assert check.flyable is False
+    assert check.reason is not None and "reaches the gate" in check.reason
+    assert check.time_error is not None and check.time_error > 5.0
+    assert check.meets_sta is False
+    # for its runway STA the same plan is flown on time
+    ok = check_plan(plan, "A320", forecast, forecast)
+    assert ok.flyable is True and ok.meets_sta is True and ok.reason is None
