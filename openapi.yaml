@@ -6689,13 +6689,27 @@ components:
           - type: number
           - type: 'null'
           title: Gate Time Error S
-          description: Late > 0; null when not reached
+          description: Against the plan's (synthesis') gate time; late > 0; null when
+            not reached
         threshold_time_error_s:
           anyOf:
           - type: number
           - type: 'null'
           title: Threshold Time Error S
-          description: Late > 0; null when not reached
+          description: Against the plan's (synthesis') threshold time; late > 0; null
+            when not reached
+        reference_gate_delay_s:
+          type: number
+          title: Reference Gate Delay S
+          description: 'How much later than the plan the flyable reference itself
+            passes the gate: the plan''s speed changes (its final starts at approach
+            speed) flown at the airspeed-rate limit, the threshold time kept; 0 when
+            the plan is flyable as timed'
+        reference_threshold_delay_s:
+          type: number
+          title: Reference Threshold Delay S
+          description: The same at the threshold (0 unless the plan's speeds cannot
+            be re-timed)
         final_position_error_ft:
           type: number
           title: Final Position Error Ft
@@ -6746,6 +6760,8 @@ components:
       - wind_estimator
       - gate_time_error_s
       - threshold_time_error_s
+      - reference_gate_delay_s
+      - reference_threshold_delay_s
       - final_position_error_ft
       - max_cross_track_error_ft
       - max_altitude_error_ft

@@ -158,8 +158,21 @@ class SimulationOut(BaseModel):
     truth_wind: str
     time_control: bool
     wind_estimator: bool
-    gate_time_error_s: float | None = Field(description="Late > 0; null when not reached")
-    threshold_time_error_s: float | None = Field(description="Late > 0; null when not reached")
+    gate_time_error_s: float | None = Field(
+        description="Against the plan's (synthesis') gate time; late > 0; null when not reached"
+    )
+    threshold_time_error_s: float | None = Field(
+        description="Against the plan's (synthesis') threshold time; late > 0; null when not "
+        "reached"
+    )
+    reference_gate_delay_s: float = Field(
+        description="How much later than the plan the flyable reference itself passes the "
+        "gate: the plan's speed changes (its final starts at approach speed) flown at the "
+        "airspeed-rate limit, the threshold time kept; 0 when the plan is flyable as timed"
+    )
+    reference_threshold_delay_s: float = Field(
+        description="The same at the threshold (0 unless the plan's speeds cannot be re-timed)"
+    )
     final_position_error_ft: float
     max_cross_track_error_ft: float
     max_altitude_error_ft: float
@@ -183,8 +196,10 @@ class SimulationOut(BaseModel):
         res: SimulationResult,
         bank_limit: float,
         step: int,
+        delays: tuple[float, float] = (0.0, 0.0),
     ) -> SimulationOut:
-        """From a one-aircraft SimulationResult, keeping every ``step``-th sample."""
+        """From a one-aircraft SimulationResult, keeping every ``step``-th sample; ``delays``
+        [s] the reference's own lateness at the gate and the threshold."""
         sl = slice(None, None, max(1, step))
         cols = {
             "t_s": res.time[sl],
@@ -210,6 +225,8 @@ class SimulationOut(BaseModel):
             wind_estimator=body.wind_estimator,
             gate_time_error_s=_maybe(res.gate_time_error[0]),
             threshold_time_error_s=_maybe(res.end_time_error[0]),
+            reference_gate_delay_s=round(max(delays[0], 0.0), 3),
+            reference_threshold_delay_s=round(max(delays[1], 0.0), 3),
             final_position_error_ft=float(m_to_ft(_finite(res.position_error()[0, -1:]))[0]),
             max_cross_track_error_ft=float(m_to_ft(np.abs(_finite(res.cross_error[0])).max())),
             max_altitude_error_ft=float(m_to_ft(np.abs(_finite(res.altitude_error[0])).max())),

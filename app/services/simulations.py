@@ -41,7 +41,7 @@ from planner.units import m_to_nm, ms_to_kt
 from planner.wind import CALM, WindProvider
 from weather.errors import OutsideGridError, WeatherError
 
-MAX_STEPS = 6000  # a request's integration steps: ~2 s of CPU at worst for one aircraft
+MAX_STEPS = 6000  # a request's integration steps (compiled: milliseconds for one aircraft)
 _PLAN = ("body", "reference", "plan")
 _SYN = ("body", "reference", "synthesis")
 
@@ -76,8 +76,12 @@ def run_simulation(session: Session, state: AppState, body: SimulationIn) -> Sim
             loc=("body", "truth_wind", "grib_id"),
             extra=exc.extra,
         ) from None
+    delays = (
+        float(ref.reached_gate[0] - ref.gate_time[0]),
+        float(ref.reached_end[0] - ref.end_time[0]),
+    )
     return SimulationOut.from_domain(
-        body, kind, model, truth_source, res, float(ac.bank_max[0]), record
+        body, kind, model, truth_source, res, float(ac.bank_max[0]), record, delays
     )
 
 

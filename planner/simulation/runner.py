@@ -118,7 +118,9 @@ class SimulationResult:
     ``thrust`` [N] (NaN-free; 0 without forces), ``throttle`` [0..1] (position between idle
     and max thrust), ``along_error`` [m] ahead of the *scheduled* reference, ``cross_error``
     [m] right of the path, ``altitude_error`` [m]. Per aircraft: ``gate_time_error``,
-    ``end_time_error`` [s] (late > 0; NaN when not reached in the run), ``fuel`` [kg],
+    ``end_time_error`` [s] against the plan's times (``Reference.gate_time``, ``end_time``:
+    they include the reference's own ``gate_delay``/``end_delay``; late > 0; NaN when not
+    reached in the run), ``fuel`` [kg],
     ``bank_limited`` [s] spent at the bank limit, ``speed_limited`` [s] with the airspeed rate
     at a limit (acceleration limit, maximum or idle thrust + speedbrakes: the reference asks
     for more than the aircraft has), ``max_bank`` [rad]."""

@@ -54,6 +54,7 @@ def test_example_synthesis_with_a_wind_error(client: TestClient, viewer_headers)
     assert r.status_code == 200, r.text
     out = r.json()
     assert out["reference_kind"] == "synthesis" and out["time_control"] is True
+    assert out["reference_gate_delay_s"] == 0.0 == out["reference_threshold_delay_s"]
     # proportional time control leaves a few seconds (dw / k_vx along track)
     assert 1.0 < out["threshold_time_error_s"] < 10.0
     assert out["bank_limit_deg"] == 30.0
@@ -90,6 +91,11 @@ def test_plan_through_a_perturbed_truth(stored: TestClient, viewer_headers) -> N
     assert r.status_code == 200, r.text
     base = r.json()
     assert abs(base["threshold_time_error_s"]) < 3.0
+    # the planner's final starts at approach speed: flown at the airspeed-rate limit the
+    # reference may pass the gate late, never the threshold
+    assert base["reference_gate_delay_s"] >= 0.0
+    assert base["reference_threshold_delay_s"] < 0.01
+    assert base["gate_time_error_s"] == pytest.approx(base["reference_gate_delay_s"], abs=3.0)
     assert base["fuel_kg"] > 50.0 and 0.0 <= base["mean_throttle"] <= 1.0
     body = {
         "reference": {"plan": plan},
