@@ -447,7 +447,7 @@ def _flyable_timing(
             tt = flown(trial[0], trial[1], x)[0]
             return float(tt[-1] - (target[0] + target[1]))
 
-        if hi > lo:
+        if hi > lo and end_late(lo) > 0.0:
             v_g = hi if end_late(hi) >= 0.0 else float(brentq(end_late, lo, hi, xtol=1e-6))
             solve(f, 0, v_g)
     tt, v = flown(f[0], f[1], v_g)

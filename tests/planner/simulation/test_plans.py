@@ -108,3 +108,13 @@ def test_advisory_names_a_gate_time_the_aircraft_cannot_meet(era5, case) -> None
     # for its runway STA the same plan is flown on time
     ok = check_plan(plan, "A320", forecast, forecast)
     assert ok.flyable is True and ok.meets_sta is True and ok.reason is None
+
+
+def test_reference_without_a_gate_keeps_the_end_time(case) -> None:  # type: ignore[no-untyped-def]
+    _, plan, _ = case
+    ref = from_trajectory(plan.trajectory)  # no gate: the end is the only time to keep
+    t0 = plan.trajectory.time[0]
+    assert ref.gate_time[0] == ref.end_time[0] == pytest.approx(plan.trajectory.time[-1] - t0)
+    assert abs(ref.reached_end[0] - ref.end_time[0]) < 1e-3
+    m = int(ref.reached_end[0] / ref.dt)
+    assert np.abs(np.diff(ref.column(TAS)[0, :m])).max() / ref.dt < 0.35
