@@ -74,7 +74,7 @@ from planner.simulation import (
     stack,
     stol,
 )
-from planner.simulation.reference import DEFAULT_ACCEL
+from planner.simulation.flyable import DEFAULT_ACCEL
 from planner.synthesis import SynthesisParams, Waypoint, WaypointKind, synthesize
 from planner.units import DEG, FT, KT, uv_from_wind
 from planner.wind import CALM, SteadyWind

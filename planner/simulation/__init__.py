@@ -8,14 +8,15 @@ forecast the plan (and the guidance) believe. The step loop over many aircraft i
 with numba (``kernel``); the winds come from any WindProvider between its calls.
 
 Modules: ``aircraft`` (limits, forces), ``autopilot`` (eqs. 47-48), ``guidance`` (eqs. 45-50),
-``reference`` (what is tracked), ``winds`` (truth = forecast + error), ``runner`` (the run),
-``kernel`` (its compiled steps).
+``reference`` (what is tracked), ``flyable`` (a plan's reference), ``winds`` (truth = forecast
++ error), ``runner`` (the run), ``kernel`` (its compiled steps).
 """
 
 from __future__ import annotations
 
 from planner.simulation.aircraft import AircraftModel, from_types, stol
 from planner.simulation.autopilot import E72_AUTOPILOT, Autopilot, SecondOrderLag
+from planner.simulation.flyable import from_trajectory
 from planner.simulation.guidance import E72_GAINS, Gains, control_law
 from planner.simulation.reference import (
     Reference,
@@ -24,7 +25,6 @@ from planner.simulation.reference import (
     circle,
     from_states,
     from_synthesis,
-    from_trajectory,
     stack,
     violations,
 )

@@ -1,7 +1,7 @@
 """Advisory check: does a flight flying its 4-D plan meet its STA?
 
 The plan (planner.plan.FlightPlan) is turned into a reference (fly-by turns, flyable speed
-ramps; planner.simulation.reference.from_trajectory) and flown closed loop with E72's time
+ramps; planner.simulation.flyable.from_trajectory) and flown closed loop with E72's time
 control by the aircraft of the plan's type through ``truth`` (the forecast itself when nothing
 better is known: the check is then whether the plan can be *flown*, turns and decelerations
 included, not only computed). The answer says whether the threshold (or gate, for a gate
@@ -17,7 +17,8 @@ import numpy as np
 
 from planner.plan import FlightPlan
 from planner.simulation.aircraft import from_types
-from planner.simulation.reference import DEFAULT_ACCEL, from_trajectory, violations
+from planner.simulation.flyable import DEFAULT_ACCEL, from_trajectory
+from planner.simulation.reference import violations
 from planner.simulation.runner import SimulationConfig, simulate
 from planner.units import to_posix
 from planner.wind import WindProvider

@@ -1,5 +1,5 @@
 """Flyable plan references: the airspeed-rate envelope and the re-timing around the gate
-(planner.simulation.reference._envelope, _flyable_timing)."""
+(planner.simulation.flyable._envelope, _flyable_timing)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planner.simulation.reference import _envelope, _flyable_timing
+from planner.simulation.flyable import _envelope, _flyable_timing
 
 ACCEL = 0.25
 
