@@ -221,6 +221,11 @@ def _ma(era5: weather.WindField) -> None:
     )
     r = simulate(stack([ref] * 4), from_types(["A320"] * 4), era5, fc, cfg)
     print(f"ma_path: {plan.path_id} (sap {plan.sap.sap:+.3f}, planned fuel {plan.fuel:.0f} kg)")
+    print(
+        f"ma_reference_gate_delay: {float(ref.reached_gate[0] - ref.gate_time[0]):.1f} s (the "
+        "plan's CAS drop at the gate flown at the airspeed-rate limit; threshold kept: "
+        f"{float(ref.reached_end[0] - ref.end_time[0]):.2f} s)"
+    )
     for i, label in enumerate(("time_control", "open_loop", "time_control_estimator",
                                "open_loop_estimator")):  # fmt: skip
         print(
