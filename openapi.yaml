@@ -148,6 +148,11 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/GribList'
+          links:
+            GetGrib:
+              operationId: get_grib
+              parameters:
+                grib_id: $response.body#/items/0/id
         '500':
           description: Internal Server Error
           content:
@@ -194,6 +199,15 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/GribOut'
+          links:
+            GetGrib:
+              operationId: get_grib
+              parameters:
+                grib_id: $response.body#/id
+            DeleteGrib:
+              operationId: delete_grib
+              parameters:
+                grib_id: $response.body#/id
         '500':
           description: Internal Server Error
           content:
@@ -460,6 +474,11 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/TrackSetList'
+          links:
+            GetTracks:
+              operationId: get_tracks
+              parameters:
+                track_set_id: $response.body#/items/0/id
         '500':
           description: Internal Server Error
           content:
@@ -512,6 +531,15 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/TrackSetOut'
+          links:
+            GetTracks:
+              operationId: get_tracks
+              parameters:
+                track_set_id: $response.body#/id
+            DeleteTracks:
+              operationId: delete_tracks
+              parameters:
+                track_set_id: $response.body#/id
         '500':
           description: Internal Server Error
           content:
@@ -724,6 +752,11 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobAccepted'
+          links:
+            GetJob:
+              operationId: get_job
+              parameters:
+                job_id: $response.body#/job_id
         '500':
           description: Internal Server Error
           content:
@@ -797,6 +830,15 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/PathLibraryList'
+          links:
+            GetPathLibrary:
+              operationId: get_path_library
+              parameters:
+                library_id: $response.body#/items/0/id
+            MatchPath:
+              operationId: match_path
+              parameters:
+                library_id: $response.body#/items/0/id
         '500':
           description: Internal Server Error
           content:
@@ -922,6 +964,23 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/PathLibraryOut'
+          links:
+            GetPathLibrary:
+              operationId: get_path_library
+              parameters:
+                library_id: $request.path.library_id
+            GetPathLibraryGeojson:
+              operationId: get_path_library_geojson
+              parameters:
+                library_id: $request.path.library_id
+            MatchPath:
+              operationId: match_path
+              parameters:
+                library_id: $request.path.library_id
+            DeletePathLibrary:
+              operationId: delete_path_library
+              parameters:
+                library_id: $request.path.library_id
         '500':
           description: Internal Server Error
           content:
@@ -937,6 +996,23 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/PathLibraryOut'
+          links:
+            GetPathLibrary:
+              operationId: get_path_library
+              parameters:
+                library_id: $request.path.library_id
+            GetPathLibraryGeojson:
+              operationId: get_path_library_geojson
+              parameters:
+                library_id: $request.path.library_id
+            MatchPath:
+              operationId: match_path
+              parameters:
+                library_id: $request.path.library_id
+            DeletePathLibrary:
+              operationId: delete_path_library
+              parameters:
+                library_id: $request.path.library_id
         '401':
           description: Unauthorized
           content:
@@ -1589,6 +1665,35 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/AirportOut'
+          links:
+            GetAirport:
+              operationId: get_airport
+              parameters:
+                icao: $request.path.icao
+            GetSchedule:
+              operationId: get_schedule
+              parameters:
+                icao: $request.path.icao
+            GetRunwaysInUse:
+              operationId: get_runways_in_use
+              parameters:
+                icao: $request.path.icao
+            PutRunwaysInUse:
+              operationId: put_runways_in_use
+              parameters:
+                icao: $request.path.icao
+            PostSurveillance:
+              operationId: post_surveillance
+              parameters:
+                icao: $request.path.icao
+            GetPositions:
+              operationId: get_positions
+              parameters:
+                icao: $request.path.icao
+            GetTimeDistanceSvg:
+              operationId: get_time_distance_svg
+              parameters:
+                icao: $request.path.icao
         '500':
           description: Internal Server Error
           content:
@@ -1718,6 +1823,23 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlightOut'
+          links:
+            GetFlight:
+              operationId: get_flight
+              parameters:
+                callsign: $request.path.callsign
+            GetFlightPlan:
+              operationId: get_flight_plan
+              parameters:
+                callsign: $request.path.callsign
+            DeleteFlight:
+              operationId: delete_flight
+              parameters:
+                callsign: $request.path.callsign
+            GetSchedule:
+              operationId: get_schedule
+              parameters:
+                icao: $response.body#/airport_icao
         '500':
           description: Internal Server Error
           content:
@@ -1921,6 +2043,11 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlightList'
+          links:
+            GetFlight:
+              operationId: get_flight
+              parameters:
+                callsign: $response.body#/items/0/callsign
         '500':
           description: Internal Server Error
           content:

@@ -13,7 +13,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
-from app import errors, startup
+from app import errors, openapi_links, startup
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent, recover_interrupted
 from app.logqueue import start_queue_logging
@@ -113,6 +113,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         responses=errors.responses(500),
     )
     errors.install(app)
+    openapi_links.install(app)
     for name in _router_modules():
         module: Any = importlib.import_module(f"app.routes.{name}")
         app.include_router(module.router)
