@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import importlib
 import logging
 import os
@@ -92,6 +93,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         # A worker under a supervisor (uvicorn --workers N) stops, gracefully, when its
         # supervisor dies: its jobs are handed back rather than left to an orphan.
         exit_with_parent(lambda: os.kill(os.getpid(), signal.SIGTERM))
+        # What start-up built (modules, libraries, the demo's caches) lives as long as the
+        # process: out of the collector's way, a full collection no longer walks ~350,000
+        # objects (a 0.3 s pause of every request in a burst of schedule writes).
+        gc.freeze()
         log.info('{"event": "startup", "database": "%s"}', state.engine.dialect.name)
         try:
             yield
