@@ -7,11 +7,15 @@ own request log stays at its default level):
 
 - ``GET /healthz`` of this app against a bare FastAPI app (one ``async def`` route answering
   ``{"status": "ok"}``): target ratio >= 0.8 and p99 <= 50 ms at 32 connections;
-- ``POST /v1/plans`` (the /docs example on the demo data: ESGG library, ERA5 day) against the
-  baseline — the service as of commit :data:`BASELINE_REF`, extracted with ``git archive``
-  into a temporary folder and served the same way: target ratio >= 5;
-- ``POST /v1/weather/wind`` with 100 points in the demo forecast against the same baseline:
-  target ratio >= 10.
+- ``POST /v1/plans`` (16 flights like the /docs example, on the demo data: ESGG library,
+  ERA5 day, entries a minute apart, sent in turn) against the baseline — the service as of
+  commit :data:`BASELINE_REF`, extracted with ``git archive`` into a temporary folder and
+  served the same way: target ratio >= 5;
+- ``POST /v1/weather/wind`` with 100 points in the demo forecast (16 different point sets in
+  turn) against the same baseline: target ratio >= 10.
+
+Rotating bodies keep the comparison about computing answers: no answer can come from a cache
+of identical requests (there is none; the caches are of paths and forecasts).
 
 Each server gets a fresh SQLite database with the demo bundle (without the demo traffic), a
 few warm-up requests (checked for 200), then ``wrk --latency`` for ``--duration`` seconds per
@@ -100,16 +104,42 @@ def _ms(text: str) -> float:
     return float(m.group(1)) * _UNITS[m.group(2)]
 
 
+def plan_bodies(n: int = 16) -> list[dict[str, object]]:
+    """``n`` different flights of the /docs example: entries a minute apart, STA 17 min on."""
+    out = []
+    for k in range(n):
+        body = dict(PLAN)
+        body["entry_time"] = f"2019-04-10T13:{k:02d}:00Z"
+        body["sta"] = f"2019-04-10T13:{17 + k:02d}:00Z"
+        out.append(body)
+    return out
+
+
+def wind_bodies(n: int = 16) -> list[dict[str, object]]:
+    """``n`` different sets of 100 points."""
+    return [wind_body(seed=11 + k) for k in range(n)]
+
+
 def wrk(
-    url: str, body: dict[str, object] | None, *, connections: int, duration: float, threads: int
+    url: str,
+    bodies: list[dict[str, object]] | None,
+    *,
+    connections: int,
+    duration: float,
+    threads: int,
 ) -> Load:
-    """Run wrk against ``url`` (POST ``body`` as JSON when given, else GET)."""
+    """Run wrk against ``url``: POST the ``bodies`` as JSON in turn (so that no answer can be
+    served from a cache of identical requests), else GET."""
     with tempfile.NamedTemporaryFile("w", suffix=".lua", delete=False) as f:
-        if body is not None:
-            f.write('wrk.method = "POST"\n')
-            f.write(f"wrk.body = {json.dumps(json.dumps(body))}\n")
         for k, v in HEADERS.items():
             f.write(f'wrk.headers["{k}"] = "{v}"\n')
+        if bodies is not None:
+            docs = ", ".join(json.dumps(json.dumps(b)) for b in bodies)
+            f.write(f"local bodies = {{{docs}}}\nlocal i = 0\n")
+            f.write(
+                "request = function()\n  i = i % #bodies + 1\n"
+                '  return wrk.format("POST", nil, nil, bodies[i])\nend\n'
+            )
         script = f.name
     try:
         cmd = ["wrk", f"-t{threads}", f"-c{connections}", f"-d{duration:g}s", "--latency",
@@ -184,8 +214,8 @@ def served(app: str, root: Path, workdir: Path) -> Iterator[str]:
         log.close()
 
 
-def _warm(url: str, path: str, body: dict[str, object] | None, n: int = 5) -> None:
-    for _ in range(n):
+def _warm(url: str, path: str, bodies: list[dict[str, object]] | None) -> None:
+    for body in bodies or [None, None, None]:
         if body is None:
             r = httpx.get(url + path, headers=HEADERS, timeout=60)
         else:
@@ -233,7 +263,7 @@ def main() -> None:
     if shutil.which("wrk") is None:
         raise SystemExit("serving: needs wrk (Debian: apt-get install wrk)")
     opts = {"connections": args.connections, "duration": args.duration, "threads": args.threads}
-    wind = wind_body()
+    plans, winds = plan_bodies(), wind_bodies()
     print(f"serving.loadavg_before: {_loadavg()} (1, 5, 15 min)")
     print(f"serving.connections: {args.connections}")
     results: dict[str, Load] = {}
@@ -249,8 +279,8 @@ def main() -> None:
         ours = tmp_path / "ours"
         ours.mkdir()
         with served("app.main:app", ROOT, ours) as url:
-            for path, body, name in (("/healthz", None, "healthz"), ("/v1/plans", PLAN, "plans"),
-                                     ("/v1/weather/wind", wind, "wind")):  # fmt: skip
+            for path, body, name in (("/healthz", None, "healthz"), ("/v1/plans", plans, "plans"),
+                                     ("/v1/weather/wind", winds, "wind")):  # fmt: skip
                 _warm(url, path, body)
                 results[f"app.{name}"] = wrk(url + path, body, **opts)
 
@@ -260,8 +290,8 @@ def main() -> None:
             work.mkdir()
             with served("app.main:app", base, work) as url:
                 for path, body, name in (("/healthz", None, "healthz"),
-                                         ("/v1/plans", PLAN, "plans"),
-                                         ("/v1/weather/wind", wind, "wind")):  # fmt: skip
+                                         ("/v1/plans", plans, "plans"),
+                                         ("/v1/weather/wind", winds, "wind")):  # fmt: skip
                     _warm(url, path, body)
                     results[f"baseline.{name}"] = wrk(url + path, body, **opts)
 

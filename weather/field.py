@@ -288,21 +288,20 @@ class WindField:
         bt = bracket(self.times, time, tolerance=self.time_tolerance, step=self._steps[0])
         _, _, nt, ny, nx = self.values.shape
         base = (bt.i0 * ny + by.i0) * nx + bx.i0
-        # A one-node axis has no second corner: a single-time field needs 4 corners, not 8.
-        t_corners = ((0, 1.0 - bt.frac), (ny * nx, bt.frac)) if nt > 1 else ((0, None),)
-        wy = ((0, 1.0 - by.frac), (nx, by.frac))
-        wx = ((0, 1.0 - bx.frac), (1, bx.frac))
-        n_corners = 4 * len(t_corners)
-        idx = np.empty((n_corners, base.size), dtype=np.intp)
-        w = np.empty((n_corners, base.size))
-        c = 0
-        for dt, ft in t_corners:
-            for dy, fy in wy:
-                wty = fy if ft is None else ft * fy
-                for dx, fx in wx:
-                    np.add(base, dt + dy + dx, out=idx[c])
-                    np.multiply(wty, fx, out=w[c])
-                    c += 1
+        # The corners' offsets and weights as outer products (a handful of numpy calls
+        # whatever the number of corners). A one-node time axis has no second corner: a
+        # single-time field needs 4 corners, not 8.
+        wy = np.stack((1.0 - by.frac, by.frac))
+        wx = np.stack((1.0 - bx.frac, bx.frac))
+        wyx = (wy[:, None, :] * wx[None, :, :]).reshape(4, -1)
+        yx = np.array([0, 1, nx, nx + 1], dtype=np.intp)
+        if nt > 1:
+            wt = np.stack((1.0 - bt.frac, bt.frac))
+            w = (wt[:, None, :] * wyx[None, :, :]).reshape(8, -1)
+            offsets = np.concatenate((yx, yx + ny * nx))
+        else:
+            w, offsets = wyx, yx
+        idx = base[None, :] + offsets[:, None]
         return _Stencil(idx, w, bt.inside & by.inside & bx.inside, (bt, by, bx))
 
     def _level_block(self) -> int:

@@ -24,8 +24,10 @@ from app.errors import responses
 from app.routing import AmanRoute
 from app.schemas.weather import GribList, GribOut, WindOut, WindQuery
 from app.services.weather_store import (
+    StoredForecast,
     field_cache,
     find_grib,
+    forecast_ref,
     in_body,
     latest_covering,
     row_out,
@@ -109,8 +111,9 @@ def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerD
     point outside the grid, above the top level or outside the time range is a 422 naming its
     index (`errors[0].loc` = `["body", "points", i, field]`)."""
     lat, lon, alt, t = body.to_domain()
+    row: StoredForecast
     if body.grib_id is not None:
-        row = get_or_404(session, GribFile, body.grib_id, what="GRIB file", loc=("body", "grib_id"))
+        row = forecast_ref(session, body.grib_id, ("body", "grib_id"))
     else:
         row = latest_covering(session, lat, lon, t)
     field = wind_field(session, state, row)

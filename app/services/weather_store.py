@@ -11,6 +11,7 @@ import tempfile
 import threading
 from collections import OrderedDict
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,7 +24,6 @@ from app.errors import NotFound, Unprocessable, UnsupportedMediaType
 from app.schemas.weather import GribOut, grib_out, meta_to_json
 from app.store.blobs import get_blob, put_blob, sha256_of
 from app.store.models import GribFile
-from app.store.repo import get_or_404
 from planner.units import from_posix, m_to_ft
 
 _CACHE_KEY = "weather.fields"
@@ -97,23 +97,62 @@ def decode(data: bytes) -> weather.WindField:
             raise
 
 
-def wind_field(session: Session, state: AppState, row: GribFile) -> weather.WindField:
-    """The decoded field of a stored file, from the cache or decoded once."""
+_DECODING: dict[str, threading.Lock] = {}
+_DECODING_LOCK = threading.Lock()
+
+
+class StoredForecast(Protocol):
+    """What :func:`wind_field` needs of a stored file: its id and content hash."""
+
+    @property
+    def id(self) -> str: ...
+
+    @property
+    def sha256(self) -> str: ...
+
+
+def forecast_ref(session: Session, grib_id: str, loc: tuple[str | int, ...]) -> StoredForecast:
+    """The id and content hash of file ``grib_id`` (a 404 naming ``loc`` if unknown).
+
+    Two columns, not the ORM row: a query answers from the cache of decoded fields and needs
+    no more (the row's metadata document cost as much to load as the interpolation).
+    """
+    ref = session.execute(
+        select(GribFile.id, GribFile.sha256).where(GribFile.id == grib_id)
+    ).first()
+    if ref is None:
+        raise NotFound(f"no GRIB file {grib_id}", loc=loc)
+    return ref
+
+
+def wind_field(session: Session, state: AppState, row: StoredForecast) -> weather.WindField:
+    """The decoded field of a stored file, from the cache or decoded once.
+
+    Once: the first request for a file not in the cache decodes it while the others asking
+    for the same file wait for it (a burst of 32 queries at start decoded it 32 times).
+    """
     cache = field_cache(state)
     field = cache.get(row.sha256)
-    if field is None:
-        data = get_blob(session, row.sha256)
-        if data is None:
-            raise NotFound(f"the content of GRIB file {row.id} is missing")
-        field = decode(data)
-        cache.put(row.sha256, field)
+    if field is not None:
+        return field
+    with _DECODING_LOCK:
+        lock = _DECODING.setdefault(row.sha256, threading.Lock())
+    with lock:
+        field = cache.get(row.sha256)  # decoded by another request meanwhile
+        if field is None:
+            data = get_blob(session, row.sha256)
+            if data is None:
+                raise NotFound(f"the content of GRIB file {row.id} is missing")
+            field = decode(data)
+            cache.put(row.sha256, field)
+    with _DECODING_LOCK:
+        _DECODING.pop(row.sha256, None)
     return field
 
 
 def load_wind(session: Session, state: AppState, grib_id: str) -> weather.WindField:
     """The decoded field of file ``grib_id`` (404 naming ``body.grib_id`` if unknown)."""
-    row = get_or_404(session, GribFile, grib_id, what="GRIB file", loc=("body", "grib_id"))
-    return wind_field(session, state, row)
+    return wind_field(session, state, forecast_ref(session, grib_id, ("body", "grib_id")))
 
 
 def find_grib(session: Session, digest: str) -> GribFile | None:
