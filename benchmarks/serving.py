@@ -19,8 +19,9 @@ of identical requests (there is none; the caches are of paths and forecasts).
 
 Each server gets a fresh SQLite database with the demo bundle (without the demo traffic), a
 few warm-up requests (checked for 200), then ``wrk --latency`` for ``--duration`` seconds per
-endpoint. Without git or with ``--no-baseline`` the baseline figures are the ones documented
-in issue 11 (43 and 112 req/s at 32 connections on this kind of machine). Prints
+endpoint and server, split into ``--rounds`` rounds that alternate the servers (the median
+round is reported). Without git or with ``--no-baseline`` the baseline figures are the ones
+documented in issue 11 (43 and 112 req/s at 32 connections on this kind of machine). Prints
 ``name: value unit`` lines and the load average before and after: the machine is shared, so
 figures vary from run to run.
 """
@@ -39,7 +40,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -251,10 +252,16 @@ def _report(name: str, load: Load) -> None:
     print(f"serving.{name}.errors: {load.errors} requests")
 
 
+def _median(loads: list[Load]) -> Load:
+    """The round with the median rate (its latencies come with it)."""
+    return sorted(loads, key=lambda x: x.rps)[len(loads) // 2]
+
+
 def main() -> None:
     """Measure and print the three side-by-side ratios of issue 11."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--duration", type=float, default=10.0, help="seconds per endpoint")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds per endpoint")
     ap.add_argument("--connections", type=int, default=32)
     ap.add_argument("--threads", type=int, default=2, help="wrk threads")
     ap.add_argument("--baseline-ref", default=BASELINE_REF)
@@ -262,56 +269,62 @@ def main() -> None:
     args = ap.parse_args()
     if shutil.which("wrk") is None:
         raise SystemExit("serving: needs wrk (Debian: apt-get install wrk)")
-    opts = {"connections": args.connections, "duration": args.duration, "threads": args.threads}
+    opts = {"connections": args.connections, "duration": args.duration / args.rounds,
+            "threads": args.threads}  # fmt: skip
     plans, winds = plan_bodies(), wind_bodies()
     print(f"serving.loadavg_before: {_loadavg()} (1, 5, 15 min)")
     print(f"serving.connections: {args.connections}")
-    results: dict[str, Load] = {}
-    with tempfile.TemporaryDirectory(prefix="aman-serving-") as tmp:
+    endpoints = {"healthz": ("/healthz", None), "plans": ("/v1/plans", plans),
+                 "wind": ("/v1/weather/wind", winds)}  # fmt: skip
+    rounds: dict[str, list[Load]] = {}
+    with tempfile.TemporaryDirectory(prefix="aman-serving-") as tmp, ExitStack() as stack:
         tmp_path = Path(tmp)
-        bare_dir = tmp_path / "bare"
-        bare_dir.mkdir()
-        (bare_dir / "bare_app.py").write_text(BARE_APP)
-        with served("bare_app:app", bare_dir, bare_dir) as url:
-            _warm(url, "/healthz", None)
-            results["bare.healthz"] = wrk(f"{url}/healthz", None, **opts)
-
-        ours = tmp_path / "ours"
-        ours.mkdir()
-        with served("app.main:app", ROOT, ours) as url:
-            for path, body, name in (("/healthz", None, "healthz"), ("/v1/plans", plans, "plans"),
-                                     ("/v1/weather/wind", winds, "wind")):  # fmt: skip
-                _warm(url, path, body)
-                results[f"app.{name}"] = wrk(url + path, body, **opts)
-
+        (tmp_path / "bare").mkdir()
+        (tmp_path / "bare" / "bare_app.py").write_text(BARE_APP)
+        (tmp_path / "app").mkdir()
+        # every server up at once, idle but for its turn: the rounds below interleave them,
+        # so that a change in the machine's load (it is shared) hits both sides alike
+        urls = {
+            "bare": stack.enter_context(
+                served("bare_app:app", tmp_path / "bare", tmp_path / "bare")
+            ),
+            "app": stack.enter_context(served("app.main:app", ROOT, tmp_path / "app")),
+        }
         base = None if args.no_baseline else _baseline_tree(args.baseline_ref, tmp_path / "src")
         if base is not None:
-            work = tmp_path / "baseline"
-            work.mkdir()
-            with served("app.main:app", base, work) as url:
-                for path, body, name in (("/healthz", None, "healthz"),
-                                         ("/v1/plans", plans, "plans"),
-                                         ("/v1/weather/wind", winds, "wind")):  # fmt: skip
-                    _warm(url, path, body)
-                    results[f"baseline.{name}"] = wrk(url + path, body, **opts)
+            (tmp_path / "baseline").mkdir()
+            urls["baseline"] = stack.enter_context(
+                served("app.main:app", base, tmp_path / "baseline")
+            )
+        for name, (path, bodies) in endpoints.items():
+            sides = ["bare", "app"] if name == "healthz" else ["app", "baseline"]
+            sides = [x for x in sides if x in urls]
+            for side in sides:
+                _warm(urls[side], path, bodies)
+            for _ in range(args.rounds):
+                for side in sides:
+                    load = wrk(urls[side] + path, bodies, **opts)
+                    rounds.setdefault(f"{side}.{name}", []).append(load)
 
+    results = {name: _median(loads) for name, loads in rounds.items()}
     for name, load in results.items():
         _report(name, load)
     if base is None:
         print(f"serving.baseline: documented figures of issue 11 {DOCUMENTED_BASELINE_RPS}")
     else:
         print(f"serving.baseline: commit {args.baseline_ref}, measured in this run")
+    print(f"serving.rounds: {args.rounds} interleaved per endpoint, median reported")
 
     def base_rps(name: str) -> float:
         load = results.get(f"baseline.{name}")
         return load.rps if load is not None else DOCUMENTED_BASELINE_RPS[name]
 
     healthz = results["app.healthz"].rps / results["bare.healthz"].rps
-    plans = results["app.plans"].rps / base_rps("plans")
+    plans_ratio = results["app.plans"].rps / base_rps("plans")
     wind_ratio = results["app.wind"].rps / base_rps("wind")
     print(f"serving.healthz_vs_bare_fastapi: {healthz:.2f} x (target >= 0.8)")
     print(f"serving.healthz_p99: {results['app.healthz'].p99_ms:.1f} ms (target <= 50)")
-    print(f"serving.plans_vs_baseline: {plans:.2f} x (target >= 5)")
+    print(f"serving.plans_vs_baseline: {plans_ratio:.2f} x (target >= 5)")
     print(f"serving.wind_100_points_vs_baseline: {wind_ratio:.2f} x (target >= 10)")
     print(f"serving.loadavg_after: {_loadavg()} (1, 5, 15 min)")
 

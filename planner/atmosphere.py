@@ -43,6 +43,24 @@ def speed_of_sound(temperature: ArrayLike) -> FloatArray:
     return np.sqrt(GAMMA * R_AIR * np.asarray(temperature, dtype=np.float64))
 
 
+def impact_factor(cas: ArrayLike, pressure: ArrayLike) -> FloatArray:
+    """``(1 + qc/p)^(2/7) - 1`` [-] of ``cas`` [m/s] at static ``pressure`` [Pa].
+
+    The part of the CAS-to-TAS conversion (Saint-Venant) that does not depend on the
+    temperature: ``TAS = sqrt(7 R T x)`` (:func:`tas_from_impact`), since ``p / rho = R T``.
+    A speed schedule flown many times through changing temperatures needs it once.
+    """
+    c = np.asarray(cas, dtype=np.float64)
+    p = np.asarray(pressure, dtype=np.float64)
+    qc = P0 * ((1.0 + RHO0 * c * c / (7.0 * P0)) ** 3.5 - 1.0)
+    return np.asarray((1.0 + qc / p) ** (2.0 / 7.0) - 1.0)
+
+
+def tas_from_impact(factor: ArrayLike, temperature: ArrayLike) -> FloatArray:
+    """True airspeed [m/s] from :func:`impact_factor` and the static ``temperature`` [K]."""
+    return np.asarray(np.sqrt(7.0 * R_AIR * np.asarray(temperature) * np.asarray(factor)))
+
+
 def cas_to_tas(
     cas: ArrayLike,
     altitude: ArrayLike,
@@ -56,10 +74,7 @@ def cas_to_tas(
     ISA pressure at ``altitude`` when the caller has it already (a path flown many times).
     """
     p = isa_pressure(altitude) if pressure is None else np.asarray(pressure, dtype=np.float64)
-    rho = p / (R_AIR * _temperature(altitude, temperature))
-    cas = np.asarray(cas, dtype=np.float64)
-    qc = P0 * ((1.0 + RHO0 * cas * cas / (7.0 * P0)) ** 3.5 - 1.0)
-    return np.asarray(np.sqrt(7.0 * p / rho * ((1.0 + qc / p) ** (2.0 / 7.0) - 1.0)))
+    return tas_from_impact(impact_factor(cas, p), _temperature(altitude, temperature))
 
 
 def tas_to_cas(

@@ -23,7 +23,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from planner.atmosphere import cas_to_tas, isa_pressure, isa_temperature, tas_to_mach
+from planner.atmosphere import (
+    impact_factor,
+    isa_pressure,
+    isa_temperature,
+    tas_from_impact,
+    tas_to_mach,
+)
 from planner.errors import PathGeometryError
 from planner.wind import PointWinds, WindProvider, winds_at
 
@@ -252,6 +258,7 @@ def fly(
     passes: int = 2,
     geometry: FlightGeometry | None = None,
     winds: PointWinds | None = None,
+    impact: FloatArray | None = None,
 ) -> Trajectory:
     """Fly ``path`` at the commanded ``cas`` [m/s] and ``altitude`` [m] (one per sample).
 
@@ -268,7 +275,8 @@ def fly(
 
     ``geometry`` (:func:`flight_geometry` of this path and altitude) and ``winds``
     (:func:`planner.wind.winds_at` of ``wind`` at its samples) save recomputing them when the
-    same path is flown several times.
+    same path is flown several times; ``impact`` (:func:`planner.atmosphere.impact_factor` of
+    ``cas`` at the geometry's pressures) when the same speed schedule is.
     """
     if passes < 1:
         raise ValueError("passes must be >= 1")
@@ -285,10 +293,11 @@ def fly(
     seg_air = np.broadcast_to(geo.seg_air, (*shape[:-1], shape[-1] - 1))
     seg_ground = np.broadcast_to(geo.seg_ground, (*shape[:-1], shape[-1] - 1))
     cos_gamma = np.broadcast_to(geo.cos_gamma, shape)
-    pressure = np.broadcast_to(geo.pressure, shape)
+    if impact is None:
+        impact = impact_factor(cas, np.broadcast_to(geo.pressure, shape))
 
     if time_guess is None:
-        tas0 = cas_to_tas(cas, alt, geo.isa_temperature, pressure=pressure)
+        tas0 = tas_from_impact(impact, geo.isa_temperature)
         dt0 = seg_air * 0.5 * (1.0 / tas0[..., 1:] + 1.0 / tas0[..., :-1])
         time = entry_time + np.concatenate((np.zeros((*shape[:-1], 1)), np.cumsum(dt0, -1)), -1)
     else:
@@ -296,7 +305,7 @@ def fly(
 
     for _ in range(passes):
         u, v, temp = winds(time)
-        tas = cas_to_tas(cas, alt, temp, pressure=pressure)
+        tas = tas_from_impact(impact, temp)
         gs, heading, dgs_dvh = _wind_triangle(tas * cos_gamma, course, u, v)
         if np.any(gs <= 1.0):
             i = int(np.argmin(gs.reshape(-1)) % shape[-1])

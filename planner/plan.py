@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from pyproj import Geod
 
 from planner.aerodromes import RunwayEnd, UnknownRunwayError, runway_end
-from planner.atmosphere import mach_to_tas, tas_to_cas
+from planner.atmosphere import impact_factor, mach_to_tas, tas_to_cas
 from planner.errors import InfeasibleTimeError, PathGeometryError, PlannerError
 from planner.kinematics import (
     FlightGeometry,
@@ -418,6 +418,16 @@ def _stacked(
     return stacked, cas, alt
 
 
+@lru_cache(maxsize=256)
+def _impact(prepared: tuple[PreparedPath, ...]) -> FloatArray:
+    """:func:`impact_factor` of the stacked schedules of ``_stacked`` (fixed per path)."""
+    _, cas, _ = _stacked(prepared)
+    pressure = _geometry(prepared).pressure
+    out = impact_factor(cas, np.broadcast_to(pressure, cas.shape))
+    out.flags.writeable = False
+    return out
+
+
 def _windows(
     prepared: Sequence[PreparedPath], entry: float, wind: WindProvider
 ) -> list[tuple[EtaWindow, Any]]:
@@ -426,7 +436,8 @@ def _windows(
         return [_window(prepared[0], entry, wind)]
     key = tuple(prepared)
     stacked, cas, alt = _stacked(key)
-    traj = fly(stacked, alt, cas, entry, wind, passes=1, geometry=_geometry(key))
+    geometry = _geometry(key)
+    traj = fly(stacked, alt, cas, entry, wind, passes=1, geometry=geometry, impact=_impact(key))
     out = []
     for k, pp in enumerate(prepared):
         t = traj.time[k, :, : pp.sampled.lat.size]

@@ -15,7 +15,7 @@ from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
-from sqlalchemy import select
+from sqlalchemy import bindparam, select
 from sqlalchemy.orm import Session
 
 import weather
@@ -111,15 +111,18 @@ class StoredForecast(Protocol):
     def sha256(self) -> str: ...
 
 
+_GRIBS = GribFile.__table__
+_REF = select(_GRIBS.c.id, _GRIBS.c.sha256).where(_GRIBS.c.id == bindparam("id"))
+
+
 def forecast_ref(session: Session, grib_id: str, loc: tuple[str | int, ...]) -> StoredForecast:
     """The id and content hash of file ``grib_id`` (a 404 naming ``loc`` if unknown).
 
-    Two columns, not the ORM row: a query answers from the cache of decoded fields and needs
-    no more (the row's metadata document cost as much to load as the interpolation).
+    Two columns by a prepared Core statement, not the ORM row: a query answers from the
+    cache of decoded fields and needs no more (the row's metadata document, through the ORM,
+    cost as much to load as the interpolation).
     """
-    ref = session.execute(
-        select(GribFile.id, GribFile.sha256).where(GribFile.id == grib_id)
-    ).first()
+    ref = session.connection().execute(_REF, {"id": grib_id}).first()
     if ref is None:
         raise NotFound(f"no GRIB file {grib_id}", loc=loc)
     return ref

@@ -26,7 +26,9 @@ _PG_LOCK_KEY = 0x414D414E  # "AMAN"
 
 def make_engine(url: str) -> Engine:
     """Create the engine for ``url`` with the pragmas/pool settings the service relies on."""
-    kwargs: dict[str, Any] = {"pool_pre_ping": True}
+    # A server connection can drop (restart, idle timeout): ping it on checkout. A SQLite
+    # connection is a file handle that cannot, and the ping was a query per request.
+    kwargs: dict[str, Any] = {"pool_pre_ping": not url.startswith("sqlite")}
     if url.startswith("sqlite"):
         db_path = url.split("///", 1)[-1]
         if db_path and db_path != ":memory:":
