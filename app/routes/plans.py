@@ -62,6 +62,9 @@ def create_plan(body: PlanIn, session: SessionDep, state: StateDep, _: ViewerDep
     """
     library = _library(session, state, body.path_library_id)
     wind, source = _wind(session, state, body.grib_id)
+    # the reads are done: end the read transaction here, in the worker thread, rather than
+    # in a thread-pool hop of its own when the session dependency closes
+    session.close()
     paths: tuple[ApproachPath, ...] | None = None
     applied = False
     if body.no_go_areas is not None:

@@ -117,6 +117,7 @@ def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerD
     else:
         row = latest_covering(session, lat, lon, t)
     field = wind_field(session, state, row)
+    session.close()  # reads done: no thread-pool hop for it after the answer
     try:
         sample = field.sample(lat, lon, alt, t)
     except weather.OutsideGridError as exc:
