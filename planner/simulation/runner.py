@@ -118,7 +118,9 @@ class SimulationResult:
     ``thrust`` [N] (NaN-free; 0 without forces), ``throttle`` [0..1] (position between idle
     and max thrust), ``along_error`` [m] ahead of the *scheduled* reference, ``cross_error``
     [m] right of the path, ``altitude_error`` [m]. Per aircraft: ``gate_time_error``,
-    ``end_time_error`` [s] (late > 0; NaN when not reached in the run), ``fuel`` [kg],
+    ``end_time_error`` [s] against the plan's times (``Reference.gate_time``, ``end_time``:
+    they include the reference's own ``gate_delay``/``end_delay``; late > 0; NaN when not
+    reached in the run), ``fuel`` [kg],
     ``bank_limited`` [s] spent at the bank limit, ``speed_limited`` [s] with the airspeed rate
     at a limit (acceleration limit, maximum or idle thrust + speedbrakes: the reference asks
     for more than the aircraft has), ``max_bank`` [rad]."""
@@ -203,7 +205,7 @@ def simulate(
     gains = config.gains
     duration = config.duration
     if duration is None:
-        duration = min(ref.duration, float(np.max(ref.end_time)) + 0.5 * ref.duration)
+        duration = min(ref.duration, float(np.max(ref.reached_end)) + 0.5 * ref.duration)
     steps = max(1, math.ceil(duration / dt - 1e-9))
     wind_every = max(1, round(config.wind_interval / dt))
     alpha = 1.0 - math.exp(-dt / config.estimator_time_constant)
