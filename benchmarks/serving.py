@@ -7,16 +7,21 @@ own request log stays at its default level):
 
 - ``GET /healthz`` of this app against a bare FastAPI app (one ``async def`` route answering
   ``{"status": "ok"}``): target ratio >= 0.8 and p99 <= 50 ms at 32 connections;
-- ``POST /v1/plans`` (the /docs example on the demo data: ESGG library, ERA5 day) against the
-  baseline — the service as of commit :data:`BASELINE_REF`, extracted with ``git archive``
-  into a temporary folder and served the same way: target ratio >= 5;
-- ``POST /v1/weather/wind`` with 100 points in the demo forecast against the same baseline:
-  target ratio >= 10.
+- ``POST /v1/plans`` (16 flights like the /docs example, on the demo data: ESGG library,
+  ERA5 day, entries a minute apart, sent in turn) against the baseline — the service as of
+  commit :data:`BASELINE_REF`, extracted with ``git archive`` into a temporary folder and
+  served the same way: target ratio >= 5;
+- ``POST /v1/weather/wind`` with 100 points in the demo forecast (16 different point sets in
+  turn) against the same baseline: target ratio >= 10.
+
+Rotating bodies keep the comparison about computing answers: no answer can come from a cache
+of identical requests (there is none; the caches are of paths and forecasts).
 
 Each server gets a fresh SQLite database with the demo bundle (without the demo traffic), a
 few warm-up requests (checked for 200), then ``wrk --latency`` for ``--duration`` seconds per
-endpoint. Without git or with ``--no-baseline`` the baseline figures are the ones documented
-in issue 11 (43 and 112 req/s at 32 connections on this kind of machine). Prints
+endpoint and server, split into ``--rounds`` rounds that alternate the servers (the median
+round is reported). Without git or with ``--no-baseline`` the baseline figures are the ones
+documented in issue 11 (43 and 112 req/s at 32 connections on this kind of machine). Prints
 ``name: value unit`` lines and the load average before and after: the machine is shared, so
 figures vary from run to run.
 """
@@ -35,7 +40,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -100,16 +105,42 @@ def _ms(text: str) -> float:
     return float(m.group(1)) * _UNITS[m.group(2)]
 
 
+def plan_bodies(n: int = 16) -> list[dict[str, object]]:
+    """``n`` different flights of the /docs example: entries a minute apart, STA 17 min on."""
+    out = []
+    for k in range(n):
+        body = dict(PLAN)
+        body["entry_time"] = f"2019-04-10T13:{k:02d}:00Z"
+        body["sta"] = f"2019-04-10T13:{17 + k:02d}:00Z"
+        out.append(body)
+    return out
+
+
+def wind_bodies(n: int = 16) -> list[dict[str, object]]:
+    """``n`` different sets of 100 points."""
+    return [wind_body(seed=11 + k) for k in range(n)]
+
+
 def wrk(
-    url: str, body: dict[str, object] | None, *, connections: int, duration: float, threads: int
+    url: str,
+    bodies: list[dict[str, object]] | None,
+    *,
+    connections: int,
+    duration: float,
+    threads: int,
 ) -> Load:
-    """Run wrk against ``url`` (POST ``body`` as JSON when given, else GET)."""
+    """Run wrk against ``url``: POST the ``bodies`` as JSON in turn (so that no answer can be
+    served from a cache of identical requests), else GET."""
     with tempfile.NamedTemporaryFile("w", suffix=".lua", delete=False) as f:
-        if body is not None:
-            f.write('wrk.method = "POST"\n')
-            f.write(f"wrk.body = {json.dumps(json.dumps(body))}\n")
         for k, v in HEADERS.items():
             f.write(f'wrk.headers["{k}"] = "{v}"\n')
+        if bodies is not None:
+            docs = ", ".join(json.dumps(json.dumps(b)) for b in bodies)
+            f.write(f"local bodies = {{{docs}}}\nlocal i = 0\n")
+            f.write(
+                "request = function()\n  i = i % #bodies + 1\n"
+                '  return wrk.format("POST", nil, nil, bodies[i])\nend\n'
+            )
         script = f.name
     try:
         cmd = ["wrk", f"-t{threads}", f"-c{connections}", f"-d{duration:g}s", "--latency",
@@ -184,8 +215,8 @@ def served(app: str, root: Path, workdir: Path) -> Iterator[str]:
         log.close()
 
 
-def _warm(url: str, path: str, body: dict[str, object] | None, n: int = 5) -> None:
-    for _ in range(n):
+def _warm(url: str, path: str, bodies: list[dict[str, object]] | None) -> None:
+    for body in bodies or [None, None, None]:
         if body is None:
             r = httpx.get(url + path, headers=HEADERS, timeout=60)
         else:
@@ -221,10 +252,16 @@ def _report(name: str, load: Load) -> None:
     print(f"serving.{name}.errors: {load.errors} requests")
 
 
+def _median(loads: list[Load]) -> Load:
+    """The round with the median rate (its latencies come with it)."""
+    return sorted(loads, key=lambda x: x.rps)[len(loads) // 2]
+
+
 def main() -> None:
     """Measure and print the three side-by-side ratios of issue 11."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--duration", type=float, default=10.0, help="seconds per endpoint")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds per endpoint")
     ap.add_argument("--connections", type=int, default=32)
     ap.add_argument("--threads", type=int, default=2, help="wrk threads")
     ap.add_argument("--baseline-ref", default=BASELINE_REF)
@@ -232,56 +269,62 @@ def main() -> None:
     args = ap.parse_args()
     if shutil.which("wrk") is None:
         raise SystemExit("serving: needs wrk (Debian: apt-get install wrk)")
-    opts = {"connections": args.connections, "duration": args.duration, "threads": args.threads}
-    wind = wind_body()
+    opts = {"connections": args.connections, "duration": args.duration / args.rounds,
+            "threads": args.threads}  # fmt: skip
+    plans, winds = plan_bodies(), wind_bodies()
     print(f"serving.loadavg_before: {_loadavg()} (1, 5, 15 min)")
     print(f"serving.connections: {args.connections}")
-    results: dict[str, Load] = {}
-    with tempfile.TemporaryDirectory(prefix="aman-serving-") as tmp:
+    endpoints = {"healthz": ("/healthz", None), "plans": ("/v1/plans", plans),
+                 "wind": ("/v1/weather/wind", winds)}  # fmt: skip
+    rounds: dict[str, list[Load]] = {}
+    with tempfile.TemporaryDirectory(prefix="aman-serving-") as tmp, ExitStack() as stack:
         tmp_path = Path(tmp)
-        bare_dir = tmp_path / "bare"
-        bare_dir.mkdir()
-        (bare_dir / "bare_app.py").write_text(BARE_APP)
-        with served("bare_app:app", bare_dir, bare_dir) as url:
-            _warm(url, "/healthz", None)
-            results["bare.healthz"] = wrk(f"{url}/healthz", None, **opts)
-
-        ours = tmp_path / "ours"
-        ours.mkdir()
-        with served("app.main:app", ROOT, ours) as url:
-            for path, body, name in (("/healthz", None, "healthz"), ("/v1/plans", PLAN, "plans"),
-                                     ("/v1/weather/wind", wind, "wind")):  # fmt: skip
-                _warm(url, path, body)
-                results[f"app.{name}"] = wrk(url + path, body, **opts)
-
+        (tmp_path / "bare").mkdir()
+        (tmp_path / "bare" / "bare_app.py").write_text(BARE_APP)
+        (tmp_path / "app").mkdir()
+        # every server up at once, idle but for its turn: the rounds below interleave them,
+        # so that a change in the machine's load (it is shared) hits both sides alike
+        urls = {
+            "bare": stack.enter_context(
+                served("bare_app:app", tmp_path / "bare", tmp_path / "bare")
+            ),
+            "app": stack.enter_context(served("app.main:app", ROOT, tmp_path / "app")),
+        }
         base = None if args.no_baseline else _baseline_tree(args.baseline_ref, tmp_path / "src")
         if base is not None:
-            work = tmp_path / "baseline"
-            work.mkdir()
-            with served("app.main:app", base, work) as url:
-                for path, body, name in (("/healthz", None, "healthz"),
-                                         ("/v1/plans", PLAN, "plans"),
-                                         ("/v1/weather/wind", wind, "wind")):  # fmt: skip
-                    _warm(url, path, body)
-                    results[f"baseline.{name}"] = wrk(url + path, body, **opts)
+            (tmp_path / "baseline").mkdir()
+            urls["baseline"] = stack.enter_context(
+                served("app.main:app", base, tmp_path / "baseline")
+            )
+        for name, (path, bodies) in endpoints.items():
+            sides = ["bare", "app"] if name == "healthz" else ["app", "baseline"]
+            sides = [x for x in sides if x in urls]
+            for side in sides:
+                _warm(urls[side], path, bodies)
+            for _ in range(args.rounds):
+                for side in sides:
+                    load = wrk(urls[side] + path, bodies, **opts)
+                    rounds.setdefault(f"{side}.{name}", []).append(load)
 
+    results = {name: _median(loads) for name, loads in rounds.items()}
     for name, load in results.items():
         _report(name, load)
     if base is None:
         print(f"serving.baseline: documented figures of issue 11 {DOCUMENTED_BASELINE_RPS}")
     else:
         print(f"serving.baseline: commit {args.baseline_ref}, measured in this run")
+    print(f"serving.rounds: {args.rounds} interleaved per endpoint, median reported")
 
     def base_rps(name: str) -> float:
         load = results.get(f"baseline.{name}")
         return load.rps if load is not None else DOCUMENTED_BASELINE_RPS[name]
 
     healthz = results["app.healthz"].rps / results["bare.healthz"].rps
-    plans = results["app.plans"].rps / base_rps("plans")
+    plans_ratio = results["app.plans"].rps / base_rps("plans")
     wind_ratio = results["app.wind"].rps / base_rps("wind")
     print(f"serving.healthz_vs_bare_fastapi: {healthz:.2f} x (target >= 0.8)")
     print(f"serving.healthz_p99: {results['app.healthz'].p99_ms:.1f} ms (target <= 50)")
-    print(f"serving.plans_vs_baseline: {plans:.2f} x (target >= 5)")
+    print(f"serving.plans_vs_baseline: {plans_ratio:.2f} x (target >= 5)")
     print(f"serving.wind_100_points_vs_baseline: {wind_ratio:.2f} x (target >= 10)")
     print(f"serving.loadavg_after: {_loadavg()} (1, 5, 15 min)")
 

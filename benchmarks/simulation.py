@@ -20,12 +20,20 @@ Prints ``name: value unit`` lines:
    2 km, 3 h: short-range forecast errors of the lower troposphere) and flown through ERA5:
    sigma and P95 of |arrival-time error| at the gate and the threshold, open loop (speed
    schedule only) and closed loop (E72 time control), against the anchors: Descent Advisor
-   field test sigma 14.3 s at the metering fix; FMS RTA +-10 s.
+   field test sigma 14.3 s at the metering fix; FMS RTA +-10 s. The plans' references are
+   flyable (airspeed rate <= 0.25 m/s^2, planner.simulation.reference): where a plan's speed
+   drop at the gate cannot be flown on time the reference keeps the threshold time and passes
+   the gate late; those plans are counted and their gate errors given three ways (against
+   the plan, against the flyable reference, and over the plans flyable on time).
 5. Speed: 100 aircraft x 30 min at 1 s steps (ERA5 truth + correlated-error forecast), wall
-   and process time, side by side with a bare numpy loop of the same length that only
-   integrates positions (the floor any vectorised Python loop pays).
+   and process time (best of 3, each with the load average), side by side with a bare numpy
+   loop of the same length that only integrates positions (the floor any vectorised Python
+   loop pays) and with the numpy loop the compiled kernel replaced (commit ``BASELINE_REF``,
+   extracted with ``git archive`` and run in a subprocess on the same case, in this run),
+   and the largest difference between their results.
 
-Usage: ``.venv/bin/python -m benchmarks simulation`` (``--quick`` runs 40 plans in 4).
+Usage: ``.venv/bin/python -m benchmarks simulation`` (``--quick`` runs 40 plans in 4;
+``--speed`` only the speed figures; ``--no-baseline`` without the baseline run).
 """
 
 from __future__ import annotations
@@ -33,7 +41,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import shutil
+import subprocess
 import sys
+import tempfile
 import time
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
@@ -62,6 +74,7 @@ from planner.simulation import (
     stack,
     stol,
 )
+from planner.simulation.flyable import DEFAULT_ACCEL
 from planner.synthesis import SynthesisParams, Waypoint, WaypointKind, synthesize
 from planner.units import DEG, FT, KT, uv_from_wind
 from planner.wind import CALM, SteadyWind
@@ -208,6 +221,11 @@ def _ma(era5: weather.WindField) -> None:
     )
     r = simulate(stack([ref] * 4), from_types(["A320"] * 4), era5, fc, cfg)
     print(f"ma_path: {plan.path_id} (sap {plan.sap.sap:+.3f}, planned fuel {plan.fuel:.0f} kg)")
+    print(
+        f"ma_reference_gate_delay: {float(ref.reached_gate[0] - ref.gate_time[0]):.1f} s (the "
+        "plan's CAS drop at the gate flown at the airspeed-rate limit; threshold kept: "
+        f"{float(ref.reached_end[0] - ref.end_time[0]):.2f} s)"
+    )
     for i, label in enumerate(("time_control", "open_loop", "time_control_estimator",
                                "open_loop_estimator")):  # fmt: skip
         print(
@@ -216,11 +234,14 @@ def _ma(era5: weather.WindField) -> None:
         )
 
 
-def _esgg_plans(era5: weather.WindField, n: int) -> tuple[list[Reference], list[object], list[str]]:
+def _esgg_plans(
+    era5: weather.WindField, n: int
+) -> tuple[list[Reference], list[object], list[str], list[float]]:
+    """``n`` plans (references, forecasts, types) and each plan's CAS drop at its gate [m/s]."""
     with (DATA / "planner" / "esgg_path_library.json").open() as f:
         lib = library_from_dict(json.load(f))
     rng = np.random.default_rng(14)
-    refs, forecasts, types = [], [], []
+    refs, forecasts, types, drops = [], [], [], []
     start = datetime(2019, 4, 10, 6, 0, tzinfo=UTC)
     i = 0
     while len(refs) < n and i < 3 * n:
@@ -239,9 +260,12 @@ def _esgg_plans(era5: weather.WindField, n: int) -> tuple[list[Reference], list[
             refs.append(from_trajectory(plan.trajectory, gate_index=plan.gate_index))
         except PlannerError:
             continue
+        g = plan.gate_index
+        cas = plan.trajectory.cas
+        drops.append(float(cas[max(g - 1, 0)] - cas[min(g + 1, cas.size - 1)]))
         forecasts.append(fc)
         types.append(ac)
-    return refs, forecasts, types
+    return refs, forecasts, types, drops
 
 
 class _PerRow:
@@ -269,9 +293,18 @@ class _PerRow:
         return self.p[0].base.temperature(lat, lon, alt, t)  # type: ignore[attr-defined]
 
 
+def _line(name: str, errs: np.ndarray) -> None:
+    ok = errs[np.isfinite(errs)]
+    print(
+        f"{name}: sigma {np.std(ok):.1f} s, P95 |err| {np.percentile(np.abs(ok), 95):.1f} s, "
+        f"mean {np.mean(ok):+.1f} s, within 10 s {np.mean(np.abs(ok) <= 10.0) * 100:.0f} % "
+        f"(n {ok.size} of {errs.size})"
+    )
+
+
 def _stats(era5: weather.WindField, n: int) -> list[Reference]:
     t0 = time.perf_counter()
-    refs, forecasts, types = _esgg_plans(era5, n)
+    refs, forecasts, types, drops = _esgg_plans(era5, n)
     print(f"stats_plans: {len(refs)} ESGG plans ({time.perf_counter() - t0:.1f} s to plan)")
     ref = stack(refs + refs)
     fc = _PerRow(forecasts + forecasts)
@@ -280,58 +313,153 @@ def _stats(era5: weather.WindField, n: int) -> list[Reference]:
     t0 = time.perf_counter()
     r = simulate(ref, from_types(list(types) * 2), era5, fc, cfg)  # type: ignore[arg-type]
     print(f"stats_simulation_wall: {time.perf_counter() - t0:.1f} s for {2 * k} aircraft")
+    # The plans' own speeds first: the kinematic planner's final starts at the approach
+    # speed, so the CAS drops at the gate; the reference flies it at <= 0.25 m/s^2, keeping
+    # the threshold time and passing the gate late where the first section cannot absorb it.
+    gate_delay, end_delay = ref.gate_delay[:k], ref.end_delay[:k]
+    assert gate_delay is not None and end_delay is not None
+    late = gate_delay > 1.0
+    print(
+        f"stats_plan_gate_cas_drop: median {np.median(drops):.0f} m/s, max {np.max(drops):.0f} "
+        f"m/s (the planner's step from the path's gate speed to the approach speed)"
+    )
+    print(
+        f"stats_plans_gate_not_flyable_on_time: {int(late.sum())} of {k} (flown at "
+        f"{DEFAULT_ACCEL:g} m/s^2 the reference passes the gate later than planned: median "
+        f"{np.median(gate_delay[late]) if late.any() else 0.0:.1f} s, max "
+        f"{np.max(gate_delay):.1f} s; the threshold time is kept)"
+    )
+    print(
+        f"stats_plans_threshold_not_flyable_on_time: {int((end_delay > 1.0).sum())} of {k} "
+        f"(max reference delay {np.max(end_delay):.2f} s)"
+    )
     for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
-        for where, errs in (
-            ("gate", r.gate_time_error[rows]),
-            ("threshold", r.end_time_error[rows]),
-        ):
-            ok = errs[np.isfinite(errs)]
-            print(
-                f"stats_{label}_{where}: sigma {np.std(ok):.1f} s, P95 |err| "
-                f"{np.percentile(np.abs(ok), 95):.1f} s, mean {np.mean(ok):+.1f} s, "
-                f"within 10 s {np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
-            )
-    # plans at the fast end of their windows ask for decelerations an idle descent cannot
-    # give (the kinematic planner has no acceleration limit): split them out
-    hard = r.speed_limited[k:] > 60.0
-    print(f"stats_plans_speed_limited_over_60s: {int(hard.sum())} of {k}")
-    for label, rows in (("open_loop", slice(0, k)), ("closed_loop", slice(k, 2 * k))):
-        for where, errs in (
-            ("gate", r.gate_time_error[rows]),
-            ("threshold", r.end_time_error[rows]),
-        ):
-            ok = errs[~hard & np.isfinite(errs)]
-            print(
-                f"stats_{label}_{where}_flyable_plans: sigma {np.std(ok):.1f} s, P95 |err| "
-                f"{np.percentile(np.abs(ok), 95):.1f} s, within 10 s "
-                f"{np.mean(np.abs(ok) <= 10.0) * 100:.0f} % (n {ok.size})"
-            )
+        _line(f"stats_{label}_gate_vs_plan", r.gate_time_error[rows])
+        _line(f"stats_{label}_gate_vs_flyable_reference", r.gate_time_error[rows] - gate_delay)
+        _line(f"stats_{label}_gate_plans_flyable_on_time", r.gate_time_error[rows][~late])
+        _line(f"stats_{label}_threshold_vs_plan", r.end_time_error[rows])
     print("stats_anchor_descent_advisor_field_test: sigma 14.3 s at the metering fix")
     print("stats_anchor_fms_rta: +-10 s")
     print(f"stats_closed_loop_max_cross_track: {np.abs(r.cross_error[k:]).max():.0f} m")
+    sl = r.speed_limited[k:]
+    print(
+        f"stats_closed_loop_speed_limited: median {np.median(sl):.0f} s, P95 "
+        f"{np.percentile(sl, 95):.0f} s per flight (airspeed rate at a limit)"
+    )
     return refs
 
 
-def _speed(era5: weather.WindField, refs: list[Reference]) -> None:
+# The numpy loop before the compiled kernel (issue 14, speed): flown side by side on one case.
+BASELINE_REF = "2fca4e7"
+_BASELINE_SCRIPT = """
+import json, sys, time
+import numpy as np
+import weather
+from planner.simulation import (CorrelatedWindError, Reference, SimulationConfig,
+                                WindErrorSpec, from_types, simulate)
+case = np.load(sys.argv[1])
+ref = Reference(float(case["dt"]), case["start_time"], case["table"], case["gate_time"],
+                case["gate_distance"], case["end_time"], case["end_distance"])
+era5 = weather.load(sys.argv[2])
+fc = CorrelatedWindError(era5, WindErrorSpec(sigma=2.0, seed=5, lat0=57.7, lon0=12.3))
+ac = from_types([str(t) for t in case["types"]])
+cfg = SimulationConfig(dt=1.0, duration=float(case["steps"]), wind_interval=10.0)
+simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))
+t0, c0 = time.perf_counter(), time.process_time()
+r = simulate(ref, ac, era5, fc, cfg)
+wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+np.savez(sys.argv[3], gate=r.gate_time_error, end=r.end_time_error, lat=r.lat, fuel=r.fuel)
+print(json.dumps({"wall": wall, "cpu": cpu}))
+"""
+
+
+def _loadavg() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def _baseline_tree(ref: str, dest: Path) -> Path | None:
+    """The project as of ``ref`` (``git archive``), or None without git or that commit."""
+    if shutil.which("git") is None:
+        return None
+    try:
+        archive = subprocess.run(
+            ["git", "-C", str(ROOT), "archive", "--format=tar", ref], capture_output=True,
+            check=True,
+        ).stdout  # fmt: skip
+    except subprocess.CalledProcessError:
+        return None
+    dest.mkdir(parents=True)
+    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+    return dest
+
+
+def _speed(era5: weather.WindField, refs: list[Reference], baseline: str | None) -> None:
     n, steps = 100, 1800
     rows = [refs[i % len(refs)] for i in range(n)]
     ref = stack(rows)
+    types = [TYPES[i % len(TYPES)] for i in range(n)]
     fc = CorrelatedWindError(era5, WindErrorSpec(sigma=2.0, seed=5, lat0=57.7, lon0=12.3))
-    ac = from_types([TYPES[i % len(TYPES)] for i in range(n)])
+    ac = from_types(types)
     cfg = SimulationConfig(dt=1.0, duration=float(steps), wind_interval=10.0)
-    simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))  # warm caches
-    t0, c0 = time.perf_counter(), time.process_time()
-    r = simulate(ref, ac, era5, fc, cfg)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0 = time.perf_counter()
+    simulate(ref, ac, era5, fc, SimulationConfig(dt=1.0, duration=5.0))
+    first = time.perf_counter() - t0
+    print(f"speed_first_call_wall: {first:.2f} s (compiled kernel loaded from numba's cache, "
+          "or compiled when the source changed)")  # fmt: skip
+    runs = []
+    for _ in range(3):
+        t0, c0 = time.perf_counter(), time.process_time()
+        r = simulate(ref, ac, era5, fc, cfg)
+        runs.append((time.perf_counter() - t0, time.process_time() - c0, _loadavg()))
     t0, c0 = time.perf_counter(), time.process_time()
     _bare(n, steps)
     bwall, bcpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"speed_steps: {r.steps} x {n} aircraft at 1 s")
-    print(f"speed_wall: {wall:.3f} s (target <= 1 s; shared 2-core machine)")
+    for k, (wall, cpu, load) in enumerate(runs):
+        print(f"speed_run{k + 1}: wall {wall:.3f} s, cpu {cpu:.3f} s (load average {load})")
+    wall, cpu = min(x[0] for x in runs), min(x[1] for x in runs)
+    print(f"speed_wall: {wall:.3f} s (best of 3; target <= 1 s; shared 2-core machine)")
     print(f"speed_cpu: {cpu:.3f} s")
     print(f"speed_bare_numpy_loop_cpu: {bcpu:.3f} s (wall {bwall:.3f} s)")
     print(f"speed_ratio_to_bare_loop: {cpu / max(bcpu, 1e-9):.1f} x")
     print(f"speed_per_aircraft_step: {cpu / (n * steps) * 1e6:.2f} us")
+    if baseline is None:
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        tree = _baseline_tree(baseline, Path(tmp) / "src")
+        if tree is None:
+            print(f"speed_baseline: commit {baseline} not available (no git or no such commit)")
+            return
+        case = Path(tmp) / "case.npz"
+        np.savez(
+            case, dt=ref.dt, start_time=ref.start_time, table=ref.table,
+            gate_time=ref.gate_time, gate_distance=ref.gate_distance, end_time=ref.end_time,
+            end_distance=ref.end_distance, types=np.array(types), steps=steps,
+        )  # fmt: skip
+        script = Path(tmp) / "baseline_speed.py"
+        script.write_text(_BASELINE_SCRIPT)
+        out = Path(tmp) / "baseline_out.npz"
+        env = {**os.environ, "PYTHONPATH": str(tree)}
+        proc = subprocess.run(
+            [sys.executable, str(script), str(case), str(DATA / "weather" /
+             "esgg_weather_190410.nc"), str(out)], cwd=tree, env=env, capture_output=True,
+            text=True, check=True,
+        )  # fmt: skip
+        load = _loadavg()
+        base = json.loads(proc.stdout.strip().splitlines()[-1])
+        b = np.load(out)
+        d_end = float(np.nanmax(np.abs(b["end"] - r.end_time_error)))
+        d_gate = float(np.nanmax(np.abs(b["gate"] - r.gate_time_error)))
+        d_lat = float(np.max(np.abs(b["lat"] - r.lat)))
+        same_nan = bool(np.array_equal(np.isnan(b["end"]), np.isnan(r.end_time_error)))
+    print(f"speed_baseline_numpy_loop: commit {baseline}, same case, this run "
+          f"(load average {load})")  # fmt: skip
+    print(f"speed_baseline_wall: {base['wall']:.3f} s")
+    print(f"speed_baseline_cpu: {base['cpu']:.3f} s")
+    print(f"speed_ratio_baseline_to_kernel_cpu: {base['cpu'] / max(cpu, 1e-9):.1f} x")
+    print(f"speed_ratio_baseline_to_kernel_wall: {base['wall'] / max(wall, 1e-9):.1f} x")
+    print(f"speed_results_vs_baseline: max |diff| end {d_end:.2e} s, gate {d_gate:.2e} s, "
+          f"lat {d_lat:.2e} deg, same unreached {same_nan}")  # fmt: skip
 
 
 def _bare(n: int, steps: int) -> None:
@@ -347,13 +475,21 @@ def _bare(n: int, steps: int) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="40 plans instead of 200")
+    ap.add_argument("--speed", action="store_true", help="only the speed figures (20 plans)")
+    ap.add_argument("--baseline-ref", default=BASELINE_REF, help="numpy loop to compare with")
+    ap.add_argument("--no-baseline", action="store_true", help="no side-by-side baseline run")
     args = ap.parse_args()
+    era5 = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
+    baseline = None if args.no_baseline else args.baseline_ref
+    if args.speed:
+        refs = _esgg_plans(era5, 20)[0]
+        _speed(era5, refs, baseline)
+        return
     _fig9()
     _e72()
-    era5 = weather.load(DATA / "weather" / "esgg_weather_190410.nc")
     _ma(era5)
     refs = _stats(era5, 40 if args.quick else 200)
-    _speed(era5, refs)
+    _speed(era5, refs, baseline)
 
 
 if __name__ == "__main__":

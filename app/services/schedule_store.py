@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-from sqlalchemy import delete, func, select
+from sqlalchemy import bindparam, delete, func, select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
@@ -52,26 +52,40 @@ def latest_version(session: Session, icao: str) -> ScheduleVersion:
     return last
 
 
+# built once (building costs more than SQLite's answer); run on the connection, without the ORM
+_HEAD = select(func.max(ScheduleVersion.version)).where(
+    ScheduleVersion.airport_icao == bindparam("b_icao")
+)
+_DOCUMENT = select(ScheduleVersion.document).where(
+    ScheduleVersion.airport_icao == bindparam("b_icao"),
+    ScheduleVersion.version == bindparam("b_version"),
+)
+
+
+def head_version(session: Session, icao: str) -> int | None:
+    """The number of the latest stored version of ``icao``, if any."""
+    v = session.connection().execute(_HEAD, {"b_icao": icao}).scalar()
+    return None if v is None else int(v)
+
+
 def last_document(
-    session: Session, state: AppState | None, icao: str
+    session: Session, state: AppState | None, icao: str, head: int | None = None
 ) -> tuple[int, dict[str, Any]] | None:
     """(version, document) of the latest stored version, from the cache when it is current.
 
     A committed version is never changed and ``(airport, version)`` is unique, so a cached
-    document is valid as long as it is still the latest: only the number is read then.
+    document is valid as long as it is still the latest: only the number is read then (or
+    given: ``head``, read by the caller in this transaction).
     """
-    head = session.scalar(
-        select(func.max(ScheduleVersion.version)).where(ScheduleVersion.airport_icao == icao)
-    )
+    if head is None:
+        head = head_version(session, icao)
     if head is None:
         return None
     cached = state.caches.get(_LATEST, {}).get(icao) if state is not None else None
     if cached is not None and cached[0] == head:
         return int(cached[0]), dict(cached[1])
-    doc: dict[str, Any] | None = session.scalar(
-        select(ScheduleVersion.document).where(
-            ScheduleVersion.airport_icao == icao, ScheduleVersion.version == head
-        )
+    doc: dict[str, Any] | None = (
+        session.connection().execute(_DOCUMENT, {"b_icao": icao, "b_version": head}).scalar()
     )
     if doc is None:
         return None

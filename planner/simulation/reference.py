@@ -8,12 +8,8 @@ ground velocity into reference airspeed and air heading with the *estimated* win
 (E72: "by use of the measured wind vector, ground speed and ground heading are converted to
 reference airspeed V_r and airspeed heading Psi_r").
 
-A 4-D plan (planner.plan) is a polyline: its turns are course changes at the waypoints. To be
-flyable it is rounded here by tangent arcs (fly-by turns) of the radius a turn at
-``turn_bank`` needs at the local ground speed, ``R = Vg^2 / (g tan(bank))`` (E72 eq. 1's
-relation), and re-timed so the reference still passes the gate and the end at the plan's
-times (the arcs shorten the path by a few hundred metres; that time is spread evenly over the
-entry->gate and gate->end sections, a ground-speed change of ~1 %).
+A 4-D plan's reference (fly-by turns, flyable speeds) is built by
+:mod:`planner.simulation.flyable`.
 
 Past the end the reference continues straight at its last velocity for ``tail`` seconds so a
 late aircraft still has something to track until it crosses the threshold.
@@ -30,19 +26,17 @@ from numpy.typing import NDArray
 from pyproj import Transformer
 
 from planner.errors import OutOfEnvelopeError, PlannerError
-from planner.kinematics import Trajectory, radii_of_curvature
+from planner.kinematics import radii_of_curvature
 from planner.synthesis import RunwayFrame, SynthesisResult
 from planner.synthesis import sample as synthesis_sample
-from planner.units import DEG, G0, KT
+from planner.units import G0, KT
 
 FloatArray = NDArray[np.float64]
 
 # Columns of Reference.table (one gather per step in the runner).
 LAT, LON, ALT, VN, VE, AN, AE, VZ, DIST, TAS = range(10)
 N_COLUMNS = 10
-DEFAULT_TURN_BANK = 20.0 * DEG  # fly-by turns of a rounded plan (transport practice 15-25 deg)
 DEFAULT_TAIL = 180.0  # s of straight reference past the end
-DEFAULT_ACCEL = 0.3  # m/s^2 speed ramps of a plan: what a clean transport decelerates level
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,8 +47,13 @@ class Reference:
     east [m/s], ground acceleration north, east [m/s^2], vertical speed [m/s], distance along
     the path [m], planned true airspeed [m/s] (columns ``LAT`` ... ``TAS``). Sample ``j`` is at
     ``j * dt`` [s] after ``start_time`` [POSIX s]; rows shorter than ``m`` repeat their straight
-    tail. ``gate_time``/``end_time`` [s after start] and ``gate_distance``/``end_distance`` [m]
-    mark the gate and the threshold (the gate is the end when there is none).
+    tail. ``gate_time``/``end_time`` [s after start] are the times the plan (or synthesis) is
+    at the gate and the threshold, ``gate_distance``/``end_distance`` [m] where they are along
+    the path (the gate is the end when there is none). ``gate_delay``/``end_delay`` [s] say how
+    much later the reference itself passes them: 0 (to a microsecond) unless the plan asks for
+    speed changes faster than the aircraft's airspeed rate and cannot be re-timed within its
+    speeds (planner.simulation.flyable.from_trajectory); the simulation's arrival-time errors
+    are against the plan's times.
     """
 
     dt: float
@@ -64,6 +63,26 @@ class Reference:
     gate_distance: FloatArray
     end_time: FloatArray
     end_distance: FloatArray
+    gate_delay: FloatArray | None = None
+    end_delay: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("gate_delay", "end_delay"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(self.table.shape[0]))
+
+    @property
+    def reached_gate(self) -> FloatArray:
+        """Time [s after start] the reference itself passes the gate (``gate_time`` plus
+        ``gate_delay``)."""
+        assert self.gate_delay is not None
+        return np.asarray(self.gate_time + self.gate_delay)
+
+    @property
+    def reached_end(self) -> FloatArray:
+        """Time [s after start] the reference itself reaches the end."""
+        assert self.end_delay is not None
+        return np.asarray(self.end_time + self.end_delay)
 
     @property
     def n(self) -> int:
@@ -111,7 +130,7 @@ def from_states(
         raise PlannerError("a reference needs at least two samples at increasing times")
     if not dt > 0.0:
         raise PlannerError("the reference sample interval must be positive", loc=("dt",))
-    proj = _local(float(np.mean(lat)), float(np.mean(lon)))
+    proj = local_plane(float(np.mean(lat)), float(np.mean(lon)))
     e, n = proj.transform(np.asarray(lon, float), np.asarray(lat, float))
     end_t = float(t[-1] - t[0])
     grid = np.arange(0.0, end_t + tail + 0.5 * dt, dt)
@@ -125,10 +144,10 @@ def from_states(
     vn_end = (n[-1] - n[-2]) / (t[-1] - t[-2])
     extra = np.maximum(grid - end_t, 0.0)
     ge, gn = ge + ve_end * extra, gn + vn_end * extra
-    return _from_grid(proj, grid, ge, gn, gh, gv, dt, start_time, gate_time, end_t)
+    return from_grid(proj, grid, ge, gn, gh, gv, dt, start_time, gate_time, end_t)
 
 
-def _from_grid(
+def from_grid(
     proj: Transformer,
     grid: FloatArray,
     e: FloatArray,
@@ -139,7 +158,15 @@ def _from_grid(
     start_time: float,
     gate_time: float | None,
     end_time: float,
+    *,
+    gate_delay: float = 0.0,
+    end_delay: float = 0.0,
 ) -> Reference:
+    """One aircraft's reference from positions ``e``, ``n`` [m] in the plane ``proj``,
+    altitudes ``h`` [m] and TAS [m/s] at the times ``grid`` (every ``dt`` s): velocities and
+    accelerations by central differences, distances along the path; ``gate_time``,
+    ``end_time`` [s] the plan's, ``gate_delay``/``end_delay`` [s] the reference's own
+    lateness there (:class:`Reference`)."""
     ve, vn = np.gradient(e, dt), np.gradient(n, dt)
     ae, an = np.gradient(ve, dt), np.gradient(vn, dt)
     vz = np.gradient(h, dt)
@@ -152,13 +179,16 @@ def _from_grid(
         start_time=np.array([start_time]),
         table=table,
         gate_time=np.array([g_t]),
-        gate_distance=np.array([np.interp(g_t, grid, dist)]),
+        gate_distance=np.array([np.interp(g_t + gate_delay, grid, dist)]),
         end_time=np.array([end_time]),
-        end_distance=np.array([np.interp(end_time, grid, dist)]),
+        end_distance=np.array([np.interp(end_time + end_delay, grid, dist)]),
+        gate_delay=np.array([gate_delay]),
+        end_delay=np.array([end_delay]),
     )
 
 
-def _local(lat0: float, lon0: float) -> Transformer:
+def local_plane(lat0: float, lon0: float) -> Transformer:
+    """WGS-84 (lon, lat) -> azimuthal equidistant (east, north) [m] about ``lat0``, ``lon0``."""
     # azimuthal equidistant plane at the path's centre: distances from it exact, a few cm of
     # distortion over a 100-km terminal area
     proj = f"+proj=aeqd +lat_0={lat0!r} +lon_0={lon0!r} +datum=WGS84 +units=m +no_defs"
@@ -224,8 +254,8 @@ def circle(
     extra = np.maximum(grid - end_t, 0.0)
     e = e + sgn * airspeed * math.sin(airspeed / radius * end_t) * extra
     n = n + airspeed * math.cos(airspeed / radius * end_t) * extra
-    proj = _local(lat0, lon0)
-    ref = _from_grid(
+    proj = local_plane(lat0, lon0)
+    ref = from_grid(
         proj, grid, e, n, np.full_like(grid, altitude), np.full_like(grid, airspeed),
         dt, 0.0, None, end_t,
     )  # fmt: skip
@@ -242,188 +272,6 @@ def circle(
         ref.dt, ref.start_time, table, ref.gate_time,
         np.array([airspeed * end_t]), ref.end_time, np.array([airspeed * end_t]),
     )  # fmt: skip
-
-
-def from_trajectory(
-    traj: Trajectory,
-    *,
-    gate_index: int | None = None,
-    dt: float = 1.0,
-    turn_bank: float = DEFAULT_TURN_BANK,
-    accel: float = DEFAULT_ACCEL,
-    tail: float = DEFAULT_TAIL,
-) -> Reference:
-    """The reference of a 4-D plan's trajectory (planner.kinematics.Trajectory, one path).
-
-    Corners are rounded by fly-by arcs (module docstring) and the result re-timed so the gate
-    (sample ``gate_index``) and the end keep the plan's times. ``turn_bank`` [rad] sets the
-    arc radii; where two corners leave no room for such arcs the radius shrinks (the bank
-    check of :func:`violations` then reports it). The plan's speed steps (its kinematic model
-    changes speed at a sample, e.g. to the approach speed at the gate) become ramps of at most
-    ``accel`` [m/s^2], placed before a deceleration and after an acceleration, and each section
-    (entry->gate, gate->end) is then re-timed to keep the plan's gate and end times.
-    """
-    if traj.time.ndim != 1:
-        raise PlannerError("from_trajectory takes one trajectory (1-D arrays)")
-    t_old = traj.time - traj.time[0]
-    proj = _local(float(np.mean(traj.lat)), float(np.mean(traj.lon)))
-    e, n = proj.transform(traj.lon, traj.lat)
-    e, n = np.asarray(e, float), np.asarray(n, float)
-    s_old = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(e), np.diff(n)))))
-    keep = np.concatenate(([True], np.diff(s_old) > 1.0))
-    gi = len(s_old) - 1 if gate_index is None else int(gate_index)
-    s_gate_old = s_old[min(gi, len(s_old) - 1)]
-    e, n, s_k, t_k = e[keep], n[keep], s_old[keep], t_old[keep]
-    # the polyline's vertices: samples where the course changes (the plan samples every ~1 km
-    # along straight legs); ground speed per vertex from the whole legs around it
-    head = np.arctan2(np.diff(e), np.diff(n))
-    turn = np.abs((np.diff(head) + math.pi) % (2 * math.pi) - math.pi)
-    vert = np.concatenate(([0], 1 + np.flatnonzero(turn > 0.05 * DEG), [len(e) - 1]))
-    gs = np.interp(s_k[vert], s_k[1:], np.diff(s_k) / np.maximum(np.diff(t_k), 1e-9))
-    pe, pn = _rounded(e[vert], n[vert], gs, turn_bank)
-    s_new = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(pe), np.diff(pn)))))
-    s_gate_new = _project_distance(pe, pn, s_new, e[0], n[0], *_point_at(e, n, s_k, s_gate_old))
-    # distance along the rounded path -> distance along the plan: linear on entry..gate and
-    # gate..end, so the gate and the end keep their times
-    knots_new = np.array([0.0, s_gate_new, s_new[-1]])
-    knots_old = np.array([0.0, s_gate_old, s_k[-1]])
-    if not np.all(np.diff(knots_new) > 0.0):
-        knots_new, knots_old = knots_new[[0, 2]], knots_old[[0, 2]]
-    s_map = np.interp(s_new, knots_new, knots_old)
-    t_new = np.interp(s_map, s_old, t_old)
-    alt = np.interp(s_map, s_old, traj.altitude)
-    tas = np.interp(s_map, s_old, traj.tas)
-    t_new, tas = _rate_limited(s_new, t_new, tas, accel, int(np.searchsorted(s_new, s_gate_new)))
-    end_t = float(t_new[-1])
-    grid = np.arange(0.0, end_t + tail + 0.5 * dt, dt)
-    sg = np.interp(np.minimum(grid, end_t), t_new, s_new)
-    ge, gn = np.interp(sg, s_new, pe), np.interp(sg, s_new, pn)
-    gh, gv = np.interp(sg, s_new, alt), np.interp(sg, s_new, tas)
-    ve_end = (pe[-1] - pe[-2]) / max(t_new[-1] - t_new[-2], 1e-9)
-    vn_end = (pn[-1] - pn[-2]) / max(t_new[-1] - t_new[-2], 1e-9)
-    extra = np.maximum(grid - end_t, 0.0)
-    ge, gn = ge + ve_end * extra, gn + vn_end * extra
-    gate_t = float(np.interp(s_gate_old, s_old, t_old))
-    return _from_grid(
-        proj, grid, ge, gn, gh, gv, dt, float(traj.time[0]), gate_t, end_t
-    )  # fmt: skip
-
-
-def _rate_limited(
-    s: FloatArray, t: FloatArray, tas: FloatArray, accel: float, gate: int
-) -> tuple[FloatArray, FloatArray]:
-    """Times [s] and TAS [m/s] along distances ``s`` with the speed changes limited to
-    ``accel`` [m/s^2] (a backward pass for decelerations, a forward one for accelerations: the
-    ``v^2 = v0^2 + 2 a ds`` envelope, on the ground speed for the times and on the TAS for the
-    airspeed), each section before/after sample ``gate`` rescaled in time to keep its end
-    time (its speeds scaled by the same factor)."""
-    ds = np.diff(s)
-    ok = ds > 0
-    gs_seg = np.where(ok, ds / np.maximum(np.diff(t), 1e-9), 0.0)
-    v = _at_points(np.maximum(gs_seg, 1.0))
-    lim = _envelope(v, ds, accel)
-    tas_lim = _envelope(np.asarray(tas, float), ds, accel)
-    seg_v = 0.5 * (lim[1:] + lim[:-1])
-    tf = np.concatenate(([0.0], np.cumsum(np.where(ok, ds / np.maximum(seg_v, 1.0), 0.0))))
-    gate = int(min(max(gate, 1), len(s) - 1))
-    out = tf.copy()
-    scale = np.ones_like(tf)
-    if tf[gate] > 0:
-        f = (t[gate] - t[0]) / tf[gate]
-        out[: gate + 1] = tf[: gate + 1] * f + t[0]
-        scale[: gate + 1] = 1.0 / f
-    if tf[-1] > tf[gate]:
-        f = (t[-1] - t[gate]) / (tf[-1] - tf[gate])
-        out[gate:] = t[gate] + (tf[gate:] - tf[gate]) * f
-        scale[gate + 1 :] = 1.0 / f
-    return out, tas_lim * scale
-
-
-def _envelope(v: FloatArray, ds: FloatArray, accel: float) -> FloatArray:
-    """``v`` per point lowered so that it changes by at most ``accel`` [m/s^2] along the
-    distances ``ds`` between points (decelerations end where the slower speed starts)."""
-    lim = v.copy()
-    for i in range(len(lim) - 2, -1, -1):
-        lim[i] = min(lim[i], math.sqrt(lim[i + 1] ** 2 + 2 * accel * ds[i]))
-    for i in range(1, len(lim)):
-        lim[i] = min(lim[i], math.sqrt(lim[i - 1] ** 2 + 2 * accel * ds[i - 1]))
-    return lim
-
-
-def _at_points(seg: FloatArray) -> FloatArray:
-    """Per-point values of per-segment ones: the mean of the two adjacent segments."""
-    return np.concatenate((seg[:1], 0.5 * (seg[1:] + seg[:-1]), seg[-1:]))
-
-
-def _point_at(e: FloatArray, n: FloatArray, s: FloatArray, d: float) -> tuple[float, float]:
-    return float(np.interp(d, s, e)), float(np.interp(d, s, n))
-
-
-def _project_distance(
-    pe: FloatArray, pn: FloatArray, s: FloatArray, _e0: float, _n0: float, qe: float, qn: float
-) -> float:
-    """Distance along the polyline (pe, pn) of the point nearest to (qe, qn)."""
-    de, dn = np.diff(pe), np.diff(pn)
-    l2 = np.maximum(de * de + dn * dn, 1e-12)
-    u = np.clip(((qe - pe[:-1]) * de + (qn - pn[:-1]) * dn) / l2, 0.0, 1.0)
-    d2 = (pe[:-1] + u * de - qe) ** 2 + (pn[:-1] + u * dn - qn) ** 2
-    i = int(np.argmin(d2))
-    return float(s[i] + u[i] * math.sqrt(l2[i]))
-
-
-def _rounded(
-    e: FloatArray,
-    n: FloatArray,
-    gs: FloatArray,
-    bank: float,
-    step: float = 0.25 * DEG,
-    spacing: float = 200.0,
-) -> tuple[FloatArray, FloatArray]:
-    """The polyline (e, n) with each corner replaced by a tangent arc (fly-by turn).
-
-    Radius ``gs^2 / (g tan(bank))`` at the corner's ground speed, shrunk so that the arc's
-    tangent points stay within half of each adjacent leg. Arcs are sampled every ``step``
-    [rad] of heading, straights every ``spacing`` [m] at most.
-    """
-    head = np.arctan2(np.diff(e), np.diff(n))
-    turn = (np.diff(head) + math.pi) % (2 * math.pi) - math.pi
-    legs = np.hypot(np.diff(e), np.diff(n))
-    out_e, out_n = [e[0]], [n[0]]
-    for j in range(1, len(e) - 1):
-        dpsi = float(turn[j - 1])
-        if abs(dpsi) < 0.1 * DEG:
-            out_e.append(e[j])
-            out_n.append(n[j])
-            continue
-        r = gs[j] ** 2 / (G0 * math.tan(bank))
-        tan_half = math.tan(abs(dpsi) / 2)
-        d = min(r * tan_half, 0.5 * legs[j - 1], 0.5 * legs[j])
-        r = d / tan_half
-        h0 = head[j - 1]
-        t1e, t1n = e[j] - d * math.sin(h0), n[j] - d * math.cos(h0)
-        sgn = 1.0 if dpsi > 0 else -1.0
-        # centre to the right (sgn>0) of the incoming heading
-        ce, cn = t1e + sgn * r * math.cos(h0), t1n - sgn * r * math.sin(h0)
-        k = max(2, math.ceil(abs(dpsi) / step))
-        psi = h0 + np.linspace(0.0, dpsi, k + 1)
-        out_e.extend(ce - sgn * r * np.cos(psi))
-        out_n.extend(cn + sgn * r * np.sin(psi))
-    out_e.append(e[-1])
-    out_n.append(n[-1])
-    pe, pn = np.asarray(out_e, float), np.asarray(out_n, float)
-    keep = np.concatenate(([True], np.hypot(np.diff(pe), np.diff(pn)) > 1e-6))
-    pe, pn = pe[keep], pn[keep]
-    # densify the straights so that times, altitudes and speeds mapped onto these points keep
-    # the plan's profile (its samples are ~1 km apart)
-    seg = np.hypot(np.diff(pe), np.diff(pn))
-    cnt = np.maximum(1, np.ceil(seg / spacing).astype(np.intp))
-    idx = np.repeat(np.arange(seg.size), cnt)
-    frac = (np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt)) / cnt[idx]
-    de, dn = np.diff(pe), np.diff(pn)
-    return (
-        np.concatenate((pe[idx] + frac * de[idx], pe[-1:])),
-        np.concatenate((pn[idx] + frac * dn[idx], pn[-1:])),
-    )
 
 
 def stack(refs: Sequence[Reference]) -> Reference:
@@ -462,6 +310,8 @@ def stack(refs: Sequence[Reference]) -> Reference:
         gate_distance=np.concatenate([r.gate_distance for r in refs]),
         end_time=np.concatenate([r.end_time for r in refs]),
         end_distance=np.concatenate([r.end_distance for r in refs]),
+        gate_delay=np.concatenate([r.reached_gate - r.gate_time for r in refs]),
+        end_delay=np.concatenate([r.reached_end - r.end_time for r in refs]),
     )
 
 
@@ -502,7 +352,7 @@ def violations(
     (n,) or (n, m) to follow the altitude); only samples up to the end (no tail)."""
     m = ref.table.shape[1]
     t = np.arange(m) * ref.dt
-    live = t[None, :] <= ref.end_time[:, None] + 1e-9
+    live = t[None, :] <= ref.reached_end[:, None] + 1e-9
     out: list[Violation] = []
     bank = np.abs(ref.bank())
     lim = np.broadcast_to(np.asarray(bank_max, float).reshape(ref.n, -1), (ref.n, m)) - margin

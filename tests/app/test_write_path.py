@@ -3,9 +3,10 @@ PostgreSQL: 8 threads x 50 flight PUTs to one airport - no answer >= 500, every 
 write readable at once, the versions consecutive - and two app instances on one database
 (two replicas: each its own in-process queues) writing to the same airport.
 
-The airport is the demo's ESGG (library ``demo-esgg``, ERA5 forecast), so every PUT moves a
-flight on a learnt path: its window is the planner's and the plans of the flights whose STAs
-moved follow the version (app/services/pending_plans.py), checked once the burst is over."""
+In the second the airport is the demo's ESGG (library ``demo-esgg``, ERA5 forecast), so every
+PUT moves a flight on a learnt path: its window is the planner's and the plans of the flights
+whose STAs moved follow the version (app/services/pending_plans.py), checked once the burst
+is over."""
 
 from __future__ import annotations
 
@@ -25,6 +26,28 @@ from tests.app.schedules import settled_schedule
 from tests.conftest import make_settings
 
 PLANNER = {"Authorization": "Bearer planner-key"}
+ADMIN = {"Authorization": "Bearer admin-key"}
+# ESGG runway 03 and its five entry fixes, without a path library (the demo's, app/demo)
+AIRPORT = {
+    "runways": [
+        {
+            "id": "03",
+            "threshold_lat_deg": 57.6547,
+            "threshold_lon_deg": 12.2707,
+            "heading_deg": 30.0,
+        }
+    ],
+    "feeder_fixes": [
+        {"name": name, "lat_deg": lat, "lon_deg": lon, "distance_to_threshold_nm": 40.0}
+        for name, lat, lon in [
+            ("ENTRY-SW", 57.3, 11.6),
+            ("ENTRY-NE", 58.2, 13.0),
+            ("ENTRY-S", 57.0, 12.3),
+            ("ENTRY-N", 58.3, 12.2),
+            ("ENTRY-W", 57.7, 11.3),
+        ]
+    ],
+}
 FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
 TYPES = ["A320", "B738", "E190", "A321"]
 T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)  # after the demo's own flights, in its forecast
@@ -40,18 +63,24 @@ def database_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str
 
 
 @contextmanager
-def _apps(tmp_path: Path, database_url: str, n: int) -> Iterator[list[TestClient]]:
-    """``n`` app instances (each its own process state) on one database with the demo."""
+def _apps(
+    tmp_path: Path, database_url: str, n: int, *, demo: bool = True
+) -> Iterator[list[TestClient]]:
+    """``n`` app instances (each its own process state) on one database, with the demo or
+    with ESGG configured without a path library (every window from the flight record)."""
     with ExitStack() as stack:
         clients = []
         for k in range(n):
             settings = make_settings(
                 tmp_path / f"app{k}",
                 database_url=database_url,
-                load_demo=True,
+                load_demo=demo,
                 demo_traffic=False,
             )
             clients.append(stack.enter_context(TestClient(create_app(settings))))
+        if not demo:
+            r = clients[0].put("/v1/airports/ESGG", json=AIRPORT, headers=ADMIN)
+            assert r.status_code == 200, r.text
         yield clients
 
 
@@ -66,9 +95,11 @@ def _flight(k: int, shift_s: int) -> dict[str, Any]:
     }
 
 
-def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: int) -> None:
+def _burst(
+    clients: list[TestClient], writers: int, updates: int, per_writer: int, *, plans: bool
+) -> None:
     """``writers`` threads (spread over ``clients``), each PUTting ``updates`` times to its
-    own ``per_writer`` callsigns in turn; then the invariants."""
+    own ``per_writer`` callsigns in turn; then the invariants (``plans``: and the plans)."""
     start = clients[0].get("/v1/airports/ESGG/schedule").json()["version"]
     status: collections.Counter[int] = collections.Counter()
     versions: set[int] = set()
@@ -111,6 +142,11 @@ def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: in
         assert stored[callsign]["eta_feeder"].replace("+00:00", "Z") == body["eta_feeder"]
     entries = {e["callsign"]: e for e in schedule["sequence"]}
     assert set(last) <= set(entries)
+    if plans:
+        _check_plans(entries, last)
+
+
+def _check_plans(entries: dict[str, dict[str, Any]], last: dict[str, Any]) -> None:
     planned = 0
     for callsign in last:  # the plans followed the last STAs (none is pending any more)
         e = entries[callsign]
@@ -128,12 +164,99 @@ def _burst(clients: list[TestClient], writers: int, updates: int, per_writer: in
 
 
 def test_eight_writers_fifty_puts_each(tmp_path: Path, database_url: str) -> None:
-    with _apps(tmp_path, database_url, 1) as clients:
-        _burst(clients, writers=8, updates=50, per_writer=6)
+    """(ESGG without a library: the write path itself, not the planner, is under test; the
+    next test has the library and the plans.)"""
+    with _apps(tmp_path, database_url, 1, demo=False) as clients:
+        _burst(clients, writers=8, updates=50, per_writer=6, plans=False)
 
 
 def test_two_instances_on_one_database(tmp_path: Path, database_url: str) -> None:
     """Each instance serialises its own writers; between them the write transaction's check
     (SQLite's single writer, PostgreSQL's advisory lock) makes one plan again."""
     with _apps(tmp_path, database_url, 2) as clients:
-        _burst(clients, writers=4, updates=20, per_writer=4)
+        _burst(clients, writers=4, updates=20, per_writer=4, plans=True)
+
+
+def test_a_refused_change_leaves_the_others_of_its_burst(
+    client: TestClient, admin_headers: dict[str, str]
+) -> None:
+    """Changes coalesced into one version are applied one by one: a refused one (422, 404)
+    is refused alone and the burst's others are stored."""
+    airport = {
+        "runways": [
+            {"id": "03", "threshold_lat_deg": 57.66, "threshold_lon_deg": 12.28, "heading_deg": 30}
+        ]
+    }
+    assert client.put("/v1/airports/ESGG", json=airport, headers=admin_headers).status_code == 200
+    status: dict[str, int] = {}
+    lock = threading.Lock()
+
+    def writer(w: int) -> None:
+        for i in range(10):
+            callsign = f"R{w}X{i}"
+            body: dict[str, Any] = {
+                "airport_icao": "ESGG",
+                "aircraft_type": "A320",
+                "eta_feeder": f"2019-04-10T08:{10 * w + i:02d}:00Z",
+            }
+            if i % 3 == 1:
+                body["wake_category"] = "Q"  # not a category: 422
+            if i % 3 == 2:
+                body["airport_icao"] = "NONE"  # no such airport: 404
+            r = client.put(f"/v1/flights/{callsign}", json=body, headers=PLANNER)
+            with lock:
+                status[callsign] = r.status_code
+
+    threads = [threading.Thread(target=writer, args=(w,)) for w in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    expected = {f"R{w}X{i}": (200, 422, 404)[i % 3] for w in range(4) for i in range(10)}
+    assert status == expected
+    seq = client.get("/v1/airports/ESGG/schedule").json()["sequence"]
+    assert {e["callsign"] for e in seq} == {c for c, s in expected.items() if s == 200}
+
+
+def test_a_flight_moved_to_another_airport_changes_both(
+    client: TestClient, admin_headers: dict[str, str]
+) -> None:
+    airport = {
+        "runways": [
+            {"id": "03", "threshold_lat_deg": 57.66, "threshold_lon_deg": 12.28, "heading_deg": 30}
+        ]
+    }
+    for code in ("AAAA", "BBBB"):
+        r = client.put(f"/v1/airports/{code}", json=airport, headers=admin_headers)
+        assert r.status_code == 200 and r.headers["AMAN-Schedule-Version"] == "1"
+    body = {"airport_icao": "AAAA", "aircraft_type": "A320", "eta_feeder": "2019-04-10T08:00:00Z"}
+    r = client.put("/v1/flights/MOVE1", json=body, headers=PLANNER)
+    assert r.status_code == 200 and r.headers["AMAN-Schedule-Version"] == "2"
+    r = client.put("/v1/flights/MOVE1", json={**body, "airport_icao": "bbbb"}, headers=PLANNER)
+    assert r.status_code == 200 and r.headers["AMAN-Schedule-Version"] == "2"  # BBBB's
+    a = client.get("/v1/airports/AAAA/schedule").json()
+    b = client.get("/v1/airports/BBBB/schedule").json()
+    assert (a["version"], [e["callsign"] for e in a["sequence"]]) == (3, [])
+    assert (b["version"], [e["callsign"] for e in b["sequence"]]) == (2, ["MOVE1"])
+    assert client.get("/v1/flights/MOVE1").json()["airport_icao"] == "BBBB"
+    r = client.delete("/v1/flights/MOVE1", headers=PLANNER)
+    assert r.status_code == 204 and r.headers["AMAN-Schedule-Version"] == "3"
+    assert client.get("/v1/airports/BBBB/schedule").json()["sequence"] == []
+
+
+def test_the_plan_of_a_moved_sta_is_there_at_once(tmp_path: Path) -> None:
+    """The version stores the new STAs first; GET /v1/flights/{callsign}/plan flies the plan
+    meeting them at once, and the schedule shows the same plan once it followed."""
+    with _apps(tmp_path, f"sqlite:///{tmp_path / 'aman.db'}", 1) as (c,):
+        r = c.put("/v1/flights/NEW1", json=_flight(0, 0), headers=PLANNER)
+        assert r.status_code == 200, r.text
+        version = int(r.headers["AMAN-Schedule-Version"])
+        plan = c.get("/v1/flights/NEW1/plan")
+        assert plan.status_code == 200, plan.text
+        schedule = settled_schedule(c, "ESGG")
+        assert schedule["version"] == version  # the plans followed in the same version
+        e = next(x for x in schedule["sequence"] if x["callsign"] == "NEW1")
+        out = plan.json()
+        end = datetime.fromisoformat(out["trajectory"][-1]["time"])
+        assert abs((end - datetime.fromisoformat(e["sta_runway"])).total_seconds()) <= 1.0 + 1e-6
+        assert (out["sap"], out["iterations"]) == (e["plan"]["sap"], e["plan"]["iterations"])
