@@ -24,12 +24,17 @@ wait on a database lock held while planning, and must lose nothing. So an update
 **Plans follow the STAs.** A new version carries every flight's window, STAs, delay split and
 advisory at once; the 4-D plan of a flight is reused while its inputs and STA are unchanged,
 but a flight whose STA moved gets ``plan: null`` and a ``plan_note`` starting with
-``pending:``: its plan is flown right after the commit, outside every lock, by
-app/services/pending_plans.py, and GET .../schedule shows it as soon as it is flown (GET
-/v1/flights/{callsign}/plan flies it at once). A controller's display needs the new sequence
+``pending:``: its plan is flown after the commit, outside every lock, by
+app/services/pending_plans.py (once the airport's versions come 0.25 s apart, 1 s after the
+first at the latest), and GET .../schedule shows it as soon as it is flown; GET
+/v1/flights/{callsign}/plan flies it at once. A controller's display needs the new sequence
 within a fraction of a second; the trajectories that meet it follow. One new flight on a busy
 runway moves twenty STAs, and flying twenty plans (~10 ms each) before answering is what made
-writers queue for seconds.
+writers queue for seconds. The next version stores the plans flown meanwhile.
+
+A single update re-computes only what it changed: the windows of the flights whose records
+changed (app/services/flight_windows.WindowMemo), the schedule (milliseconds), and the
+entries whose inputs or times moved; the rest is carried over from the previous version.
 """
 
 from __future__ import annotations
