@@ -148,9 +148,13 @@ class FuelTable:
     flow: FloatArray
 
     def __call__(self, thrust: ArrayLike) -> FloatArray:
-        """Fuel flow [kg/s] at total ``thrust`` [N]."""
+        """Fuel flow [kg/s] at total ``thrust`` [N] (clipped to the table)."""
+        # the samples are evenly spaced: the cell is an index, no search (np.interp's)
         t = np.asarray(thrust, dtype=np.float64)
-        return np.asarray(np.interp(t, self.thrust, self.flow), dtype=np.float64)
+        x = np.clip(t * ((self.thrust.size - 1) / self.thrust[-1]), 0.0, self.thrust.size - 1.0)
+        i = np.minimum(x.astype(np.intp), self.thrust.size - 2)
+        w = x - i
+        return np.asarray(self.flow[i] + w * (self.flow[i + 1] - self.flow[i]), dtype=np.float64)
 
 
 @lru_cache(maxsize=32)
