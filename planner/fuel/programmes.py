@@ -34,7 +34,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from planner.fuel.model import EnergyModel, drag_polar, fuel_table, speed_at, tas_to_mach_inv
+from planner.fuel.model import (
+    DragPolar,
+    EnergyModel,
+    drag_polar,
+    fuel_table,
+    speed_at,
+    tas_to_mach_inv,
+)
 from planner.fuel.wind import RouteWind
 from planner.units import G0
 
@@ -48,8 +55,13 @@ CLIMB_THRUST = np.array([0.6, 0.8, 1.0])
 # (drag - idle) gap. GD's §2 optimises eq. 9 over h_bar and P; only the sub-optimal law of §3
 # descends at idle. With a time price the optimum may hold some thrust to descend shallower.
 DESCENT_THRUST = np.array([0.0, 0.25, 0.5, 0.75])
-# openap-top's margin: the maximum thrust must exceed the drag by 5 % where the aircraft flies.
+# openap-top's margins where the aircraft flies: the maximum thrust exceeds the drag by 5 %,
+# and 90 % of it still holds a 1.25 g pull (its "max lift * 80 % > weight", the drag of that
+# lift taken on the polar without the wave term): GD's h_max(E) of eq. 6 in practice, the
+# highest altitude with a manoeuvre margin at the mass.
 THRUST_MARGIN = 0.95
+LIFT_MARGIN = 0.8
+LIFT_MARGIN_THRUST = 0.9
 
 
 @dataclass(frozen=True)
@@ -249,15 +261,21 @@ def build_grids(
     w_de = descent_mass * G0
     drag_cl = polar.drag(climb_mass[:, None], b.qs, b.mach)
     drag_de = polar.drag(descent_mass[:, None], b.qs, b.mach)
-    ok_cl = b.ok & (THRUST_MARGIN * b.pmax > drag_cl)
+    ok_cl = b.ok & (THRUST_MARGIN * b.pmax > drag_cl) & _margin(polar, climb_mass[:, None], b)
+    ok_de = b.ok & _margin(polar, descent_mass[:, None], b)
     nv_cl = (b.thrust_cl - drag_cl[:, :, None]) * (b.v / w_cl[:, None])[:, :, None]
     nv_cl = np.where(ok_cl[:, :, None] & (nv_cl > 1e-3), nv_cl, np.nan)
     gap = np.maximum(drag_de - b.idle, 0.0)
     thrust_de = b.idle[:, :, None] + gap[:, :, None] * DESCENT_THRUST[None, None, :]
     nv_de = (thrust_de - drag_de[:, :, None]) * (b.v / w_de[:, None])[:, :, None]
-    nv_de = np.where(b.ok[:, :, None] & (nv_de < -1e-3), nv_de, np.nan)
+    nv_de = np.where(ok_de[:, :, None] & (nv_de < -1e-3), nv_de, np.nan)
     d_cr = polar.drag(cruise_mass, b.cr_qs, b.cr_mach)
-    ok_cr = b.cr_ok & (THRUST_MARGIN * b.cr_pmax > d_cr)
+    cl_m = cruise_mass * G0 / (LIFT_MARGIN * b.cr_qs)
+    ok_cr = (
+        b.cr_ok
+        & (THRUST_MARGIN * b.cr_pmax > d_cr)
+        & (b.cr_qs * (polar.cd0 + polar.k * cl_m * cl_m) <= LIFT_MARGIN_THRUST * b.cr_pmax)
+    )
     return Grids(
         energy=energy,
         e_mid=b.e_mid,
@@ -277,6 +295,12 @@ def build_grids(
         cr_vg=b.cr_vg,
         cr_f=np.where(ok_cr, fuel(d_cr), np.nan),
     )
+
+
+def _margin(polar: DragPolar, mass: FloatArray, b: _Base) -> NDArray[np.bool_]:
+    """openap-top's lift margin on the (E, h) grid: the drag of 1.25 g within 0.9 T_max."""
+    cl = mass * G0 / (LIFT_MARGIN * b.qs)
+    return np.asarray(b.qs * (polar.cd0 + polar.k * cl * cl) <= LIFT_MARGIN_THRUST * b.pmax)
 
 
 @dataclass(frozen=True)
