@@ -123,3 +123,5 @@ def test_any_time_in_the_window_is_met_exactly(share):
     assert r.distance[-1] == pytest.approx(600e3)
     assert r.fuel == pytest.approx(r.climb_fuel + r.cruise_fuel + r.descent_fuel)
     assert r.mass[0] - r.mass[-1] == pytest.approx(r.fuel, rel=1e-9)
+    assert np.all(np.diff(r.distance) >= -1e-6) and np.all(np.diff(r.t) >= -1e-6)
+    assert np.all(np.diff(r.mass) <= 1e-9)
