@@ -146,14 +146,17 @@ def required_time(c: Case) -> tuple[float, float, tuple[float, float]]:
 def run_ours(c: Case, t_req: float, ref: dict[str, Any], repeat: int = 5) -> dict[str, Any]:
     """planner.fuel at ``t_req`` from openap-top's (``ref``) start speed to its end speed."""
     p = _problem(c, ref["tas0"], ref["tasf"])
-    r = solve(p, required_time=t_req)
+    t0 = time.perf_counter()
+    r = solve(p, required_time=t_req)  # one run, its grids not yet cached (as openap-top's)
+    first = time.perf_counter() - t0
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         solve(p, required_time=t_req)
         times.append(time.perf_counter() - t0)
     return {
-        "elapsed_s": statistics.median(times),
+        "elapsed_s": first,
+        "elapsed_warm_s": statistics.median(times),
         "fuel_kg": r.fuel,
         "time_s": r.time,
         "lambda_t": r.lambda_t,
@@ -341,8 +344,9 @@ def main() -> None:
                   f"kg/s, time {o['time_s']:.0f} s, max {o['max_alt_ft']:.0f} ft)")  # fmt: skip
         print(f"{tag}.fuel_diff: {d:+.2f} %")
         print(f"{tag}.fuel_diff_energy_consistent: {d_c:+.2f} %")
+        warm = ours["elapsed_warm_s"] * 1e3
         print(f"{tag}.elapsed: openap-top {ref['elapsed_s']:.2f} s, ours "
-              f"{ours['elapsed_s'] * 1e3:.1f} ms")  # fmt: skip
+              f"{ours['elapsed_s'] * 1e3:.1f} ms (again: {warm:.1f} ms)")  # fmt: skip
         if args.convergence and c.range_km <= 500:
             for cons_ in (False, True):
                 fine = run_openap_top(c, t_req, nodes=2 * ref["nodes"], consistent=cons_)
