@@ -1665,6 +1665,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/AirportOut'
+          headers:
+            AMAN-Schedule-Version:
+              description: The airport's schedule version that contains this change
+                (changes arriving together may share one)
+              schema:
+                type: integer
           links:
             GetAirport:
               operationId: get_airport
@@ -1823,6 +1829,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlightOut'
+          headers:
+            AMAN-Schedule-Version:
+              description: The airport's schedule version that contains this change
+                (changes arriving together may share one)
+              schema:
+                type: integer
           links:
             GetFlight:
               operationId: get_flight
@@ -1964,6 +1976,12 @@ paths:
       responses:
         '204':
           description: Successful Response
+          headers:
+            AMAN-Schedule-Version:
+              description: The airport's schedule version that contains this change
+                (changes arriving together may share one)
+              schema:
+                type: integer
         '500':
           description: Internal Server Error
           content:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import Any
 
 from fastapi import APIRouter, Response
 from sqlalchemy import select
@@ -50,6 +51,16 @@ router = APIRouter(tags=["scheduling"], route_class=AmanRoute)
 VERSION_HEADER = "AMAN-Schedule-Version"  # the schedule version that contains a change
 
 
+def _with_version(status: int) -> dict[int | str, dict[str, Any]]:
+    """The OpenAPI entry of a success that names its schedule version in a header."""
+    header = {
+        "description": "The airport's schedule version that contains this change (changes "
+        "arriving together may share one)",
+        "schema": {"type": "integer"},
+    }
+    return {status: {"headers": {VERSION_HEADER: header}}}
+
+
 @router.post(
     "/v1/schedule/solve",
     summary="Solve a static landing problem (what-if, benchmarks)",
@@ -69,7 +80,7 @@ def solve_schedule(body: SolveIn, _: ViewerDep) -> SolveOut:
 @router.put(
     "/v1/airports/{icao}",
     summary="Configure an airport (runways, feeder fixes, separation)",
-    responses=responses(401, 403, 409, 422),
+    responses={**_with_version(200), **responses(401, 403, 409, 422)},
 )
 def put_airport(
     icao: IcaoPath, body: AirportIn, response: Response, state: StateDep, _: AdminDep
@@ -99,7 +110,7 @@ def _flight_out(row: Flight) -> FlightOut:
 @router.put(
     "/v1/flights/{callsign}",
     summary="Register or update a flight (reschedules its airport)",
-    responses=responses(401, 403, 404, 409, 422),
+    responses={**_with_version(200), **responses(401, 403, 404, 409, 422)},
 )
 def put_flight(
     callsign: CallsignPath, body: FlightPut, response: Response, state: StateDep, _: PlannerDep
@@ -131,7 +142,7 @@ def get_flight(callsign: CallsignPath, session: SessionDep, _: ReaderDep) -> Fli
     "/v1/flights/{callsign}",
     status_code=204,
     summary="Remove a flight (reschedules its airport)",
-    responses=responses(401, 403, 404, 409),
+    responses={**_with_version(204), **responses(401, 403, 404, 409)},
 )
 def delete_flight(callsign: CallsignPath, state: StateDep, _: PlannerDep) -> Response:
     """Delete the flight and store a new schedule version."""
