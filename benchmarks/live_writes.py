@@ -234,7 +234,7 @@ def main() -> None:
     trees = [("", ROOT)]
     with tempfile.TemporaryDirectory(prefix="aman-baseline-") as base_dir:
         if args.baseline:
-            tree = _baseline_tree(BASELINE_REF, Path(base_dir))
+            tree = _baseline_tree(BASELINE_REF, Path(base_dir) / "tree")
             if tree is not None:
                 trees.append(("baseline_", tree))
         for tag, root in trees:
