@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import random
 import re
@@ -143,9 +144,12 @@ def wrk(
             )
         script = f.name
     try:
-        cmd = ["wrk", f"-t{threads}", f"-c{connections}", f"-d{duration:g}s", "--latency",
+        cmd = ["wrk", f"-t{threads}", f"-c{connections}", f"-d{int(duration)}s", "--latency",
                "--timeout", "30s", "-s", script, url]  # fmt: skip
-        out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+        run = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        out = run.stdout
+        if run.returncode != 0 or "Requests/sec" not in out:
+            raise RuntimeError(f"wrk failed: {' '.join(cmd)}\n{run.stderr}{out}")
     finally:
         os.unlink(script)
     rps = float(re.search(r"Requests/sec:\s*([\d.]+)", out).group(1))  # type: ignore[union-attr]
@@ -269,8 +273,8 @@ def main() -> None:
     args = ap.parse_args()
     if shutil.which("wrk") is None:
         raise SystemExit("serving: needs wrk (Debian: apt-get install wrk)")
-    opts = {"connections": args.connections, "duration": args.duration / args.rounds,
-            "threads": args.threads}  # fmt: skip
+    per_round = max(1, math.ceil(args.duration / args.rounds))  # wrk takes whole seconds
+    opts = {"connections": args.connections, "duration": per_round, "threads": args.threads}
     plans, winds = plan_bodies(), wind_bodies()
     print(f"serving.loadavg_before: {_loadavg()} (1, 5, 15 min)")
     print(f"serving.connections: {args.connections}")
