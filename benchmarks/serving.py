@@ -42,7 +42,7 @@ import tempfile
 import time
 from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import httpx
@@ -91,12 +91,16 @@ def wind_body(n: int = 100, seed: int = 11) -> dict[str, object]:
 
 @dataclass(frozen=True)
 class Load:
-    """What wrk measured: requests/s, latency percentiles [ms], failed requests."""
+    """What wrk measured: requests/s, latency percentiles [ms], failed requests; and the
+    server's CPU time per request [ms] (``/proc``), which a shared machine's load changes far
+    less than the rate."""
 
     rps: float
     p50_ms: float
     p99_ms: float
     errors: int
+    requests: int = 0
+    cpu_ms: float = float("nan")
 
 
 def _ms(text: str) -> float:
@@ -160,7 +164,25 @@ def wrk(
         errors += int(m.group(1))
     if m := re.search(r"Socket errors: connect (\d+), read (\d+), write (\d+), timeout (\d+)", out):
         errors += sum(int(x) for x in m.groups())
-    return Load(rps=rps, p50_ms=p50, p99_ms=p99, errors=errors)
+    n = int(re.search(r"(\d+) requests in", out).group(1))  # type: ignore[union-attr]
+    return Load(rps=rps, p50_ms=p50, p99_ms=p99, errors=errors, requests=n)
+
+
+def _cpu_s(pid: int) -> float:
+    """User + system CPU time of process ``pid`` [s] (Linux /proc; NaN elsewhere)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def measured(pid: int, url: str, bodies: list[dict[str, object]] | None, **opts: int) -> Load:
+    """:func:`wrk` with the server's CPU time per request."""
+    c0 = _cpu_s(pid)
+    load = wrk(url, bodies, **opts)  # type: ignore[arg-type]
+    cpu = (_cpu_s(pid) - c0) * 1000.0 / max(load.requests, 1)
+    return replace(load, cpu_ms=cpu)
 
 
 def _free_port() -> int:
@@ -170,8 +192,9 @@ def _free_port() -> int:
 
 
 @contextmanager
-def served(app: str, root: Path, workdir: Path) -> Iterator[str]:
-    """uvicorn serving ``app`` (import string) from ``root`` on 127.0.0.1; yields its URL.
+def served(app: str, root: Path, workdir: Path) -> Iterator[tuple[str, int]]:
+    """uvicorn serving ``app`` (import string) from ``root`` on 127.0.0.1; yields its URL
+    and pid.
 
     The same settings for every server; stopped by its pid at the end.
     """
@@ -208,7 +231,7 @@ def served(app: str, root: Path, workdir: Path) -> Iterator[str]:
             if time.monotonic() > deadline:
                 raise RuntimeError(f"{app} did not start")
             time.sleep(0.2)
-        yield url
+        yield url, proc.pid
     finally:
         proc.terminate()
         try:
@@ -254,6 +277,7 @@ def _report(name: str, load: Load) -> None:
     print(f"serving.{name}.p50: {load.p50_ms:.2f} ms")
     print(f"serving.{name}.p99: {load.p99_ms:.2f} ms")
     print(f"serving.{name}.errors: {load.errors} requests")
+    print(f"serving.{name}.cpu_per_request: {load.cpu_ms:.2f} ms")
 
 
 def _median(loads: list[Load]) -> Load:
@@ -304,10 +328,11 @@ def main() -> None:
             sides = ["bare", "app"] if name == "healthz" else ["app", "baseline"]
             sides = [x for x in sides if x in urls]
             for side in sides:
-                _warm(urls[side], path, bodies)
+                _warm(urls[side][0], path, bodies)
             for _ in range(args.rounds):
                 for side in sides:
-                    load = wrk(urls[side] + path, bodies, **opts)
+                    url, pid = urls[side]
+                    load = measured(pid, url + path, bodies, **opts)
                     rounds.setdefault(f"{side}.{name}", []).append(load)
 
     results = {name: _median(loads) for name, loads in rounds.items()}
@@ -323,6 +348,12 @@ def main() -> None:
         load = results.get(f"baseline.{name}")
         return load.rps if load is not None else DOCUMENTED_BASELINE_RPS[name]
 
+    def cpu_ratio(name: str, other: str) -> str:
+        a, b = results.get(f"app.{name}"), results.get(f"{other}.{name}")
+        if a is None or b is None:
+            return "n/a"
+        return f"{b.cpu_ms / a.cpu_ms:.2f} x"
+
     healthz = results["app.healthz"].rps / results["bare.healthz"].rps
     plans_ratio = results["app.plans"].rps / base_rps("plans")
     wind_ratio = results["app.wind"].rps / base_rps("wind")
@@ -330,6 +361,10 @@ def main() -> None:
     print(f"serving.healthz_p99: {results['app.healthz'].p99_ms:.1f} ms (target <= 50)")
     print(f"serving.plans_vs_baseline: {plans_ratio:.2f} x (target >= 5)")
     print(f"serving.wind_100_points_vs_baseline: {wind_ratio:.2f} x (target >= 10)")
+    # the same comparisons by CPU time per request (other side / this app: > 1 is cheaper)
+    print(f"serving.healthz_cpu_bare_over_app: {cpu_ratio('healthz', 'bare')}")
+    print(f"serving.plans_cpu_baseline_over_app: {cpu_ratio('plans', 'baseline')}")
+    print(f"serving.wind_cpu_baseline_over_app: {cpu_ratio('wind', 'baseline')}")
     print(f"serving.loadavg_after: {_loadavg()} (1, 5, 15 min)")
 
 
