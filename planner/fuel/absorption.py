@@ -29,19 +29,20 @@ below cruise; beyond that curve's window the rest is priced as holding).
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 import openap
 from numpy.typing import NDArray
+from scipy.optimize import brentq
 
 from planner.atmosphere import cas_to_tas, tas_to_mach
 from planner.descent import DescentConditions, descent_profile, min_drag_cas
 from planner.errors import PlannerError
 from planner.fuel.model import energy_model
-from planner.fuel.optimum import MinFuelProblem, _solver, default_limits
-from planner.fuel.programmes import Limits
+from planner.fuel.optimum import LAMBDA_FAST, MinFuelProblem, _solver, default_limits
+from planner.fuel.programmes import Limits, cruise_optimum
 from planner.fuel.wind import RouteWind
 from planner.performance import performance
 from planner.units import DEG, FT, KT, NM
@@ -133,7 +134,50 @@ class _Mechanisms:
 
 @lru_cache(maxsize=256)
 def mechanisms(aircraft_type: str, setting: ArrivalSetting) -> _Mechanisms:
-    """The four fuel curves of ``aircraft_type`` in ``setting`` (cached: per type and setting)."""
+    """The four fuel curves of ``aircraft_type`` in ``setting`` (cached: per type and setting).
+
+    The costly part (GD's front and the descent law) does not depend on the path-stretch
+    window, which differs per airport: it is :func:`prepare`'s, cached per type and the rest
+    of the setting.
+    """
+    core = _core(aircraft_type, replace(setting, path_stretch_window=0.0))
+    curves = dict(core.curves)
+    w = setting.path_stretch_window
+    curves["path_stretch"] = Curve(
+        "path_stretch", np.array([0.0, w]), np.array([0.0, core.stretch_flow * w]), np.zeros(2)
+    )
+    big = 86400.0
+    curves["holding"] = Curve(
+        "holding", np.array([0.0, big]), np.array([0.0, core.hold_flow * big]), np.zeros(2)
+    )
+    return _Mechanisms(
+        curves, core.hold_cas, core.stretch_cas, core.fix_altitude, core.cruise_altitude, core.mass
+    )
+
+
+def prepare(aircraft_type: str, setting: ArrivalSetting | None = None) -> None:
+    """Build and cache the costly curves of ``aircraft_type`` (any path-stretch window).
+
+    A fraction of a second per type (GD's front and the CAS - M* - CAS law); what a service
+    does at start-up, off its write path. Raises like :func:`advise` for an unknown type.
+    """
+    _core(aircraft_type, replace(setting or ArrivalSetting(), path_stretch_window=0.0))
+
+
+@dataclass(frozen=True)
+class _Core:
+    curves: dict[str, Curve]  # cruise_speed, descent_mach
+    hold_cas: float
+    stretch_cas: float
+    hold_flow: float  # kg/s
+    stretch_flow: float  # kg/s
+    fix_altitude: float
+    cruise_altitude: float
+    mass: float
+
+
+@lru_cache(maxsize=256)
+def _core(aircraft_type: str, setting: ArrivalSetting) -> _Core:
     perf = performance(aircraft_type)
     m = energy_model(aircraft_type)
     mass = setting.mass if setting.mass is not None else perf.masses.typical_landing
@@ -148,23 +192,22 @@ def mechanisms(aircraft_type: str, setting: ArrivalSetting) -> _Mechanisms:
         "descent_mach": _descent_curve(perf, mass, setting, h_cr, m_cr, fix_cas),
     }
     h_fix = setting.fix_altitude
-    stretch_cas = fix_cas
     hold_cas = min(230.0 * KT, min_drag_cas(_dc(perf, mass, h_cr, m_cr, h_fix, fix_cas)))
-    f_stretch = _level_fuel_flow(m, mass, h_fix, stretch_cas, 1.0)
     n_turn = 1.0 / np.cos(25.0 * DEG)
     f_hold = 0.5 * (
         _level_fuel_flow(m, mass, h_fix, hold_cas, 1.0)
         + _level_fuel_flow(m, mass, h_fix, hold_cas, n_turn)
     )
-    w = setting.path_stretch_window
-    curves["path_stretch"] = Curve(
-        "path_stretch", np.array([0.0, w]), np.array([0.0, f_stretch * w]), np.zeros(2)
+    return _Core(
+        curves=curves,
+        hold_cas=hold_cas,
+        stretch_cas=fix_cas,
+        hold_flow=f_hold,
+        stretch_flow=_level_fuel_flow(m, mass, h_fix, fix_cas, 1.0),
+        fix_altitude=h_fix,
+        cruise_altitude=h_cr,
+        mass=mass,
     )
-    big = 86400.0
-    curves["holding"] = Curve(
-        "holding", np.array([0.0, big]), np.array([0.0, f_hold * big]), np.zeros(2)
-    )
-    return _Mechanisms(curves, hold_cas, stretch_cas, h_fix, h_cr, mass)
 
 
 @lru_cache(maxsize=64)
@@ -203,9 +246,9 @@ def _cruise_curve(
     """GD's fuel(T) front from the horizon to the fix, from the nominal time to the window."""
     em = energy_model(m.model)  # type: ignore[attr-defined]
     lim = default_limits(em)
-    lim = Limits(
-        lim.mach_min, lim.mach_max, max(lim.altitude_min, s.fix_altitude), lim.altitude_max
-    )
+    # the flight keeps its cruise level or goes lower (GD's "given flight level"): an arrival
+    # 200 NM out is not advised to climb
+    lim = Limits(lim.mach_min, lim.mach_max, max(lim.altitude_min, s.fix_altitude), h_cr)
     p = MinFuelProblem(
         em,
         mass,
@@ -219,25 +262,33 @@ def _cruise_curve(
     )
     first = _solver(p, None)
     sv = _solver(p, first.evaluate(0.0))
-    # nominal: the programme whose cruise Mach is the WRAP one (the flight as planned)
+    # nominal: the time price whose cruise Mach (eq. 10) is the WRAP one, the flight as
+    # planned (eq. 10 alone is cheap: no programme to run); the front from there down to
+    # maximum endurance
     m_nom = float(v_cr * tas_to_mach(1.0, h_cr))
-    lams = np.concatenate((np.linspace(sv.lambda_slow, 0.0, 12), np.linspace(0.05, 3.0, 10)))
-    cands = [sv.evaluate(float(x)) for x in lams]
+
+    def mach_gap(lam: float) -> float:
+        return cruise_optimum(sv.g, lam).mach - m_nom
+
+    lo, hi = sv.lambda_slow, LAMBDA_FAST
+    if mach_gap(lo) >= 0.0:
+        lam_nom = lo
+    elif mach_gap(hi) <= 0.0:
+        lam_nom = hi
+    else:
+        lam_nom = float(brentq(mach_gap, lo, hi, xtol=1e-4))
+    nom = sv.evaluate(lam_nom)
+    cands = [sv.evaluate(float(x)) for x in np.linspace(lo, lam_nom, 11)[:-1]]
+    t_nom, f_nom = nom.time, nom.climb_fuel + nom.cruise_fuel + nom.descent_fuel
     t = np.array([c.time for c in cands])
     f = np.array([c.climb_fuel + c.cruise_fuel + c.descent_fuel for c in cands])
     mach = np.array([c.cruise.mach for c in cands])
     order = np.argsort(t)
     t, f, mach = t[order], f[order], mach[order]
-    keep = np.concatenate(([True], np.diff(t) > 1e-6))
-    t, f, mach = t[keep], f[keep], mach[keep]
-    # the nominal time: where the front's cruise Mach crosses the planned one
-    by_mach = np.argsort(mach)
-    t_nom = float(np.interp(m_nom, mach[by_mach], t[by_mach]))
-    f_nom = float(np.interp(t_nom, t, f))
-    sel = t > t_nom
+    sel = np.concatenate((np.diff(t) > 1e-6, [True])) & (t > t_nom + 1e-6)
     tt = np.concatenate(([0.0], t[sel] - t_nom))
     ff = np.concatenate(([0.0], f[sel] - f_nom))
-    mm = np.concatenate(([m_nom], mach[sel]))
+    mm = np.concatenate(([nom.cruise.mach], mach[sel]))
     return Curve("cruise_speed", tt, _convex(tt, ff), mm)
 
 
@@ -380,4 +431,13 @@ def _part(mech: _Mechanisms, kind: str, t: float) -> Part:
     return Part(kind, t, c.at(t), None, cas, mech.fix_altitude, dist)
 
 
-__all__ = ["KINDS", "Advice", "ArrivalSetting", "Curve", "Part", "advise", "mechanisms"]
+__all__ = [
+    "KINDS",
+    "Advice",
+    "ArrivalSetting",
+    "Curve",
+    "Part",
+    "advise",
+    "mechanisms",
+    "prepare",
+]
