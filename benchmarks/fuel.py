@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.services.fuel_advice import COMMON_TYPES, warm_up
+from app.services.fuel_advice import COMMON_TYPES, loadable, warm_up
 from benchmarks.fuel_day import anchor
 from planner.fuel import absorption
 from planner.fuel.absorption import ArrivalSetting, advise
@@ -95,7 +95,7 @@ def speed() -> None:
     absorption._core.cache_clear()
     absorption.mechanisms.cache_clear()
     t0 = time.perf_counter()
-    warm_up(list(COMMON_TYPES))
+    warm_up(loadable(list(COMMON_TYPES)))
     print(f"speed.warm_up_{len(COMMON_TYPES)}_types: {time.perf_counter() - t0:.2f} s (background)")
     per_type = []
     for t in types:
@@ -105,7 +105,7 @@ def speed() -> None:
         per_type.append(time.perf_counter() - t1)
     print(f"speed.curves_one_type.median: {statistics.median(per_type) * 1e3:.0f} ms")
     print(f"speed.curves_one_type.max: {max(per_type) * 1e3:.0f} ms")
-    warm_up(types)
+    warm_up(loadable(types))
     t0 = time.perf_counter()
     for f in flights:
         advise(f["type"], f["delay"], f["split"], SETTING)

@@ -56,33 +56,54 @@ def advisory_fields(
     return {"advisory": out.model_dump(mode="json"), "fuel_kg": out.fuel_kg}
 
 
-def warm_up(types: list[str], stop: threading.Event | None = None) -> float:
-    """Build the fuel curves of ``types`` (unknown ones skipped); returns the wall time [s]."""
-    t0 = time.perf_counter()
+def loadable(types: list[str]) -> list[str]:
+    """``types`` whose openap data could be read (:func:`planner.fuel.absorption.load`: on
+    the calling thread, as it must be the main one), unknown ones left out, each once."""
+    out = []
     for t in dict.fromkeys(types):
-        if stop is not None and stop.is_set():
-            break
         try:
-            absorption.prepare(t)
+            absorption.load(t)
         except PlannerError:
             continue
+        out.append(t)
+    return out
+
+
+def warm_up(types: list[str], stop: threading.Event | None = None) -> float:
+    """Build the fuel curves of ``types`` (each :func:`loadable` first); returns the wall
+    time [s]."""
+    t0 = time.perf_counter()
+    for t in types:
+        if stop is not None and stop.is_set():
+            break
+        absorption.prepare(t)
     return time.perf_counter() - t0
 
 
 def start_warm_up(state: AppState) -> threading.Thread:
     """:func:`warm_up` of the stored flights' types and :data:`COMMON_TYPES` in a daemon
-    thread (``state.caches["fuel_warm_up"]`` holds it and its stop event). The types are read
-    here, before the thread starts: the thread touches no database."""
+    thread (``state.caches["fuel_warm_up"]`` holds it and its stop event).
+
+    Here, on the caller's thread: the stored types (the thread touches no database) and the
+    openap data of every type (its constructors swap the process-wide warning filters, which
+    a second thread must not do, :func:`planner.fuel.absorption.load`); ~50 ms a type, once
+    per process. The thread then only computes.
+    """
     with state.sessions() as s:
         stored = [
             str(d["aircraft_type"])
             for d in s.scalars(select(Flight.data))
             if d.get("aircraft_type")
         ]
+    types = loadable([*stored, *COMMON_TYPES])
     stop = threading.Event()
 
     def run() -> None:
-        wall = warm_up([*stored, *COMMON_TYPES], stop)
+        try:
+            wall = warm_up(types, stop)
+        except Exception:  # an optimisation: what it did not build, the write path builds
+            log.warning('{"event": "fuel_warm_up_failed"}')
+            return
         log.info('{"event": "fuel_curves_ready", "wall_s": %.2f}', wall)
 
     th = threading.Thread(target=run, name="aman-fuel-curves", daemon=True)

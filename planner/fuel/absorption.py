@@ -40,11 +40,11 @@ from scipy.optimize import brentq
 from planner.atmosphere import cas_to_tas, tas_to_mach
 from planner.descent import DescentConditions, descent_profile, min_drag_cas
 from planner.errors import PlannerError
-from planner.fuel.model import energy_model
+from planner.fuel.model import drag_polar, energy_model, fuel_table
 from planner.fuel.optimum import LAMBDA_FAST, MinFuelProblem, _solver, default_limits
 from planner.fuel.programmes import Limits, cruise_optimum
 from planner.fuel.wind import RouteWind
-from planner.performance import performance
+from planner.performance import _drag, _fuel, _thrust, performance
 from planner.units import DEG, FT, KT, NM
 
 FloatArray = NDArray[np.float64]
@@ -162,6 +162,26 @@ def prepare(aircraft_type: str, setting: ArrivalSetting | None = None) -> None:
     does at start-up, off its write path. Raises like :func:`advise` for an unknown type.
     """
     _core(aircraft_type, replace(setting or ArrivalSetting(), path_stretch_window=0.0))
+
+
+def load(aircraft_type: str) -> None:
+    """Read the type's openap data (its files), computing nothing.
+
+    openap's constructors run inside ``warnings.catch_warnings`` (planner.performance and
+    here: openap warns when it substitutes a synonym), which swaps the process-wide warning
+    filters and is not thread-safe: a service calls this on its main thread, then
+    :func:`prepare` may run in a background thread, every constructor then a cache hit.
+    Raises :class:`~planner.errors.UnknownAircraftError` for a type openap does not know.
+    """
+    performance(aircraft_type)
+    m = energy_model(aircraft_type)
+    _wrap_cruise(m.model)
+    drag_polar(m.model)
+    fuel_table(m.model)
+    _drag(m.model)
+    _drag(m.model, wave_drag=True)
+    _thrust(m.model)
+    _fuel(m.model)
 
 
 @dataclass(frozen=True)
@@ -438,6 +458,7 @@ __all__ = [
     "Curve",
     "Part",
     "advise",
+    "load",
     "mechanisms",
     "prepare",
 ]

@@ -112,7 +112,8 @@ def test_fuel_curves_are_warmed_up_off_the_write_path(client):
     assert th.daemon and th.name == "aman-fuel-curves"
     stop.set()  # the test's own warm-up below is enough
     th.join(timeout=120)
-    fuel_advice.warm_up(["A320", "ZZZZ"])  # an unknown type is skipped, not an error
+    assert fuel_advice.loadable(["A320", "ZZZZ", "A320"]) == ["A320"]  # unknown: left out
+    fuel_advice.warm_up(["A320"])
     before = absorption._core.cache_info().misses
     f = fuel_advice.advisory_fields("A320", 300.0, (0.0, 0.0, 300.0), max_path_stretch_s=90.0)
     assert f["fuel_kg"] is not None and f["advisory"]["windows_s"]["path_stretch"] == 90.0
