@@ -40,7 +40,7 @@ from scipy.optimize import brentq
 from planner.atmosphere import cas_to_tas, tas_to_mach
 from planner.descent import DescentConditions, descent_profile, min_drag_cas
 from planner.errors import PlannerError
-from planner.fuel.model import drag_polar, energy_model, fuel_table
+from planner.fuel.model import EnergyModel, drag_polar, energy_model, fuel_table
 from planner.fuel.optimum import LAMBDA_FAST, MinFuelProblem, _solver, default_limits
 from planner.fuel.programmes import Limits, cruise_optimum
 from planner.fuel.wind import RouteWind
@@ -209,7 +209,7 @@ def _core(aircraft_type: str, setting: ArrivalSetting) -> _Core:
     v_cr = float(m_cr / tas_to_mach(1.0, h_cr))
     curves = {
         "cruise_speed": _cruise_curve(m, mass, setting, h_cr, v_cr, fix_cas),
-        "descent_mach": _descent_curve(perf, mass, setting, h_cr, m_cr, fix_cas),
+        "descent_mach": _descent_curve(perf, m, mass, setting, h_cr, m_cr, fix_cas),
     }
     h_fix = setting.fix_altitude
     hold_cas = min(230.0 * KT, min_drag_cas(_dc(perf, mass, h_cr, m_cr, h_fix, fix_cas)))
@@ -261,10 +261,9 @@ def _level_fuel_flow(m: object, mass: float, h: float, cas: float, n: float) -> 
 
 
 def _cruise_curve(
-    m: object, mass: float, s: ArrivalSetting, h_cr: float, v_cr: float, fix_cas: float
+    em: EnergyModel, mass: float, s: ArrivalSetting, h_cr: float, v_cr: float, fix_cas: float
 ) -> Curve:
     """GD's fuel(T) front from the horizon to the fix, from the nominal time to the window."""
-    em = energy_model(m.model)  # type: ignore[attr-defined]
     lim = default_limits(em)
     # the flight keeps its cruise level or goes lower (GD's "given flight level"): an arrival
     # 200 NM out is not advised to climb
@@ -313,7 +312,13 @@ def _cruise_curve(
 
 
 def _descent_curve(
-    perf: object, mass: float, s: ArrivalSetting, h_cr: float, m_cr: float, fix_cas: float
+    perf: object,
+    m_e: EnergyModel,
+    mass: float,
+    s: ArrivalSetting,
+    h_cr: float,
+    m_cr: float,
+    fix_cas: float,
 ) -> Curve:
     """Horizon-to-fix fuel of the CAS - M* - CAS descent as M* falls from the WRAP default."""
     c = DescentConditions(
@@ -329,7 +334,6 @@ def _descent_curve(
     lo = float(tas_to_mach(cas_to_tas(fix_cas, s.fix_altitude), s.fix_altitude))
     m_nom = min(env.descent_mach.default, m_cr)
     machs = np.linspace(m_nom, max(lo, 0.3), 12)
-    m_e = energy_model(perf.icao)  # type: ignore[attr-defined]
     v_cr = c.cruise_tas
     f_cr = float(m_e.fuel_flow(m_e.drag(mass, v_cr, h_cr)))
     gs = c.cruise_groundspeed

@@ -66,3 +66,28 @@ def test_the_costly_curves_are_shared_by_every_path_stretch_window():
     assert absorption._core.cache_info().misses == before
     assert a.windows["path_stretch"] == 60.0 and b.windows["path_stretch"] == 300.0
     assert b.fuel <= a.fuel + 1e-9  # a wider window can only help
+
+
+def test_curves_built_off_the_main_thread_leave_the_warning_filters_alone(monkeypatch):
+    # warnings.catch_warnings swaps process-wide filters (not thread-safe): once a type's
+    # openap data are loaded on the main thread, building its curves elsewhere must not
+    import threading
+    import warnings
+
+    from planner.fuel import absorption
+
+    absorption.load("E190")
+    absorption._core.cache_clear()
+    entered: list[str] = []
+    enter = warnings.catch_warnings.__enter__
+
+    def spy(self):  # type: ignore[no-untyped-def]
+        entered.append(threading.current_thread().name)
+        return enter(self)
+
+    monkeypatch.setattr(warnings.catch_warnings, "__enter__", spy)
+    th = threading.Thread(target=absorption.prepare, args=("E190",), name="builder")
+    th.start()
+    th.join()
+    assert "builder" not in entered
+    assert absorption._core.cache_info().currsize >= 1
