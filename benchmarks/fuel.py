@@ -29,7 +29,7 @@ import numpy as np
 
 from app.services.fuel_advice import COMMON_TYPES, loadable, warm_up
 from benchmarks.fuel_day import anchor
-from planner.fuel import absorption
+from planner.fuel import absorption, programmes
 from planner.fuel.absorption import ArrivalSetting, advise
 from planner.fuel.model import energy_model
 from planner.fuel.optimum import MinFuelProblem, default_limits, solve
@@ -94,12 +94,14 @@ def speed() -> None:
     # the write path after start-up: app.services.fuel_advice.start_warm_up built the curves
     absorption._core.cache_clear()
     absorption.mechanisms.cache_clear()
+    programmes._BASES.clear()
     t0 = time.perf_counter()
     warm_up(loadable(list(COMMON_TYPES)))
     print(f"speed.warm_up_{len(COMMON_TYPES)}_types: {time.perf_counter() - t0:.2f} s (background)")
     per_type = []
     for t in types:
         absorption._core.cache_clear()
+        programmes._BASES.clear()  # the grids' openap thrusts too: the type's first build
         t1 = time.perf_counter()
         absorption.prepare(t)
         per_type.append(time.perf_counter() - t1)
@@ -114,6 +116,7 @@ def speed() -> None:
     # the worst write: every type first seen on it (openap's data already read)
     absorption._core.cache_clear()
     absorption.mechanisms.cache_clear()
+    programmes._BASES.clear()
     t0 = time.perf_counter()
     for f in flights:
         advise(f["type"], f["delay"], f["split"], SETTING)
