@@ -23,6 +23,9 @@ from app.main import _router_modules, build_state, create_app
 from tests.conftest import make_settings
 
 HEADERS = {"Authorization": "Bearer admin-key"}
+# A request that computes is slow on a loaded machine, not wrong: wait for the answer (the
+# transport's 10 s default made the test flaky under load).
+CALL = {"headers": HEADERS, "timeout": 120}
 # Operations that plan, fly or build something per request: fewer examples.
 HEAVY = [
     "put_path_library",
@@ -75,20 +78,20 @@ _FAST = dict(deadline=None, suppress_health_check=list(HealthCheck), derandomize
 @schema.exclude(operation_id=HEAVY).parametrize()
 @settings(max_examples=8, **_FAST)  # type: ignore[arg-type]
 def test_no_server_errors(case: schemathesis.Case) -> None:
-    check(case.method, case.path, case.call(headers=HEADERS))
+    check(case.method, case.path, case.call(**CALL))
 
 
 @computing.include(operation_id=HEAVY).parametrize()
 @settings(max_examples=4, **_FAST)  # type: ignore[arg-type]
 def test_no_server_errors_in_computing_operations(case: schemathesis.Case) -> None:
-    check(case.method, case.path, case.call(headers=HEADERS))
+    check(case.method, case.path, case.call(**CALL))
 
 
 class Scenarios(schema.as_state_machine()):  # type: ignore[misc]
     """Chains of calls along the document's links (app/openapi_links.py)."""
 
     def get_call_kwargs(self, case: schemathesis.Case) -> dict[str, Any]:
-        return {"headers": HEADERS}
+        return dict(CALL)
 
     def validate_response(self, response: Any, case: schemathesis.Case, **kwargs: Any) -> None:
         check(case.method, case.path, response)
