@@ -10,6 +10,7 @@ from sqlalchemy.orm import Session
 from app.deps import AppState
 from app.errors import NotFound, Unprocessable
 from app.schemas.ids import RUNWAY_PATTERN
+from app.schemas.references import check_airport_references
 from app.schemas.schedule import (
     AirportIn,
     RunwayConfig,
@@ -93,6 +94,5 @@ def with_registry_runways(icao: str, body: AirportIn) -> AirportIn:
         for e in ends
     ]
     filled = body.model_copy(update={"runways": runways})
-    if filled.runways_in_use:
-        unknown_runway(runways, filled.runways_in_use, ("body", "runways_in_use"))
+    check_airport_references(filled)  # runways in use, feeder fixes' runways: among these
     return filled

@@ -333,3 +333,15 @@ def test_logging_goes_through_a_queue_to_a_writer_thread(client: TestClient) -> 
 
     assert any(isinstance(h, QueueHandler) for h in logging.getLogger().handlers)
     assert not any(type(h) is logging.StreamHandler for h in logging.getLogger().handlers)
+
+
+def test_registry_runways_are_checked_against_the_feeder_fixes(client: TestClient) -> None:
+    # no runways given: ESGG's come from the registry (03 and 21); a fix on 09 is refused
+    fix = {**AIRPORT["feeder_fixes"][0], "runway": "09"}  # type: ignore[dict-item]
+    r = client.put("/v1/airports/ESGG", json={"feeder_fixes": [fix]}, headers=ADMIN)
+    assert _problem(r)["errors"][0]["loc"] == ["body", "feeder_fixes", 0, "runway"]
+    assert client.get("/v1/airports/ESGG").status_code == 404
+    fix["runway"] = "21"
+    r = client.put("/v1/airports/ESGG", json={"feeder_fixes": [fix]}, headers=ADMIN)
+    assert r.status_code == 200, r.text
+    assert [w["id"] for w in client.get("/v1/airports/ESGG").json()["runways"]] == ["03", "21"]
