@@ -91,9 +91,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Job Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -612,9 +610,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Track Set Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -673,9 +669,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Track Set Id
-        description: Id (letters, digits, . _ -)
       responses:
         '204':
           description: Successful Response
@@ -820,9 +814,7 @@ paths:
           - type: string
             pattern: ^[A-Za-z]{4}$
           - type: 'null'
-          description: Only this airport's (ICAO code)
           title: Airport Icao
-        description: Only this airport's (ICAO code)
       responses:
         '200':
           description: Successful Response
@@ -882,9 +874,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -948,9 +938,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       requestBody:
         required: true
         content:
@@ -1056,9 +1044,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       responses:
         '204':
           description: Successful Response
@@ -1135,9 +1121,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -1224,9 +1208,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       requestBody:
         required: true
         content:
@@ -1649,9 +1631,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -1754,9 +1734,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -1807,9 +1785,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       requestBody:
         required: true
         content:
@@ -1909,9 +1885,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       responses:
         '200':
           description: Successful Response
@@ -1958,9 +1932,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       responses:
         '204':
           description: Successful Response
@@ -2033,9 +2005,7 @@ paths:
           - type: string
             pattern: ^[A-Za-z]{4}$
           - type: 'null'
-          description: Only this airport's (ICAO code)
           title: Airport Icao
-        description: Only this airport's (ICAO code)
       responses:
         '200':
           description: Successful Response
@@ -2083,9 +2053,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2152,9 +2120,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       responses:
         '200':
           description: Successful Response
@@ -2211,9 +2177,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2259,9 +2223,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2323,9 +2285,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -2410,9 +2370,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -2496,9 +2454,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2714,9 +2670,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response

@@ -28,8 +28,7 @@ from __future__ import annotations
 import unicodedata
 from typing import Annotated
 
-from fastapi import Path, Query
-from pydantic import AfterValidator, Field
+from pydantic import AfterValidator, Field, StringConstraints
 from pydantic_core import PydanticCustomError
 
 CALLSIGN_PATTERN = r"^[A-Z0-9]{2,8}$"
@@ -154,10 +153,11 @@ MemberId = Annotated[
     AfterValidator(_visible),
 ]
 
-# Path parameters: the same rules (a 422 naming the parameter, never a 500 from the store).
-CallsignPath = Annotated[str, Path(pattern=CALLSIGN_PATTERN, description="Callsign, e.g. SAS123")]
-IcaoPath = Annotated[str, Path(pattern=ICAO_PATTERN, description="ICAO airport code, e.g. ESGG")]
-IdPath = Annotated[str, Path(pattern=ID_PATTERN, description="Id (letters, digits, . _ -)")]
-IcaoQuery = Annotated[
-    str | None, Query(pattern=ICAO_PATTERN, description="Only this airport's (ICAO code)")
-]
+# Path and query parameters: the same rules (a 422 naming the parameter, never a 500 from the
+# store). StringConstraints, not Path()/Query(): FastAPI sets the alias of a parameter's
+# FieldInfo, and one FieldInfo shared by the parameters of many routes then carries another
+# route's alias (pydantic warns: "'alias' ... has no effect").
+CallsignPath = Annotated[str, StringConstraints(pattern=CALLSIGN_PATTERN)]
+IcaoPath = Annotated[str, StringConstraints(pattern=ICAO_PATTERN)]
+IdPath = Annotated[str, StringConstraints(pattern=ID_PATTERN)]
+IcaoQuery = Annotated[str, StringConstraints(pattern=ICAO_PATTERN)] | None
