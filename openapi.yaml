@@ -1645,6 +1645,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/AirportOut'
+          headers:
+            AMAN-Schedule-Version:
+              description: The airport's schedule version that contains this change
+                (changes arriving together may share one)
+              schema:
+                type: integer
           links:
             GetAirport:
               operationId: get_airport
@@ -1799,6 +1805,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlightOut'
+          headers:
+            AMAN-Schedule-Version:
+              description: The airport's schedule version that contains this change
+                (changes arriving together may share one)
+              schema:
+                type: integer
           links:
             GetFlight:
               operationId: get_flight
@@ -1936,6 +1948,12 @@ paths:
       responses:
         '204':
           description: Successful Response
+          headers:
+            AMAN-Schedule-Version:
+              description: The airport's schedule version that contains this change
+                (changes arriving together may share one)
+              schema:
+                type: integer
         '500':
           description: Internal Server Error
           content:
