@@ -91,9 +91,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Job Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -612,9 +610,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Track Set Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -673,9 +669,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Track Set Id
-        description: Id (letters, digits, . _ -)
       responses:
         '204':
           description: Successful Response
@@ -820,9 +814,7 @@ paths:
           - type: string
             pattern: ^[A-Za-z]{4}$
           - type: 'null'
-          description: Only this airport's (ICAO code)
           title: Airport Icao
-        description: Only this airport's (ICAO code)
       responses:
         '200':
           description: Successful Response
@@ -882,9 +874,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -948,9 +938,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       requestBody:
         required: true
         content:
@@ -1056,9 +1044,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       responses:
         '204':
           description: Successful Response
@@ -1135,9 +1121,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       responses:
         '200':
           description: Successful Response
@@ -1224,9 +1208,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
-          description: Id (letters, digits, . _ -)
           title: Library Id
-        description: Id (letters, digits, . _ -)
       requestBody:
         required: true
         content:
@@ -1649,9 +1631,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -1760,9 +1740,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -1813,9 +1791,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       requestBody:
         required: true
         content:
@@ -1921,9 +1897,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       responses:
         '200':
           description: Successful Response
@@ -1970,9 +1944,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       responses:
         '204':
           description: Successful Response
@@ -2051,9 +2023,7 @@ paths:
           - type: string
             pattern: ^[A-Za-z]{4}$
           - type: 'null'
-          description: Only this airport's (ICAO code)
           title: Airport Icao
-        description: Only this airport's (ICAO code)
       responses:
         '200':
           description: Successful Response
@@ -2101,9 +2071,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2170,9 +2138,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Z0-9]{2,8}$
-          description: Callsign, e.g. SAS123
           title: Callsign
-        description: Callsign, e.g. SAS123
       responses:
         '200':
           description: Successful Response
@@ -2229,9 +2195,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2277,9 +2241,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2341,9 +2303,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -2428,9 +2388,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       requestBody:
         required: true
         content:
@@ -2514,9 +2472,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
@@ -2732,9 +2688,7 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z]{4}$
-          description: ICAO airport code, e.g. ESGG
           title: Icao
-        description: ICAO airport code, e.g. ESGG
       responses:
         '200':
           description: Successful Response
