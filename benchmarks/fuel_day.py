@@ -166,6 +166,26 @@ def main() -> None:
         per_s = an["delay_fuel"] / an["delay_s"]
         print(f"anchor.esgg_opt_2024.fuel_per_delay_second: {per_s:.3f} kg/s")
     print(f"anchor.esgg_opt_2024.cheapest_is_fastest: {bool(an['cheapest_is_fastest'])}")
+    for i, d in enumerate(DIFFERENCES):
+        print(f"differs.{i}: {d}")
+
+
+# What differs between the anchor's model and ours (printed with the figures).
+DIFFERENCES = (
+    "fuel model: BADA (anchor) vs openap (ours)",
+    "scope: the anchor's 8281 kg is every arrival's TMA fuel from its candidate profile's start "
+    "to landing; ours is the extra fuel of absorbing the delay, against the flight as planned "
+    "(WRAP cruise and descent Mach), from 200 NM before the feeder fix: compare with the "
+    "anchor's delay fuel (chosen profiles less each arrival's cheapest)",
+    "delay: the anchor's by choosing among 988 precomputed TMA profiles (longer paths, dearer: "
+    "its cheapest profile is also its fastest) in one optimisation of the day's 90 arrivals "
+    "and 95 departures; ours is the live scheduler's over the replay (arrivals only, one "
+    "runway, 10 min freeze horizon), absorbed by speed, path stretch or holding",
+    "speed: ours prices slowing down, which saves fuel against the WRAP descent Mach (the "
+    "descent-Mach and cruise-speed curves start below zero); the anchor's profiles cannot",
+    "types: the tracks carry none, every replayed flight is an A320 at its typical landing "
+    "mass; the anchor has each flight's BADA type and mass",
+)
 
 
 if __name__ == "__main__":
