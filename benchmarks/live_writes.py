@@ -40,7 +40,8 @@ from typing import Any
 import httpx
 from sqlalchemy import create_engine, text
 
-from benchmarks.serving import BASELINE_REF, _baseline_tree, _free_port
+from benchmarks._baseline import baseline_tree
+from benchmarks.serving import BASELINE_REF, _free_port
 
 ROOT = Path(__file__).resolve().parents[1]
 KEY = "bench-key"
@@ -234,7 +235,7 @@ def main() -> None:
     trees = [("", ROOT)]
     with tempfile.TemporaryDirectory(prefix="aman-baseline-") as base_dir:
         if args.baseline:
-            tree = _baseline_tree(BASELINE_REF, Path(base_dir) / "tree")
+            tree = baseline_tree(BASELINE_REF, Path(base_dir) / "tree")
             if tree is not None:
                 trees.append(("baseline_", tree))
         for tag, root in trees:

@@ -47,6 +47,8 @@ from pathlib import Path
 
 import httpx
 
+from benchmarks._baseline import baseline_tree
+
 ROOT = Path(__file__).resolve().parents[1]
 BASELINE_REF = "ad9b69a"  # main before issue 11
 DOCUMENTED_BASELINE_RPS = {"plans": 43.0, "wind": 112.0}  # issue 11, 32 connections
@@ -252,22 +254,6 @@ def _warm(url: str, path: str, bodies: list[dict[str, object]] | None) -> None:
             raise RuntimeError(f"{path}: {r.status_code} {r.text[:500]}")
 
 
-def _baseline_tree(ref: str, dest: Path) -> Path | None:
-    """The project as of ``ref`` (``git archive``), or None without git or that commit."""
-    if shutil.which("git") is None:
-        return None
-    try:
-        archive = subprocess.run(
-            ["git", "-C", str(ROOT), "archive", "--format=tar", ref], capture_output=True,
-            check=True,
-        ).stdout  # fmt: skip
-    except subprocess.CalledProcessError:
-        return None
-    dest.mkdir(parents=True)
-    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
-    return dest
-
-
 def _loadavg() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
@@ -318,7 +304,7 @@ def main() -> None:
             ),
             "app": stack.enter_context(served("app.main:app", ROOT, tmp_path / "app")),
         }
-        base = None if args.no_baseline else _baseline_tree(args.baseline_ref, tmp_path / "src")
+        base = None if args.no_baseline else baseline_tree(args.baseline_ref, tmp_path / "src")
         if base is not None:
             (tmp_path / "baseline").mkdir()
             urls["baseline"] = stack.enter_context(

@@ -42,7 +42,6 @@ import argparse
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -56,6 +55,7 @@ if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import weather
+from benchmarks._baseline import baseline_tree
 from benchmarks.plans import table2_library
 from planner.errors import PlannerError
 from planner.plan import eta_windows, plan_flight
@@ -377,22 +377,6 @@ def _loadavg() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
-def _baseline_tree(ref: str, dest: Path) -> Path | None:
-    """The project as of ``ref`` (``git archive``), or None without git or that commit."""
-    if shutil.which("git") is None:
-        return None
-    try:
-        archive = subprocess.run(
-            ["git", "-C", str(ROOT), "archive", "--format=tar", ref], capture_output=True,
-            check=True,
-        ).stdout  # fmt: skip
-    except subprocess.CalledProcessError:
-        return None
-    dest.mkdir(parents=True)
-    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
-    return dest
-
-
 def _speed(era5: weather.WindField, refs: list[Reference], baseline: str | None) -> None:
     n, steps = 100, 1800
     rows = [refs[i % len(refs)] for i in range(n)]
@@ -426,7 +410,7 @@ def _speed(era5: weather.WindField, refs: list[Reference], baseline: str | None)
     if baseline is None:
         return
     with tempfile.TemporaryDirectory() as tmp:
-        tree = _baseline_tree(baseline, Path(tmp) / "src")
+        tree = baseline_tree(baseline, Path(tmp) / "src")
         if tree is None:
             print(f"speed_baseline: commit {baseline} not available (no git or no such commit)")
             return
