@@ -22,17 +22,15 @@ issue 11; slow: every PUT re-flies plans inside the write lock). PostgreSQL:
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import threading
 import time
 import uuid
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import AbstractContextManager, contextmanager
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
@@ -40,8 +38,8 @@ from typing import Any
 import httpx
 from sqlalchemy import create_engine, text
 
-from benchmarks._baseline import baseline_tree
-from benchmarks.serving import BASELINE_REF, _free_port
+from benchmarks._baseline import baseline_tree, uvicorn_server
+from benchmarks.serving import BASELINE_REF
 
 ROOT = Path(__file__).resolve().parents[1]
 KEY = "bench-key"
@@ -88,53 +86,13 @@ def cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-@contextmanager
-def served(root: Path, database_url: str, workdir: Path) -> Iterator[tuple[str, int]]:
+def served(root: Path, database_url: str, workdir: Path) -> AbstractContextManager[tuple[str, int]]:
     """uvicorn serving ``app.main:app`` from ``root`` on 127.0.0.1; yields its URL and pid
     (stopped by its pid at the end)."""
-    port = _free_port()
-    env = {k: v for k, v in os.environ.items() if not k.startswith("AMAN_")}
-    env.update(
-        {
-            "PYTHONPATH": str(root),
-            "AMAN_DATA_DIR": str(workdir),
-            "AMAN_DATABASE_URL": database_url,
-            "AMAN_API_KEYS": json.dumps({KEY: "planner"}),
-            "AMAN_LOAD_DEMO": "true",
-            "AMAN_DEMO_TRAFFIC": "false",
-            "AMAN_LOG_LEVEL": "warning",
-        }
+    env = {"AMAN_DATABASE_URL": database_url, "AMAN_LOG_LEVEL": "warning"}
+    return uvicorn_server(
+        "app.main:app", root, workdir, KEY, env=env, ready="/readyz", timeout=300.0
     )
-    code = (
-        "import uvicorn; uvicorn.run('app.main:app', host='127.0.0.1', "
-        f"port={port}, workers=1, log_level='warning', access_log=False)"
-    )
-    log = (workdir / "server.log").open("wb")
-    proc = subprocess.Popen([sys.executable, "-c", code], cwd=workdir, env=env, stdout=log,
-                            stderr=subprocess.STDOUT)  # fmt: skip
-    url = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 300
-        while True:
-            if proc.poll() is not None:
-                raise RuntimeError((workdir / "server.log").read_text()[-2000:])
-            try:
-                if httpx.get(f"{url}/readyz", timeout=2).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                pass
-            if time.monotonic() > deadline:
-                raise RuntimeError("the server did not start")
-            time.sleep(0.2)
-        yield url, proc.pid
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        log.close()
 
 
 def version(c: httpx.Client) -> int:

@@ -35,19 +35,15 @@ import os
 import random
 import re
 import shutil
-import socket
 import subprocess
-import sys
 import tempfile
-import time
-from collections.abc import Iterator
-from contextlib import ExitStack, contextmanager
+from contextlib import AbstractContextManager, ExitStack
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import httpx
 
-from benchmarks._baseline import baseline_tree
+from benchmarks._baseline import baseline_tree, uvicorn_server
 
 ROOT = Path(__file__).resolve().parents[1]
 BASELINE_REF = "ad9b69a"  # main before issue 11
@@ -187,61 +183,10 @@ def measured(pid: int, url: str, bodies: list[dict[str, object]] | None, **opts:
     return replace(load, cpu_ms=cpu)
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-@contextmanager
-def served(app: str, root: Path, workdir: Path) -> Iterator[tuple[str, int]]:
+def served(app: str, root: Path, workdir: Path) -> AbstractContextManager[tuple[str, int]]:
     """uvicorn serving ``app`` (import string) from ``root`` on 127.0.0.1; yields its URL
-    and pid.
-
-    The same settings for every server; stopped by its pid at the end.
-    """
-    port = _free_port()
-    env = {k: v for k, v in os.environ.items() if not k.startswith("AMAN_")}
-    env.update(
-        {
-            "PYTHONPATH": str(root),
-            "AMAN_DATA_DIR": str(workdir),
-            "AMAN_API_KEYS": json.dumps({KEY: "planner"}),
-            "AMAN_LOAD_DEMO": "true",
-            "AMAN_DEMO_TRAFFIC": "false",
-        }
-    )
-    code = (
-        "import uvicorn; uvicorn.run("
-        f"{app!r}, host='127.0.0.1', port={port}, workers=1, log_level='warning', "
-        "access_log=False, proxy_headers=True)"
-    )
-    log = (workdir / "server.log").open("wb")
-    proc = subprocess.Popen([sys.executable, "-c", code], cwd=workdir, env=env, stdout=log,
-                            stderr=subprocess.STDOUT)  # fmt: skip
-    url = f"http://127.0.0.1:{port}"
-    try:
-        deadline = time.monotonic() + 180
-        while True:
-            if proc.poll() is not None:
-                raise RuntimeError(f"{app} exited: {(workdir / 'server.log').read_text()[-2000:]}")
-            try:
-                if httpx.get(f"{url}/healthz", timeout=2).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                pass
-            if time.monotonic() > deadline:
-                raise RuntimeError(f"{app} did not start")
-            time.sleep(0.2)
-        yield url, proc.pid
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        log.close()
+    and pid. The same settings for every server; stopped by its pid at the end."""
+    return uvicorn_server(app, root, workdir, KEY, options=", proxy_headers=True")
 
 
 def _warm(url: str, path: str, bodies: list[dict[str, object]] | None) -> None:
