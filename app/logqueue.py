@@ -1,37 +1,102 @@
-"""Logging that never blocks the event loop: records go through a queue to one thread.
+"""Logging that never blocks the event loop: records are formatted into a buffer that one
+thread writes out in batches.
 
 A ``StreamHandler`` writes under a lock, and a write to stderr blocks while the pipe or
 terminal behind it is full (a process manager reading slowly, a paused terminal): every
-request that logs would wait on it. The standard library's ``QueueHandler`` only puts the
-record on an unbounded queue; a ``QueueListener`` thread formats and writes it.
+request that logs would wait on it. The standard library's ``QueueHandler`` avoids that but
+wakes its ``QueueListener`` thread for every record: under load (one access-log line per
+request) the two threads hand the GIL back and forth at every request, which cost more than
+the rest of a ``/healthz`` answer together (profiled, issue 11). :class:`BatchingHandler`
+only appends the formatted line to a deque (thread-safe, no lock, no wake-up); its writer
+thread wakes every :data:`FLUSH_INTERVAL_S` and writes what accumulated in one call.
+
+Hand-written because the standard library's queue handlers are per record and no logging
+library in the dependencies batches (``logging.handlers.MemoryHandler`` flushes under a lock
+in the calling thread).
 """
 
 from __future__ import annotations
 
 import atexit
+import collections
 import logging
-import queue
 import sys
-from logging.handlers import QueueHandler, QueueListener
+import threading
+from typing import TextIO
 
-_listener: QueueListener | None = None
+# How long a log line may wait before it is written [s].
+FLUSH_INTERVAL_S = 0.05
+
+_handler: BatchingHandler | None = None
+
+
+class BatchingHandler(logging.Handler):
+    """Formats each record in the caller and leaves writing to a thread that writes the lines
+    gathered every ``interval_s`` in one write (and what is left at :meth:`close`)."""
+
+    def __init__(self, stream: TextIO, interval_s: float = FLUSH_INTERVAL_S) -> None:
+        super().__init__()
+        self._stream = stream
+        self._interval_s = interval_s
+        self._lines: collections.deque[str] = collections.deque()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="aman-log-writer", daemon=True)
+        self._thread.start()
+
+    def handle(self, record: logging.LogRecord) -> bool:
+        """Filter and emit without the handler lock (``deque.append`` is thread-safe)."""
+        rv = self.filter(record)
+        if isinstance(rv, logging.LogRecord):  # a filter may replace the record (3.12+)
+            record = rv
+        if rv:
+            self.emit(record)
+        return bool(rv)
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Format now (the record's arguments may change later) and queue the line."""
+        try:
+            self._lines.append(self.format(record))
+        except Exception:
+            self.handleError(record)
+
+    def flush(self) -> None:
+        """Write every queued line (in the caller's thread)."""
+        lines = self._lines
+        out = []
+        while lines:
+            out.append(lines.popleft())
+        if out:
+            try:
+                self._stream.write("\n".join(out) + "\n")
+                self._stream.flush()
+            except (OSError, ValueError):  # a closed or broken stream: nothing to write to
+                pass
+
+    def _run(self) -> None:
+        while not self._stop.wait(self._interval_s):
+            self.flush()
+
+    def close(self) -> None:
+        """Stop the writer thread and write what is still queued."""
+        self._stop.set()
+        if self._thread.is_alive() and self._thread is not threading.current_thread():
+            self._thread.join(timeout=5)
+        self.flush()
+        super().close()
 
 
 def start_queue_logging(level: str, fmt: str = "%(message)s") -> None:
-    """Route the root logger through a queue to a stderr writer thread (once per process; a
-    later call only sets the level)."""
-    global _listener
+    """Route the root logger through a :class:`BatchingHandler` on stderr (once per process;
+    a later call only sets the level)."""
+    global _handler
     root = logging.getLogger()
     root.setLevel(level.upper())
-    if _listener is not None:
+    if _handler is not None:
         return
-    records: queue.SimpleQueue[logging.LogRecord] = queue.SimpleQueue()
-    writer = logging.StreamHandler(sys.stderr)
-    writer.setFormatter(logging.Formatter(fmt))
-    _listener = QueueListener(records, writer, respect_handler_level=True)
+    _handler = BatchingHandler(sys.stderr)
+    _handler.setFormatter(logging.Formatter(fmt))
     for h in list(root.handlers):
         if type(h) is logging.StreamHandler:  # a basicConfig's direct writer (not a test's)
             root.removeHandler(h)
-    root.addHandler(QueueHandler(records))
-    _listener.start()
-    atexit.register(_listener.stop)  # writes what is still queued
+    root.addHandler(_handler)
+    atexit.register(_handler.close)  # writes what is still queued

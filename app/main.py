@@ -18,11 +18,7 @@ from app import errors, openapi_links, startup
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent, recover_interrupted
 from app.logqueue import start_queue_logging
-from app.middleware import (
-    RequestLogMiddleware,
-    SecurityHeadersMiddleware,
-    UploadLimitMiddleware,
-)
+from app.middleware import ServiceMiddleware
 from app.routes import ROUTER_MODULES
 from app.services import fuel_advice, pending_plans
 from app.settings import Settings, get_settings
@@ -128,9 +124,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def max_bytes() -> int:
         return int((settings or get_settings()).max_upload_mb * 1024 * 1024)
 
-    app.add_middleware(UploadLimitMiddleware, max_bytes=max_bytes)
-    app.add_middleware(SecurityHeadersMiddleware)
-    app.add_middleware(RequestLogMiddleware)
+    app.add_middleware(ServiceMiddleware, max_bytes=max_bytes)
     return app
 
 

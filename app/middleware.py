@@ -1,142 +1,25 @@
-"""ASGI middleware: request ids + one JSON log line per request, and the upload-size limit."""
+"""ASGI middleware: request ids + one JSON log line per request, the upload-size limit and
+the security headers, in one pure ASGI layer.
+
+One layer rather than three: each layer is a coroutine call and a wrapped ``send`` per
+request, and on a cheap answer (``/healthz``) those wrappers cost as much as the route
+(profiled, issue 11).
+"""
 
 from __future__ import annotations
 
-import json
 import logging
+import random
 import re
 import time
-import uuid
 from collections.abc import Callable
 from typing import Any
 
+import orjson
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 log = logging.getLogger("aman.access")
 _RID_OK = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
-
-
-class RequestLogMiddleware:
-    """Assigns ``X-Request-ID`` (echoing a sane client one) and logs each request as JSON."""
-
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        headers = {k.decode().lower(): v.decode("latin-1") for k, v in scope.get("headers", [])}
-        rid = headers.get("x-request-id", "")
-        if not _RID_OK.match(rid):
-            rid = uuid.uuid4().hex
-        scope.setdefault("state", {})["request_id"] = rid
-        status = {"code": 500}
-        t0 = time.perf_counter()
-
-        async def _send(message: Message) -> None:
-            if message["type"] == "http.response.start":
-                status["code"] = message["status"]
-                message.setdefault("headers", [])
-                message["headers"] = [
-                    *message["headers"],
-                    (b"x-request-id", rid.encode()),
-                ]
-            await send(message)
-
-        try:
-            await self.app(scope, receive, _send)
-        finally:
-            line: dict[str, Any] = {
-                "event": "request",
-                "method": scope.get("method"),
-                "path": scope.get("path"),
-                "status": status["code"],
-                "duration_ms": round((time.perf_counter() - t0) * 1000, 2),
-                "request_id": rid,
-            }
-            log.info(json.dumps(line))
-
-
-class _BodyTooLarge(Exception):
-    pass
-
-
-class UploadLimitMiddleware:
-    """Refuses bodies over the limit with 413 before they are read into memory.
-
-    A declared ``Content-Length`` over the limit is refused at once; a body without one
-    (chunked) is counted as it streams and cut off when it passes the limit.
-    """
-
-    def __init__(self, app: ASGIApp, max_bytes: Callable[[], int]) -> None:
-        self.app = app
-        self._max_bytes = max_bytes
-
-    @property
-    def max_bytes(self) -> int:
-        """The limit [bytes], read from settings when first needed (not at import)."""
-        return self._max_bytes()
-
-    async def _reject(self, scope: Scope, send: Send) -> None:
-        body = json.dumps(
-            {
-                "type": "about:blank",
-                "title": "Content Too Large",
-                "status": 413,
-                "detail": f"request body exceeds AMAN_MAX_UPLOAD_MB ({self.max_bytes} bytes)",
-                "instance": scope.get("path"),
-                "request_id": scope.get("state", {}).get("request_id"),
-            }
-        ).encode()
-        await send(
-            {
-                "type": "http.response.start",
-                "status": 413,
-                "headers": [
-                    (b"content-type", b"application/problem+json"),
-                    (b"content-length", str(len(body)).encode()),
-                    (b"connection", b"close"),
-                ],
-            }
-        )
-        await send({"type": "http.response.body", "body": body})
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        limit = self.max_bytes
-        for k, v in scope.get("headers", []):
-            if k.lower() == b"content-length":
-                try:
-                    declared = int(v)
-                except ValueError:
-                    declared = 0
-                if declared > limit:
-                    await self._reject(scope, send)
-                    return
-        seen = {"n": 0, "started": False}
-
-        async def _receive() -> Message:
-            message = await receive()
-            if message["type"] == "http.request":
-                seen["n"] += len(message.get("body", b""))
-                if seen["n"] > limit:
-                    raise _BodyTooLarge
-            return message
-
-        async def _send(message: Message) -> None:
-            if message["type"] == "http.response.start":
-                seen["started"] = True
-            await send(message)
-
-        try:
-            await self.app(scope, _receive, _send)
-        except _BodyTooLarge:
-            if not seen["started"]:
-                await self._reject(scope, send)
-
 
 # Pages (Swagger UI, ReDoc, the timeline) load everything from this service (app/routes/pages.py):
 # scripts only from files of 'self', never inline. Styles may be inline: Swagger UI sets style
@@ -155,36 +38,168 @@ _ALWAYS = (
     (b"referrer-policy", b"no-referrer"),
     (b"x-frame-options", b"DENY"),
 )
+_CSP = b"content-security-policy"
+_CACHE = b"cache-control"
+_PAGE_CSP = (_CSP, PAGE_CSP.encode())
+_API_CSP = (_CSP, API_CSP.encode())
+_NO_STORE = (_CACHE, b"no-store")
+_OURS = frozenset(h[0] for h in _ALWAYS) | {_CSP, _CACHE}
 
 
-class SecurityHeadersMiddleware:
-    """Security headers on every answer: ``nosniff``, ``no-referrer``, no framing, a content
-    security policy (:data:`PAGE_CSP` for HTML pages, :data:`API_CSP` otherwise) and
-    ``Cache-Control: no-store`` where the route set no caching of its own (API answers are
-    live data and may carry what a shared cache must not keep; static assets set theirs)."""
+def new_request_id() -> str:
+    """A fresh request id: 128 random bits as 32 hex digits (a correlation id, not a secret:
+    the module's Mersenne Twister, reseeded in every forked worker, rather than ``uuid4``'s
+    system call per request)."""
+    return f"{random.getrandbits(128):032x}"
 
-    def __init__(self, app: ASGIApp) -> None:
+
+def _log_request(line: dict[str, Any]) -> None:
+    """One access-log line as JSON, built without the caller lookup of ``Logger.info`` (the
+    access log names no source line)."""
+    if log.isEnabledFor(logging.INFO):
+        msg = orjson.dumps(line).decode()
+        log.handle(log.makeRecord(log.name, logging.INFO, __file__, 0, msg, (), None))
+
+
+def security_headers(headers: list[tuple[bytes, bytes]]) -> list[tuple[bytes, bytes]]:
+    """``headers`` with the security headers the answer does not set itself: ``nosniff``,
+    ``no-referrer``, no framing, a content security policy (:data:`PAGE_CSP` for HTML pages,
+    :data:`API_CSP` otherwise) and ``Cache-Control: no-store`` (API answers are live data and
+    may carry what a shared cache must not keep; static assets and pages set theirs)."""
+    own = set()
+    html = False
+    for k, v in headers:
+        k = k.lower()
+        if k in _OURS:
+            own.add(k)
+        elif k == b"content-type" and v.startswith(b"text/html"):
+            html = True
+    if not own:
+        headers.extend(_ALWAYS)
+    else:
+        headers.extend(h for h in _ALWAYS if h[0] not in own)
+    if _CSP not in own:
+        headers.append(_PAGE_CSP if html else _API_CSP)
+    if _CACHE not in own:
+        headers.append(_NO_STORE)
+    return headers
+
+
+class _BodyTooLarge(Exception):
+    pass
+
+
+class ServiceMiddleware:
+    """Per request, in this order:
+
+    1. assigns ``X-Request-ID`` (echoing a sane client one; kept in the scope's state for
+       problem+json answers) and logs the request as one JSON line when it is answered;
+    2. refuses a body over the upload limit with a problem+json 413 before it is read into
+       memory: a declared ``Content-Length`` over the limit at once, a chunked body as it
+       streams, once it passes the limit;
+    3. adds the security headers (:func:`security_headers`) to every answer.
+    """
+
+    def __init__(self, app: ASGIApp, max_bytes: Callable[[], int]) -> None:
         self.app = app
+        self._max_bytes = max_bytes
+
+    @property
+    def max_bytes(self) -> int:
+        """The upload limit [bytes], read from settings when first needed (not at import)."""
+        return self._max_bytes()
+
+    async def _reject(self, scope: Scope, send: Send) -> None:
+        body = orjson.dumps(
+            {
+                "type": "about:blank",
+                "title": "Content Too Large",
+                "status": 413,
+                "detail": f"request body exceeds AMAN_MAX_UPLOAD_MB ({self.max_bytes} bytes)",
+                "instance": scope.get("path"),
+                "request_id": scope.get("state", {}).get("request_id"),
+            }
+        )
+        await send(
+            {
+                "type": "http.response.start",
+                "status": 413,
+                "headers": [
+                    (b"content-type", b"application/problem+json"),
+                    (b"content-length", str(len(body)).encode()),
+                    (b"connection", b"close"),
+                ],
+            }
+        )
+        await send({"type": "http.response.body", "body": body})
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
+        t0 = time.perf_counter()
+        limit = self.max_bytes
+        rid = ""
+        declared: int | None = None
+        chunked = False
+        for k, v in scope.get("headers", ()):
+            k = k.lower()
+            if k == b"x-request-id":
+                rid = v.decode("latin-1")
+            elif k == b"content-length":
+                try:
+                    declared = int(v)
+                except ValueError:
+                    declared = None
+            elif k == b"transfer-encoding":
+                chunked = True
+        if not rid or not _RID_OK.match(rid):
+            rid = new_request_id()
+        scope.setdefault("state", {})["request_id"] = rid
+        rid_header = (b"x-request-id", rid.encode())
+        status = 500
+        started = False
 
         async def _send(message: Message) -> None:
+            nonlocal status, started
             if message["type"] == "http.response.start":
-                headers = list(message.get("headers", []))
-                names = {k.lower() for k, _ in headers}
-                html = any(
-                    k.lower() == b"content-type" and v.startswith(b"text/html") for k, v in headers
-                )
-                headers.extend(h for h in _ALWAYS if h[0] not in names)
-                if b"content-security-policy" not in names:
-                    csp = PAGE_CSP if html else API_CSP
-                    headers.append((b"content-security-policy", csp.encode()))
-                if b"cache-control" not in names:
-                    headers.append((b"cache-control", b"no-store"))
+                status = message["status"]
+                started = True
+                headers = security_headers(list(message.get("headers", ())))
+                headers.append(rid_header)
                 message["headers"] = headers
             await send(message)
 
-        await self.app(scope, receive, _send)
+        # a body of the declared length (the server delivers no more than it), or none (HTTP/1
+        # without a length or chunked encoding has no body, RFC 9112 6.3): nothing to count
+        counted = chunked or (declared is None and scope.get("http_version", "1.1")[:1] != "1")
+        seen = 0
+
+        async def _receive() -> Message:
+            nonlocal seen
+            message = await receive()
+            if message["type"] == "http.request":
+                seen += len(message.get("body", b""))
+                if seen > limit:
+                    raise _BodyTooLarge
+            return message
+
+        try:
+            if declared is not None and declared > limit:
+                await self._reject(scope, _send)
+            else:
+                await self.app(scope, _receive if counted else receive, _send)
+        except _BodyTooLarge:
+            if not started:
+                await self._reject(scope, _send)
+        finally:
+            _log_request(
+                {
+                    "event": "request",
+                    "method": scope.get("method"),
+                    "path": scope.get("path"),
+                    "status": status,
+                    "duration_ms": round((time.perf_counter() - t0) * 1000, 2),
+                    "request_id": rid,
+                }
+            )

@@ -225,6 +225,9 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2, help="wrk threads")
     ap.add_argument("--baseline-ref", default=BASELINE_REF)
     ap.add_argument("--no-baseline", action="store_true", help="use the documented figures")
+    ap.add_argument(
+        "--only", default="healthz,plans,wind", help="comma-separated endpoints to measure"
+    )
     args = ap.parse_args()
     if shutil.which("wrk") is None:
         raise SystemExit("serving: needs wrk (Debian: apt-get install wrk)")
@@ -235,6 +238,8 @@ def main() -> None:
     print(f"serving.connections: {args.connections}")
     endpoints = {"healthz": ("/healthz", None), "plans": ("/v1/plans", plans),
                  "wind": ("/v1/weather/wind", winds)}  # fmt: skip
+    only = set(args.only.split(","))
+    endpoints = {k: v for k, v in endpoints.items() if k in only}
     rounds: dict[str, list[Load]] = {}
     with tempfile.TemporaryDirectory(prefix="aman-serving-") as tmp, ExitStack() as stack:
         tmp_path = Path(tmp)
@@ -249,7 +254,8 @@ def main() -> None:
             ),
             "app": stack.enter_context(served("app.main:app", ROOT, tmp_path / "app")),
         }
-        base = None if args.no_baseline else baseline_tree(args.baseline_ref, tmp_path / "src")
+        needs_base = not args.no_baseline and bool(only & {"plans", "wind"})
+        base = baseline_tree(args.baseline_ref, tmp_path / "src") if needs_base else None
         if base is not None:
             (tmp_path / "baseline").mkdir()
             urls["baseline"] = stack.enter_context(
@@ -285,13 +291,17 @@ def main() -> None:
             return "n/a"
         return f"{b.cpu_ms / a.cpu_ms:.2f} x"
 
-    healthz = results["app.healthz"].rps / results["bare.healthz"].rps
-    plans_ratio = results["app.plans"].rps / base_rps("plans")
-    wind_ratio = results["app.wind"].rps / base_rps("wind")
-    print(f"serving.healthz_vs_bare_fastapi: {healthz:.2f} x (target >= 0.8)")
-    print(f"serving.healthz_p99: {results['app.healthz'].p99_ms:.1f} ms (target <= 50)")
-    print(f"serving.plans_vs_baseline: {plans_ratio:.2f} x (target >= 5)")
-    print(f"serving.wind_100_points_vs_baseline: {wind_ratio:.2f} x (target >= 10)")
+    def ratio(name: str, other: str) -> str:
+        a, b = results.get(f"app.{name}"), results.get(f"{other}.{name}")
+        if a is None or (b is None and other != "baseline"):
+            return "n/a"
+        return f"{a.rps / (b.rps if b is not None else base_rps(name)):.2f} x"
+
+    p99 = results["app.healthz"].p99_ms if "app.healthz" in results else float("nan")
+    print(f"serving.healthz_vs_bare_fastapi: {ratio('healthz', 'bare')} (target >= 0.8)")
+    print(f"serving.healthz_p99: {p99:.1f} ms (target <= 50)")
+    print(f"serving.plans_vs_baseline: {ratio('plans', 'baseline')} (target >= 5)")
+    print(f"serving.wind_100_points_vs_baseline: {ratio('wind', 'baseline')} (target >= 10)")
     # the same comparisons by CPU time per request (other side / this app: > 1 is cheaper)
     print(f"serving.healthz_cpu_bare_over_app: {cpu_ratio('healthz', 'bare')}")
     print(f"serving.plans_cpu_baseline_over_app: {cpu_ratio('plans', 'baseline')}")

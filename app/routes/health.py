@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from fastapi import APIRouter
-from fastapi.responses import JSONResponse
+from fastapi.responses import JSONResponse, Response
 from pydantic import BaseModel
 from sqlalchemy import text
 
@@ -30,14 +30,20 @@ class Ready(BaseModel):
     migration_head: str | None
 
 
-_OK = Health(status="ok")
+_OK = Health(status="ok").model_dump_json().encode()
 
 
-@router.get("/healthz", operation_id="healthz", summary="Liveness: the process answers")
-async def healthz() -> Health:
+@router.get(
+    "/healthz",
+    operation_id="healthz",
+    summary="Liveness: the process answers",
+    response_model=Health,
+)
+async def healthz() -> Response:
     """Alive (says nothing about the database)."""
-    # async and constant: a liveness probe must not queue behind work in the thread pool
-    return _OK
+    # async and constant: a liveness probe must not queue behind work in the thread pool, and
+    # its answer is serialised once (a probe polled often costs only the framework's routing)
+    return Response(_OK, media_type="application/json")
 
 
 @router.get(

@@ -327,12 +327,48 @@ def test_static_assets_keep_their_own_caching(client: TestClient) -> None:
     assert client.get("/static/docs.js").headers["cache-control"] == "no-cache"
 
 
-def test_logging_goes_through_a_queue_to_a_writer_thread(client: TestClient) -> None:
+def test_logging_goes_through_a_buffer_to_a_writer_thread(client: TestClient) -> None:
     import logging
-    from logging.handlers import QueueHandler
 
-    assert any(isinstance(h, QueueHandler) for h in logging.getLogger().handlers)
+    from app.logqueue import BatchingHandler
+
+    assert any(isinstance(h, BatchingHandler) for h in logging.getLogger().handlers)
     assert not any(type(h) is logging.StreamHandler for h in logging.getLogger().handlers)
+
+
+def test_the_batching_handler_writes_every_line_from_its_thread_and_at_close() -> None:
+    import io
+    import logging
+    import threading
+    import time
+
+    from app.logqueue import BatchingHandler
+
+    writers: set[str] = set()
+
+    class Stream(io.StringIO):
+        def write(self, s: str) -> int:
+            writers.add(threading.current_thread().name)
+            return super().write(s)
+
+    stream = Stream()
+    handler = BatchingHandler(stream, interval_s=0.01)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    logger = logging.getLogger("test.batching")
+    logger.propagate = False
+    logger.addHandler(handler)
+    try:
+        for k in range(100):
+            logger.warning("line %d", k)
+        deadline = time.monotonic() + 10
+        while stream.getvalue().count("\n") < 100 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert writers == {"aman-log-writer"}  # never the caller's thread
+        logger.warning("last")
+    finally:
+        logger.removeHandler(handler)
+        handler.close()
+    assert stream.getvalue().splitlines() == [f"line {k}" for k in range(100)] + ["last"]
 
 
 def test_registry_runways_are_checked_against_the_feeder_fixes(client: TestClient) -> None:
