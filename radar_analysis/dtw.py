@@ -1,8 +1,12 @@
-"""Dynamic time warping distances (Ma §4.1, ref. [11]) with dtaidistance's C implementation.
+"""Dynamic time warping distances (Ma §4.1, ref. [11]): the numba kernel of
+:mod:`radar_analysis.dtw_kernel` by default, dtaidistance's C implementation as the reference.
 
 The DTW distance between two multivariate series a (n, d) and b (m, d) is
 ``sqrt(min over warping paths W of sum_{(i,j) in W} |a_i - b_j|^2)`` (dtaidistance's definition,
-squared-Euclidean inner distance), with a Sakoe–Chiba band ``|i - j| <= window``.
+squared-Euclidean inner distance), with a Sakoe–Chiba band ``|i - j| <= window``. Both backends
+compute it with the same operations in the same order (equal to 1e-9, tests); the numba kernel
+is the default because it is the faster on this machine (``benchmarks/radar_scale.py``, the
+kernel table: dtaidistance serial, dtaidistance parallel and numba at N = 1000, L = 100).
 """
 
 from __future__ import annotations
@@ -10,15 +14,18 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from dtaidistance import dtw, dtw_ndim
 from numpy.typing import NDArray
 
+from radar_analysis.dtw_kernel import condensed_rows
 from radar_analysis.errors import ClusteringError
 
 FloatArray = NDArray[np.float64]
 ProgressCallback = Callable[[float], None]
+Backend = Literal["numba", "dtaidistance"]
 
 
 def window_points(window_fraction: float | None, n_points: int) -> int | None:
@@ -28,7 +35,7 @@ def window_points(window_fraction: float | None, n_points: int) -> int | None:
     return max(1, round(window_fraction * n_points))
 
 
-def _row_blocks(n: int, n_blocks: int) -> list[tuple[int, int]]:
+def row_blocks(n: int, n_blocks: int) -> list[tuple[int, int]]:
     """Row ranges whose upper-triangle pair counts are about equal (row i holds n-1-i pairs)."""
     pairs_before = np.cumsum(np.arange(n - 1, -1, -1))  # pairs in rows < i+1
     total = pairs_before[-1]
@@ -47,41 +54,51 @@ def distance_matrix(
     progress: ProgressCallback | None = None,
     n_blocks: int = 10,
     min_block_pairs: int = 200_000,
+    backend: Backend = "numba",
 ) -> FloatArray:
     """Condensed DTW distance matrix (scipy ``pdist`` order) of N series ``features`` (N, L, d).
 
-    Computed by ``dtw_ndim.distance_matrix_fast`` (C, OpenMP over all cores). With ``progress``,
-    the upper triangle is computed in up to ``n_blocks`` row blocks of equal pair counts, of at
-    least ``min_block_pairs`` pairs each, and ``progress`` is called with the fraction of pairs
-    done after each block. Each block ends on an OpenMP barrier where the threads wait for the
-    slowest one (measured: +3% CPU for 20 blocks at N = 2000, +2% for 5), so blocks are few and
-    large: N = 200 and 500 are one block (their progress is not worth a barrier), N = 2000 is
-    10. The blocks are written into one preallocated condensed array (no second copy).
+    ``backend="numba"``: :func:`radar_analysis.dtw_kernel.condensed_rows` (numba threads over
+    all cores); ``"dtaidistance"``: ``dtw_ndim.distance_matrix_fast`` (C, OpenMP over all
+    cores), the reference. With ``progress``, the upper triangle is computed in up to
+    ``n_blocks`` row blocks of equal pair counts, of at least ``min_block_pairs`` pairs each,
+    and ``progress`` is called with the fraction of pairs done after each block. Each block
+    ends on a barrier where the threads wait for the slowest one (measured with dtaidistance:
+    +3% CPU for 20 blocks at N = 2000, +2% for 5), so blocks are few and large: N = 200 and
+    500 are one block (their progress is not worth a barrier), N = 2000 is 10. The blocks are
+    written into one preallocated condensed array (no second copy).
     """
-    if not dtw.try_import_c():
-        # The pure-Python fallback is ~1000x slower; refuse rather than run for hours.
-        raise ClusteringError("dtaidistance's C extension is not available")
-    n, length, _ = features.shape
+    n, length, dims = features.shape
     if n < 2:
         raise ClusteringError("need at least two tracks for a distance matrix")
+    if backend == "numba" and dims > 3:
+        backend = "dtaidistance"  # the kernel's channels are x, y, altitude at most
+    if backend == "dtaidistance" and not dtw.try_import_c():
+        # The pure-Python fallback is ~1000x slower; refuse rather than run for hours.
+        raise ClusteringError("dtaidistance's C extension is not available")
     series = np.ascontiguousarray(features, dtype=np.float64)
     half = window_points(window_fraction, length)
     # dtaidistance's ``window=w`` allows |i - j| < w: pass half-width + 1 for |i - j| <= half.
     window = None if half is None else half + 1
+
+    def rows(r0: int, r1: int) -> FloatArray:
+        if backend == "numba":
+            return condensed_rows(series, r0, r1, half)
+        part = dtw_ndim.distance_matrix_fast(
+            series, window=window, compact=True, parallel=True, block=((r0, r1), (0, n))
+        )
+        return np.frombuffer(part, dtype=np.float64)
+
     if progress is None:
-        out = dtw_ndim.distance_matrix_fast(series, window=window, compact=True, parallel=True)
-        return np.asarray(out, dtype=np.float64)
+        return np.asarray(rows(0, n), dtype=np.float64)
     total = n * (n - 1) // 2
     out = np.empty(total)
     done = 0
     progress(0.0)
     blocks = max(1, min(n_blocks, total // max(min_block_pairs, 1)))
-    for r0, r1 in _row_blocks(n, blocks):
-        part = dtw_ndim.distance_matrix_fast(
-            series, window=window, compact=True, parallel=True, block=((r0, r1), (0, n))
-        )
+    for r0, r1 in row_blocks(n, blocks):
         # Rows r0..r1-1 of the upper triangle are contiguous in scipy's condensed order.
-        block = np.frombuffer(part, dtype=np.float64)
+        block = rows(r0, r1)
         out[done : done + block.size] = block
         done += block.size
         progress(done / total)

@@ -1,4 +1,5 @@
-"""DTW correctness (acceptance 3): dtaidistance's C results equal a plain reference DTW."""
+"""DTW correctness (acceptance 3): dtaidistance's C results and the numba kernel equal a plain
+reference DTW, and each other to 1e-9."""
 
 from __future__ import annotations
 
@@ -6,11 +7,13 @@ import itertools
 
 import numpy as np
 import pytest
+from dtaidistance import dtw_ndim
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.distance import squareform
 
 from radar_analysis.dtw import distance_matrix, open_end_distance, window_points
+from radar_analysis.dtw_kernel import condensed_pairs, pair_distances
 
 
 def reference_dtw(a: np.ndarray, b: np.ndarray, half: int | None = None) -> np.ndarray:
@@ -91,3 +94,60 @@ def test_small_matrix_is_one_block() -> None:
     seen: list[float] = []
     distance_matrix(x, 0.2, progress=seen.append)
     assert seen == [0.0, 1.0]
+
+
+# --- the numba kernel (issue 16, acceptance 3): equal to dtaidistance's C to 1e-9 -----------
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(min_value=2, max_value=7),
+    length=st.integers(min_value=2, max_value=30),
+    dims=st.integers(min_value=1, max_value=3),
+    fraction=st.one_of(st.none(), st.floats(min_value=0.0, max_value=1.0)),
+    seed=st.integers(min_value=0, max_value=2**31),
+)
+def test_numba_kernel_equals_dtaidistance(
+    n: int, length: int, dims: int, fraction: float | None, seed: int
+) -> None:
+    rng = np.random.default_rng(seed)
+    x = rng.normal(scale=1e3, size=(n, length, dims)) + rng.normal(size=(n, 1, dims)) * 1e4
+    got = distance_matrix(x, fraction, backend="numba")
+    want = distance_matrix(x, fraction, backend="dtaidistance")
+    # Same operations in the same order (dtw_kernel's doc): equal to rounding.
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(min_value=2, max_value=40), st.integers(min_value=0, max_value=2**31))
+def test_pair_kernel_any_pairs(n: int, seed: int) -> None:
+    # Arbitrary (repeated, reversed, self) pairs, serial and parallel, against dtaidistance's
+    # one-pair distance; more pairs than one batch, so that batches and the padded tail run.
+    rng = np.random.default_rng(seed)
+    x = rng.normal(size=(n, 12, 3))
+    pi = rng.integers(0, n, size=37)
+    pj = rng.integers(0, n, size=37)
+    pairs = zip(pi, pj, strict=True)
+    want = [dtw_ndim.distance(x[i], x[j], window=3, use_c=True) for i, j in pairs]
+    for parallel in (False, True):
+        got = pair_distances(x, pi, pj, 2, parallel=parallel)
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-12)
+
+
+def test_numba_kernel_equals_plain_reference() -> None:
+    # Independent of dtaidistance: the textbook DTW above, band half-width 2.
+    rng = np.random.default_rng(11)
+    x = rng.normal(size=(5, 17, 3))
+    got = distance_matrix(x, window_fraction=2 / 17)
+    half = window_points(2 / 17, 17)
+    want = [
+        np.sqrt(reference_dtw(x[i], x[j], half)[-1, -1]) for i in range(5) for j in range(i + 1, 5)
+    ]
+    np.testing.assert_allclose(got, want, rtol=1e-9)
+
+
+def test_condensed_pairs_order() -> None:
+    # Row blocks of the condensed matrix in scipy's order: rows 1..3 of a 5 x 5 matrix.
+    pi, pj = condensed_pairs(5, 1, 4)
+    got = list(zip(pi.tolist(), pj.tolist(), strict=True))
+    assert got == [(1, 2), (1, 3), (1, 4), (2, 3), (2, 4), (3, 4)]
