@@ -80,6 +80,12 @@ class Settings(BaseSettings):
     schedule_versions_kept: int = Field(
         default=500, ge=1, description="Schedule versions kept per airport (older are deleted)."
     )
+    dask_scheduler: str | None = Field(
+        default=None,
+        description="Dask scheduler address (tcp://host:8786) for path-library builds above "
+        "radar_analysis.scale's exact_max arrivals per runway; unset: a LocalCluster on this "
+        "machine, started by the job that needs it.",
+    )
 
     @field_validator("api_keys", mode="before")
     @classmethod

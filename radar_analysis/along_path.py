@@ -37,7 +37,40 @@ def project_distance_to_go(
     distance (pass False for a piece cut out of a longer polyline). Rows are made
     non-increasing along the track (a running minimum): a track does not fly backwards along its
     flow, and the projection's jitter on a turn must not make it appear to.
+
+    Rows are independent: they are computed ``rows_per_chunk`` at a time so that the (M, L, S)
+    temporaries stay bounded (~40 MB each) for a path with tens of thousands of members.
     """
+    px, py = np.asarray(px, dtype=np.float64), np.asarray(py, dtype=np.float64)
+    rows_per_chunk = max(1, 5_000_000 // max(px.shape[-1] * max(wx.size - 1, 1), 1))
+    if px.ndim == 2 and px.shape[0] > rows_per_chunk:
+        return np.concatenate(
+            [
+                _project(
+                    px[s : s + rows_per_chunk],
+                    py[s : s + rows_per_chunk],
+                    wx,
+                    wy,
+                    dtg,
+                    search_fraction,
+                    extend,
+                )
+                for s in range(0, px.shape[0], rows_per_chunk)
+            ]
+        )
+    return _project(px, py, wx, wy, dtg, search_fraction, extend)
+
+
+def _project(
+    px: FloatArray,
+    py: FloatArray,
+    wx: FloatArray,
+    wy: FloatArray,
+    dtg: FloatArray,
+    search_fraction: float | None,
+    extend: tuple[bool, bool],
+) -> FloatArray:
+    """:func:`project_distance_to_go` of one chunk of rows."""
     abx, aby = np.diff(wx), np.diff(wy)
     seg2 = np.maximum(abx**2 + aby**2, 1e-9)
     dx = px[..., None] - wx[:-1]  # (M, L, S) from each segment's start

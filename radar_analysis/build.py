@@ -38,6 +38,7 @@ from radar_analysis.fixes import FixTable, openap_fixes
 from radar_analysis.io import TrackTable
 from radar_analysis.landing import ArrivalSelection, LandingCriteria, select_arrivals
 from radar_analysis.prepare import PreparedTracks, prepare_tracks
+from radar_analysis.scale import DaskSession, ScaleParams
 from radar_analysis.segment import airport_position, segment_flights
 from radar_analysis.time_to_go import TimeToGoModel, fit_time_model
 
@@ -50,7 +51,9 @@ class BuildParams:
     tracks end (:class:`~radar_analysis.landing.LandingCriteria`); ``include_go_arounds`` learns
     from flagged go-arounds too; ``time_model`` conditions matched flights' time to go on their
     state and, with ``learn_time_model``, its decay and altitude term are learnt from the
-    arrivals (``fit_time_model``); ``learn_eta_model`` fits the quantile model with ``eta``."""
+    arrivals (``fit_time_model``); ``learn_eta_model`` fits the quantile model with ``eta``;
+    ``scale`` when a runway's arrivals are clustered by sample–cluster–assign and on Dask
+    (:mod:`radar_analysis.scale`)."""
 
     radius: float = 60.0 * NM
     n_clusters: int | None = None
@@ -69,6 +72,7 @@ class BuildParams:
     learn_time_model: bool = True
     learn_eta_model: bool = True
     eta: EtaParams = field(default_factory=EtaParams)
+    scale: ScaleParams = field(default_factory=ScaleParams)
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,7 @@ def learn_library(
     runway: str | None = None,
     fixes: FixTable | None = None,
     progress: ProgressCallback | None = None,
+    session: DaskSession | None = None,
 ) -> tuple[PathLibrary, PathLearner]:
     """The library of already prepared arrivals of one runway: DTW + Ward + extraction (Ma
     §4.1–4.3), then the time-to-go model learnt from the same tracks, in
@@ -97,6 +102,7 @@ def learn_library(
 
     ``fixes`` is used as given (None: no snapping). :func:`build_path_library` calls it per
     runway after reading, selecting and preparing; a leave-one-out evaluation calls it on subsets.
+    ``session``: the Dask session of the build (:class:`~radar_analysis.scale.DaskSession`).
     """
     p = params or BuildParams()
     learner = PathLearner(
@@ -111,7 +117,8 @@ def learn_library(
         runway=runway,
         time_model=p.time_model,
         learn_time_model=p.learn_time_model,
-    ).fit(prepared, progress)
+        scale=p.scale,
+    ).fit(prepared, progress, session)
     # The learner fits (or keeps) the time-to-go model itself, so the library it holds and the
     # one returned are the same object: estimator and service answer alike.
     lib = learner.library_
@@ -138,7 +145,23 @@ def learn_per_runway(
 ) -> tuple[PathLibrary, PathLearner, dict[str, Any]]:
     """One :func:`learn_library` per landing runway, joined into one library (paths P1, P2, ...
     in runway order), with the per-runway clustering summaries and the runways' shares. A runway
-    with fewer arrivals than ``min_cluster_size`` gets no path (its arrivals are outliers)."""
+    with fewer arrivals than ``min_cluster_size`` gets no path (its arrivals are outliers).
+    One Dask session serves all runways (started only if one needs it)."""
+    with DaskSession(params.scale) as session:
+        return _learn_per_runway(
+            prepared, runway_of, airport_icao, params, fixes, progress, session
+        )
+
+
+def _learn_per_runway(
+    prepared: PreparedTracks,
+    runway_of: dict[str, str],
+    airport_icao: str,
+    params: BuildParams,
+    fixes: FixTable | None,
+    progress: ProgressCallback | None,
+    session: DaskSession,
+) -> tuple[PathLibrary, PathLearner, dict[str, Any]]:
     runways = sorted({runway_of[k] for k in prepared.ids})
     paths: list[ApproachPath] = []
     per_runway: dict[str, Any] = {}
@@ -155,7 +178,7 @@ def learn_per_runway(
         try:
             if len(sub) < max(params.min_cluster_size, 2):
                 raise ClusteringError(f"{len(sub)} arrivals")
-            lib, learner = learn_library(sub, airport_icao, params, rwy, fixes, cb)
+            lib, learner = learn_library(sub, airport_icao, params, rwy, fixes, cb, session)
         except ClusteringError as exc:
             per_runway[rwy] = {"n_tracks": len(sub), "n_clusters": 0, "note": exc.message}
             outliers.extend(sub.ids)

@@ -16,13 +16,22 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.distance import squareform
 
-from planner.paths import ApproachPath, PathLibrary
+from planner.paths import PathLibrary
 from radar_analysis.cluster import Clustering, cluster_tracks, medoid
-from radar_analysis.dtw import ProgressCallback, distance_matrix
-from radar_analysis.extract import ExtractionParams, extract_path
+from radar_analysis.dtw import ProgressCallback
+from radar_analysis.extract import ExtractionParams
 from radar_analysis.fixes import FixTable
 from radar_analysis.match import MatchResult, match_track
 from radar_analysis.prepare import PreparedTracks
+from radar_analysis.scale import (
+    DaskSession,
+    ScaledClustering,
+    ScaleParams,
+    cluster_scaled,
+    matrix,
+    path_statistics,
+    split_progress,
+)
 from radar_analysis.segment import Track
 from radar_analysis.time_to_go import TimeToGoModel, fit_time_model
 
@@ -38,7 +47,9 @@ class PathLearner:
     to snap waypoints to (None: no snapping); ``time_model``: how a matched flight's state
     conditions its time to go (None: the default :class:`TimeToGoModel`), its decay, altitude
     term and speed window learnt from the member tracks when ``learn_time_model``
-    (:func:`fit_time_model`; its ``ratio_limits`` are kept).
+    (:func:`fit_time_model`; its ``ratio_limits`` are kept); ``scale``: above
+    ``scale.exact_max`` tracks, sample–cluster–assign instead of the full DTW matrix, and when
+    Dask is used (:mod:`radar_analysis.scale`; None: the defaults).
     """
 
     def __init__(
@@ -54,6 +65,7 @@ class PathLearner:
         runway: str | None = None,
         time_model: TimeToGoModel | None = None,
         learn_time_model: bool = True,
+        scale: ScaleParams | None = None,
     ) -> None:
         self.airport_icao = airport_icao
         self.n_clusters = n_clusters
@@ -66,46 +78,87 @@ class PathLearner:
         self.runway = runway
         self.time_model = time_model
         self.learn_time_model = learn_time_model
+        self.scale = scale
 
-    def fit(self, tracks: PreparedTracks, progress: ProgressCallback | None = None) -> Self:
+    def fit(
+        self,
+        tracks: PreparedTracks,
+        progress: ProgressCallback | None = None,
+        session: DaskSession | None = None,
+    ) -> Self:
         """Cluster the prepared tracks, extract one path per cluster and learn the time model.
 
-        ``progress`` is called with the fraction of DTW pairs done.
+        Up to ``scale.exact_max`` tracks from their full DTW matrix, ``progress`` being the
+        fraction of DTW pairs done; above it by sample–cluster–assign (progress: 90% the
+        clustering, 10% the per-path statistics). ``session`` is the Dask session to use when
+        Dask is wanted (``scale.dask``); without one, one is opened for this fit and closed.
         """
-        d = distance_matrix(tracks.features, self.dtw_window_fraction, progress)
-        clus = cluster_tracks(
-            d, self.n_clusters, self.k_range, self.min_cluster_size, self.min_cluster_silhouette
-        )
-        square = squareform(d, checks=False)
+        scale = self.scale or ScaleParams()
+        scaled = len(tracks) > scale.exact_max
+        wants_dask = scale.dask is True or (scale.dask is None and scaled)
+        own = DaskSession(scale) if wants_dask and session is None else None
+        dask = (session or own) if wants_dask else None
+        try:
+            self._fit(tracks, progress, dask, scaled, scale)
+        finally:
+            if own is not None:
+                own.close()
+        return self
+
+    def _fit(
+        self,
+        tracks: PreparedTracks,
+        progress: ProgressCallback | None,
+        dask: DaskSession | None,
+        scaled: bool,
+        scale: ScaleParams,
+    ) -> None:
+        def cluster(d: FloatArray) -> Clustering:
+            return cluster_tracks(
+                d, self.n_clusters, self.k_range, self.min_cluster_size, self.min_cluster_silhouette
+            )
+
+        sc: ScaledClustering | None = None
+        if scaled:
+            cb_cluster, cb_paths = split_progress(progress, (0.0, 0.9, 1.0))
+            sc = cluster_scaled(tracks, self.dtw_window_fraction, cluster, scale, dask, cb_cluster)
+            d, clus, labels, medoids = sc.sample_matrix, sc.clustering, sc.labels, sc.medoids
+        else:
+            cb_paths = None
+            d = matrix(tracks.features, self.dtw_window_fraction, dask, progress)
+            clus = cluster(d)
+            labels = clus.labels
+            square = squareform(d, checks=False)
+            medoids = tuple(
+                medoid(square, np.flatnonzero(labels == c).astype(np.intp), tracks.length)
+                for c in range(clus.n_clusters)
+            )
+            del square
         params = self.extraction or ExtractionParams()
-        paths: list[ApproachPath] = []
-        medoids: list[int] = []
-        for c in range(clus.n_clusters):
-            members = np.flatnonzero(clus.labels == c).astype(np.intp)
-            med = medoid(square, members, tracks.length)
-            medoids.append(med)
-            paths.append(extract_path(f"P{c + 1}", tracks, members, med, self.fixes, params))
+        paths = path_statistics(tracks, labels, medoids, self.fixes, params, dask, cb_paths)
         self.distance_matrix_ = d
         self.clustering_: Clustering = clus
-        self.labels_ = clus.labels
-        self.medoids_ = tuple(medoids)
+        self.labels_ = labels
+        self.medoids_ = medoids
+        self.scaled_ = sc
         self.center_ = (tracks.projection.lat0, tracks.projection.lon0)
         self.n_points_ = tracks.features.shape[1]
         base = self.time_model or TimeToGoModel()
         self.time_model_ = fit_time_model(tracks, paths, base) if self.learn_time_model else base
+        summary = self._clustering_summary(tracks, clus, labels)
+        if sc is not None:
+            summary["scale"] = sc.summary(scale)
         self.library_ = PathLibrary(
             airport_icao=self.airport_icao,
             paths=tuple(paths),
             runway=self.runway,
-            clustering={
-                **self._clustering_summary(tracks, clus),
-                "time_model": self.time_model_.to_dict(),
-            },
+            clustering={**summary, "time_model": self.time_model_.to_dict()},
         )
-        return self
 
-    def _clustering_summary(self, tracks: PreparedTracks, clus: Clustering) -> dict[str, Any]:
-        outliers = [tracks.ids[i] for i in np.flatnonzero(clus.labels < 0)]
+    def _clustering_summary(
+        self, tracks: PreparedTracks, clus: Clustering, labels: NDArray[np.intp]
+    ) -> dict[str, Any]:
+        outliers = [tracks.ids[i] for i in np.flatnonzero(labels < 0)]
         return {
             "method": "dtw-ward",
             "n_clusters": clus.n_clusters,

@@ -65,7 +65,26 @@ def member_samples(
     search_fraction: float,
 ) -> tuple[FloatArray, FloatArray]:
     """Altitude [m] and ground speed [m/s] (W, M) of each member at its point nearest each
-    waypoint, searched within ``search_fraction`` of the path around the waypoint's fraction."""
+    waypoint, searched within ``search_fraction`` of the path around the waypoint's fraction.
+    Members are taken a chunk at a time (the (W, M, L) distances stay ~40 MB)."""
+    n_points = tracks.features.shape[1]
+    step = max(1, 5_000_000 // max(wx.size * n_points, 1))
+    alt, gs = [], []
+    for s in range(0, members.size, step):
+        a, g = _member_samples_chunk(tracks, members[s : s + step], wx, wy, frac, search_fraction)
+        alt.append(a)
+        gs.append(g)
+    return np.concatenate(alt, axis=1), np.concatenate(gs, axis=1)
+
+
+def _member_samples_chunk(
+    tracks: PreparedTracks,
+    members: IntArray,
+    wx: FloatArray,
+    wy: FloatArray,
+    frac: FloatArray,
+    search_fraction: float,
+) -> tuple[FloatArray, FloatArray]:
     f = tracks.features[members]  # (M, L, 3)
     n_points = f.shape[1]
     own = np.linspace(0.0, 1.0, n_points)

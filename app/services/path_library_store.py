@@ -18,6 +18,7 @@ from app.errors import NotFound, Unprocessable
 from app.jobs import JobContext, register_job_kind
 from app.schemas.radar import PathLibraryOut, json_safe
 from app.services.track_store import preset_for
+from app.settings import get_settings
 from app.store.blobs import get_blob
 from app.store.models import PathLibraryRow, TrackSet, new_id, utcnow
 from app.store.repo import get_or_404
@@ -28,6 +29,7 @@ from radar_analysis.errors import RadarAnalysisError
 from radar_analysis.io import read_tracks
 from radar_analysis.landing import LandingCriteria
 from radar_analysis.library_io import library_from_dict, library_to_dict
+from radar_analysis.scale import ScaleParams
 from radar_analysis.segment import airport_position
 from radar_analysis.time_to_go import TimeToGoModel
 
@@ -150,6 +152,7 @@ def run_path_library_job(ctx: JobContext) -> dict[str, Any]:
         landing=LandingCriteria(track_end=p.get("track_end")),
         include_go_arounds=bool(p.get("include_go_arounds", False)),
         learn_eta_model=bool(p.get("learn_eta_model", True)),
+        scale=ScaleParams(scheduler=get_settings().dask_scheduler),
     )
     res = build_path_library(
         table, p["airport_icao"], params, runway=p.get("runway"), progress=ctx.progress
