@@ -137,16 +137,8 @@ def _key(df: pd.DataFrame, name: str) -> np.ndarray:
     return df[name].fillna("").astype(str).str.strip().to_numpy(dtype=object)
 
 
-def tracks_from_frame(raw: pd.DataFrame, preset: Preset | None = None) -> TrackTable:
-    """Validate a DataFrame with the contract's columns (aviation units) into a :class:`TrackTable`.
-
-    Raises :class:`MissingColumnsError` listing absent required columns and
-    :class:`TimestampParseError` naming the first unparsable row. Rows with the same flight and
-    timestamp are duplicates (the first is kept); points outside the possible ranges (lat ±90°,
-    lon ±180°, altitude -1,500..60,000 ft, ground speed 0..800 kt, NaN positions) are dropped.
-    """
-    if preset is not None:
-        raw = preset.apply(raw)
+def check_columns(raw: pd.DataFrame) -> None:
+    """Raise :class:`MissingColumnsError` listing the required columns ``raw`` lacks."""
     missing = [c for c in REQUIRED_COLUMNS if c not in raw.columns]
     if missing:
         raise MissingColumnsError(
@@ -154,7 +146,16 @@ def tracks_from_frame(raw: pd.DataFrame, preset: Preset | None = None) -> TrackT
             loc=("file",),
             extra={"missing_columns": missing},
         )
-    n_rows = len(raw)
+
+
+def canonical_points(raw: pd.DataFrame, preset: Preset | None = None) -> pd.DataFrame:
+    """Every row of ``raw`` (the contract's columns, aviation units, after a preset's
+    :meth:`~Preset.apply`) as the canonical SI columns :data:`COLUMNS`, unfiltered.
+
+    Raises :class:`MissingColumnsError` and :class:`TimestampParseError` (0-based row of
+    ``raw``). Used per file by :func:`tracks_from_frame` and per batch by the streaming reader.
+    """
+    check_columns(raw)
     raw = raw.reset_index(drop=True)
     time = _parse_timestamps(raw["timestamp"])
     icao24 = _key(raw, "icao24")
@@ -177,16 +178,44 @@ def tracks_from_frame(raw: pd.DataFrame, preset: Preset | None = None) -> TrackT
     )
     if preset is not None and preset.flight_key_is_callsign:
         frame["flight_id"] = frame["callsign"]
+    return frame
+
+
+def possible_points(frame: pd.DataFrame) -> np.ndarray:
+    """Boolean mask of the canonical points inside the possible ranges (lat ±90°, lon ±180°,
+    altitude -1,500..60,000 ft, ground speed 0..800 kt or absent, finite time)."""
     gs = frame["groundspeed"].to_numpy()
-    possible = (
-        frame["lat"].between(-90.0, 90.0)
-        & frame["lon"].between(-180.0, 180.0)
-        & frame["altitude"].between(_MIN_ALTITUDE_FT * FT, _MAX_ALTITUDE_FT * FT)
-        & pd.Series(np.isnan(gs) | ((gs >= 0.0) & (gs <= _MAX_GROUNDSPEED_KT * KT)))
-        & np.isfinite(frame["time"])
-    )
+    lat, lon = frame["lat"].to_numpy(), frame["lon"].to_numpy()
+    alt, t = frame["altitude"].to_numpy(), frame["time"].to_numpy()
+    with np.errstate(invalid="ignore"):
+        mask = (
+            (lat >= -90.0)
+            & (lat <= 90.0)
+            & (lon >= -180.0)
+            & (lon <= 180.0)
+            & (alt >= _MIN_ALTITUDE_FT * FT)
+            & (alt <= _MAX_ALTITUDE_FT * FT)
+            & (np.isnan(gs) | ((gs >= 0.0) & (gs <= _MAX_GROUNDSPEED_KT * KT)))
+            & np.isfinite(t)
+        )
+    return np.asarray(mask, dtype=bool)
+
+
+def tracks_from_frame(raw: pd.DataFrame, preset: Preset | None = None) -> TrackTable:
+    """Validate a DataFrame with the contract's columns (aviation units) into a :class:`TrackTable`.
+
+    Raises :class:`MissingColumnsError` listing absent required columns and
+    :class:`TimestampParseError` naming the first unparsable row. Rows with the same flight and
+    timestamp are duplicates (the first is kept); points outside the possible ranges (lat ±90°,
+    lon ±180°, altitude -1,500..60,000 ft, ground speed 0..800 kt, NaN positions) are dropped.
+    """
+    if preset is not None:
+        raw = preset.apply(raw)
+    n_rows = len(raw)
+    frame = canonical_points(raw, preset)
+    possible = possible_points(frame)
     n_impossible = int((~possible).sum())
-    frame = frame[possible.to_numpy()]
+    frame = frame[possible]
     before = len(frame)
     frame = frame.drop_duplicates(subset=["flight_id", "time"], keep="first")
     n_dup = before - len(frame)
