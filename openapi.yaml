@@ -4351,6 +4351,15 @@ components:
           - type: string
           - type: 'null'
           title: Error
+          description: Why it failed; while queued again, why its previous attempt
+            was cut off
+        attempts:
+          type: integer
+          minimum: 0.0
+          title: Attempts
+          description: 'Attempts started: a job whose replica died is run again by
+            another (AMAN_JOB_MAX_ATTEMPTS at most)'
+          default: 0
         created_at:
           type: string
           format: date-time

@@ -1,13 +1,17 @@
 """A small job framework for long work (path-library clustering, batch planning).
 
 A job is a row in ``jobs`` (kind, status queued/running/succeeded/failed, progress 0..1,
-result, error, timestamps). Jobs execute outside the request, each in a worker process of its
-own (:class:`JobRunner`): the worker opens its own database connection, reports progress (which
-doubles as a heartbeat), and commits the job's output together with the ``succeeded`` status in
-one transaction, so a failed job never leaves half-written output. Worker processes die with
-their server however it ends. A graceful stop hands the running and queued jobs back to the
-queue (queued, no owner), and the next start runs them again; at start-up, jobs left
-queued/running by a server that died (killed, crashed) are marked failed.
+result, error, attempts, timestamps), queued in the database and claimed by a worker of any
+replica on it (app/job_queue.py: ``FOR UPDATE SKIP LOCKED`` on PostgreSQL, an atomic update on
+SQLite). Jobs execute outside the request, each in a worker process of its own
+(:class:`JobRunner`): the worker opens its own database connection, reports progress, and
+commits the job's output together with the ``succeeded`` status in one transaction, so a
+failed or cut-off job never leaves half-written output. The replica holds a lease on each job
+it runs (renewed every quarter of ``AMAN_JOB_STALE_S``); a job whose replica died is queued
+again for any replica, up to ``AMAN_JOB_MAX_ATTEMPTS`` attempts, then failed (see
+app/job_queue.py for why retry). Worker processes die with their server however it ends; a
+graceful stop hands the running jobs back to the queue, where any live replica (or the next
+start) takes them.
 
 Job kinds are registered with :func:`register_job_kind` by the module that owns them::
 
@@ -25,20 +29,19 @@ import logging
 import multiprocessing
 import multiprocessing.connection
 import os
-import queue
 import signal
-import socket
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from datetime import timedelta
 from multiprocessing.process import BaseProcess
 from typing import Any
 
 from sqlalchemy import select, update
 from sqlalchemy.orm import Session, sessionmaker
 
+from app import job_queue
+from app.job_queue import Claim, owner_id
 from app.store.db import make_engine, make_sessionmaker
 from app.store.models import Job, utcnow
 
@@ -46,11 +49,28 @@ log = logging.getLogger("aman.jobs")
 
 JobFn = Callable[["JobContext"], dict[str, Any]]
 _KINDS: dict[str, str] = {}
+_NO_RETRY: set[str] = set()
+POLL_S = 1.0  # how often an idle worker looks for a job another replica queued [s]
+
+__all__ = ["JobContext", "JobRunner", "owner_id", "recover_interrupted", "register_job_kind"]
 
 
-def register_job_kind(kind: str, fn: JobFn) -> None:
-    """Register ``fn`` (a module-level function, importable in a worker) for ``kind``."""
+def register_job_kind(kind: str, fn: JobFn, *, retry: bool = True) -> None:
+    """Register ``fn`` (a module-level function, importable in a worker) for ``kind``.
+
+    ``retry``: a job whose replica died is run again (its output is only committed with its
+    success, so this is safe unless ``fn`` has effects outside its session: then False).
+    """
     _KINDS[kind] = f"{fn.__module__}:{fn.__qualname__}"
+    if retry:
+        _NO_RETRY.discard(kind)
+    else:
+        _NO_RETRY.add(kind)
+
+
+def retryable(kind: str) -> bool:
+    """Whether a job of ``kind`` cut off by its replica's death is run again."""
+    return kind not in _NO_RETRY
 
 
 def _resolve(path: str) -> JobFn:
@@ -59,11 +79,6 @@ def _resolve(path: str) -> JobFn:
     for part in name.split("."):
         obj = getattr(obj, part)
     return obj  # type: ignore[no-any-return]
-
-
-def owner_id() -> str:
-    """This process, as recorded on the jobs it runs: ``host:pid``."""
-    return f"{socket.gethostname()}:{os.getpid()}"
 
 
 @dataclass
@@ -78,6 +93,7 @@ class JobContext:
     params: dict[str, Any]
     session: Session
     _factory: sessionmaker[Session]
+    _claim: Claim | None = None
     _last: float = field(default=0.0)
 
     def progress(self, fraction: float, *, force: bool = False) -> None:
@@ -86,10 +102,11 @@ class JobContext:
         if not force and now - self._last < 0.5:
             return
         self._last = now
+        where = job_queue.mine(self._claim) if self._claim is not None else Job.id == self.job_id
         with self._factory() as s:
             s.execute(
                 update(Job)
-                .where(Job.id == self.job_id)
+                .where(where)
                 .values(progress=min(max(float(fraction), 0.0), 1.0), heartbeat_at=utcnow())
             )
             s.commit()
@@ -104,51 +121,50 @@ def _factory_for(url: str) -> sessionmaker[Session]:
     return _engines[url]
 
 
-def run_job(database_url: str, job_id: str, fn_path: str, owner: str) -> str:
-    """Execute one job to completion (in a worker process); returns its final status."""
+def run_job(database_url: str, claim: Claim, fn_path: str) -> str:
+    """Execute one claimed job to completion (in a worker process); returns its final status."""
     factory = _factory_for(database_url)
     with factory() as s:
-        params = s.scalar(select(Job.params).where(Job.id == job_id))
-        claimed = s.execute(
-            update(Job)
-            .where(Job.id == job_id, Job.status == "queued")
-            .values(status="running", started_at=utcnow(), heartbeat_at=utcnow(), owner=owner)
-        )
-        s.commit()
-    if _rowcount(claimed) != 1:  # gone, or taken by another process
-        return "missing"
-    params = dict(params or {})
+        params = s.scalar(select(Job.params).where(job_queue.mine(claim)))
+    if params is None:  # no longer ours: taken by another replica meanwhile
+        return "lost"
     session = factory()
     try:
-        ctx = JobContext(job_id=job_id, params=params, session=session, _factory=factory)
+        ctx = JobContext(
+            job_id=claim.job_id,
+            params=dict(params),
+            session=session,
+            _factory=factory,
+            _claim=claim,
+        )
         result = _resolve(fn_path)(ctx)
-        # Only while the job is still ours: a job that a restart meanwhile declared
-        # interrupted must not be overwritten by a late worker (its output is rolled back).
+        # Only while the attempt is still current: a job that another replica meanwhile
+        # declared dead (and retried) must not be overwritten by a late worker.
         done = session.execute(
             update(Job)
-            .where(Job.id == job_id, Job.status == "running", Job.owner == owner)
-            .values(status="succeeded", progress=1.0, result=result, finished_at=utcnow())
+            .where(job_queue.mine(claim))
+            .values(
+                status="succeeded", progress=1.0, result=result, error=None, finished_at=utcnow()
+            )
         )
-        if _rowcount(done) != 1:
+        if job_queue._rowcount(done) != 1:
             session.rollback()
-            log.warning("job %s: no longer running as %s, output discarded", job_id, owner)
+            log.warning("job %s: attempt %d no longer current, output discarded", *_ids(claim))
             return "lost"
         session.commit()
         return "succeeded"
     except Exception as exc:
         session.rollback()
         message = getattr(exc, "message", None) or str(exc) or type(exc).__name__
-        log.warning("job %s failed: %s", job_id, message)
-        with factory() as s:
-            s.execute(
-                update(Job)
-                .where(Job.id == job_id, Job.status == "running", Job.owner == owner)
-                .values(status="failed", error=message, finished_at=utcnow())
-            )
-            s.commit()
+        log.warning("job %s failed: %s", claim.job_id, message)
+        job_queue.fail(factory, claim, message)
         return "failed"
     finally:
         session.close()
+
+
+def _ids(claim: Claim) -> tuple[str, int]:
+    return claim.job_id, claim.attempt
 
 
 class _Stopped(Exception):
@@ -156,17 +172,21 @@ class _Stopped(Exception):
 
 
 class JobRunner:
-    """Runs jobs, at most ``workers`` at a time, each in a spawned worker process of its own
-    (``workers`` == 0: one at a time in a thread of this process, for tests and tools).
+    """Runs the database's queued jobs, at most ``workers`` at a time in this process, each in
+    a spawned worker process of its own (``workers`` == 0: one at a time in a thread of this
+    process, for tests and tools).
+
+    Its ``workers`` dispatcher threads claim jobs from the shared queue (app/job_queue.py):
+    at once when this process submits one, else every :data:`POLL_S`. A keeper thread renews
+    the leases of the jobs running here and sweeps for dead jobs of any replica.
 
     A process per job, not a pool: a worker that dies (out of memory, killed) takes only its
     own job with it, and a stop can end exactly the jobs it has to. The worker processes die
     with this one however it ends: a graceful stop (:meth:`shutdown`, from the lifespan on
-    SIGTERM) ends them within ``stop_grace_s`` and hands their jobs back to the queue, to be
-    run again by the next start (:meth:`resume`); a hard death (SIGKILL, a crash) is noticed by
-    every worker through its parent pipe (:func:`exit_with_parent`), which ends it at once —
-    its uncommitted output is rolled back, and the next start marks the job failed
-    (:func:`recover_interrupted`).
+    SIGTERM) ends them within ``stop_grace_s`` and hands their jobs back to the queue; a hard
+    death (SIGKILL, a crash) is noticed by every worker through its parent pipe
+    (:func:`exit_with_parent`), which ends it at once - its uncommitted output is rolled back,
+    and a live replica (or the next start) retries the job.
     """
 
     def __init__(
@@ -176,135 +196,145 @@ class JobRunner:
         workers: int,
         *,
         stop_grace_s: float = 3.0,
+        lease_s: float = 60.0,
+        max_attempts: int = 3,
     ) -> None:
         self.database_url = database_url
         self.factory = factory
         self.owner = owner_id()
         self.in_process = workers <= 0
         self.stop_grace_s = stop_grace_s
+        self.lease_s = lease_s
+        self.max_attempts = max_attempts
         # spawn, not fork: the server process has threads (uvicorn, DB pools).
         self._mp = multiprocessing.get_context("spawn")
-        self._queue: queue.Queue[str | None] = queue.Queue()
+        self._wake = threading.Event()
         self._lock = threading.Lock()
         self._stopping = threading.Event()
+        self.running: dict[str, Claim] = {}  # job id -> this process's claim on it
         self.processes: dict[str, BaseProcess] = {}  # job id -> its running worker process
         self._threads = [
             threading.Thread(target=self._dispatch, name=f"aman-jobs-{i}", daemon=True)
             for i in range(max(workers, 1))
         ]
-        for t in self._threads:
+        self._keeper = threading.Thread(target=self._keep, name="aman-jobs-lease", daemon=True)
+        self._started = False
+
+    def start(self) -> None:
+        """Start claiming jobs (once the database is migrated)."""
+        if self._started:
+            return
+        self._started = True
+        for t in [*self._threads, self._keeper]:
             t.start()
 
     def submit(self, kind: str, params: dict[str, Any]) -> str:
-        """Create the job row (committed) and queue it; returns the job id."""
+        """Create the job row (committed, queued for any replica); returns the job id."""
         if kind not in _KINDS:
             raise KeyError(f"unknown job kind {kind!r}")
         with self.factory() as s:
-            job = Job(kind=kind, status="queued", progress=0.0, params=params, owner=self.owner)
+            job = Job(kind=kind, status="queued", progress=0.0, params=params, attempts=0)
             s.add(job)
             s.commit()
             job_id = job.id
-        self._queue.put(job_id)
+        self._wake.set()
         return job_id
 
-    def resume(self) -> int:
-        """Queue the jobs handed back by a stopped server (queued, no owner); returns how many.
-
-        Each job is claimed with one conditional update, so of several processes starting
-        together exactly one runs it.
-        """
-        with self.factory() as s:
-            ids = s.scalars(
-                select(Job.id)
-                .where(Job.status == "queued", Job.owner.is_(None))
-                .order_by(Job.created_at)
-            ).all()
-        n = 0
-        for job_id in ids:
-            with self.factory() as s:
-                claimed = s.execute(
-                    update(Job)
-                    .where(Job.id == job_id, Job.status == "queued", Job.owner.is_(None))
-                    .values(owner=self.owner)
-                )
-                s.commit()
-            if _rowcount(claimed) == 1:
-                self._queue.put(job_id)
-                n += 1
-        if n:
-            log.info("resumed %d job(s) handed back by a stopped server", n)
-        return n
+    def recover(self) -> tuple[int, int]:
+        """Retry or fail the dead jobs of any replica (app/job_queue.py): (retried, failed)."""
+        retried, failed = job_queue.recover_dead(
+            self.factory,
+            self.lease_s,
+            self.max_attempts,
+            live_owner=self.owner if self._started else None,
+            retryable=retryable,
+        )
+        if retried:
+            self._wake.set()
+        return retried, failed
 
     def _dispatch(self) -> None:
-        while True:
-            job_id = self._queue.get()
-            if job_id is None:
-                return
+        while not self._stopping.is_set():
+            try:
+                claim = job_queue.claim_next(self.factory, self.owner)
+            except Exception:  # the database is away: try again at the next poll
+                log.exception("job queue: claim failed")
+                claim = None
+            if claim is None:
+                self._wake.wait(POLL_S)
+                self._wake.clear()
+                continue
+            with self._lock:
+                self.running[claim.job_id] = claim
             try:
                 if self._stopping.is_set():
                     raise _Stopped
-                self._run(job_id)
+                self._run(claim)
             except _Stopped:
-                self._hand_back(job_id)
+                job_queue.hand_back(self.factory, claim)
             except Exception:  # never let one job end the dispatcher
-                log.exception("job %s: dispatch failed", job_id)
-                self._fail(job_id, "the service could not start the job's worker")
+                log.exception("job %s: dispatch failed", claim.job_id)
+                job_queue.fail(self.factory, claim, "the service could not start the job's worker")
+            finally:
+                with self._lock:
+                    self.running.pop(claim.job_id, None)
 
-    def _run(self, job_id: str) -> None:
-        with self.factory() as s:
-            job = s.get(Job, job_id)
-            if job is None:
-                return
-            fn_path = _KINDS.get(job.kind)
+    def _keep(self) -> None:
+        """Renew this process's leases and sweep for dead jobs, every quarter of the lease."""
+        interval = max(self.lease_s / 4.0, 0.1)
+        while not self._stopping.wait(interval):
+            try:
+                with self._lock:
+                    claims = list(self.running.values())
+                for lost in job_queue.renew(self.factory, claims) if claims else []:
+                    self._lost(lost)
+                self.recover()
+            except Exception:  # the database is away: the next round tries again
+                log.exception("job queue: lease renewal failed")
+
+    def _lost(self, claim: Claim) -> None:
+        """The job is no longer this process's (another replica took it over): stop it."""
+        log.warning("job %s: attempt %d taken over by another replica, stopping it", *_ids(claim))
+        with self._lock:
+            proc = self.processes.get(claim.job_id)
+        if proc is not None:
+            proc.kill()  # its output could not be committed anyway (fenced)
+
+    def _run(self, claim: Claim) -> None:
+        fn_path = _KINDS.get(claim.kind)
         if fn_path is None:
-            self._fail(job_id, f"unknown job kind {job.kind!r} in this version of the service")
+            job_queue.fail(
+                self.factory,
+                claim,
+                f"unknown job kind {claim.kind!r} in this version of the service",
+            )
             return
         if self.in_process:
-            run_job(self.database_url, job_id, fn_path, self.owner)
+            run_job(self.database_url, claim, fn_path)
             return
         proc = self._mp.Process(
             target=worker_main,
-            args=(self.database_url, job_id, fn_path, self.owner),
-            name=f"aman-job-{job_id}",
+            args=(self.database_url, claim, fn_path),
+            name=f"aman-job-{claim.job_id}",
         )
         with self._lock:
             if self._stopping.is_set():
                 raise _Stopped
             proc.start()
-            self.processes[job_id] = proc
+            self.processes[claim.job_id] = proc
         proc.join()
         with self._lock:
-            self.processes.pop(job_id, None)
+            self.processes.pop(claim.job_id, None)
         if self._stopping.is_set():
             raise _Stopped  # ended by shutdown(): whatever it had not committed goes back
         if proc.exitcode != 0:  # the worker itself died (e.g. out of memory), not the job
-            self._fail(job_id, f"worker died ({_describe_exit(proc.exitcode)})")
-
-    def _fail(self, job_id: str, message: str) -> None:
-        with self.factory() as s:
-            s.execute(
-                update(Job)
-                .where(Job.id == job_id, Job.status.in_(("queued", "running")))
-                .values(status="failed", error=message, finished_at=utcnow())
-            )
-            s.commit()
-
-    def _hand_back(self, job_id: str) -> None:
-        with self.factory() as s:
-            s.execute(
-                update(Job)
-                .where(Job.id == job_id, Job.status.in_(("queued", "running")))
-                .values(
-                    status="queued", progress=0.0, owner=None, started_at=None, heartbeat_at=None
-                )
-            )
-            s.commit()
-        log.info("job %s handed back: it runs again when the service next starts", job_id)
+            job_queue.fail(self.factory, claim, f"worker died ({_describe_exit(proc.exitcode)})")
 
     def shutdown(self) -> None:
         """Stop: end the running workers (SIGTERM, then SIGKILL after ``stop_grace_s``) and
-        hand their jobs, and the queued ones, back to the queue for the next start."""
+        hand their jobs back to the queue, for another replica or the next start."""
         self._stopping.set()
+        self._wake.set()
         with self._lock:
             procs = list(self.processes.values())
         for p in procs:
@@ -314,16 +344,10 @@ class JobRunner:
             p.join(max(deadline - time.monotonic(), 0.0))
             if p.exitcode is None:
                 p.kill()
-        for _ in self._threads:
-            self._queue.put(None)
-        if self.in_process:
-            return  # a job running in a thread cannot be stopped; the next start recovers it
+        if not self._started or self.in_process:
+            return  # a job running in a thread cannot be stopped; its lease runs out
         for t in self._threads:
             t.join(self.stop_grace_s)
-
-
-def _rowcount(result: Any) -> int:
-    return int(getattr(result, "rowcount", 0) or 0)
 
 
 def _describe_exit(code: int | None) -> str:
@@ -355,54 +379,19 @@ def exit_with_parent(on_parent_death: Callable[[], None]) -> bool:
     return True
 
 
-def worker_main(database_url: str, job_id: str, fn_path: str, owner: str) -> None:
+def worker_main(database_url: str, claim: Claim, fn_path: str) -> None:
     """Entry point of a job's worker process."""
     # Ctrl-C reaches the whole process group; the server decides what happens to its jobs.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     # An orphan must not go on computing: when the server dies, exit at once; the database
-    # rolls back what was not committed and the next start marks the job failed.
+    # rolls back what was not committed and a live replica retries the job.
     exit_with_parent(lambda: os._exit(70))
-    run_job(database_url, job_id, fn_path, owner)
+    run_job(database_url, claim, fn_path)
 
 
-def _pid_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-def recover_interrupted(factory: sessionmaker[Session], stale_after_s: float) -> int:
-    """Mark failed the jobs whose process is gone; returns how many.
-
-    A job is dead when its owner ran on this host and that pid no longer exists, or when its
-    heartbeat is older than ``stale_after_s`` (a replica elsewhere that died).
-    """
-    host = socket.gethostname()
-    now = utcnow()
-    n = 0
-    with factory() as s:
-        jobs = s.scalars(select(Job).where(Job.status.in_(("queued", "running")))).all()
-        for job in jobs:
-            if job.status == "queued" and job.owner is None:
-                continue  # handed back by a graceful stop: JobRunner.resume runs it again
-            o_host, _, o_pid = (job.owner or ":").rpartition(":")
-            same_host_dead = (
-                o_host == host
-                and o_pid.isdigit()
-                and (int(o_pid) == os.getpid() or not _pid_alive(int(o_pid)))
-            )
-            last = job.heartbeat_at or job.started_at or job.created_at
-            stale = last is not None and now - last > timedelta(seconds=stale_after_s)
-            if same_host_dead or stale:
-                job.status = "failed"
-                job.error = "interrupted: the service restarted before the job finished"
-                job.finished_at = now
-                n += 1
-        s.commit()
-    if n:
-        log.warning("marked %d interrupted job(s) failed", n)
-    return n
+def recover_interrupted(
+    factory: sessionmaker[Session], stale_after_s: float, max_attempts: int = 3
+) -> tuple[int, int]:
+    """At start-up: retry or fail the jobs whose replica is gone (app/job_queue.py; a job of
+    this very pid is a previous incarnation's); returns (retried, failed)."""
+    return job_queue.recover_dead(factory, stale_after_s, max_attempts, retryable=retryable)

@@ -16,7 +16,7 @@ from fastapi.routing import APIRoute
 
 from app import errors, openapi_links, startup
 from app.deps import AppState
-from app.jobs import JobRunner, exit_with_parent, recover_interrupted
+from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
 from app.middleware import (
     RequestLogMiddleware,
@@ -68,12 +68,19 @@ def build_state(settings: Settings) -> AppState:
     url = settings.effective_database_url
     engine = make_engine(url)
     sessions = make_sessionmaker(engine)
-    runner = JobRunner(url, sessions, settings.job_workers, stop_grace_s=settings.job_stop_grace_s)
+    runner = JobRunner(
+        url,
+        sessions,
+        settings.job_workers,
+        stop_grace_s=settings.job_stop_grace_s,
+        lease_s=settings.job_stale_s,
+        max_attempts=settings.job_max_attempts,
+    )
     state = AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
     try:
         startup.prepare_database(state, _router_modules())
-        recover_interrupted(sessions, settings.job_stale_s)
-        runner.resume()
+        runner.recover()  # the jobs of replicas that died (this process's earlier self too)
+        runner.start()
     except BaseException:
         runner.shutdown()
         engine.dispose()

@@ -49,7 +49,16 @@ class Settings(BaseSettings):
     read_requires_key: bool = Field(default=False, description="GETs under /v1 need a key too.")
     job_workers: int = Field(default=1, ge=0, description="Processes for jobs (0 = in-thread).")
     job_stale_s: float = Field(
-        default=120.0, gt=0, description="A running job without heartbeat this long is dead [s]."
+        default=60.0,
+        gt=0,
+        description="The lease on a running job [s]: its replica renews it every quarter of "
+        "this; a job whose lease ran out (its replica died) is queued again for any replica.",
+    )
+    job_max_attempts: int = Field(
+        default=3,
+        ge=1,
+        le=100,
+        description="Attempts a job gets when its replica dies under it; then it fails.",
     )
     job_stop_grace_s: float = Field(
         default=3.0,

@@ -29,7 +29,16 @@ class JobOut(BaseModel):
     result: dict[str, Any] | None = Field(
         default=None, description="What the job made, e.g. {'path_library_id': ...}"
     )
-    error: str | None = None
+    error: str | None = Field(
+        default=None,
+        description="Why it failed; while queued again, why its previous attempt was cut off",
+    )
+    attempts: int = Field(
+        default=0,
+        ge=0,
+        description="Attempts started: a job whose replica died is run again by another "
+        "(AMAN_JOB_MAX_ATTEMPTS at most)",
+    )
     created_at: datetime
     started_at: datetime | None = None
     finished_at: datetime | None = None
@@ -44,6 +53,7 @@ def job_out(job: Job) -> JobOut:
         progress=job.progress,
         result=job.result,
         error=job.error,
+        attempts=job.attempts,
         created_at=job.created_at,
         started_at=job.started_at,
         finished_at=job.finished_at,

@@ -117,7 +117,11 @@ class PathLibraryRow(Base):
 
 
 class Job(Base):
-    """Long work executed outside the request (clustering, batch planning)."""
+    """Long work executed outside the request (clustering, batch planning).
+
+    Queued jobs have no owner; a replica's worker claims one (app/job_queue.py), recording
+    itself as ``owner`` and counting the attempt; ``heartbeat_at`` is its lease.
+    """
 
     __tablename__ = "jobs"
     id: Mapped[str] = mapped_column(String(64), primary_key=True, default=new_id)
@@ -128,10 +132,12 @@ class Job(Base):
     result: Mapped[dict[str, Any] | None] = mapped_column(JsonType)
     error: Mapped[str | None] = mapped_column(Text)
     owner: Mapped[str | None] = mapped_column(String(128))
+    attempts: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     started_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
     finished_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
     heartbeat_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
+    __table_args__ = (Index("ix_jobs_status_created_at", "status", "created_at"),)
 
 
 class Airport(Base):

@@ -29,3 +29,4 @@ def sleep_long(ctx: JobContext) -> dict[str, Any]:
 register_job_kind("test_write", write_then_succeed)
 register_job_kind("test_fail", write_then_fail)
 register_job_kind("test_sleep", sleep_long)
+register_job_kind("test_once", sleep_long, retry=False)  # effects outside its session

@@ -1,9 +1,9 @@
 """Job workers die with their server however it stops (issue 11): SIGTERM, then SIGKILL after
 a grace as ``docker stop`` does, leaves no process of the server behind and hands the running
 job back; the next start runs it again; a server killed outright (SIGKILL) takes its job worker
-with it too, and its job is then declared interrupted, not raced. A real ``aman serve`` with a
-job worker process, a real path-library build (DTW over every pair of 90 arrivals at 1000
-points, minutes of work) on a real SQLite file."""
+with it too, and its job is then queued again for another attempt, not raced. A real
+``aman serve`` with a job worker process, a real path-library build (DTW over every pair of 90
+arrivals at 1000 points, minutes of work) on a real SQLite file."""
 
 from __future__ import annotations
 
@@ -107,7 +107,8 @@ def test_stopped_server_leaves_no_job_worker_and_hands_the_job_back(tmp_path: Pa
     assert ended_by == "SIGTERM", f"the server ignored SIGTERM for {GRACE_S} s"
     assert stopped_s < GRACE_S
     job = _row(url, job_id)
-    assert (job.status, job.owner, job.progress) == ("queued", None, 0.0)  # handed back
+    # handed back, the cut attempt not counted
+    assert (job.status, job.owner, job.progress, job.attempts) == ("queued", None, 0.0, 0)
 
     # The next start runs the handed-back job again ...
     again = Server(url, tmp_path, env=env)
@@ -125,11 +126,13 @@ def test_stopped_server_leaves_no_job_worker_and_hands_the_job_back(tmp_path: Pa
     assert left == set(), [cmdline(pid) for pid, _ in left]  # no orphan goes on computing
     job = _row(url, job_id)
     assert job.status == "running" and job.result is None  # nothing of it committed
-    # the start after that declares it interrupted (its owner is gone), it does not race it
+    # the start after that finds its owner gone and queues it again (a library build is safe
+    # to retry: nothing of the cut-off attempt was committed), it does not race it
     engine = create_engine(url)
     try:
-        assert recover_interrupted(make_sessionmaker(engine), stale_after_s=3600) == 1
+        assert recover_interrupted(make_sessionmaker(engine), stale_after_s=3600) == (1, 0)
     finally:
         engine.dispose()
     job = _row(url, job_id)
-    assert job.status == "failed" and "interrupted" in (job.error or "")
+    assert (job.status, job.owner, job.attempts) == ("queued", None, 1)
+    assert "interrupted" in (job.error or "")

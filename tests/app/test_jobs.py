@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import socket
 import time
 from datetime import timedelta
 from pathlib import Path
@@ -61,42 +62,83 @@ def test_job_runs_in_a_worker_process(tmp_path: Path) -> None:
             assert job is not None and job.owner is not None
 
 
-def test_job_interrupted_by_restart_is_not_left_running(tmp_path: Path) -> None:
+def test_start_up_retries_dead_jobs_fails_spent_ones_and_leaves_live_replicas(
+    tmp_path: Path,
+) -> None:
+    """At start-up only dead jobs are touched (issue 16): one whose process on this host is
+    gone is queued again and run; one whose lease ran out on its last attempt fails, saying
+    so; one that a live replica elsewhere runs (fresh lease) is left to it."""
     settings = make_settings(tmp_path)
     with TestClient(create_app(settings)) as client:
         state = client.app.state.aman  # type: ignore[attr-defined]
         with state.sessions() as s:
-            # A job a previous server process was running when it was killed: its pid is gone.
+            # A job a previous server process on this host was running when it was killed.
             s.add(
                 Job(
                     id="cut-off",
-                    kind="test_sleep",
+                    kind="test_write",
+                    params={"icao": "EKCH"},
                     status="running",
-                    owner=f"{__import__('socket').gethostname()}:999999",
+                    owner=f"{socket.gethostname()}:999999",
+                    attempts=1,
                     started_at=utcnow(),
                     heartbeat_at=utcnow(),
                 )
             )
-            # One from another replica whose heartbeat stopped long ago.
+            # One of a replica elsewhere that stopped renewing its lease, on its last attempt.
             s.add(
                 Job(
-                    id="stale",
+                    id="spent",
                     kind="test_sleep",
-                    status="queued",
+                    status="running",
                     owner="elsewhere:1",
+                    attempts=settings.job_max_attempts,
                     heartbeat_at=utcnow() - timedelta(hours=1),
+                )
+            )
+            # One a live replica elsewhere is running.
+            s.add(
+                Job(
+                    id="alive",
+                    kind="test_sleep",
+                    status="running",
+                    owner="elsewhere:2",
+                    attempts=1,
+                    heartbeat_at=utcnow(),
                 )
             )
             s.commit()
     with TestClient(create_app(settings)) as client:  # the restart
-        for job_id in ("cut-off", "stale"):
-            body = client.get(f"/v1/jobs/{job_id}").json()
-            assert body["status"] == "failed", body
-            assert "interrupted" in body["error"]
+        body = _wait(client, "cut-off")
+        assert (body["status"], body["attempts"], body["error"]) == ("succeeded", 2, None), body
+        body = client.get("/v1/jobs/spent").json()
+        assert body["status"] == "failed", body
+        assert "interrupted" in body["error"] and "submit it again" in body["error"]
+        body = client.get("/v1/jobs/alive").json()
+        assert (body["status"], body["attempts"]) == ("running", 1), body
+
+
+def test_a_kind_without_retry_fails_when_its_replica_dies(tmp_path: Path) -> None:
+    settings = make_settings(tmp_path)
+    with TestClient(create_app(settings)) as client:
         state = client.app.state.aman  # type: ignore[attr-defined]
         with state.sessions() as s:
-            left = s.scalars(select(Job).where(Job.status == "running")).all()
-            assert left == []
+            s.add(
+                Job(
+                    id="once",
+                    kind="test_once",
+                    status="running",
+                    owner="elsewhere:3",
+                    attempts=1,
+                    heartbeat_at=utcnow() - timedelta(hours=1),
+                )
+            )
+            s.commit()
+        assert state.jobs.recover() == (0, 1)
+        body = client.get("/v1/jobs/once").json()
+        assert body["status"] == "failed" and "submit it again" in body["error"], body
+        with state.sessions() as s:
+            assert s.scalars(select(Job).where(Job.status == "running")).all() == []
 
 
 def test_unknown_job_is_problem_404(client: TestClient) -> None:
