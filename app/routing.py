@@ -8,12 +8,16 @@ one 54 MB body froze every other request of the process for minutes. :class:`Ama
 1. bounds the body in bytes (the body model's ``MAX_BODY_BYTES``, else
    :data:`app.schemas.limits.DEFAULT_BODY_BYTES`): a declared ``Content-Length`` over it is a
    413 before a byte is read, a chunked body is cut off once it passes it;
-2. decodes it with orjson in a worker thread, refusing NaN / Infinity (not JSON; the standard
-   library accepts them), numbers that overflow a double and nesting deeper than
-   :data:`~app.schemas.limits.MAX_JSON_DEPTH`, each a 422 naming where in the document;
+2. decodes it with orjson in a worker thread (on the loop for a body of at most
+   :data:`INLINE_BODY_BYTES`: less work than the hop to the thread pool and back), refusing
+   NaN / Infinity (not JSON; the standard library accepts them), numbers that overflow a
+   double and nesting deeper than :data:`~app.schemas.limits.MAX_JSON_DEPTH`, each a 422
+   naming where in the document;
 3. validates it against the model in the same thread and hands FastAPI the model instance,
    which FastAPI's own validation then accepts as it is (pydantic does not revalidate
-   instances).
+   instances). A body model may offer ``validate_fast(doc)``: an instance for a document of
+   its common, simple form, checked column-wise, or None to let pydantic validate (and name
+   what is wrong).
 
 Errors found in the thread are kept until FastAPI's own dependency solving reaches the body:
 authentication still answers first (a request without a key is a 401 whatever its body),
@@ -32,6 +36,7 @@ from collections.abc import Callable, Coroutine
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import orjson
 from fastapi import params
 from fastapi.exceptions import RequestValidationError
@@ -42,6 +47,11 @@ from starlette.responses import Response
 
 from app.errors import DEFERRED_BODY_ERROR, AppError, ContentTooLarge
 from app.schemas.limits import DEFAULT_BODY_BYTES, MAX_JSON_DEPTH
+
+# Bodies up to this size are decoded and validated on the event loop [bytes]: about a
+# millisecond of work at most, where the hop to the thread pool and back costs a tenth of that
+# in CPU and a scheduling round trip in latency (issue 11, profiled).
+INLINE_BODY_BYTES = 16 * 1024
 
 # Up to where in a refused body its JSON path is worked out for the message [bytes]: beyond,
 # the message gives the line and column only (the scan is Python, a few MB/s).
@@ -131,12 +141,40 @@ def too_deep(doc: Any, limit: int = MAX_JSON_DEPTH) -> list[str | int] | None:
     return walk(doc, 1)
 
 
+_NOT_STRUCTURE = bytes(c for c in range(256) if c not in b'"[]{}')
+_STEP = np.zeros(256, dtype=np.int32)
+_STEP[[ord("["), ord("{")]] = 1
+_STEP[[ord("]"), ord("}")]] = -1
+
+
+def nested_deeper_than(body: bytes, limit: int = MAX_JSON_DEPTH) -> bool:
+    """Whether the valid JSON document ``body`` nests containers deeper than ``limit`` (the
+    outermost at depth 1).
+
+    On the bytes, in a few C-speed passes: escaped backslashes and quotes dropped, then all
+    but quotes and brackets, then the strings (in the usual case, strings without brackets:
+    pairs of adjacent quotes); the depth is the running sum over the bracket structure left.
+    A few per cent of a Python walk over every value (which took as long as validating a
+    100-point wind query).
+    """
+    if b"\\" in body:
+        body = body.replace(b"\\\\", b"").replace(b'\\"', b"")
+    bare = body.translate(None, _NOT_STRUCTURE)
+    if len(bare) - bare.count(b'"') <= limit:  # not even that many brackets
+        return False
+    flat = bare.replace(b'""', b"")
+    if b'"' in flat:  # some string holds a bracket: drop the strings one by one
+        flat = b"".join(bare.split(b'"')[::2])
+    depth = np.cumsum(_STEP[np.frombuffer(flat, dtype=np.uint8)])
+    return bool(depth.max(initial=0) > limit)
+
+
 def decode_and_validate(body: bytes, validate: Callable[[Any], Any] | None) -> _Decoded:
     """Decode ``body`` (orjson) and validate it with ``validate``; errors are returned, not
     raised (they are reported once authentication has passed).
 
     The nesting is checked after the model accepted the document: a typed field refuses a
-    nested value at once, and a document over a list limit is refused without walking it.
+    nested value at once, and a document over a list limit is refused without scanning it.
     """
     try:
         doc = orjson.loads(body)
@@ -148,10 +186,11 @@ def decode_and_validate(body: bytes, validate: Callable[[Any], Any] | None) -> _
             value = validate(doc)
         except (RequestValidationError, AppError) as exc:
             return _Decoded(_REFUSED, exc)
-    deep = too_deep(doc)
-    if deep is not None:
+    if nested_deeper_than(body):
+        deep = too_deep(doc) or []  # where, walking the document (only for the message)
         msg = f"the document is nested deeper than {MAX_JSON_DEPTH} levels"
-        err = RequestValidationError([{"type": "json_invalid", "loc": ("body", *deep), "msg": msg}])
+        loc = ("body", *deep)
+        err = RequestValidationError([{"type": "json_invalid", "loc": loc, "msg": msg}])
         return _Decoded(_REFUSED, err)
     return _Decoded(value)
 
@@ -198,8 +237,11 @@ class AmanRoute(APIRoute):
                 raise ContentTooLarge(limit)
             if _is_json(request.headers.get("content-type")):
                 body = await _read(request, limit)
-                if body:
+                if len(body) <= INLINE_BODY_BYTES:
+                    decoded = decode_and_validate(body, validate) if body else None
+                else:
                     decoded = await run_in_threadpool(decode_and_validate, body, validate)
+                if decoded is not None:
                     request._json = decoded.value
                     if decoded.error is not None:
                         request.scope.setdefault("state", {})[DEFERRED_BODY_ERROR] = decoded.error
@@ -224,7 +266,11 @@ async def _read(request: Request, limit: int) -> bytes:
 
 
 def _validator(field: Any) -> Callable[[Any], Any]:
+    fast: Callable[[Any], Any] | None = getattr(field.field_info.annotation, "validate_fast", None)
+
     def validate(doc: Any) -> Any:
+        if fast is not None and (value := fast(doc)) is not None:
+            return value
         value, errors = field.validate(doc, {}, loc=("body",))
         if errors:
             raise RequestValidationError(errors)

@@ -6,14 +6,15 @@ Aviation units at the boundary: ``altitude_ft``, ``*_kt``, ``*_deg``, ISO-8601 U
 
 from __future__ import annotations
 
-import math
-from datetime import datetime
-from typing import Annotated, Any, ClassVar, Literal
+import re
+from collections.abc import Iterator, Sequence
+from datetime import UTC, datetime, timedelta
+from typing import Annotated, Any, ClassVar, Literal, overload
 
 import numpy as np
 import orjson
 from numpy.typing import NDArray
-from pydantic import AwareDatetime, BaseModel, Field
+from pydantic import AwareDatetime, BaseModel, Field, TypeAdapter, ValidationError
 
 from app.schemas.ids import ResourceId
 from app.schemas.limits import MAX_WIND_POINTS, WIND_QUERY_BODY_BYTES, MaxItems
@@ -115,14 +116,105 @@ class WindQuery(BaseModel):
         }
     }
 
+    @classmethod
+    def validate_fast(cls, doc: Any) -> WindQuery | None:
+        """The query of the JSON document ``doc`` validated column-wise, when every point is
+        of the plain form (four numbers-or-instants keys, numbers within the fields' bounds,
+        instants ``YYYY-MM-DDTHH:MM:SS[.ffffff]Z``); None otherwise, for pydantic to validate
+        and name what is wrong.
+
+        What this accepts pydantic accepts with the same values (the instants to the
+        microsecond): it only skips building a model per point, which cost more than the
+        interpolation of a 100-point query (issue 11).
+        """
+        if type(doc) is not dict or not doc.keys() <= _QUERY_KEYS:
+            return None
+        points, grib_id = doc.get("points"), doc.get("grib_id")
+        if type(points) is not list or not 1 <= len(points) <= MAX_WIND_POINTS:
+            return None
+        if grib_id is not None:
+            try:
+                grib_id = _RESOURCE_ID.validate_python(grib_id)
+            except ValidationError:
+                return None
+        if any(type(p) is not dict or len(p) != 4 for p in points):
+            return None
+        try:
+            columns = [[p[k] for p in points] for k in _POINT_NUMBERS]
+            times = [p["time"] for p in points]
+        except KeyError:
+            return None
+        if not {type(x) for c in columns for x in c} <= {float, int}:
+            return None
+        if {type(x) for x in times} != {str} or not _INSTANTS.fullmatch("\n".join(times) + "\n"):
+            return None
+        table = np.array(columns, dtype=np.float64)
+        lo, hi = _POINT_BOUNDS
+        if not (np.all(table >= lo[:, None]) and np.all(table <= hi[:, None])):
+            return None
+        try:  # numpy refuses days, hours, minutes and seconds out of range
+            us = np.array([x[:-1] for x in times], dtype="datetime64[us]").astype(np.int64)
+        except ValueError:
+            return None
+        if not np.all(np.abs(us) < _EXACT_US):  # beyond, us / 1e6 could round unlike timestamp()
+            return None
+        points = ColumnarPoints(table, us)  # a Sequence[WindPoint] standing in for the list
+        return cls.model_construct(grib_id=grib_id, points=points)  # type: ignore[arg-type]
+
     def to_domain(self) -> tuple[NDArray[np.float64], ...]:
         """Arrays lat [deg], lon [deg], altitude [m], time [POSIX s] of the points."""
+        if isinstance(self.points, ColumnarPoints):
+            table, us = self.points.table, self.points.microseconds
+            return table[0].copy(), table[1].copy(), table[2] * FT, us / 1e6
         # one pass over the points, one array (4, N): a third of four list comprehensions
         table = np.array(
             [(p.lat_deg, p.lon_deg, p.altitude_ft, p.time.timestamp()) for p in self.points],
             dtype=np.float64,
         ).T
         return table[0].copy(), table[1].copy(), table[2] * FT, table[3].copy()
+
+
+class ColumnarPoints(Sequence[WindPoint]):
+    """The points of a query validated column-wise (:meth:`WindQuery.validate_fast`): lat,
+    lon [deg] and altitude [ft] rows of ``table`` (3, N), the instants in POSIX
+    ``microseconds``; a point model is built only if one is asked for."""
+
+    def __init__(self, table: NDArray[np.float64], microseconds: NDArray[np.int64]) -> None:
+        self.table = table
+        self.microseconds = microseconds
+
+    def __len__(self) -> int:
+        return int(self.microseconds.shape[0])
+
+    @overload
+    def __getitem__(self, i: int) -> WindPoint: ...
+    @overload
+    def __getitem__(self, i: slice) -> list[WindPoint]: ...
+    def __getitem__(self, i: int | slice) -> WindPoint | list[WindPoint]:
+        if isinstance(i, slice):
+            return [self[k] for k in range(*i.indices(len(self)))]
+        lat, lon, alt = self.table[:, i].tolist()
+        time = _EPOCH + timedelta(microseconds=int(self.microseconds[i]))
+        return WindPoint(lat_deg=lat, lon_deg=lon, altitude_ft=alt, time=time)
+
+    def __iter__(self) -> Iterator[WindPoint]:
+        return (self[k] for k in range(len(self)))
+
+
+_QUERY_KEYS = frozenset(WindQuery.model_fields)
+_EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
+_EXACT_US = 2**53  # microseconds [POSIX] a double holds exactly (1685 to 2255)
+_POINT_NUMBERS = ("lat_deg", "lon_deg", "altitude_ft")
+assert set(WindPoint.model_fields) == {*_POINT_NUMBERS, "time"}
+_RESOURCE_ID: TypeAdapter[str] = TypeAdapter(ResourceId)
+# the bounds of the number fields (from their Field constraints, not repeated here)
+_POINT_BOUNDS = tuple(
+    np.array([getattr(m, key) for k in _POINT_NUMBERS for m in WindPoint.model_fields[k].metadata
+              if hasattr(m, key)], dtype=np.float64)
+    for key in ("ge", "le")
+)  # fmt: skip
+assert _POINT_BOUNDS[0].shape == _POINT_BOUNDS[1].shape == (3,)
+_INSTANTS = re.compile(r"(?:[1-9]\d{3}-\d\d-\d\dT\d\d:\d\d:\d\d(?:\.\d{1,6})?Z\n)+")
 
 
 class WindValue(BaseModel):
@@ -150,21 +242,23 @@ class WindOut(BaseModel):
 
         Serialised directly: validating and dumping 10,000s of response models through
         pydantic costs far more than the interpolation; the schema above still documents it.
-        orjson writes the rows (floats in their shortest round-trip form, as ``json.dumps``
-        does; missing values in the file, a GRIB bitmap, as null), 5x faster than formatting
-        them with ``repr`` into a template.
+        orjson writes the numbers of all rows at once (floats in their shortest round-trip
+        form, as ``json.dumps`` does; missing values in the file, a GRIB bitmap, as null),
+        which are then set into one template of the rows' objects: a tenth of building a dict
+        per row.
         """
         u, v = ms_to_kt(s.u), ms_to_kt(s.v)
         speed, direction = wind_from_uv(u, v)
-        table = np.column_stack([u, v, speed, direction, s.temperature])
-        rows = table.tolist()
-        if not np.all(np.isfinite(table)):
-            rows = [[x if math.isfinite(x) else None for x in row] for row in rows]
-        points = [dict(zip(_WIND_KEYS, row, strict=True)) for row in rows]
-        return orjson.dumps({"grib_id": grib_id, "vertical_coordinate": vertical, "points": points})
+        table = np.column_stack([u, v, speed, direction, s.temperature]).astype(np.float64)
+        table[~np.isfinite(table)] = np.nan  # written as null
+        numbers = orjson.dumps(table.ravel(), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
+        rows = b",".join([_WIND_ROW] * table.shape[0]) % tuple(numbers.split(b","))
+        head = orjson.dumps({"grib_id": grib_id, "vertical_coordinate": vertical})[:-1]
+        return head + b',"points":[' + rows + b"]}"
 
 
 _WIND_KEYS = ("u_kt", "v_kt", "speed_kt", "direction_from_deg", "temperature_k")
+_WIND_ROW = ("{" + ",".join(f'"{k}":%s' for k in _WIND_KEYS) + "}").encode()
 
 
 def meta_to_json(m: FieldMetadata) -> dict[str, Any]:
