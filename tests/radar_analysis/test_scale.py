@@ -13,9 +13,12 @@ from scipy.spatial.distance import squareform
 from sklearn.metrics import adjusted_rand_score
 
 from planner.paths import ApproachPath
+from radar_analysis.build import BuildParams, build_path_library
 from radar_analysis.dtw import distance_matrix
 from radar_analysis.dtw_kernel import pair_distances
 from radar_analysis.estimator import PathLearner
+from radar_analysis.io import read_tracks
+from radar_analysis.presets import PRESETS
 from radar_analysis.scale import (
     DaskSession,
     ScaleParams,
@@ -24,7 +27,7 @@ from radar_analysis.scale import (
     lower_bounds,
     stratified_sample,
 )
-from tests.radar_analysis.scaled_tracks import perturbed_copies, real_arrivals
+from tests.radar_analysis.scaled_tracks import SOURCE, perturbed_copies, real_arrivals
 
 
 @settings(max_examples=50, deadline=None)
@@ -139,3 +142,19 @@ def test_scaled_gives_the_exact_flows(n: int, sample: int) -> None:
         assert b.n_tracks == pytest.approx(a.n_tracks, rel=0.05)
         assert b.distance == pytest.approx(a.distance, rel=0.02)
         assert b.nominal_time == pytest.approx(a.nominal_time, rel=0.02)
+
+
+def test_build_uses_the_scaled_path_above_exact_max() -> None:
+    # The library build (BuildParams.scale) on the real ESGG day: above exact_max the runway's
+    # arrivals are sampled, every arrival still belongs to a path or is an outlier.
+    table = read_tracks(SOURCE, PRESETS["esgg"])
+    params = BuildParams(
+        snap_to_fixes=False,
+        learn_eta_model=False,
+        scale=ScaleParams(exact_max=50, sample_size=60, dask=False),
+    )
+    lib = build_path_library(table, "ESGG", params).library
+    rec = lib.clustering["per_runway"]["03"]["scale"]
+    assert rec["sample_size"] == 60 and rec["n_assigned"] == lib.clustering["n_tracks"] - 60
+    members = sum(p.n_tracks for p in lib.paths) + lib.clustering["n_outliers"]
+    assert members == lib.clustering["n_tracks"]
