@@ -164,6 +164,7 @@ def _one(n: int, workers: int, out: Any) -> None:
             "exact_frac": sc.get("exact_dtw_fraction"),
             "scaled": bool(sc),
             "progress_calls": len(seen),
+            "stages": learner.stage_seconds_,
         }
     )
 
@@ -183,6 +184,8 @@ def scale(sizes: list[int], workers: list[int]) -> None:
             print(f"radar_scale_wall_{tag}: {r['wall']:.2f} s")
             print(f"radar_scale_peak_rss_{tag}: {r['rss']:.0f} MB")
             print(f"radar_scale_paths_{tag}: {r['paths']}")
+            for stage, sec in r["stages"].items():
+                print(f"radar_scale_stage_{stage}_{tag}: {sec:.2f} s")
             if r["scaled"]:
                 print(f"radar_scale_exact_dtw_fraction_{tag}: {r['exact_frac']:.3f}")
                 if wall_1 is None and w == workers[0]:

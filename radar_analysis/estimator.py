@@ -9,6 +9,7 @@ the saved library (the service's ``POST .../match``) give the same answers.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from typing import Any, Self
 
@@ -135,7 +136,9 @@ class PathLearner:
             )
             del square
         params = self.extraction or ExtractionParams()
+        t0 = time.perf_counter()
         paths = path_statistics(tracks, labels, medoids, self.fixes, params, dask, cb_paths)
+        t1 = time.perf_counter()
         self.distance_matrix_ = d
         self.clustering_: Clustering = clus
         self.labels_ = labels
@@ -145,6 +148,12 @@ class PathLearner:
         self.n_points_ = tracks.features.shape[1]
         base = self.time_model or TimeToGoModel()
         self.time_model_ = fit_time_model(tracks, paths, base) if self.learn_time_model else base
+        # Wall time of the stages [s] (benchmarks/radar_scale.py prints them).
+        self.stage_seconds_ = {
+            **(sc.seconds if sc is not None else {}),
+            "path_statistics": t1 - t0,
+            "time_model": time.perf_counter() - t1,
+        }
         summary = self._clustering_summary(tracks, clus, labels)
         if sc is not None:
             summary["scale"] = sc.summary(scale)

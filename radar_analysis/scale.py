@@ -44,6 +44,7 @@ import importlib
 import itertools
 import math
 import os
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, TypeVar
@@ -99,8 +100,9 @@ class DaskSession:
     """A Dask client made on first use and closed with the session (a context manager).
 
     ``scheduler`` names a running scheduler (``tcp://host:8786``); without one a
-    ``LocalCluster`` is started (no dashboard, one thread per worker: the DTW kernel is serial
-    inside a task, the workers are the parallelism).
+    ``LocalCluster`` is started (on loopback, LocalCluster's default; its HTTP server on a free
+    port; one thread per worker: the DTW kernel is serial inside a task, the workers are the
+    parallelism).
     """
 
     def __init__(self, params: ScaleParams | None = None) -> None:
@@ -124,7 +126,9 @@ class DaskSession:
                     n_workers=p.n_workers or os.cpu_count() or 1,
                     threads_per_worker=1,
                     processes=p.processes,
-                    dashboard_address=None,
+                    # The scheduler's HTTP server starts even without a dashboard: a free
+                    # port, not 8787 (another cluster on the machine may hold it).
+                    dashboard_address="127.0.0.1:0",
                 )
                 self._client = dist.Client(self._cluster)
         return self._client
@@ -394,6 +398,7 @@ class ScaledClustering:
     n_assigned: int
     n_centres: int
     n_exact: int
+    seconds: dict[str, float]
 
     def summary(self, params: ScaleParams) -> dict[str, Any]:
         """The library's ``clustering["scale"]`` record."""
@@ -427,8 +432,11 @@ def cluster_scaled(
     strata = entry_sectors(tracks.features, params.n_sectors)
     sample = stratified_sample(strata, params.sample_size, params.min_per_sector, rng)
     cb_dtw, cb_assign = split_progress(progress, (0.0, 0.6, 1.0))
+    t0 = time.perf_counter()
     d = matrix(tracks.features[sample], window_fraction, session, cb_dtw)
+    t1 = time.perf_counter()
     clus = cluster(d)
+    seconds = {"sample_dtw": t1 - t0, "sample_ward_silhouettes": time.perf_counter() - t1}
     square = squareform(d, checks=False)
     med_local = []
     radius = np.empty(clus.n_clusters)
@@ -443,7 +451,9 @@ def cluster_scaled(
     n_exact = 0
     if med_local and rest.size:
         centres = np.ascontiguousarray(tracks.features[sample[med_local]])
+        t2 = time.perf_counter()
         a = assign_all(tracks.features, rest, centres, half, params.chunk, session, cb_assign)
+        seconds["assignment"] = time.perf_counter() - t2
         labels[rest] = np.where(a.distance <= radius[a.nearest], a.nearest, -1)
         n_exact = a.n_exact
         med_local = [
@@ -462,6 +472,7 @@ def cluster_scaled(
         n_assigned=int(rest.size),
         n_centres=len(med_local),
         n_exact=n_exact,
+        seconds=seconds,
     )
 
 
