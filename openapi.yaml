@@ -715,6 +715,185 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /v1/track-store/{airport_icao}:
+    post:
+      tags:
+      - radar analysis
+      summary: Stream a track file into the airport's track store (stored by UTC day)
+      description: 'The file is read in batches (never whole), its points are split
+        by UTC day, each flight
+
+        is given to the day of its last point (its landing) and every day it touches
+        is merged with
+
+        the stored one (points already stored are duplicates). Each day''s report
+        counts the rows
+
+        read, the points dropped by reason and the flights, with the arrivals into
+        the airport and
+
+        the others by reason. All the run''s days are written and fsynced before the
+        answer, and a
+
+        refused file changes no day. Missing columns, an unparsable timestamp (its
+        0-based row) or a
+
+        corrupt file are a 422 naming the file, binary content that is not Parquet
+        or gzip a 415.'
+      operationId: ingest_track_file
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: airport_icao
+        in: path
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z]{4}$
+          title: Airport Icao
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              $ref: '#/components/schemas/Body_ingest_track_file'
+      responses:
+        '201':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/TrackStoreIngestOut'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '403':
+          description: Forbidden
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Request Entity Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Unsupported Media Type
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/track-store/{airport_icao}/days:
+    get:
+      tags:
+      - radar analysis
+      summary: The stored days of the airport's track store, with their reports
+      description: 'Every stored day in the range (all when omitted), oldest first;
+        an airport without a
+
+        store has none.'
+      operationId: list_track_days
+      security:
+      - HTTPBearer: []
+      parameters:
+      - name: airport_icao
+        in: path
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z]{4}$
+          title: Airport Icao
+      - name: from_day
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            format: date
+          - type: 'null'
+          description: First UTC day (ISO date)
+          title: From Day
+        description: First UTC day (ISO date)
+      - name: to_day
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            format: date
+          - type: 'null'
+          description: Last UTC day, inclusive
+          title: To Day
+        description: Last UTC day, inclusive
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/TrackDayList'
+        '500':
+          description: Internal Server Error
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Entity
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/path-libraries:
     post:
       tags:
@@ -729,7 +908,13 @@ paths:
         DTW pairs done, its result `{"path_library_id": ...}`. A track set without
         an arrival
 
-        into the airport fails the job with that message and stores nothing.'
+        into the airport fails the job with that message and stores nothing. With
+        `track_store`
+
+        the job reads the airport''s stored days `from_day`..`to_day` (UTC, inclusive)
+        instead of
+
+        a track set; a range without a stored day is a 422 naming `track_store.from_day`.'
       operationId: create_path_library
       security:
       - HTTPBearer: []
@@ -3059,6 +3244,28 @@ components:
       title: BBoxOut
       description: Horizontal extent; ``lon_min_deg > lon_max_deg`` when the grid
         crosses 180 deg.
+    Body_ingest_track_file:
+      properties:
+        file:
+          type: string
+          format: binary
+          contentMediaType: application/octet-stream
+          title: File
+          description: The track file (any day or days)
+        preset:
+          type: string
+          enum:
+          - opensky
+          - esgg
+          - eidw
+          - osn
+          title: Preset
+          description: Column layout, as for POST /v1/tracks
+          default: opensky
+      type: object
+      required:
+      - file
+      title: Body_ingest_track_file
     Body_upload_grib:
       properties:
         file:
@@ -3276,6 +3483,117 @@ components:
       title: CruiseLimitsIn
       description: 'Cruise limits (GD eq. 6: h_min1, h_max1 and the Mach range of
         the cruise).'
+    DayReportOut:
+      properties:
+        day:
+          type: string
+          format: date
+          title: Day
+          description: The UTC day (ISO date)
+        n_rows:
+          type: integer
+          title: N Rows
+          description: Rows read with a time on this day
+        n_points:
+          type: integer
+          title: N Points
+          description: Points stored with the day's flights
+        n_flights:
+          type: integer
+          title: N Flights
+          description: Flights (a flight key split at time gaps longer than max_gap_s),
+            each on the day of its last point, so one landing after midnight keeps
+            the evening's points
+        n_duplicates_dropped:
+          type: integer
+          title: N Duplicates Dropped
+          description: Rows with a flight and time already stored
+        n_impossible_dropped:
+          type: integer
+          title: N Impossible Dropped
+          description: Rows outside the possible ranges (lat/lon, altitude -1,500..60,000
+            ft, ground speed 0..800 kt, missing position)
+        start:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Start
+          description: 'First stored point (UTC); null: no point'
+        end:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: End
+          description: 'Last stored point (UTC); null: no point'
+        sources:
+          items:
+            type: string
+          type: array
+          title: Sources
+          description: Files read into this day
+        track_end:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Track End
+          description: Where the files' tracks end (runway / final)
+        airport_icao:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Airport Icao
+        n_arrivals:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: N Arrivals
+          description: Flights landing on a runway of the airport (within 60 NM)
+        excluded_by_reason:
+          additionalProperties:
+            type: integer
+          type: object
+          title: Excluded By Reason
+          description: The other flights by reason (other_airport, stops_short, departure,
+            overflight, too_short, go_around, too_few_points); with n_arrivals they
+            add up to n_flights
+        runways:
+          additionalProperties:
+            type: integer
+          type: object
+          title: Runways
+          description: Arrivals per landing runway
+        max_gap_s:
+          type: number
+          title: Max Gap S
+          description: Time gap that splits a flight key into flights [s]
+        ingested_at:
+          type: string
+          format: date-time
+          title: Ingested At
+          description: When the day was last written (UTC)
+      type: object
+      required:
+      - day
+      - n_rows
+      - n_points
+      - n_flights
+      - n_duplicates_dropped
+      - n_impossible_dropped
+      - start
+      - end
+      - sources
+      - track_end
+      - airport_icao
+      - n_arrivals
+      - excluded_by_reason
+      - runways
+      - max_gap_s
+      - ingested_at
+      title: DayReportOut
+      description: 'One stored UTC day: what it holds and what ingestion dropped for
+        it.'
     DescentIn:
       properties:
         aircraft_type:
@@ -5081,12 +5399,21 @@ components:
     PathLibraryBuildIn:
       properties:
         track_set_id:
-          type: string
-          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+          anyOf:
+          - type: string
+            pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+            description: 'Id: letters, digits, ''.'', ''_'', ''-'' (up to 64)'
+            examples:
+            - demo-esgg
+          - type: 'null'
           title: Track Set Id
           description: A track set from POST /v1/tracks
-          examples:
-          - demo-esgg
+        track_store:
+          anyOf:
+          - $ref: '#/components/schemas/TrackStoreRange'
+          - type: 'null'
+          description: Learn from these UTC days of the airport's track store (POST
+            /v1/track-store/{airport_icao}; GET .../days lists them)
         airport_icao:
           type: string
           pattern: ^[A-Za-z]{4}$
@@ -5168,11 +5495,15 @@ components:
           default: 3
       type: object
       required:
-      - track_set_id
       - airport_icao
       title: PathLibraryBuildIn
-      description: Learn an airport's approach paths from a stored track set (runs
-        as a job).
+      description: 'Learn an airport''s approach paths from a stored track set, or
+        from a range of days of
+
+        the airport''s track store (runs as a job). Exactly one of ``track_set_id``
+        and
+
+        ``track_store`` is given.'
       examples:
       - airport_icao: ESGG
         track_set_id: demo-esgg-tracks
@@ -7552,6 +7883,18 @@ components:
 
         Tmin/Tmax); ``*_given_previous_s``: given the times met before (the check
         applied).'
+    TrackDayList:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/DayReportOut'
+          type: array
+          title: Items
+      type: object
+      required:
+      - items
+      title: TrackDayList
+      description: Stored days, oldest first.
     TrackPoint:
       properties:
         time:
@@ -7682,6 +8025,71 @@ components:
           n_rows: 9739
         sha256: 25cd0d88ea2b1f36200ea2f1ed62ec8ce7c8c6be02ee2dffa3202e475435593e
         start: '2019-04-10T03:24:06Z'
+    TrackStoreIngestOut:
+      properties:
+        airport_icao:
+          type: string
+          title: Airport Icao
+        days:
+          items:
+            $ref: '#/components/schemas/DayReportOut'
+          type: array
+          title: Days
+          description: 'Days written: those the file touched and stored neighbours
+            re-joined'
+        n_rows:
+          type: integer
+          title: N Rows
+          description: Rows read
+        n_points:
+          type: integer
+          title: N Points
+          description: Valid points read
+        n_batches:
+          type: integer
+          title: N Batches
+          description: Batches the file was read in (never all at once)
+        n_undated_dropped:
+          type: integer
+          title: N Undated Dropped
+          description: Rows without a usable time (in no day)
+      type: object
+      required:
+      - airport_icao
+      - days
+      - n_rows
+      - n_points
+      - n_batches
+      - n_undated_dropped
+      title: TrackStoreIngestOut
+      description: 'An ingest run: the days it wrote (durable when this answer is
+        sent) and its totals.'
+      examples:
+      - airport_icao: EIDW
+        days: []
+        n_batches: 1
+        n_points: 43689
+        n_rows: 43689
+        n_undated_dropped: 0
+    TrackStoreRange:
+      properties:
+        from_day:
+          type: string
+          format: date
+          title: From Day
+          description: First UTC day (ISO date, e.g. 2022-07-08)
+        to_day:
+          type: string
+          format: date
+          title: To Day
+          description: Last UTC day, inclusive (ISO date)
+      type: object
+      required:
+      - from_day
+      - to_day
+      title: TrackStoreRange
+      description: UTC days ``from_day`` .. ``to_day`` (inclusive) of the airport's
+        track store.
     TrajectoryPointOut:
       properties:
         time:

@@ -35,6 +35,11 @@ class Settings(BaseSettings):
         description="SQLAlchemy URL; empty means a SQLite file under data_dir (aman.db).",
     )
     data_dir: Path = Field(default=Path("./var"), description="Working directory for files.")
+    track_store_dir: Path | None = Field(
+        default=None,
+        description="Root of the track store (Parquet files by airport and UTC day); empty "
+        "means data_dir/tracks. Replicas must share it (one volume, mounted at the same path).",
+    )
     api_keys: dict[str, Role] = Field(
         default_factory=dict,
         description='JSON object mapping each bearer key to its role, e.g. {"k1": "planner"}.',
@@ -103,6 +108,11 @@ class Settings(BaseSettings):
         if self.database_url:
             return self.database_url
         return f"sqlite:///{(self.data_dir / 'aman.db').resolve()}"
+
+    @property
+    def effective_track_store_dir(self) -> Path:
+        """The track store's root, defaulting to ``data_dir/tracks`` (absolute)."""
+        return (self.track_store_dir or self.data_dir / "tracks").resolve()
 
     def keys(self) -> dict[str, Role]:
         """Bearer keys and their roles."""

@@ -8,6 +8,7 @@ ROUTER_MODULES = [
     "jobs",
     "weather",
     "tracks",
+    "track_store",
     "path_libraries",
     "trajectories",
     "fuel",

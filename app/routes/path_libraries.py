@@ -39,6 +39,7 @@ from app.services.path_library_store import (
     save_library,
     time_model,
 )
+from app.services.track_days import range_params
 from app.store.models import Airport, PathLibraryRow, TrackSet
 from planner.aerodromes import UnknownRunwayError
 from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError, UnknownAirportError
@@ -71,14 +72,26 @@ def create_path_library(
     """Queue a job that selects the arrivals into the airport, clusters them (DTW + Ward) and
     extracts one path per flow. Poll `GET /v1/jobs/{job_id}`: its progress is the fraction of
     DTW pairs done, its result `{"path_library_id": ...}`. A track set without an arrival
-    into the airport fails the job with that message and stores nothing."""
-    if session.get(TrackSet, body.track_set_id) is None:
-        raise NotFound(f"no track set {body.track_set_id}", loc=("body", "track_set_id"))
+    into the airport fails the job with that message and stores nothing. With `track_store`
+    the job reads the airport's stored days `from_day`..`to_day` (UTC, inclusive) instead of
+    a track set; a range without a stored day is a 422 naming `track_store.from_day`."""
+    if (body.track_set_id is None) == (body.track_store is None):
+        raise Unprocessable(
+            "give exactly one of track_set_id and track_store", loc=("body", "track_set_id")
+        )
     try:
         airport_position(body.airport_icao)
     except UnknownAirportError as exc:
         raise Unprocessable(exc.message, loc=("body", "airport_icao")) from exc
-    job_id = state.jobs.submit(JOB_KIND, body.model_dump(mode="json"))
+    params = body.model_dump(mode="json")
+    if body.track_store is not None:
+        r = body.track_store
+        params["track_store"] = range_params(
+            state.settings, body.airport_icao, r.from_day, r.to_day
+        )
+    elif session.get(TrackSet, body.track_set_id) is None:
+        raise NotFound(f"no track set {body.track_set_id}", loc=("body", "track_set_id"))
+    job_id = state.jobs.submit(JOB_KIND, params)
     return JobAccepted(job_id=job_id)
 
 

@@ -43,6 +43,7 @@ from app.schemas.limits import (
     PATH_LIBRARY_BODY_BYTES,
     MaxItems,
 )
+from app.schemas.track_store import TrackStoreRange
 from planner.paths import ApproachPath, PathLibrary, PathWaypoint, Range, SpeedProfile
 from planner.units import FT, KT, NM, from_posix, to_posix
 from radar_analysis.predict import Candidate, Prediction
@@ -171,9 +172,16 @@ def track_meta(preset: str, report: Any) -> dict[str, Any]:
 
 
 class PathLibraryBuildIn(BaseModel):
-    """Learn an airport's approach paths from a stored track set (runs as a job)."""
+    """Learn an airport's approach paths from a stored track set, or from a range of days of
+    the airport's track store (runs as a job). Exactly one of ``track_set_id`` and
+    ``track_store`` is given."""
 
-    track_set_id: ResourceId = Field(description="A track set from POST /v1/tracks")
+    track_set_id: ResourceId | None = Field(None, description="A track set from POST /v1/tracks")
+    track_store: TrackStoreRange | None = Field(
+        None,
+        description="Learn from these UTC days of the airport's track store "
+        "(POST /v1/track-store/{airport_icao}; GET .../days lists them)",
+    )
     airport_icao: Icao
     runway: RunwayId | None = Field(
         None,

@@ -7,7 +7,8 @@ and plans do not re-parse it; a PUT changes ``updated_at`` and so the key.
 
 from __future__ import annotations
 
-from datetime import datetime
+from datetime import date, datetime
+from pathlib import Path
 from typing import Any
 
 from sqlalchemy import bindparam, select
@@ -25,11 +26,12 @@ from planner.paths import PathLibrary
 from planner.units import NM
 from radar_analysis.build import BuildParams, build_path_library
 from radar_analysis.errors import RadarAnalysisError
-from radar_analysis.io import read_tracks
+from radar_analysis.io import TrackTable, read_tracks
 from radar_analysis.landing import LandingCriteria
 from radar_analysis.library_io import library_from_dict, library_to_dict
 from radar_analysis.segment import airport_position
 from radar_analysis.time_to_go import TimeToGoModel
+from radar_analysis.track_store import TrackStore
 
 JOB_KIND = "path_library"
 
@@ -134,13 +136,7 @@ def run_path_library_job(ctx: JobContext) -> dict[str, Any]:
     airport, too few tracks for the clusters asked) fails the job and writes nothing.
     """
     p = ctx.params
-    ts = ctx.session.get(TrackSet, p["track_set_id"])
-    if ts is None:
-        raise RadarAnalysisError(f"track set {p['track_set_id']} no longer exists")
-    data = get_blob(ctx.session, ts.sha256)
-    if data is None:
-        raise RadarAnalysisError(f"the content of track set {ts.id} is missing")
-    table = read_tracks(data, preset_for(ts.options_key or "opensky"))
+    table, provenance = _job_tracks(ctx.session, p)
     params = BuildParams(
         radius=float(p["radius_nm"]) * NM,
         n_clusters=p.get("n_clusters"),
@@ -158,9 +154,29 @@ def run_path_library_job(ctx: JobContext) -> dict[str, Any]:
         ctx.session,
         res.library,
         source_job_id=ctx.job_id,
-        provenance={"track_set_id": ts.id},
+        provenance=provenance,
     )
     return {"path_library_id": row.id}
+
+
+def _job_tracks(session: Session, p: dict[str, Any]) -> tuple[TrackTable, dict[str, Any]]:
+    """The tracks a build job learns from: its track set, or its day range of the airport's
+    track store (``params["track_store"]``: the store's root and the ISO days), with the
+    provenance the library records."""
+    rng = p.get("track_store")
+    if rng:
+        table = TrackStore(Path(rng["root"])).read(
+            date.fromisoformat(rng["from_day"]), date.fromisoformat(rng["to_day"])
+        )
+        days = {k: rng[k] for k in ("from_day", "to_day")}
+        return table, {"track_store": {"airport_icao": p["airport_icao"], **days}}
+    ts = session.get(TrackSet, p["track_set_id"])
+    if ts is None:
+        raise RadarAnalysisError(f"track set {p['track_set_id']} no longer exists")
+    data = get_blob(session, ts.sha256)
+    if data is None:
+        raise RadarAnalysisError(f"the content of track set {ts.id} is missing")
+    return read_tracks(data, preset_for(ts.options_key or "opensky")), {"track_set_id": ts.id}
 
 
 register_job_kind(JOB_KIND, run_path_library_job)

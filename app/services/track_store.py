@@ -60,7 +60,7 @@ def check_media(data: bytes) -> None:
         )
 
 
-def _in_file(exc: RadarAnalysisError) -> RadarAnalysisError:
+def in_file(exc: RadarAnalysisError) -> RadarAnalysisError:
     """The reader's error located in the uploaded file (``body.file...``)."""
     loc = tuple(exc.loc or ())
     if loc[:1] == ("file",):
@@ -75,7 +75,7 @@ def ingest(data: bytes, preset: str) -> TrackTable:
     try:
         table = read_tracks(data, preset_for(preset))
     except RadarAnalysisError as exc:
-        raise _in_file(exc) from exc
+        raise in_file(exc) from exc
     r = table.report
     if r.n_points == 0:
         raise Unprocessable(
