@@ -73,6 +73,12 @@ class Curve:
             return float(self.fuel[1] / self.time[1] * t)
         return float(np.interp(t, self.time, self.fuel))
 
+    def at_many(self, t: FloatArray) -> FloatArray:
+        """:meth:`at` for an array of absorbed seconds (one numpy call, not one per value)."""
+        if self.kind in ("holding", "path_stretch"):
+            return np.asarray(self.fuel[1] / self.time[1] * t, dtype=float)
+        return np.asarray(np.interp(t, self.time, self.fuel), dtype=float)
+
     def mach_at(self, t: float) -> float:
         """The mechanism's Mach for ``t`` absorbed seconds."""
         return float(np.interp(t, self.time, self.mach))
@@ -380,21 +386,21 @@ def _mix(delay: float, curves: list[Curve]) -> dict[str, float]:
         x = np.append(x, top) if x.size == 0 or x[-1] < top else x
         if x.size < 2:
             continue
-        f = np.array([c.at(float(v)) for v in x])
+        f = c.at_many(x)
         dx = np.diff(x)
         lengths.append(dx)
         rates.append(np.diff(f) / dx)
         owners.append(np.full(dx.size, k))
-    length = np.concatenate(lengths)
-    rate = np.concatenate(rates)
-    own = np.concatenate(owners)
-    left = delay
-    for i in np.argsort(rate, kind="stable"):
-        take = min(float(length[i]), left)
-        out[curves[int(own[i])].kind] += take
-        left -= take
-        if left <= 1e-9:
-            break
+    order = np.argsort(np.concatenate(rates), kind="stable")
+    length = np.concatenate(lengths)[order]
+    own = np.concatenate(owners)[order]
+    # cheapest first: each piece gives what is still left after the cheaper ones, at most
+    # its length (the greedy walk over the sorted pieces, as one cumulative sum)
+    before = np.cumsum(length) - length
+    take = np.clip(delay - before, 0.0, length)
+    per_curve = np.bincount(own, weights=take, minlength=len(curves))
+    for k, c in enumerate(curves):
+        out[c.kind] += float(per_curve[k])
     return out
 
 
