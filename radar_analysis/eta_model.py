@@ -38,12 +38,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
+from pyproj import Geod
 
 from planner.paths import ApproachPath, PathLibrary
 from planner.units import NM
 from planner.wind import WindProvider
 from radar_analysis.along_path import project_distance_to_go, time_at_end
-from radar_analysis.prepare import LocalProjection, PreparedTracks, arc_length
+from radar_analysis.prepare import LocalProjection, PreparedTracks
 from radar_analysis.time_to_go import (
     TimeToGoModel,
     conditioned_time,
@@ -58,6 +59,7 @@ if TYPE_CHECKING:
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
+_GEOD = Geod(ellps="WGS84")
 
 FORMAT = "aman-eta-model"
 VERSION = 2
@@ -390,13 +392,16 @@ def _last_groundspeed(track: TrackPoints) -> float:
         and np.isfinite(track.groundspeed[-1])
     ):
         return float(track.groundspeed[-1])
-    proj = LocalProjection(float(track.lat[-1]), float(track.lon[-1]))
     t = np.asarray(track.time, dtype=np.float64)
     j0 = int(np.searchsorted(t, t[-1] - 60.0, side="left"))
     j0 = min(j0, t.size - 2)
-    x, y = proj.to_xy(track.lat[j0:], track.lon[j0:])
+    # geodesic legs, not a plane centred on the flight: a PROJ transformer per flight costs
+    # more (milliseconds) than the whole estimate
+    lat = np.asarray(track.lat[j0:], dtype=np.float64)
+    lon = np.asarray(track.lon[j0:], dtype=np.float64)
+    legs = _GEOD.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])[2]
     dt = float(t[-1] - t[j0])
-    return float(arc_length(x, y)[-1] / dt) if dt > 0 else float("nan")
+    return float(np.sum(legs) / dt) if dt > 0 else float("nan")
 
 
 def _vertical_rate(time: FloatArray, altitude: FloatArray, window: float = 60.0) -> float:
