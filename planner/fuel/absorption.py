@@ -369,39 +369,65 @@ def _convex(t: FloatArray, f: FloatArray) -> FloatArray:
     return np.asarray(np.interp(t, t[pts], f[pts]))
 
 
-def _mix(delay: float, curves: list[Curve]) -> dict[str, float]:
-    """Seconds per mechanism of the cheapest mix absorbing ``delay``.
+@dataclass(frozen=True)
+class _Pieces:
+    """Every curve cut into pieces, cheapest first: ``length`` [s] of each piece, its curve's
+    index ``owner``, and ``before`` [s], the total length of the cheaper pieces."""
 
-    Each curve is cut into pieces of STEP seconds (the last one up to its window) priced at
-    their fuel per second; the pieces are taken cheapest first (each curve's in order: they
-    are convex), the last one partly. Exact for the piecewise-linear curves at that step.
-    """
-    out = {c.kind: 0.0 for c in curves}
-    if delay <= 0.0:
-        return out
+    kinds: tuple[str, ...]
+    length: FloatArray
+    owner: NDArray[np.intp]
+    before: FloatArray
+
+
+def _pieces(curves: list[Curve]) -> _Pieces:
+    """The pieces of :func:`_mix`: a curve sampled at STEP seconds up to its window, or one
+    piece up to the window (infinite for holding) where the curve is linear (path stretch,
+    holding: every piece has the same price)."""
     lengths, rates, owners = [], [], []
     for k, c in enumerate(curves):
-        top = min(c.window, delay)
-        x = np.arange(0.0, top, STEP)
-        x = np.append(x, top) if x.size == 0 or x[-1] < top else x
-        if x.size < 2:
-            continue
-        f = c.at_many(x)
-        dx = np.diff(x)
+        if c.kind in ("holding", "path_stretch"):
+            x = np.array([0.0, c.window])
+            dx = np.array([c.window])
+            rate = np.array([c.fuel[1] / c.time[1]])
+        else:
+            x = np.arange(0.0, c.window, STEP)
+            x = np.append(x, c.window) if x.size == 0 or x[-1] < c.window else x
+            if x.size < 2:
+                continue
+            dx = np.diff(x)
+            rate = np.diff(c.at_many(x)) / dx
         lengths.append(dx)
-        rates.append(np.diff(f) / dx)
+        rates.append(rate)
         owners.append(np.full(dx.size, k))
     order = np.argsort(np.concatenate(rates), kind="stable")
     length = np.concatenate(lengths)[order]
-    own = np.concatenate(owners)[order]
-    # cheapest first: each piece gives what is still left after the cheaper ones, at most
-    # its length (the greedy walk over the sorted pieces, as one cumulative sum)
-    before = np.cumsum(length) - length
-    take = np.clip(delay - before, 0.0, length)
-    per_curve = np.bincount(own, weights=take, minlength=len(curves))
-    for k, c in enumerate(curves):
-        out[c.kind] += float(per_curve[k])
-    return out
+    before = np.concatenate(([0.0], np.cumsum(length)[:-1]))
+    return _Pieces(tuple(c.kind for c in curves), length, np.concatenate(owners)[order], before)
+
+
+@lru_cache(maxsize=512)
+def _pieces_for(aircraft_type: str, setting: ArrivalSetting, speed: str) -> _Pieces:
+    """:func:`_pieces` of the type's ``speed`` curve, path stretch and holding (cached: a live
+    schedule prices every entry on every update, and the pieces depend on neither delay)."""
+    cv = mechanisms(aircraft_type, setting).curves
+    return _pieces([cv[speed], cv["path_stretch"], cv["holding"]])
+
+
+def _mix(delay: float, pieces: _Pieces) -> dict[str, float]:
+    """Seconds per mechanism of the cheapest mix absorbing ``delay``.
+
+    Each curve is cut into pieces of STEP seconds priced at their fuel per second
+    (:func:`_pieces`); the pieces are taken cheapest first (each curve's in order: they are
+    convex), the last one partly. Exact for the piecewise-linear curves at that step.
+    """
+    if delay <= 0.0:
+        return dict.fromkeys(pieces.kinds, 0.0)
+    # the greedy walk over the sorted pieces as one clip: each piece gives what is still left
+    # after the cheaper ones, at most its length
+    take = np.clip(delay - pieces.before, 0.0, pieces.length)
+    per_curve = np.bincount(pieces.owner, weights=take, minlength=len(pieces.kinds))
+    return {k: float(per_curve[i]) for i, k in enumerate(pieces.kinds)}
 
 
 def advise(
@@ -423,7 +449,7 @@ def advise(
     best: tuple[float, dict[str, float]] | None = None
     for speed in ("cruise_speed", "descent_mach"):
         use = [cv[speed], cv["path_stretch"], cv["holding"]]
-        split = _mix(delay, use)
+        split = _mix(delay, _pieces_for(aircraft_type, s, speed))
         fuel = sum(c.at(split[c.kind]) for c in use)
         if best is None or fuel < best[0] - 1e-9:
             best = (fuel, split)
