@@ -534,17 +534,24 @@ def _write(
                 conn.execute(_INSERT_AIRPORT, {"icao": code, "config": ad.config})
             else:
                 conn.execute(_UPDATE_AIRPORT, {"b_icao": code, "config": ad.config})
+    # one executemany per kind of statement: a surveillance batch moves every flight
+    deletes, inserts, updates = [], [], []
     for cs, to in draft.placement.items():
         before = draft.base.get(cs)
         if to is None:
             if before is not None:
-                conn.execute(_DELETE_FLIGHT, {"b_callsign": cs})
+                deletes.append({"b_callsign": cs})
             continue
         row = {"airport_icao": to, "data": draft.airports[to].flights[cs]}
         if before is None:
-            conn.execute(_INSERT_FLIGHT, {"callsign": cs, **row})
+            inserts.append({"callsign": cs, **row})
         else:
-            conn.execute(_UPDATE_FLIGHT, {"b_callsign": cs, **row})
+            updates.append({"b_callsign": cs, **row})
+    for statement, rows in ((_DELETE_FLIGHT, deletes), (_INSERT_FLIGHT, inserts)):
+        if rows:
+            conn.execute(statement, rows)
+    if updates:
+        conn.execute(_UPDATE_FLIGHT, updates)
     for write in draft.writes:
         write(session)
     stored: dict[str, tuple[int, dict[str, Any]]] = {}
