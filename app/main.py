@@ -16,13 +16,9 @@ from fastapi.routing import APIRoute
 
 from app import errors, openapi_links, startup
 from app.deps import AppState
-from app.jobs import JobRunner, exit_with_parent, recover_interrupted
+from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
-from app.middleware import (
-    RequestLogMiddleware,
-    SecurityHeadersMiddleware,
-    UploadLimitMiddleware,
-)
+from app.middleware import ServiceMiddleware
 from app.routes import ROUTER_MODULES
 from app.services import fuel_advice, pending_plans
 from app.settings import Settings, get_settings
@@ -68,12 +64,19 @@ def build_state(settings: Settings) -> AppState:
     url = settings.effective_database_url
     engine = make_engine(url)
     sessions = make_sessionmaker(engine)
-    runner = JobRunner(url, sessions, settings.job_workers, stop_grace_s=settings.job_stop_grace_s)
+    runner = JobRunner(
+        url,
+        sessions,
+        settings.job_workers,
+        stop_grace_s=settings.job_stop_grace_s,
+        lease_s=settings.job_stale_s,
+        max_attempts=settings.job_max_attempts,
+    )
     state = AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
     try:
         startup.prepare_database(state, _router_modules())
-        recover_interrupted(sessions, settings.job_stale_s)
-        runner.resume()
+        runner.recover()  # the jobs of replicas that died (this process's earlier self too)
+        runner.start()
     except BaseException:
         runner.shutdown()
         engine.dispose()
@@ -128,9 +131,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def max_bytes() -> int:
         return int((settings or get_settings()).max_upload_mb * 1024 * 1024)
 
-    app.add_middleware(UploadLimitMiddleware, max_bytes=max_bytes)
-    app.add_middleware(SecurityHeadersMiddleware)
-    app.add_middleware(RequestLogMiddleware)
+    app.add_middleware(ServiceMiddleware, max_bytes=max_bytes)
     return app
 
 
