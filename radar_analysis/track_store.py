@@ -275,6 +275,8 @@ class TrackStore:
 
     def days(self, from_day: date | None = None, to_day: date | None = None) -> list[DayReport]:
         """The reports of the stored days in ``[from_day, to_day]`` (inclusive), oldest first."""
+        if not self.root.exists():
+            return []  # (and no directory is created for a store nobody wrote)
         self._recover_if_idle()
         with self.commit_lock(shared=True):
             return [read_report(p) for _, p in self._day_dirs(from_day, to_day)]
@@ -284,8 +286,11 @@ class TrackStore:
         :class:`TrackTable` (sorted by flight then time), read with a partition filter on
         ``day`` so no other day's file is opened. Raises :class:`TrackStoreError` when the
         range holds no stored day. The table's ``track_end`` is the days' when they agree."""
-        self._recover_if_idle()
-        with self.commit_lock(shared=True):
+        if self.root.exists():
+            self._recover_if_idle()
+        with contextlib.ExitStack() as stack:
+            if self.root.exists():
+                stack.enter_context(self.commit_lock(shared=True))
             reports = [read_report(p) for _, p in self._day_dirs(from_day, to_day)]
             if not reports:
                 raise TrackStoreError(

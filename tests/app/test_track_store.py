@@ -55,6 +55,7 @@ def test_upload_stores_the_week_by_day_and_lists_the_days(
     ).json()["items"]
     assert [d["day"] for d in some] == ["2022-07-10", "2022-07-11"]
     assert client.get("/v1/track-store/ESGG/days").json() == {"items": []}
+    assert not (root.parent / "ESGG").exists()  # a read creates no store
     # the same file again: nothing stored twice, every point a duplicate
     again = _upload(client, EIDW.read_bytes()).json()
     assert sum(d["n_points"] for d in again["days"]) == 43689
