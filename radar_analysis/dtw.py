@@ -16,6 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
+import numba
 import numpy as np
 from dtaidistance import dtw, dtw_ndim
 from numpy.typing import NDArray
@@ -105,6 +106,36 @@ def distance_matrix(
     return out
 
 
+@numba.njit(cache=True, nogil=True)  # type: ignore[misc]
+def _open_end_last_row(q: FloatArray, r: FloatArray) -> FloatArray:  # pragma: no cover - jit
+    """The last row of the squared cumulative-cost matrix of query ``q`` against ``r``.
+
+    dtaidistance's ``warping_paths`` builds the whole (n+1, m+1) matrix and takes a square
+    root per cell; a live feed needs only the last row, for several paths per flight and
+    report. Two rows, no band, the same recurrence and inner distance as dtaidistance.
+    """
+    n, d = q.shape
+    m = r.shape[0]
+    prev = np.full(m + 1, np.inf)
+    prev[0] = 0.0
+    cur = np.empty(m + 1)
+    for i in range(n):
+        cur[0] = np.inf
+        for j in range(m):
+            c = 0.0
+            for k in range(d):
+                t = q[i, k] - r[j, k]
+                c += t * t
+            best = prev[j]
+            if prev[j + 1] < best:
+                best = prev[j + 1]
+            if cur[j] < best:
+                best = cur[j]
+            cur[j + 1] = c + best
+        prev, cur = cur, prev
+    return prev[1:]
+
+
 @dataclass(frozen=True)
 class OpenEndMatch:
     """Open-end DTW of a query against a reference's beginning.
@@ -122,8 +153,18 @@ def open_end_distance(query: FloatArray, reference: FloatArray) -> OpenEndMatch:
 
     The warping path starts at both series' first points and ends at the query's last point,
     anywhere along the reference: the minimum over the last row of the cumulative-cost matrix,
-    which dtaidistance's C ``warping_paths`` returns whole (square-rooted per cell).
+    which dtaidistance's C ``warping_paths`` returns whole (square-rooted per cell); computed
+    here by :func:`_open_end_last_row` (equal to it to 1e-9, tests).
     """
+    q = np.ascontiguousarray(query, dtype=np.float64)
+    r = np.ascontiguousarray(reference, dtype=np.float64)
+    last = _open_end_last_row(q, r)
+    j = int(np.argmin(last))
+    return OpenEndMatch(distance=float(np.sqrt(last[j])), end_index=j)
+
+
+def open_end_distance_reference(query: FloatArray, reference: FloatArray) -> OpenEndMatch:
+    """:func:`open_end_distance` by dtaidistance's C ``warping_paths`` (the reference)."""
     q = np.ascontiguousarray(query, dtype=np.float64)
     r = np.ascontiguousarray(reference, dtype=np.float64)
     _, paths = dtw_ndim.warping_paths(q, r, use_c=True)

@@ -12,7 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.distance import squareform
 
-from radar_analysis.dtw import distance_matrix, open_end_distance, window_points
+from radar_analysis.dtw import (
+    distance_matrix,
+    open_end_distance,
+    open_end_distance_reference,
+    window_points,
+)
 from radar_analysis.dtw_kernel import condensed_pairs, pair_distances
 
 
@@ -78,6 +83,16 @@ def test_open_end_equals_reference() -> None:
         # Open end: the best cumulative cost over the last query row (reference above).
         assert got.distance == pytest.approx(np.sqrt(cost[-1, 1:].min()), rel=1e-9)
         assert got.end_index == int(np.argmin(cost[-1, 1:]))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(2, 30), st.integers(2, 60), st.integers(1, 3), st.integers(0, 10_000))
+def test_open_end_kernel_equals_dtaidistance(n: int, m: int, d: int, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    q, r = rng.normal(size=(n, d)) * 1e3, rng.normal(size=(m, d)) * 1e3
+    got, ref = open_end_distance(q, r), open_end_distance_reference(q, r)
+    assert got.distance == pytest.approx(ref.distance, rel=1e-9, abs=1e-9)
+    assert got.end_index == ref.end_index
 
 
 def test_open_end_finds_prefix() -> None:
