@@ -36,6 +36,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 from pyproj import Geod
@@ -106,6 +107,42 @@ class EtaParams:
     coverage: float = 0.8
 
 
+@numba.njit(cache=True, nogil=True)  # type: ignore[misc]
+def _walk_trees(  # pragma: no cover - jit
+    feature: IntArray,
+    threshold: FloatArray,
+    missing_left: NDArray[np.bool_],
+    left: IntArray,
+    right: IntArray,
+    is_leaf: NDArray[np.bool_],
+    value: FloatArray,
+    x: FloatArray,
+) -> FloatArray:
+    """Sum over the trees of the leaf each row of ``x`` reaches (TreeEnsemble's rule).
+
+    scikit-learn's own predictor needs the fitted estimator (not stored); numpy steps over all
+    trees at once cost ~0.7 ms per call, and a live feed predicts three quantiles per flight.
+    """
+    n_trees, width = feature.shape
+    out = np.zeros(x.shape[0])
+    for r in range(x.shape[0]):
+        acc = 0.0
+        for t in range(n_trees):
+            node = 0
+            for _ in range(width):  # a stored tree is never deeper than its nodes
+                if is_leaf[t, node]:
+                    break
+                v = x[r, feature[t, node]]
+                if np.isnan(v):
+                    go_left = missing_left[t, node]
+                else:
+                    go_left = v <= threshold[t, node]
+                node = left[t, node] if go_left else right[t, node]
+            acc += value[t, node]
+        out[r] = acc
+    return out
+
+
 @dataclass(frozen=True)
 class TreeEnsemble:
     """Boosted regression trees as flat arrays (T trees, N nodes, padded): ``feature`` index,
@@ -124,6 +161,27 @@ class TreeEnsemble:
     def predict(self, x: FloatArray) -> FloatArray:
         """Raw predictions for rows of ``x`` (n, n_features): scikit-learn's rule, a NaN goes
         to the side the split learnt, else ``x <= threshold`` goes left."""
+        x = np.ascontiguousarray(np.atleast_2d(np.asarray(x, dtype=np.float64)))
+        if self.feature.shape[0] == 0:
+            return np.full(x.shape[0], self.baseline)
+        if x.shape[1] <= int(self.feature.max()):
+            raise ValueError(f"{x.shape[1]} features, the trees split on more")
+        # one dtype per argument: one compiled kernel whatever the document stored
+        out = _walk_trees(
+            self.feature.astype(np.intp, copy=False),
+            self.threshold.astype(np.float64, copy=False),
+            self.missing_left.astype(np.bool_, copy=False),
+            self.left.astype(np.intp, copy=False),
+            self.right.astype(np.intp, copy=False),
+            self.is_leaf.astype(np.bool_, copy=False),
+            self.value.astype(np.float64, copy=False),
+            x,
+        )
+        return np.asarray(self.baseline + out, dtype=np.float64)
+
+    def predict_reference(self, x: FloatArray) -> FloatArray:
+        """:meth:`predict` as numpy steps over all trees at once, one tree level per step (the
+        reference of the tests)."""
         x = np.atleast_2d(np.asarray(x, dtype=np.float64))
         n_trees = self.feature.shape[0]
         if n_trees == 0:

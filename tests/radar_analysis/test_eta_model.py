@@ -49,6 +49,8 @@ def test_exported_trees_predict_like_sklearn(q: float, with_nan: bool) -> None:
     np.testing.assert_allclose(ens.predict(x), est.predict(x), rtol=0, atol=1e-9)
     back = TreeEnsemble.from_dict(json.loads(json.dumps(ens.to_dict())))
     np.testing.assert_array_equal(back.predict(x), ens.predict(x))
+    # the compiled walk and the numpy steps over all trees at once agree
+    np.testing.assert_allclose(back.predict(x), back.predict_reference(x), rtol=0, atol=1e-9)
 
 
 def test_malformed_tree_documents_are_refused() -> None:
