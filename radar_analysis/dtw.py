@@ -106,7 +106,7 @@ def distance_matrix(
     return out
 
 
-@numba.njit(cache=True, nogil=True)  # type: ignore[misc]
+@numba.njit(cache=True, nogil=True)
 def _open_end_last_row(q: FloatArray, r: FloatArray) -> FloatArray:  # pragma: no cover - jit
     """The last row of the squared cumulative-cost matrix of query ``q`` against ``r``.
 

@@ -107,7 +107,7 @@ class EtaParams:
     coverage: float = 0.8
 
 
-@numba.njit(cache=True, nogil=True)  # type: ignore[misc]
+@numba.njit(cache=True, nogil=True)
 def _walk_trees(  # pragma: no cover - jit
     feature: IntArray,
     threshold: FloatArray,
@@ -133,10 +133,7 @@ def _walk_trees(  # pragma: no cover - jit
                 if is_leaf[t, node]:
                     break
                 v = x[r, feature[t, node]]
-                if np.isnan(v):
-                    go_left = missing_left[t, node]
-                else:
-                    go_left = v <= threshold[t, node]
+                go_left = missing_left[t, node] if np.isnan(v) else v <= threshold[t, node]
                 node = left[t, node] if go_left else right[t, node]
             acc += value[t, node]
         out[r] = acc
