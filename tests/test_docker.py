@@ -17,17 +17,44 @@ DOCKER = ROOT / "docker"
 
 def test_compose_parses_and_paths_exist() -> None:
     doc = yaml.safe_load((DOCKER / "compose.yaml").read_text())
-    assert set(doc["services"]) == {"app", "db"}
-    app, db = doc["services"]["app"], doc["services"]["db"]
-    context = (DOCKER / app["build"]["context"]).resolve()
-    assert context == ROOT
-    assert (context / app["build"]["dockerfile"]).is_file()
-    assert app["depends_on"]["db"]["condition"] == "service_healthy"
+    assert set(doc["services"]) == {"app", "app2", "proxy", "db"}
+    db = doc["services"]["db"]
     assert db["image"].startswith("postgres:16")
     assert "healthcheck" in db
     volume = db["volumes"][0].split(":")[0]
     assert volume in doc["volumes"]
-    assert app["environment"]["AMAN_DATABASE_URL"].startswith("postgresql+psycopg://")
+    replicas = [doc["services"][name] for name in ("app", "app2")]
+    for app in replicas:  # two replicas of one image on the one database
+        context = (DOCKER / app["build"]["context"]).resolve()
+        assert context == ROOT
+        assert (context / app["build"]["dockerfile"]).is_file()
+        assert app["depends_on"]["db"]["condition"] == "service_healthy"
+        assert app["environment"]["AMAN_DATABASE_URL"].startswith("postgresql+psycopg://")
+        assert "ports" not in app  # reached through the proxy only
+    assert replicas[0]["environment"] == replicas[1]["environment"]
+    assert replicas[0]["hostname"] != replicas[1]["hostname"]  # job owners tell them apart
+
+
+def test_compose_proxy_balances_both_replicas() -> None:
+    doc = yaml.safe_load((DOCKER / "compose.yaml").read_text())
+    proxy = doc["services"]["proxy"]
+    assert re.fullmatch(r"nginx:\d+\.\d+\.\d+-alpine", proxy["image"]), proxy["image"]
+    assert {k: v["condition"] for k, v in proxy["depends_on"].items()} == {
+        "app": "service_healthy",
+        "app2": "service_healthy",
+    }
+    source, target = proxy["volumes"][0].split(":")[:2]
+    assert target == "/etc/nginx/nginx.conf"
+    conf = (DOCKER / source).read_text()
+    upstream = re.search(r"upstream aman \{(.*?)\}", conf, flags=re.S)
+    assert upstream is not None
+    servers = re.findall(r"^\s*server (\S+)", upstream.group(1), flags=re.M)
+    assert servers == ["app:8000", "app2:8000"]
+    assert "proxy_pass http://aman;" in conf
+    listen = re.search(r"listen (\d+);", conf)
+    assert listen is not None and proxy["ports"] == [f"8000:{listen.group(1)}"]
+    # nginx's default 1 MB body limit would refuse the uploads the replicas accept
+    assert "client_max_body_size 0;" in conf
 
 
 def test_dockerfile_copies_only_existing_paths() -> None:
