@@ -39,7 +39,7 @@ from dataclasses import dataclass
 from datetime import timedelta
 from typing import Any
 
-from sqlalchemy import exists, select, update
+from sqlalchemy import exists, func, select, update
 from sqlalchemy.orm import Session, sessionmaker
 
 from app.store.models import Job, utcnow
@@ -60,6 +60,22 @@ class Claim:
 def owner_id() -> str:
     """This process, as recorded on the jobs it runs: ``host:pid``."""
     return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def lease_clock(session: Session) -> Any:
+    """The time a lease is stamped with: the database's clock on PostgreSQL (replicas on
+    several hosts compare their stamps, so one clock for all; a skew between hosts would
+    otherwise shorten or stretch the lease), this host's on SQLite (one host)."""
+    if session.get_bind().dialect.name == "postgresql":
+        return func.now()
+    return utcnow()
+
+
+def _clock_now(session: Session) -> Any:
+    """Now by :func:`lease_clock`'s clock, as a value."""
+    if session.get_bind().dialect.name == "postgresql":
+        return session.execute(select(func.now())).scalar_one()
+    return utcnow()
 
 
 def mine(claim: Claim) -> Any:
@@ -86,7 +102,7 @@ def claim_next(factory: sessionmaker[Session], owner: str) -> Claim | None:
         pick = pick.limit(1)
         if conn.dialect.name == "postgresql":
             pick = pick.with_for_update(skip_locked=True)
-        now = utcnow()
+        now = lease_clock(s)
         row = (
             s.connection()
             .execute(
@@ -114,8 +130,8 @@ def renew(factory: sessionmaker[Session], claims: list[Claim]) -> list[Claim]:
     """Renew the lease of ``claims``; returns those no longer this process's (another replica
     declared them dead and took them, or they ended): their workers must stop."""
     lost = []
-    now = utcnow()
     with factory() as s:
+        now = lease_clock(s)
         for c in claims:
             done = s.execute(update(Job).where(mine(c)).values(heartbeat_at=now))
             if _rowcount(done) != 1:
@@ -189,9 +205,9 @@ def recover_dead(
 ) -> tuple[int, int]:
     """Retry or fail the dead running jobs (see the module doc); returns (retried, failed)."""
     host = socket.gethostname()
-    now = utcnow()
     retried = failed = 0
     with factory() as s:
+        now = _clock_now(s)
         rows = s.execute(
             select(
                 Job.id, Job.kind, Job.owner, Job.attempts, Job.heartbeat_at, Job.started_at

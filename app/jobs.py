@@ -107,7 +107,10 @@ class JobContext:
             s.execute(
                 update(Job)
                 .where(where)
-                .values(progress=min(max(float(fraction), 0.0), 1.0), heartbeat_at=utcnow())
+                .values(
+                    progress=min(max(float(fraction), 0.0), 1.0),
+                    heartbeat_at=job_queue.lease_clock(s),
+                )
             )
             s.commit()
 

@@ -101,7 +101,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         # process: out of the collector's way, a full collection no longer walks ~350,000
         # objects (a 0.3 s pause of every request in a burst of schedule writes).
         gc.freeze()
-        log.info('{"event": "startup", "database": "%s"}', state.engine.dialect.name)
+        log.info(  # "replica": the owner its jobs record (host:pid)
+            '{"event": "startup", "database": "%s", "replica": "%s"}',
+            state.engine.dialect.name,
+            state.jobs.owner,
+        )
         try:
             yield
         finally:
