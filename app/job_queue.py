@@ -34,7 +34,7 @@ from __future__ import annotations
 import logging
 import os
 import socket
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from datetime import timedelta
 from typing import Any
@@ -88,18 +88,27 @@ def mine(claim: Claim) -> Any:
     )
 
 
-def claim_next(factory: sessionmaker[Session], owner: str) -> Claim | None:
-    """Claim the oldest queued job for ``owner`` (see the module doc); None: none queued."""
+def claim_next(
+    factory: sessionmaker[Session], owner: str, kinds: Collection[str] | None = None
+) -> Claim | None:
+    """Claim the oldest queued job for ``owner`` (see the module doc), of ``kinds`` only if
+    given (those this version of the service can run: during a rolling upgrade an older
+    replica leaves a newer kind to the newer ones); None: none queued."""
     with factory() as s:
         conn = s.connection()
+        queued = Job.status == "queued"
+        if kinds is not None:
+            queued = queued & Job.kind.in_(sorted(kinds))
         # a read first: an idle poll must not take SQLite's write lock (the live writes')
-        if not conn.execute(select(exists().where(Job.status == "queued"))).scalar():
+        if not conn.execute(select(exists().where(queued))).scalar():
             return None
         s.rollback()
         # an alias: a subquery on the UPDATE's own table would be correlated to it
         t = Job.__table__.alias("next_job")
-        pick = select(t.c.id).where(t.c.status == "queued").order_by(t.c.created_at, t.c.id)
-        pick = pick.limit(1)
+        pick = select(t.c.id).where(t.c.status == "queued")
+        if kinds is not None:
+            pick = pick.where(t.c.kind.in_(sorted(kinds)))
+        pick = pick.order_by(t.c.created_at, t.c.id).limit(1)
         if conn.dialect.name == "postgresql":
             pick = pick.with_for_update(skip_locked=True)
         now = lease_clock(s)

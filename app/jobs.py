@@ -259,7 +259,7 @@ class JobRunner:
     def _dispatch(self) -> None:
         while not self._stopping.is_set():
             try:
-                claim = job_queue.claim_next(self.factory, self.owner)
+                claim = job_queue.claim_next(self.factory, self.owner, set(_KINDS))
             except Exception:  # the database is away: try again at the next poll
                 log.exception("job queue: claim failed")
                 claim = None

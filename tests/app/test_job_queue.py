@@ -131,3 +131,15 @@ def test_a_graceful_hand_back_does_not_count_as_an_attempt(engine: Engine) -> No
         assert (job.status, job.owner, job.attempts) == ("queued", None, 0)
     again = job_queue.claim_next(factory, "replica-b:1")
     assert again is not None and again.attempt == 1
+
+
+def test_a_replica_claims_only_the_kinds_it_knows(engine: Engine) -> None:
+    """During a rolling upgrade an older replica leaves a newer kind to the newer ones."""
+    factory = make_sessionmaker(engine)
+    (newer,) = _queue(factory, 1, kind="a_kind_of_the_next_version")
+    (known,) = _queue(factory, 1)
+    claim = job_queue.claim_next(factory, "old:1", {"test_write"})
+    assert claim is not None and claim.job_id == known
+    assert job_queue.claim_next(factory, "old:1", {"test_write"}) is None
+    claim = job_queue.claim_next(factory, "new:1", {"test_write", "a_kind_of_the_next_version"})
+    assert claim is not None and claim.job_id == newer
