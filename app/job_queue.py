@@ -34,12 +34,12 @@ from __future__ import annotations
 import logging
 import os
 import socket
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from datetime import timedelta
 from typing import Any
 
-from sqlalchemy import exists, select, update
+from sqlalchemy import exists, func, select, update
 from sqlalchemy.orm import Session, sessionmaker
 
 from app.store.models import Job, utcnow
@@ -62,6 +62,22 @@ def owner_id() -> str:
     return f"{socket.gethostname()}:{os.getpid()}"
 
 
+def lease_clock(session: Session) -> Any:
+    """The time a lease is stamped with: the database's clock on PostgreSQL (replicas on
+    several hosts compare their stamps, so one clock for all; a skew between hosts would
+    otherwise shorten or stretch the lease), this host's on SQLite (one host)."""
+    if session.get_bind().dialect.name == "postgresql":
+        return func.now()
+    return utcnow()
+
+
+def _clock_now(session: Session) -> Any:
+    """Now by :func:`lease_clock`'s clock, as a value."""
+    if session.get_bind().dialect.name == "postgresql":
+        return session.execute(select(func.now())).scalar_one()
+    return utcnow()
+
+
 def mine(claim: Claim) -> Any:
     """The condition that the job is still running as ``claim`` (the fence)."""
     return (
@@ -72,21 +88,30 @@ def mine(claim: Claim) -> Any:
     )
 
 
-def claim_next(factory: sessionmaker[Session], owner: str) -> Claim | None:
-    """Claim the oldest queued job for ``owner`` (see the module doc); None: none queued."""
+def claim_next(
+    factory: sessionmaker[Session], owner: str, kinds: Collection[str] | None = None
+) -> Claim | None:
+    """Claim the oldest queued job for ``owner`` (see the module doc), of ``kinds`` only if
+    given (those this version of the service can run: during a rolling upgrade an older
+    replica leaves a newer kind to the newer ones); None: none queued."""
     with factory() as s:
         conn = s.connection()
+        queued = Job.status == "queued"
+        if kinds is not None:
+            queued = queued & Job.kind.in_(sorted(kinds))
         # a read first: an idle poll must not take SQLite's write lock (the live writes')
-        if not conn.execute(select(exists().where(Job.status == "queued"))).scalar():
+        if not conn.execute(select(exists().where(queued))).scalar():
             return None
         s.rollback()
         # an alias: a subquery on the UPDATE's own table would be correlated to it
         t = Job.__table__.alias("next_job")
-        pick = select(t.c.id).where(t.c.status == "queued").order_by(t.c.created_at, t.c.id)
-        pick = pick.limit(1)
+        pick = select(t.c.id).where(t.c.status == "queued")
+        if kinds is not None:
+            pick = pick.where(t.c.kind.in_(sorted(kinds)))
+        pick = pick.order_by(t.c.created_at, t.c.id).limit(1)
         if conn.dialect.name == "postgresql":
             pick = pick.with_for_update(skip_locked=True)
-        now = utcnow()
+        now = lease_clock(s)
         row = (
             s.connection()
             .execute(
@@ -114,8 +139,8 @@ def renew(factory: sessionmaker[Session], claims: list[Claim]) -> list[Claim]:
     """Renew the lease of ``claims``; returns those no longer this process's (another replica
     declared them dead and took them, or they ended): their workers must stop."""
     lost = []
-    now = utcnow()
     with factory() as s:
+        now = lease_clock(s)
         for c in claims:
             done = s.execute(update(Job).where(mine(c)).values(heartbeat_at=now))
             if _rowcount(done) != 1:
@@ -189,9 +214,9 @@ def recover_dead(
 ) -> tuple[int, int]:
     """Retry or fail the dead running jobs (see the module doc); returns (retried, failed)."""
     host = socket.gethostname()
-    now = utcnow()
     retried = failed = 0
     with factory() as s:
+        now = _clock_now(s)
         rows = s.execute(
             select(
                 Job.id, Job.kind, Job.owner, Job.attempts, Job.heartbeat_at, Job.started_at

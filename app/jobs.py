@@ -107,7 +107,10 @@ class JobContext:
             s.execute(
                 update(Job)
                 .where(where)
-                .values(progress=min(max(float(fraction), 0.0), 1.0), heartbeat_at=utcnow())
+                .values(
+                    progress=min(max(float(fraction), 0.0), 1.0),
+                    heartbeat_at=job_queue.lease_clock(s),
+                )
             )
             s.commit()
 
@@ -256,7 +259,7 @@ class JobRunner:
     def _dispatch(self) -> None:
         while not self._stopping.is_set():
             try:
-                claim = job_queue.claim_next(self.factory, self.owner)
+                claim = job_queue.claim_next(self.factory, self.owner, set(_KINDS))
             except Exception:  # the database is away: try again at the next poll
                 log.exception("job queue: claim failed")
                 claim = None
