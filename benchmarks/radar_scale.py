@@ -16,7 +16,13 @@ random walk (20 m steps), an altitude random walk (5 m steps); the length recomp
 - ``check``: N = 2000, the exact path against the scaled one forced onto a sample of 1000
   (``ScaleParams(exact_max=0, sample_size=1000, dask=False)``): adjusted Rand index, number
   of paths, and per path (paired by shared members) the relative differences of member count,
-  distance and nominal time.
+  distance and nominal time; then the per-waypoint altitude and ground-speed ranges (low,
+  median, high and the width) and the nominal speed profile (ground speed; time to go relative
+  to the nominal time), each relative to the exact path's value at the same fraction of the
+  path (tests/radar_analysis/path_compare.py states how), with the largest difference, the
+  share of points within 2 % and whether all are. Member counts are reported per path: tracks
+  near a flow's boundary may be assigned to another path than the exact clustering put them
+  in, which moves the counts more than the statistics.
 - ``scale``: ``PathLearner.fit`` (DTW + Ward + silhouettes + assignment + per-path statistics +
   the time model; not the ETA quantile model, which is a separate fit) with the default
   ``ScaleParams`` (exact path up to 3000 tracks, no Dask; above, a sample of 2000 and a
@@ -52,6 +58,7 @@ sys.path.insert(0, str(Path(__file__).parents[1]))
 from radar_analysis.dtw_kernel import condensed_rows
 from radar_analysis.estimator import PathLearner
 from radar_analysis.scale import ScaleParams
+from tests.radar_analysis.path_compare import library_differences, paired_paths
 from tests.radar_analysis.scaled_tracks import perturbed_copies, real_arrivals
 
 SIZES = (1000, 5000, 20000, 100000)
@@ -136,15 +143,32 @@ def check(n: int = 2000, sample: int = 1000) -> None:
     print(f"radar_scale_check_paths_scaled: {scaled.clustering_.n_clusters}")
     print(f"radar_scale_check_exact_wall: {t_exact:.2f} s")
     print(f"radar_scale_check_scaled_wall: {t_scaled:.2f} s")
+    pairs = paired_paths(exact.library_.paths, scaled.library_.paths)
     worst = {"n_tracks": 0.0, "distance": 0.0, "nominal_time": 0.0}
-    for a in exact.library_.paths:
-        ma = set(a.member_ids)
-        b = max(scaled.library_.paths, key=lambda q: len(ma & set(q.member_ids)))
+    for a, b in pairs:
+        same = len(set(a.member_ids) & set(b.member_ids))
+        alike = a.lat.size == b.lat.size and bool(np.all(a.lat == b.lat) & np.all(a.lon == b.lon))
+        print(
+            f"radar_scale_check_path_{a.id}: members {a.n_tracks} exact, {b.n_tracks} scaled"
+            f" ({same} shared), representative {'same' if alike else 'another'} track"
+        )
         for k in worst:
             va, vb = float(getattr(a, k)), float(getattr(b, k))
             worst[k] = max(worst[k], abs(vb - va) / max(abs(va), 1e-9))
     for k, v in worst.items():
-        print(f"radar_scale_check_max_rel_diff_{k}: {100 * v:.2f} %")
+        verdict = "within 2 %" if v <= 0.02 else "NOT within 2 %"
+        print(f"radar_scale_check_max_rel_diff_{k}: {100 * v:.2f} % ({verdict})")
+    for k, d in library_differences(exact.library_.paths, scaled.library_.paths).items():
+        if d.size == 0:
+            print(f"radar_scale_check_max_rel_diff_{k}: n/a (no profile)")
+            continue
+        share = float(np.mean(d <= 0.02))
+        verdict = "within 2 %" if d.max() <= 0.02 else "NOT within 2 %"
+        print(
+            f"radar_scale_check_max_rel_diff_{k}: {100 * d.max():.2f} % ({verdict};"
+            f" {100 * share:.1f} % of {d.size} points within 2 %,"
+            f" median {100 * float(np.median(d)):.2f} %)"
+        )
 
 
 def _one(n: int, workers: int, out: Any) -> None:

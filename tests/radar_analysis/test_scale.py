@@ -12,7 +12,6 @@ from hypothesis import strategies as st
 from scipy.spatial.distance import squareform
 from sklearn.metrics import adjusted_rand_score
 
-from planner.paths import ApproachPath
 from radar_analysis.build import BuildParams, build_path_library
 from radar_analysis.dtw import distance_matrix
 from radar_analysis.dtw_kernel import pair_distances
@@ -27,6 +26,7 @@ from radar_analysis.scale import (
     lower_bounds,
     stratified_sample,
 )
+from tests.radar_analysis.path_compare import library_differences, paired_paths
 from tests.radar_analysis.scaled_tracks import SOURCE, perturbed_copies, real_arrivals
 
 
@@ -118,16 +118,6 @@ def test_dask_local_cluster_same_numbers() -> None:
     assert on_dask.library_.clustering["scale"]["sample_size"] == 120
 
 
-def _paired(exact: PathLearner, scaled: PathLearner) -> list[tuple[ApproachPath, ApproachPath]]:
-    """Each exact path with the scaled path sharing most of its members."""
-    out = []
-    for a in exact.library_.paths:
-        ma = set(a.member_ids)
-        b = max(scaled.library_.paths, key=lambda q: len(ma & set(q.member_ids)))
-        out.append((a, b))
-    return out
-
-
 @pytest.mark.parametrize(("n", "sample"), [(1000, 500)])
 def test_scaled_gives_the_exact_flows(n: int, sample: int) -> None:
     # Acceptance 2 at a test's size (benchmarks/radar_scale.py checks N = 2000): copies of the
@@ -138,10 +128,18 @@ def test_scaled_gives_the_exact_flows(n: int, sample: int) -> None:
     scaled = PathLearner("ESGG", learn_time_model=False, scale=params).fit(tracks)
     assert adjusted_rand_score(exact.labels_, scaled.labels_) >= 0.95
     assert scaled.clustering_.n_clusters == exact.clustering_.n_clusters
-    for a, b in _paired(exact, scaled):
+    for a, b in paired_paths(exact.library_.paths, scaled.library_.paths):
         assert b.n_tracks == pytest.approx(a.n_tracks, rel=0.05)
         assert b.distance == pytest.approx(a.distance, rel=0.02)
         assert b.nominal_time == pytest.approx(a.nominal_time, rel=0.02)
+    # Per waypoint and along the speed profile (tests/radar_analysis/path_compare.py): the
+    # ground-speed medians and the nominal profile within 2 %. The altitude medians are not
+    # asserted: here they differ by up to 4.4 % (at a waypoint of the 106-member flow, to which
+    # the scaled path assigns 111: the boundary tracks move its median), and the range ends and
+    # widths (2.5 / 97.5 % order statistics) by more; benchmarks/radar_scale.py reports all.
+    diff = library_differences(exact.library_.paths, scaled.library_.paths)
+    for k in ("groundspeed_median", "profile_groundspeed", "profile_time_to_go"):
+        assert diff[k].size > 0 and diff[k].max() <= 0.02, k
 
 
 def test_build_uses_the_scaled_path_above_exact_max() -> None:
