@@ -196,7 +196,9 @@ def _killed_mid_job(url: str, a: Server, b: Server, build: dict[str, Any]) -> No
     runner.proc.wait(timeout=30)
     assert wait_gone(procs, 10.0) == set()  # its worker went with it
     job = _row(url, job_id)
-    assert (job.status, job.owner) == ("running", _owner(runner)), "finished before the kill"
+    # not finished: still the runner's, or already queued again or taken by the other
+    assert job.status in ("running", "queued") and job.result is None, "finished before the kill"
+    assert (job.owner, job.attempts) in {(_owner(runner), 1), (None, 1), (_owner(other), 2)}
     assert _libraries(url) == libraries  # nothing of the cut-off attempt committed
 
     deadline = time.monotonic() + 120.0
