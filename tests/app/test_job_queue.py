@@ -5,6 +5,7 @@ attempts allowed; a presumed-dead replica that comes back can no longer write ab
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Iterator
 from datetime import timedelta
 from pathlib import Path
@@ -14,7 +15,7 @@ from sqlalchemy import Engine, select, update
 from sqlalchemy.orm import Session, sessionmaker
 
 from app import job_queue
-from app.jobs import run_job
+from app.jobs import JobRunner, run_job
 from app.store.db import make_engine, make_sessionmaker, upgrade
 from app.store.models import Airport, Job, utcnow
 from tests.app import jobs_fixture  # noqa: F401  (registers the test job kinds)
@@ -143,3 +144,31 @@ def test_a_replica_claims_only_the_kinds_it_knows(engine: Engine) -> None:
     assert job_queue.claim_next(factory, "old:1", {"test_write"}) is None
     claim = job_queue.claim_next(factory, "new:1", {"test_write", "a_kind_of_the_next_version"})
     assert claim is not None and claim.job_id == newer
+
+
+def test_a_runner_stops_the_worker_of_a_job_taken_over(engine: Engine) -> None:
+    """A real JobRunner with a worker process: when its lease renewal finds the job taken
+    over (its lease had run out: paused, cut off from the database), it kills the worker,
+    and the job stays the new owner's."""
+    factory = make_sessionmaker(engine)
+    url = engine.url.render_as_string(hide_password=False)
+    runner = JobRunner(url, factory, 1, lease_s=1.0)
+    runner.start()
+    try:
+        job_id = runner.submit("test_sleep", {"seconds": 120})
+        deadline = time.monotonic() + 60.0
+        while not runner.processes.get(job_id):
+            assert time.monotonic() < deadline, "the job never got a worker"
+            time.sleep(0.05)
+        proc = runner.processes[job_id]
+        with factory() as s:  # another replica declared it dead and took it
+            s.execute(update(Job).values(owner="replica-b:1", attempts=Job.attempts + 1))
+            s.commit()
+        proc.join(30.0)
+        assert proc.exitcode is not None and proc.exitcode < 0  # killed, not finished
+        with factory() as s:
+            job = s.get(Job, job_id)
+            assert job is not None
+            assert (job.status, job.owner, job.attempts) == ("running", "replica-b:1", 2)
+    finally:
+        runner.shutdown()
