@@ -11,7 +11,7 @@ x-app: &app
   depends_on:
     db:
       condition: service_healthy
-  environment: &app-env
+  environment:
     AMAN_DATABASE_URL: postgresql+psycopg://aman:aman@db:5432/aman
     AMAN_API_KEYS: ${AMAN_API_KEYS:-{}}
     AMAN_WORKERS: ${AMAN_WORKERS:-2}
