@@ -58,8 +58,8 @@ def test_job_runs_in_a_worker_process(tmp_path: Path) -> None:
         assert body["status"] == "succeeded", body
         with state.sessions() as s:
             job = s.get(Job, job_id)
-            # The worker records its own pid, not the server's.
-            assert job is not None and job.owner is not None
+            # the job records the replica process that claimed it (host:pid), and one attempt
+            assert job is not None and job.owner == state.jobs.owner and job.attempts == 1
 
 
 def test_start_up_retries_dead_jobs_fails_spent_ones_and_leaves_live_replicas(
