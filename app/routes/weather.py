@@ -16,6 +16,7 @@ from fastapi import APIRouter, File, UploadFile
 from fastapi.responses import Response
 from sqlalchemy import select
 from sqlalchemy.orm import Session
+from starlette.concurrency import run_in_threadpool
 
 import weather
 from app.auth import PlannerDep, ReaderDep, ViewerDep
@@ -25,9 +26,11 @@ from app.routing import AmanRoute
 from app.schemas.weather import GribList, GribOut, WindOut, WindQuery
 from app.services.weather_store import (
     StoredForecast,
+    cached_ref,
     field_cache,
     find_grib,
-    forecast_ref,
+    forget_ref,
+    fresh_ref,
     in_body,
     latest_covering,
     row_out,
@@ -95,6 +98,7 @@ def delete_grib(grib_id: str, session: SessionDep, state: StateDep, _: PlannerDe
     delete_blob_if_unused(session, digest)
     session.commit()
     field_cache(state).discard(digest)
+    forget_ref(state, grib_id)
     return Response(status_code=204)
 
 
@@ -104,20 +108,40 @@ def delete_grib(grib_id: str, session: SessionDep, state: StateDep, _: PlannerDe
     response_model=WindOut,
     responses=responses(401, 403, 404, 422),
 )
-def query_wind(body: WindQuery, session: SessionDep, state: StateDep, _: ViewerDep) -> Response:
+async def query_wind(body: WindQuery, state: StateDep, _: ViewerDep) -> Response:
     """Interpolate u, v and T at each point: bilinear in the horizontal, linear in time, and in
     the vertical on geopotential height (files with z/gh) or ISA pressure altitude
     (`vertical_coordinate`). Without `grib_id` the newest file covering every point answers. A
     point outside the grid, above the top level or outside the time range is a 422 naming its
     index (`errors[0].loc` = `["body", "points", i, field]`)."""
+    if body.grib_id is not None and len(body.points) <= INLINE_WIND_POINTS:
+        # a small query on a forecast at hand (no I/O): answered on the loop, a fraction of
+        # a millisecond, less than the hop to the thread pool and back
+        ref = fresh_ref(state, body.grib_id)
+        field = field_cache(state).get(ref.sha256) if ref is not None else None
+        if ref is not None and field is not None:
+            return _wind_answer(body, ref, field)
+    return await run_in_threadpool(_query_wind, body, state)
+
+
+# Queries of up to this many points on a cached forecast are answered on the event loop.
+INLINE_WIND_POINTS = 256
+
+
+def _query_wind(body: WindQuery, state: StateDep) -> Response:
+    with state.sessions() as session:
+        row: StoredForecast
+        if body.grib_id is not None:
+            row = cached_ref(session, state, body.grib_id, ("body", "grib_id"))
+        else:
+            lat, lon, _, t = body.to_domain()
+            row = latest_covering(session, lat, lon, t)
+        field = wind_field(session, state, row)
+    return _wind_answer(body, row, field)
+
+
+def _wind_answer(body: WindQuery, row: StoredForecast, field: weather.WindField) -> Response:
     lat, lon, alt, t = body.to_domain()
-    row: StoredForecast
-    if body.grib_id is not None:
-        row = forecast_ref(session, body.grib_id, ("body", "grib_id"))
-    else:
-        row = latest_covering(session, lat, lon, t)
-    field = wind_field(session, state, row)
-    session.close()  # reads done: no thread-pool hop for it after the answer
     try:
         sample = field.sample(lat, lon, alt, t)
     except weather.OutsideGridError as exc:

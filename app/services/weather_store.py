@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import tempfile
 import threading
+import time
 from collections import OrderedDict
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
@@ -128,6 +130,49 @@ def forecast_ref(session: Session, grib_id: str, loc: tuple[str | int, ...]) -> 
     return ref
 
 
+# How long a file's id -> content hash lookup is reused without asking the database [s]. A file
+# deleted by another worker process may still answer queries for that long (this process
+# forgets it at once); content never changes under an id while it exists.
+REF_TTL_S = 1.0
+_REFS_KEY = "weather.refs"
+
+
+def _refs(state: AppState) -> dict[str, tuple[StoredForecast, float]]:
+    refs: dict[str, tuple[StoredForecast, float]] = state.caches.setdefault(_REFS_KEY, {})
+    return refs
+
+
+def fresh_ref(state: AppState, grib_id: str) -> StoredForecast | None:
+    """File ``grib_id``'s id and content hash if looked up less than :data:`REF_TTL_S` ago
+    (no I/O), else None."""
+    hit = _refs(state).get(grib_id)
+    return hit[0] if hit is not None and hit[1] > time.monotonic() else None
+
+
+def cached_ref(
+    session: Session, state: AppState, grib_id: str, loc: tuple[str | int, ...]
+) -> StoredForecast:
+    """:func:`forecast_ref`, reused for :data:`REF_TTL_S` (a burst of queries or plans on one
+    forecast reads its row once a second, not once a request)."""
+    ref = fresh_ref(state, grib_id)
+    if ref is None:
+        row = forecast_ref(session, grib_id, loc)
+        ref = _Ref(row.id, row.sha256)
+        _refs(state)[grib_id] = (ref, time.monotonic() + REF_TTL_S)
+    return ref
+
+
+def forget_ref(state: AppState, grib_id: str) -> None:
+    """Drop a deleted file's cached lookup."""
+    _refs(state).pop(grib_id, None)
+
+
+@dataclass(frozen=True)
+class _Ref:
+    id: str
+    sha256: str
+
+
 def wind_field(session: Session, state: AppState, row: StoredForecast) -> weather.WindField:
     """The decoded field of a stored file, from the cache or decoded once.
 
@@ -155,7 +200,7 @@ def wind_field(session: Session, state: AppState, row: StoredForecast) -> weathe
 
 def load_wind(session: Session, state: AppState, grib_id: str) -> weather.WindField:
     """The decoded field of file ``grib_id`` (404 naming ``body.grib_id`` if unknown)."""
-    return wind_field(session, state, forecast_ref(session, grib_id, ("body", "grib_id")))
+    return wind_field(session, state, cached_ref(session, state, grib_id, ("body", "grib_id")))
 
 
 def find_grib(session: Session, digest: str) -> GribFile | None:

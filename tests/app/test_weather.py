@@ -180,14 +180,15 @@ def test_latest_file_covering_the_query_answers(
 def test_delete(
     client: TestClient, planner_headers: dict[str, str], viewer_headers: dict[str, str], nc_id: str
 ) -> None:
+    query = {"grib_id": nc_id, "points": [POINT]}
+    assert client.post("/v1/weather/wind", json=query, headers=planner_headers).status_code == 200
     assert client.delete(f"/v1/weather/grib/{nc_id}", headers=viewer_headers).status_code == 403
     assert client.delete(f"/v1/weather/grib/{nc_id}").status_code == 401
     assert client.delete(f"/v1/weather/grib/{nc_id}", headers=planner_headers).status_code == 204
     assert client.get(f"/v1/weather/grib/{nc_id}").status_code == 404
     assert client.delete(f"/v1/weather/grib/{nc_id}", headers=planner_headers).status_code == 404
-    r = client.post(
-        "/v1/weather/wind", json={"grib_id": nc_id, "points": [POINT]}, headers=planner_headers
-    )
+    # the query just before was answered from the cached lookup: the delete forgot it
+    r = client.post("/v1/weather/wind", json=query, headers=planner_headers)
     assert r.status_code == 404
 
 
