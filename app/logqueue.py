@@ -39,6 +39,7 @@ class BatchingHandler(logging.Handler):
         self._stream = stream
         self._interval_s = interval_s
         self._lines: collections.deque[str] = collections.deque()
+        self._plain = False
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name="aman-log-writer", daemon=True)
         self._thread.start()
@@ -52,10 +53,19 @@ class BatchingHandler(logging.Handler):
             self.emit(record)
         return bool(rv)
 
+    def setFormatter(self, fmt: logging.Formatter | None) -> None:
+        """Set the formatter; a plain ``%(message)s`` one is applied without its machinery."""
+        super().setFormatter(fmt)
+        self._plain = type(fmt) is logging.Formatter and fmt._fmt == "%(message)s"
+
     def emit(self, record: logging.LogRecord) -> None:
         """Format now (the record's arguments may change later) and queue the line."""
         try:
-            self._lines.append(self.format(record))
+            if self._plain and record.exc_info is None and record.stack_info is None:
+                line = record.getMessage()  # what the plain formatter would write
+            else:
+                line = self.format(record)
+            self._lines.append(line)
         except Exception:
             self.handleError(record)
 

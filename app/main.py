@@ -130,7 +130,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     openapi_links.install(app)
     for name in _router_modules():
         module: Any = importlib.import_module(f"app.routes.{name}")
-        app.include_router(module.router)
+        if hasattr(module, "register"):  # routes of the application's own router (probes)
+            module.register(app.router)
+        else:
+            app.include_router(module.router)
 
     def max_bytes() -> int:
         return int((settings or get_settings()).max_upload_mb * 1024 * 1024)

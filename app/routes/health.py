@@ -12,7 +12,7 @@ from app.errors import responses
 from app.routing import AmanRoute
 from app.store.db import migration_status
 
-router = APIRouter(tags=["health"], route_class=AmanRoute)
+router = APIRouter(route_class=AmanRoute)  # the probes: register() below
 
 
 class Health(BaseModel):
@@ -33,12 +33,6 @@ class Ready(BaseModel):
 _OK = Health(status="ok").model_dump_json().encode()
 
 
-@router.get(
-    "/healthz",
-    operation_id="healthz",
-    summary="Liveness: the process answers",
-    response_model=Health,
-)
 async def healthz() -> Response:
     """Alive (says nothing about the database)."""
     # async and constant: a liveness probe must not queue behind work in the thread pool, and
@@ -46,12 +40,6 @@ async def healthz() -> Response:
     return Response(_OK, media_type="application/json")
 
 
-@router.get(
-    "/readyz",
-    operation_id="readyz",
-    summary="Readiness: database reachable, migrations at head",
-    responses={503: {"model": Ready, "description": "Not ready"}, **responses(500)},
-)
 def readyz(state: StateDep) -> JSONResponse:
     """Ready when the database answers and its schema is at the migration head."""
     try:
@@ -66,3 +54,32 @@ def readyz(state: StateDep) -> JSONResponse:
         status="ready" if ok else "not ready", database=db, migration=current, migration_head=head
     )
     return JSONResponse(body.model_dump(), status_code=200 if ok else 503)
+
+
+def register(target: APIRouter) -> None:
+    """Add the probes to ``target``: this module's ``router``, and the application's own
+    router (:func:`app.main.create_app`), where a probe polled every few seconds is matched
+    without the extra routing level of an included router (profiled, issue 11)."""
+    target.add_api_route(
+        "/healthz",
+        healthz,
+        methods=["GET"],
+        operation_id="healthz",
+        summary="Liveness: the process answers",
+        response_model=Health,
+        tags=["health"],
+        route_class_override=AmanRoute,
+    )
+    target.add_api_route(
+        "/readyz",
+        readyz,
+        methods=["GET"],
+        operation_id="readyz",
+        summary="Readiness: database reachable, migrations at head",
+        responses={503: {"model": Ready, "description": "Not ready"}, **responses(500)},
+        tags=["health"],
+        route_class_override=AmanRoute,
+    )
+
+
+register(router)

@@ -252,7 +252,9 @@ class WindOut(BaseModel):
         table = np.column_stack([u, v, speed, direction, s.temperature]).astype(np.float64)
         table[~np.isfinite(table)] = np.nan  # written as null
         numbers = orjson.dumps(table.ravel(), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
-        rows = b",".join([_WIND_ROW] * table.shape[0]) % tuple(numbers.split(b","))
+        rows = (
+            b",".join([_WIND_ROW] * table.shape[0]) % tuple(numbers.split(b",")) if numbers else b""
+        )
         head = orjson.dumps({"grib_id": grib_id, "vertical_coordinate": vertical})[:-1]
         return head + b',"points":[' + rows + b"]}"
 
