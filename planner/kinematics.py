@@ -246,6 +246,13 @@ def flight_geometry(path: SampledPath, altitude: FloatArray) -> FlightGeometry:
     )
 
 
+def _broadcast(a: FloatArray, shape: tuple[int, ...]) -> FloatArray:
+    """``np.broadcast_to(a, shape)``, or ``a`` itself when it has that shape already (a plan
+    flies the same shapes many times; the call costs more than the arithmetic on them). The
+    results here are only read."""
+    return a if a.shape == shape else np.broadcast_to(a, shape)
+
+
 def fly(
     path: SampledPath,
     altitude: FloatArray,
@@ -285,23 +292,24 @@ def fly(
         winds = winds_at(wind, geo.lat, geo.lon, geo.altitude)
     cas = np.asarray(cas, dtype=np.float64)
     shape = np.broadcast_shapes(cas.shape, geo.lat.shape)
-    cas = np.broadcast_to(cas, shape)
-    alt = np.broadcast_to(geo.altitude, shape)
-    lat = np.broadcast_to(geo.lat, shape)
-    lon = np.broadcast_to(geo.lon, shape)
-    course = np.broadcast_to(geo.course, shape)
-    seg_air = np.broadcast_to(geo.seg_air, (*shape[:-1], shape[-1] - 1))
-    seg_ground = np.broadcast_to(geo.seg_ground, (*shape[:-1], shape[-1] - 1))
-    cos_gamma = np.broadcast_to(geo.cos_gamma, shape)
+    seg_shape = (*shape[:-1], shape[-1] - 1)
+    cas = _broadcast(cas, shape)
+    alt = _broadcast(geo.altitude, shape)
+    lat = _broadcast(geo.lat, shape)
+    lon = _broadcast(geo.lon, shape)
+    course = _broadcast(geo.course, shape)
+    seg_air = _broadcast(geo.seg_air, seg_shape)
+    seg_ground = _broadcast(geo.seg_ground, seg_shape)
+    cos_gamma = _broadcast(geo.cos_gamma, shape)
     if impact is None:
-        impact = impact_factor(cas, np.broadcast_to(geo.pressure, shape))
+        impact = impact_factor(cas, _broadcast(geo.pressure, shape))
 
     if time_guess is None:
         tas0 = tas_from_impact(impact, geo.isa_temperature)
         dt0 = seg_air * 0.5 * (1.0 / tas0[..., 1:] + 1.0 / tas0[..., :-1])
         time = entry_time + np.concatenate((np.zeros((*shape[:-1], 1)), np.cumsum(dt0, -1)), -1)
     else:
-        time = np.broadcast_to(np.asarray(time_guess, dtype=np.float64), shape)
+        time = _broadcast(np.asarray(time_guess, dtype=np.float64), shape)
 
     for _ in range(passes):
         u, v, temp = winds(time)
