@@ -27,7 +27,7 @@ router = APIRouter(prefix="/v1/plans", tags=["planning"], route_class=AmanRoute)
 def _library(session: Session, state: AppState, library_id: str) -> PathLibrary:
     # path_library_store owns the store and the parse cache; the id is a body field here
     try:
-        return path_library_store.load_library(session, state, library_id)
+        return path_library_store.load_library_recent(session, state, library_id)
     except NotFound as exc:
         raise NotFound(exc.detail, loc=("body", "path_library_id")) from None
 

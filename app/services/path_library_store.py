@@ -7,6 +7,7 @@ and plans do not re-parse it; a PUT changes ``updated_at`` and so the key.
 
 from __future__ import annotations
 
+import time
 from datetime import date, datetime
 from pathlib import Path
 from typing import Any
@@ -106,6 +107,27 @@ def load_library(session: Session, state: AppState, library_id: str) -> PathLibr
         lib = library_from_dict(row.document)
         forget_library(state, library_id)
         state.caches[_cache_key(library_id, row.updated_at)] = lib
+    return lib
+
+
+# How long a one-off plan reuses a library's version check [s] (load_library_recent). A
+# library replaced through another worker process may still be planned on for that long; this
+# process forgets it at once (forget_library drops every key of the library).
+LIBRARY_TTL_S = 1.0
+
+
+def load_library_recent(session: Session, state: AppState, library_id: str) -> PathLibrary:
+    """:func:`load_library`, its version check reused for :data:`LIBRARY_TTL_S` (``POST
+    /v1/plans``: a burst of plans on one library reads its row once a second, not once a
+    plan). The live schedule keeps :func:`load_library`'s check per update."""
+    key = f"path_library:{library_id}:recent"
+    hit = state.caches.get(key)
+    now = time.monotonic()
+    if isinstance(hit, tuple) and hit[1] > now:
+        lib: PathLibrary = hit[0]
+        return lib
+    lib = load_library(session, state, library_id)
+    state.caches[key] = (lib, now + LIBRARY_TTL_S)
     return lib
 
 

@@ -346,3 +346,13 @@ def test_the_client_chooses_the_trajectory_sampling(
     assert {tuple(p.items()) for p in b} <= {tuple(p.items()) for p in a}  # samples, as they are
     r = _plan(stored, viewer_headers, sta_gate="2019-04-10T13:13:00Z", trajectory_interval_s=0)
     assert r.status_code == 422 and r.json()["errors"][0]["loc"][-1] == "trajectory_interval_s"
+
+
+def test_a_deleted_library_is_not_planned_on_from_a_cached_lookup(
+    stored: TestClient, viewer_headers: dict[str, str], planner_headers: dict[str, str]
+) -> None:
+    assert _plan(stored, viewer_headers, sta="2019-04-10T13:17:00Z").status_code == 200
+    r = stored.delete("/v1/path-libraries/lib-esgg", headers=planner_headers)
+    assert r.status_code == 204, r.text
+    r = _plan(stored, viewer_headers, sta="2019-04-10T13:17:00Z")  # within the reuse second
+    assert r.status_code == 404 and r.json()["errors"][0]["loc"] == ["body", "path_library_id"]
