@@ -14,17 +14,29 @@ Above it the full matrix is never built:
    standard error over n members is below 0.1 / sqrt(n/20)); the floor per sector keeps a
    rare entry direction from being drawn with fewer members than a cluster needs.
 2. **Cluster** the sample exactly as the exact path does (Ward + silhouette choice of k,
-   :func:`~radar_analysis.cluster.cluster_tracks`) and take each cluster's medoid.
-3. **Assign** every other track to its nearest medoid by DTW, pruned with lower bounds: for a
-   track q and a medoid c, ``LB(q, c) = |q_0 - c_0|² + |q_{L-1} - c_{L-1}|² + Σ_{0<i<L-1}
+   :func:`~radar_analysis.cluster.cluster_tracks`) and take up to ``representatives`` (8)
+   representatives per cluster: its members' own Ward hierarchy (scipy's linkage of the
+   cluster's block of the sample matrix) cut into that many sub-clusters of at least
+   ``min_per_representative`` (20) sample members, and each sub-cluster's medoid. One medoid
+   stands for a Ward cluster as a ball around it; a Ward cluster is not a ball (flows fan out
+   and merge, and their boundary is where the two groups' spreads meet), so a track near a
+   boundary was often nearer the neighbouring flow's medoid. Several representatives spread
+   over the cluster follow its shape, as a nearest-neighbour rule on the sample would, at a
+   fraction of its cost. Why 8 and 20: the assignment's lower bounds and exact DTWs grow about
+   linearly in the number of centres (7 flows: 56 centres against 7), which at 100k tracks
+   stays a few minutes on one core; a sub-cluster of 20 keeps each representative the medoid of
+   a group rather than one noisy track (the sample's own floor per flow, step 1).
+3. **Assign** every other track to the cluster of its nearest representative by DTW, pruned
+   with lower bounds: for a track q and a representative c, ``LB(q, c) = |q_0 - c_0|² + |q_{L-1} - c_{L-1}|² + Σ_{0<i<L-1}
    dist²(q_i, envelope_i(c))`` (LB_Kim's end points, which every warping path matches, plus
    LB_Keogh's envelope term, Keogh & Ratanamahatana 2005 eq. 10 with the per-channel envelope
    of Rakthanmanon et al. 2012 for DTW_D), a lower bound of the squared DTW cost: the rows
-   are distinct cells of the path. The exact DTW is computed to the medoid with the least
-   bound, then only to medoids whose bound is below the best distance found: the assignment
-   is exactly the nearest medoid, with most exact DTWs skipped. A track farther from its
-   nearest medoid than every sample member of that cluster is (the cluster's radius) is an
-   outlier, like the sample's own small clusters.
+   are distinct cells of the path. The exact DTW is computed to the representative with the
+   least bound, then only to those whose bound is below the best distance found: the
+   assignment is exactly the nearest representative, with most exact DTWs skipped. A track
+   farther from its nearest representative than every sample member of that cluster is from
+   its own nearest representative of the cluster (the cluster's radius) is an outlier, like
+   the sample's own small clusters.
 4. **Re-estimate** each path's representative (the medoid rule of the exact path among the
    sample members, with the length percentiles of all members), its waypoint ranges and speed
    profile from all its members
@@ -51,11 +63,12 @@ from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.cluster.hierarchy import fcluster
 from scipy.ndimage import maximum_filter1d, minimum_filter1d
 from scipy.spatial.distance import squareform
 
 from planner.paths import ApproachPath
-from radar_analysis.cluster import Clustering, medoid
+from radar_analysis.cluster import Clustering, medoid, ward_linkage
 from radar_analysis.dtw import ProgressCallback, distance_matrix, row_blocks, window_points
 from radar_analysis.dtw_kernel import condensed_rows, pair_distances
 from radar_analysis.extract import ExtractionParams, extract_path
@@ -73,7 +86,8 @@ class ScaleParams:
 
     ``exact_max``: tracks per runway up to which the exact path runs (the largest N whose full
     DTW matrix is held); ``sample_size``, ``n_sectors``, ``min_per_sector``: the stratified
-    sample; ``chunk``: tracks per assignment task; ``dask``: None uses Dask for the scaled path
+    sample; ``representatives`` per cluster at most, each for at least
+    ``min_per_representative`` sample members (step 2); ``chunk``: tracks per assignment task; ``dask``: None uses Dask for the scaled path
     only, True for every DTW matrix too, False never; ``scheduler``: a Dask scheduler address
     (None: a ``LocalCluster`` of ``n_workers`` single-threaded worker processes, default one
     per core); ``seed`` of the sample.
@@ -83,6 +97,8 @@ class ScaleParams:
     sample_size: int = 2000
     n_sectors: int = 16
     min_per_sector: int = 30
+    representatives: int = 8
+    min_per_representative: int = 20
     chunk: int = 4000
     dask: bool | None = None
     scheduler: str | None = None
@@ -263,6 +279,25 @@ def stratified_sample(
 
 
 # --------------------------------------------------------------------------------------------
+# Representatives
+
+
+def representatives(square: FloatArray, members: IntArray, r: int, min_members: int) -> IntArray:
+    """Up to ``r`` representatives of one cluster (indices into ``square``, the first the
+    sub-cluster medoid of the most members): the cluster's own Ward hierarchy (scipy's
+    :func:`~radar_analysis.cluster.ward_linkage` of its block of the DTW matrix) cut into ``k = min(r, len(members) // min_members)``
+    clusters (at least 1), and the member of least summed DTW distance within each
+    (:func:`~radar_analysis.cluster.medoid`)."""
+    k = max(1, min(r, members.size // max(min_members, 1)))
+    if k == 1 or members.size < 2:
+        return np.array([medoid(square, members)], dtype=np.intp)
+    block = square[np.ix_(members, members)]
+    sub = fcluster(ward_linkage(squareform(block, checks=False)), k, "maxclust")
+    groups = sorted((members[sub == g] for g in np.unique(sub)), key=lambda m: -m.size)
+    return np.array([medoid(square, m) for m in groups], dtype=np.intp)
+
+
+# --------------------------------------------------------------------------------------------
 # Assignment with lower-bound pruning
 
 
@@ -384,16 +419,20 @@ def matrix(
 class ScaledClustering:
     """What :func:`cluster_scaled` found: the ``sample`` (indices into the tracks), its
     condensed DTW matrix and Ward ``clustering``; ``labels`` of every track (-1: outlier),
-    each path's ``medoids`` (indices into the tracks), ``radius`` [m] per cluster (its sample
-    members' largest DTW distance to its sample medoid; the assignment uses those medoids, the
-    paths the representatives re-chosen with all members' lengths) and ``n_exact`` DTWs of
-    ``n_assigned`` tracks against ``n_centres`` medoids that the pruning left to compute."""
+    each path's ``medoids`` (indices into the tracks: the representatives re-chosen with all
+    members' lengths), the assignment's ``centres`` (indices into the tracks, several per
+    cluster, step 2 of the module doc) and the cluster of each (``centre_cluster``), ``radius``
+    [m] per cluster (the largest DTW distance of its sample members to their nearest centre of
+    the cluster) and ``n_exact`` DTWs of ``n_assigned`` tracks against ``n_centres`` centres
+    that the pruning left to compute."""
 
     sample: IntArray
     sample_matrix: FloatArray
     clustering: Clustering
     labels: IntArray
     medoids: tuple[int, ...]
+    centres: tuple[int, ...]
+    centre_cluster: IntArray
     radius: FloatArray
     n_assigned: int
     n_centres: int
@@ -409,7 +448,11 @@ class ScaledClustering:
             "sample_size": int(self.sample.size),
             "sample_strata": f"entry sector ({params.n_sectors} bins), >= {params.min_per_sector}",
             "n_assigned": self.n_assigned,
-            "assignment": "nearest medoid by DTW, LB_Kim + LB_Keogh pruning",
+            "n_centres": self.n_centres,
+            "assignment": (
+                f"cluster of the nearest of <= {params.representatives} Ward sub-cluster medoids"
+                " per cluster by DTW, LB_Kim + LB_Keogh pruning"
+            ),
             "exact_dtw_fraction": self.n_exact / pairs if pairs else None,
         }
 
@@ -424,7 +467,7 @@ def cluster_scaled(
 ) -> ScaledClustering:
     """Steps 1-3 of the module doc: sample, ``cluster`` the sample's condensed DTW matrix
     (the exact path's :func:`~radar_analysis.cluster.cluster_tracks` with its parameters),
-    assign the other tracks to the nearest medoid. Progress: 60% the sample's DTW, 40% the
+    assign the other tracks to the cluster of the nearest representative. Progress: 60% the sample's DTW, 40% the
     assignment."""
     n, length, _ = tracks.features.shape
     half = window_points(window_fraction, length)
@@ -439,22 +482,27 @@ def cluster_scaled(
     seconds = {"sample_dtw": t1 - t0, "sample_ward_silhouettes": time.perf_counter() - t1}
     square = squareform(d, checks=False)
     med_local = []
+    reps: list[IntArray] = []
     radius = np.empty(clus.n_clusters)
     for c in range(clus.n_clusters):
         members = np.flatnonzero(clus.labels == c).astype(np.intp)
-        m = medoid(square, members, tracks.length[sample])
-        med_local.append(m)
-        radius[c] = float(square[m, members].max())
+        med_local.append(medoid(square, members, tracks.length[sample]))
+        rc = representatives(square, members, params.representatives, params.min_per_representative)
+        reps.append(rc)
+        radius[c] = float(square[np.ix_(rc, members)].min(axis=0).max())
     labels = np.full(n, -1, dtype=np.intp)
     labels[sample] = clus.labels
     rest = np.setdiff1d(np.arange(n), sample).astype(np.intp)
     n_exact = 0
+    centre_local = np.concatenate(reps) if reps else np.empty(0, dtype=np.intp)
+    owner = np.repeat(np.arange(len(reps)), [r.size for r in reps]).astype(np.intp)
     if med_local and rest.size:
-        centres = np.ascontiguousarray(tracks.features[sample[med_local]])
+        centres = np.ascontiguousarray(tracks.features[sample[centre_local]])
         t2 = time.perf_counter()
         a = assign_all(tracks.features, rest, centres, half, params.chunk, session, cb_assign)
         seconds["assignment"] = time.perf_counter() - t2
-        labels[rest] = np.where(a.distance <= radius[a.nearest], a.nearest, -1)
+        cluster_of = owner[a.nearest]
+        labels[rest] = np.where(a.distance <= radius[cluster_of], cluster_of, -1)
         n_exact = a.n_exact
         med_local = [
             _representative(square, clus.labels, labels, sample, tracks.length, c)
@@ -468,9 +516,11 @@ def cluster_scaled(
         clustering=clus,
         labels=labels,
         medoids=tuple(int(sample[m]) for m in med_local),
+        centres=tuple(int(sample[m]) for m in centre_local),
+        centre_cluster=owner,
         radius=radius,
         n_assigned=int(rest.size),
-        n_centres=len(med_local),
+        n_centres=int(centre_local.size),
         n_exact=n_exact,
         seconds=seconds,
     )

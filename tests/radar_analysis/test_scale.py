@@ -13,6 +13,7 @@ from scipy.spatial.distance import squareform
 from sklearn.metrics import adjusted_rand_score
 
 from radar_analysis.build import BuildParams, build_path_library
+from radar_analysis.cluster import cluster_tracks
 from radar_analysis.dtw import distance_matrix
 from radar_analysis.dtw_kernel import pair_distances
 from radar_analysis.estimator import PathLearner
@@ -22,8 +23,10 @@ from radar_analysis.scale import (
     DaskSession,
     ScaleParams,
     assign_nearest,
+    cluster_scaled,
     distance_matrix_dask,
     lower_bounds,
+    representatives,
     stratified_sample,
 )
 from tests.radar_analysis.path_compare import library_differences, paired_paths
@@ -79,6 +82,50 @@ def test_assignment_is_the_exact_nearest_medoid() -> None:
     np.testing.assert_array_equal(got.nearest, np.argmin(full, axis=1))
     np.testing.assert_allclose(got.distance, full.min(axis=1), rtol=1e-12)
     assert got.n_exact < 0.5 * full.size
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    st.integers(min_value=1, max_value=80),
+    st.integers(min_value=1, max_value=10),
+    st.integers(min_value=1, max_value=30),
+    st.integers(min_value=0, max_value=2**31),
+)
+def test_representatives(n: int, r: int, min_members: int, seed: int) -> None:
+    # At most r, each a distinct member, one per >= min_members members (at least one).
+    rng = np.random.default_rng(seed)
+    pts = rng.normal(size=(n + 5, 2))
+    square = np.sqrt(((pts[:, None] - pts[None]) ** 2).sum(axis=2))
+    members = np.sort(rng.choice(n + 5, size=n, replace=False)).astype(np.intp)
+    got = representatives(square, members, r, min_members)
+    assert 1 <= got.size <= max(1, min(r, n // min_members))
+    assert np.unique(got).size == got.size and np.all(np.isin(got, members))
+
+
+def test_scaled_labels_are_the_nearest_representatives_cluster() -> None:
+    # The assignment rule by brute force: every assigned track takes the cluster of its nearest
+    # centre (all DTWs computed), or -1 beyond that cluster's radius; several centres per flow.
+    tracks, _ = perturbed_copies(real_arrivals(), 500, seed=7)
+    params = ScaleParams(exact_max=0, sample_size=250, dask=False, min_per_representative=10)
+    sc = cluster_scaled(tracks, 0.1, cluster_tracks, params, None)
+    assert sc.n_centres > sc.clustering.n_clusters
+    centres = np.array(sc.centres)
+    assert np.all(np.isin(centres, sc.sample))
+    np.testing.assert_array_equal(
+        sc.clustering.labels[np.searchsorted(sc.sample, centres)], sc.centre_cluster
+    )
+    rest = np.setdiff1d(np.arange(500), sc.sample)
+    series = np.concatenate([tracks.features[rest], tracks.features[centres]])
+    k = centres.size
+    pi = np.repeat(np.arange(rest.size), k)
+    pj = rest.size + np.tile(np.arange(k), rest.size)
+    full = pair_distances(series, pi, pj, 10).reshape(-1, k)
+    near = np.argmin(full, axis=1)
+    want = np.where(
+        full.min(axis=1) <= sc.radius[sc.centre_cluster[near]], sc.centre_cluster[near], -1
+    )
+    np.testing.assert_array_equal(sc.labels[rest], want)
+    assert sc.n_exact < 0.5 * full.size
 
 
 def test_small_n_needs_no_cluster() -> None:
