@@ -23,20 +23,22 @@ Above it the full matrix is never built:
    boundary was often nearer the neighbouring flow's medoid. Several representatives spread
    over the cluster follow its shape, as a nearest-neighbour rule on the sample would, at a
    fraction of its cost. Why 8 and 20: the assignment's lower bounds and exact DTWs grow about
-   linearly in the number of centres (7 flows: 56 centres against 7), which at 100k tracks
-   stays a few minutes on one core; a sub-cluster of 20 keeps each representative the medoid of
-   a group rather than one noisy track (the sample's own floor per flow, step 1).
-3. **Assign** every other track to the cluster of its nearest representative by DTW, pruned
-   with lower bounds: for a track q and a representative c, ``LB(q, c) = |q_0 - c_0|² + |q_{L-1} - c_{L-1}|² + Σ_{0<i<L-1}
-   dist²(q_i, envelope_i(c))`` (LB_Kim's end points, which every warping path matches, plus
-   LB_Keogh's envelope term, Keogh & Ratanamahatana 2005 eq. 10 with the per-channel envelope
-   of Rakthanmanon et al. 2012 for DTW_D), a lower bound of the squared DTW cost: the rows
-   are distinct cells of the path. The exact DTW is computed to the representative with the
-   least bound, then only to those whose bound is below the best distance found: the
-   assignment is exactly the nearest representative, with most exact DTWs skipped. A track
-   farther from its nearest representative than every sample member of that cluster is from
-   its own nearest representative of the cluster (the cluster's radius) is an outlier, like
-   the sample's own small clusters.
+   linearly in the number of centres (20,000 copies of the ESGG day: 44 centres for 7 flows,
+   the assignment 9.9 s against 3.0 s with one medoid each, benchmarks/radar_scale.py), small
+   beside the sample's DTW and the time model; a sub-cluster of 20 keeps each representative
+   the medoid of a group rather than one noisy track (the ~20 members step 1 keeps for a small
+   flow).
+3. **Assign** every other track to the cluster of its nearest representative by DTW, pruned with
+   lower bounds: for a track q and a representative c, ``LB(q, c) = |q_0 - c_0|² + |q_{L-1} -
+   c_{L-1}|² + Σ_{0<i<L-1} dist²(q_i, envelope_i(c))`` (LB_Kim's end points, which every warping
+   path matches, plus LB_Keogh's envelope term, Keogh & Ratanamahatana 2005 eq. 10 with the
+   per-channel envelope of Rakthanmanon et al. 2012 for DTW_D), a lower bound of the squared DTW
+   cost: the rows are distinct cells of the path. The exact DTW is computed to the
+   representative with the least bound, then only to those whose bound is below the best
+   distance found: the assignment is exactly the nearest representative, with most exact DTWs
+   skipped. A track farther from its nearest representative than every sample member of that
+   cluster is from its own nearest representative of the cluster (the cluster's radius) is an
+   outlier, like the sample's own small clusters.
 4. **Re-estimate** each path's representative (the medoid rule of the exact path among the
    sample members, with the length percentiles of all members), its waypoint ranges and speed
    profile from all its members
@@ -87,10 +89,10 @@ class ScaleParams:
     ``exact_max``: tracks per runway up to which the exact path runs (the largest N whose full
     DTW matrix is held); ``sample_size``, ``n_sectors``, ``min_per_sector``: the stratified
     sample; ``representatives`` per cluster at most, each for at least
-    ``min_per_representative`` sample members (step 2); ``chunk``: tracks per assignment task; ``dask``: None uses Dask for the scaled path
-    only, True for every DTW matrix too, False never; ``scheduler``: a Dask scheduler address
-    (None: a ``LocalCluster`` of ``n_workers`` single-threaded worker processes, default one
-    per core); ``seed`` of the sample.
+    ``min_per_representative`` sample members (step 2); ``chunk``: tracks per assignment task;
+    ``dask``: None uses Dask for the scaled path only, True for every DTW matrix too, False
+    never; ``scheduler``: a Dask scheduler address (None: a ``LocalCluster`` of ``n_workers``
+    single-threaded worker processes, default one per core); ``seed`` of the sample.
     """
 
     exact_max: int = 3000
@@ -285,9 +287,9 @@ def stratified_sample(
 def representatives(square: FloatArray, members: IntArray, r: int, min_members: int) -> IntArray:
     """Up to ``r`` representatives of one cluster (indices into ``square``, the first the
     sub-cluster medoid of the most members): the cluster's own Ward hierarchy (scipy's
-    :func:`~radar_analysis.cluster.ward_linkage` of its block of the DTW matrix) cut into ``k = min(r, len(members) // min_members)``
-    clusters (at least 1), and the member of least summed DTW distance within each
-    (:func:`~radar_analysis.cluster.medoid`)."""
+    :func:`~radar_analysis.cluster.ward_linkage` of its block of the DTW matrix) cut into ``k =
+    min(r, len(members) // min_members)`` clusters (at least 1), and the member of least summed
+    DTW distance within each (:func:`~radar_analysis.cluster.medoid`)."""
     k = max(1, min(r, members.size // max(min_members, 1)))
     if k == 1 or members.size < 2:
         return np.array([medoid(square, members)], dtype=np.intp)
@@ -467,8 +469,8 @@ def cluster_scaled(
 ) -> ScaledClustering:
     """Steps 1-3 of the module doc: sample, ``cluster`` the sample's condensed DTW matrix
     (the exact path's :func:`~radar_analysis.cluster.cluster_tracks` with its parameters),
-    assign the other tracks to the cluster of the nearest representative. Progress: 60% the sample's DTW, 40% the
-    assignment."""
+    assign the other tracks to the cluster of the nearest representative. Progress: 60% the
+    sample's DTW, 40% the assignment."""
     n, length, _ = tracks.features.shape
     half = window_points(window_fraction, length)
     rng = np.random.default_rng(params.seed)

@@ -181,9 +181,9 @@ def test_scaled_gives_the_exact_flows(n: int, sample: int) -> None:
         assert b.nominal_time == pytest.approx(a.nominal_time, rel=0.02)
     # Per waypoint and along the speed profile (tests/radar_analysis/path_compare.py): the
     # ground-speed medians and the nominal profile within 2 %. The altitude medians are not
-    # asserted: here they differ by up to 4.4 % (at a waypoint of the 106-member flow, to which
-    # the scaled path assigns 111: the boundary tracks move its median), and the range ends and
-    # widths (2.5 / 97.5 % order statistics) by more; benchmarks/radar_scale.py reports all.
+    # asserted: here they differ by up to 2.3 % (member counts still differ by up to 3 of 81),
+    # and the range ends and widths (2.5 / 97.5 % order statistics,
+    # of flows as small as 4 members) by more; benchmarks/radar_scale.py reports all.
     diff = library_differences(exact.library_.paths, scaled.library_.paths)
     for k in ("groundspeed_median", "profile_groundspeed", "profile_time_to_go"):
         assert diff[k].size > 0 and diff[k].max() <= 0.02, k
