@@ -20,6 +20,10 @@ from pyproj import CRS, Transformer
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
+# Up to this many query values a regular axis is bracketed by binary search too: the same
+# cells in a third of the numpy calls of the arithmetic, which pays off only for many values.
+SEARCH_BELOW = 2048
+
 LON_EPS = 1e-9  # [deg] longitudes this close to the grid's west edge are on it, not 360 deg east
 
 
@@ -63,7 +67,9 @@ def bracket(
         zeros = np.zeros(q.shape, dtype=np.intp)
         inside = np.abs(q - axis[0]) <= tolerance
         return Bracket(zeros, np.zeros(q.shape), inside)
-    if step is ...:
+    if q.size <= SEARCH_BELOW:
+        step = None  # a binary search: fewer numpy calls than the arithmetic for few values
+    elif step is ...:
         step = regular_step(axis)
     if step is not None:
         # Regular axis: the cell index by arithmetic (a few times cheaper than a binary
