@@ -3,10 +3,11 @@
 A plan's trajectory holds a few hundred samples of 13 fields. Building a pydantic model per
 sample, then a datetime per sample, cost more than the planning itself (two thirds of a
 request's CPU, profiled under load); here the columns are converted with numpy, the instants
-formatted by ``numpy.datetime_as_string`` in one call, and the rows written with one ``%``
-into a fixed template (finite floats as ``repr``, the shortest round-trip form that
-``json.dumps`` writes too), as ``WindOut.json_bytes`` does. The rest of the answer (small) is
-the ``PlanOut`` model dumped by pydantic. The bytes are what ``PlanOut`` would serialise to,
+formatted by ``numpy.datetime_as_string`` in one call, the numbers written by orjson in one
+call (the shortest round-trip form, as ``json.dumps`` writes floats too) and set with one
+``%`` into a fixed template of the rows (half the time of a dict per row), as
+``WindOut.json_bytes`` does. The rest of the answer (small) is the ``PlanOut`` model dumped by
+pydantic. The bytes are what ``PlanOut`` would serialise to,
 field for field (tested).
 
 ``trajectory_interval_s`` lets the client choose the sampling: the first sample at or after
@@ -25,7 +26,7 @@ from planner.units import m_to_ft, m_to_nm, ms_to_kt
 
 FIELDS = ("lat_deg", "lon_deg", "altitude_ft", "distance_nm", "tas_kt", "cas_kt", "mach",
           "groundspeed_kt", "heading_deg", "track_deg", "wind_u_kt", "wind_v_kt")  # fmt: skip
-_KEYS = ("time", *FIELDS)
+_ROW = ('{"time":"%s",' + ",".join(f'"{k}":%s' for k in FIELDS) + "}").encode()
 
 
 def sample_indices(time: np.ndarray, interval: float | None, keep: tuple[int, ...]) -> np.ndarray:
@@ -59,11 +60,17 @@ def trajectory_json(tr: Trajectory, index: np.ndarray) -> bytes:
     table = np.round(np.column_stack([np.asarray(c)[index] for c in cols]), 6)
     if not np.all(np.isfinite(table)):  # never from the planner; JSON has no NaN
         raise ValueError("trajectory with non-finite values")
-    rows = [
-        dict(zip(_KEYS, (t, *row), strict=True))
-        for t, row in zip(iso_instants(tr.time[index]), table.tolist(), strict=True)
-    ]
-    return orjson.dumps(rows)
+    n, k = table.shape
+    if n == 0:
+        return b"[]"
+    # orjson writes every number at once (the shortest round-trip form, as for Python
+    # floats); the instants and numbers are then set into one template of all the rows
+    numbers = orjson.dumps(table.ravel(), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1].split(b",")
+    args: list[bytes] = [b""] * (n * (k + 1))
+    args[0 :: k + 1] = [t.encode() for t in iso_instants(tr.time[index])]
+    for j in range(k):
+        args[j + 1 :: k + 1] = numbers[j::k]
+    return b"[" + b",".join([_ROW] * n) % tuple(args) + b"]"
 
 
 def plan_json(out: PlanOut, tr: Trajectory, index: np.ndarray) -> bytes:
