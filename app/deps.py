@@ -30,10 +30,17 @@ class AppState:
 # a hop to the thread pool and back per request (two for a generator), more than the work.
 
 
-async def get_state(request: Request) -> AppState:
-    """The process state (built by the lifespan)."""
+def app_state(request: Request) -> AppState:
+    """The process state (built by the lifespan). What :data:`StateDep` resolves to; the
+    hottest operations (wind queries, plans) read it straight from their ``Request``, one
+    dependency fewer for FastAPI to solve per request (profiled, issue 11)."""
     state: AppState = request.app.state.aman
     return state
+
+
+async def get_state(request: Request) -> AppState:
+    """The process state (built by the lifespan)."""
+    return app_state(request)
 
 
 async def get_session(request: Request) -> AsyncIterator[Session]:

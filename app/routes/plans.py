@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from app.auth import ViewerDep
-from app.deps import AppState, StateDep
+from app.deps import AppState, app_state
 from app.errors import NotFound, responses
 from app.routing import AmanRoute
 from app.schemas.plan_json import plan_json, sample_indices
@@ -53,13 +53,14 @@ def body_loc(exc: PlannerError) -> PlannerError:
     response_model=PlanOut,
     responses=responses(401, 403, 404, 422),
 )
-def create_plan(body: PlanIn, state: StateDep, _: ViewerDep) -> Response:
+def create_plan(body: PlanIn, request: Request, _: ViewerDep) -> Response:
     """Select a path (Ma §4.3) and iterate the SAP (Ma eqs. 1-8) until the ETA meets the STA.
 
     The flight enters the library's paths at their first waypoint at ``entry_time``; winds and
     temperatures come from ``grib_id``. An STA outside every candidate's ETA window is a 422
     whose body carries ``eta_window`` (and each candidate's window).
     """
+    state = app_state(request)
     # a session of the handler's own (not the session dependency): the reads are done and the
     # read transaction ended here, in the worker thread, rather than in a hop of its own
     with state.sessions() as session:

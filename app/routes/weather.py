@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-from fastapi import APIRouter, File, UploadFile
+from fastapi import APIRouter, File, Request, UploadFile
 from fastapi.responses import Response
 from sqlalchemy import select
 from sqlalchemy.orm import Session
@@ -20,7 +20,7 @@ from starlette.concurrency import run_in_threadpool
 
 import weather
 from app.auth import PlannerDep, ReaderDep, ViewerDep
-from app.deps import SessionDep, StateDep
+from app.deps import AppState, SessionDep, StateDep, app_state
 from app.errors import responses
 from app.routing import AmanRoute
 from app.schemas.weather import GribList, GribOut, WindOut, WindQuery
@@ -108,12 +108,13 @@ def delete_grib(grib_id: str, session: SessionDep, state: StateDep, _: PlannerDe
     response_model=WindOut,
     responses=responses(401, 403, 404, 422),
 )
-async def query_wind(body: WindQuery, state: StateDep, _: ViewerDep) -> Response:
+async def query_wind(body: WindQuery, request: Request, _: ViewerDep) -> Response:
     """Interpolate u, v and T at each point: bilinear in the horizontal, linear in time, and in
     the vertical on geopotential height (files with z/gh) or ISA pressure altitude
     (`vertical_coordinate`). Without `grib_id` the newest file covering every point answers. A
     point outside the grid, above the top level or outside the time range is a 422 naming its
     index (`errors[0].loc` = `["body", "points", i, field]`)."""
+    state = app_state(request)
     if body.grib_id is not None and len(body.points) <= INLINE_WIND_POINTS:
         # a small query on a forecast at hand (no I/O): answered on the loop, a fraction of
         # a millisecond, less than the hop to the thread pool and back
@@ -128,7 +129,7 @@ async def query_wind(body: WindQuery, state: StateDep, _: ViewerDep) -> Response
 INLINE_WIND_POINTS = 256
 
 
-def _query_wind(body: WindQuery, state: StateDep) -> Response:
+def _query_wind(body: WindQuery, state: AppState) -> Response:
     with state.sessions() as session:
         row: StoredForecast
         if body.grib_id is not None:
