@@ -149,10 +149,11 @@ def renew(factory: sessionmaker[Session], claims: list[Claim]) -> list[Claim]:
     return lost
 
 
-def hand_back(factory: sessionmaker[Session], claim: Claim) -> None:
-    """Queue the job again after a graceful stop cut it short (not counted as an attempt)."""
+def hand_back(factory: sessionmaker[Session], claim: Claim) -> bool:
+    """Queue the job again after a graceful stop cut it short (not counted as an attempt);
+    False: it was no longer this claim's (handed back already, or taken over)."""
     with factory() as s:
-        s.execute(
+        done = s.execute(
             update(Job)
             .where(mine(claim))
             .values(
@@ -165,7 +166,10 @@ def hand_back(factory: sessionmaker[Session], claim: Claim) -> None:
             )
         )
         s.commit()
+    if _rowcount(done) != 1:
+        return False
     log.info("job %s handed back to the queue", claim.job_id)
+    return True
 
 
 def fail(factory: sessionmaker[Session], claim: Claim, message: str) -> None:

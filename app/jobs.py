@@ -349,8 +349,16 @@ class JobRunner:
                 p.kill()
         if not self._started or self.in_process:
             return  # a job running in a thread cannot be stopped; its lease runs out
+        deadline = time.monotonic() + self.stop_grace_s
         for t in self._threads:
-            t.join(self.stop_grace_s)
+            t.join(max(deadline - time.monotonic(), 0.0))
+        # a dispatcher still busy (its worker slow to die, the database slow) must not be
+        # left to hand its job back while the process exits: do it here (fenced, so the
+        # dispatcher's own hand-back, if it comes, changes nothing)
+        with self._lock:
+            left = list(self.running.values())
+        for claim in left:
+            job_queue.hand_back(self.factory, claim)
 
 
 def _describe_exit(code: int | None) -> str:

@@ -113,6 +113,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             fuel_advice.stop_warm_up(state)
             state.jobs.shutdown()
             state.engine.dispose()
+            # what the stop logged (jobs handed back) is written now: the batching log
+            # writer's atexit flush is not reached in a worker of `aman serve --workers N`
+            # (seen: tests/app/test_serve_workers.py lost its last lines 1 run in 2)
+            for handler in logging.getLogger().handlers:
+                handler.flush()
 
     app = FastAPI(
         title="AMAN — Arrival Manager",

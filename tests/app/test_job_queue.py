@@ -164,8 +164,12 @@ def test_a_runner_stops_the_worker_of_a_job_taken_over(engine: Engine) -> None:
         with factory() as s:  # another replica declared it dead and took it
             s.execute(update(Job).values(owner="replica-b:1", attempts=Job.attempts + 1))
             s.commit()
-        proc.join(30.0)
-        assert proc.exitcode is not None and proc.exitcode < 0  # killed, not finished
+        # (the runner's dispatcher reaps the process: wait for it to say how it ended)
+        deadline = time.monotonic() + 30.0
+        while proc.exitcode is None:
+            assert time.monotonic() < deadline, "the worker was not stopped"
+            time.sleep(0.05)
+        assert proc.exitcode < 0  # killed, not finished
         with factory() as s:
             job = s.get(Job, job_id)
             assert job is not None
