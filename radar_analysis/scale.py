@@ -36,9 +36,14 @@ Above it the full matrix is never built:
    cost: the rows are distinct cells of the path. The exact DTW is computed to the
    representative with the least bound, then only to those whose bound is below the best
    distance found: the assignment is exactly the nearest representative, with most exact DTWs
-   skipped. A track farther from its nearest representative than every sample member of that
-   cluster is from its own nearest representative of the cluster (the cluster's radius) is an
-   outlier, like the sample's own small clusters.
+   skipped. Every assigned track joins a path: the outliers are the sample's own small
+   clusters, as the exact path's are its small Ward clusters. With ``radius_outliers`` a track
+   farther from its nearest representative than every sample member of that cluster is from
+   its own nearest representative of the cluster (the cluster's radius) is an outlier too; not
+   by default: by exchangeability a member of a flow drawn outside a sample of n of its members
+   lies beyond the sample's largest distance with probability 1/(n+1), so the rule drops about
+   that share of every flow's assigned tracks, all from its tail, which pulls the 2.5 / 97.5 %
+   range ends inward where the exact path, which has no such rule, keeps them.
 4. **Re-estimate** each path's representative (the medoid rule of the exact path among the
    sample members, with the length percentiles of all members), its waypoint ranges and speed
    profile from all its members
@@ -92,7 +97,8 @@ class ScaleParams:
     ``min_per_representative`` sample members (step 2); ``chunk``: tracks per assignment task;
     ``dask``: None uses Dask for the scaled path only, True for every DTW matrix too, False
     never; ``scheduler``: a Dask scheduler address (None: a ``LocalCluster`` of ``n_workers``
-    single-threaded worker processes, default one per core); ``seed`` of the sample.
+    single-threaded worker processes, default one per core); ``seed`` of the sample;
+    ``radius_outliers``: assigned tracks beyond their cluster's radius are outliers (step 3).
     """
 
     exact_max: int = 3000
@@ -101,6 +107,7 @@ class ScaleParams:
     min_per_sector: int = 30
     representatives: int = 8
     min_per_representative: int = 20
+    radius_outliers: bool = False
     chunk: int = 4000
     dask: bool | None = None
     scheduler: str | None = None
@@ -504,7 +511,8 @@ def cluster_scaled(
         a = assign_all(tracks.features, rest, centres, half, params.chunk, session, cb_assign)
         seconds["assignment"] = time.perf_counter() - t2
         cluster_of = owner[a.nearest]
-        labels[rest] = np.where(a.distance <= radius[cluster_of], cluster_of, -1)
+        far = a.distance > radius[cluster_of] if params.radius_outliers else False
+        labels[rest] = np.where(far, -1, cluster_of)
         n_exact = a.n_exact
         med_local = [
             _representative(square, clus.labels, labels, sample, tracks.length, c)

@@ -102,11 +102,19 @@ def test_representatives(n: int, r: int, min_members: int, seed: int) -> None:
     assert np.unique(got).size == got.size and np.all(np.isin(got, members))
 
 
-def test_scaled_labels_are_the_nearest_representatives_cluster() -> None:
+@pytest.mark.parametrize("radius_outliers", [False, True])
+def test_scaled_labels_are_the_nearest_representatives_cluster(radius_outliers: bool) -> None:
     # The assignment rule by brute force: every assigned track takes the cluster of its nearest
-    # centre (all DTWs computed), or -1 beyond that cluster's radius; several centres per flow.
+    # centre (all DTWs computed), with radius_outliers -1 beyond that cluster's radius; several
+    # centres per flow.
     tracks, _ = perturbed_copies(real_arrivals(), 500, seed=7)
-    params = ScaleParams(exact_max=0, sample_size=250, dask=False, min_per_representative=10)
+    params = ScaleParams(
+        exact_max=0,
+        sample_size=250,
+        dask=False,
+        min_per_representative=10,
+        radius_outliers=radius_outliers,
+    )
     sc = cluster_scaled(tracks, 0.1, cluster_tracks, params, None)
     assert sc.n_centres > sc.clustering.n_clusters
     centres = np.array(sc.centres)
@@ -121,9 +129,11 @@ def test_scaled_labels_are_the_nearest_representatives_cluster() -> None:
     pj = rest.size + np.tile(np.arange(k), rest.size)
     full = pair_distances(series, pi, pj, 10).reshape(-1, k)
     near = np.argmin(full, axis=1)
-    want = np.where(
-        full.min(axis=1) <= sc.radius[sc.centre_cluster[near]], sc.centre_cluster[near], -1
-    )
+    want = sc.centre_cluster[near]
+    if radius_outliers:
+        want = np.where(full.min(axis=1) <= sc.radius[want], want, -1)
+    else:
+        assert np.all(sc.labels[rest] >= 0)
     np.testing.assert_array_equal(sc.labels[rest], want)
     assert sc.n_exact < 0.5 * full.size
 
