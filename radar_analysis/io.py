@@ -91,6 +91,22 @@ def _decompress(data: bytes) -> bytes:
     return data
 
 
+MAX_HEADER_BYTES = 4096  # a CSV file's first line (its header, or a data line) at most
+
+
+def check_first_line(data: bytes) -> None:
+    """Refuse a CSV whose first line is longer than :data:`MAX_HEADER_BYTES`.
+
+    The delimiter is sniffed on the first line (``csv.Sniffer``, as pandas' ``sep=None``),
+    which costs ~70 microseconds per byte: one 3 MB line held a worker for minutes.
+    """
+    end = data.find(b"\n", 0, MAX_HEADER_BYTES + 1)
+    if end < 0 and len(data) > MAX_HEADER_BYTES:
+        raise TrackFormatError(
+            f"the CSV's first line is longer than {MAX_HEADER_BYTES} bytes: not a track file"
+        )
+
+
 def _read_raw(data: bytes, preset: Preset | None) -> pd.DataFrame:
     """Parse bytes into a DataFrame, sniffing Parquet (magic ``PAR1``), JSON or CSV."""
     data = _decompress(data)
@@ -102,6 +118,7 @@ def _read_raw(data: bytes, preset: Preset | None) -> pd.DataFrame:
             if head == b"[":
                 return pd.DataFrame.from_records(json.loads(data))
             return pd.read_json(io.BytesIO(data), lines=True, dtype=False)
+        check_first_line(data)
         if preset is not None:
             return preset.read_csv(data)
         return pd.read_csv(io.BytesIO(data), sep=None, engine="python")

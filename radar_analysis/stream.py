@@ -27,7 +27,12 @@ import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 
 from radar_analysis.errors import TimestampParseError, TrackFormatError
-from radar_analysis.io import OPTIONAL_COLUMNS, REQUIRED_COLUMNS, canonical_points
+from radar_analysis.io import (
+    OPTIONAL_COLUMNS,
+    REQUIRED_COLUMNS,
+    canonical_points,
+    check_first_line,
+)
 from radar_analysis.presets import Preset
 
 #: A track file: a path, or an open binary file (seekable for Parquet).
@@ -86,6 +91,7 @@ def _csv_layout(text: str, preset: Preset | None) -> tuple[list[str], str, int]:
     if preset is not None and preset.names is not None:
         delimiter = " " if sep == r"\s+" else (sep or ",")
         return list(preset.names), delimiter, 0
+    check_first_line(text.encode("utf-8", errors="replace"))
     lines = text.splitlines()
     if len(lines) < 2:
         raise TrackFormatError("a CSV track file needs a header line and data")

@@ -71,6 +71,7 @@ def test_refusals_name_the_field_and_store_nothing(client: TestClient) -> None:
     corrupt = gzip.compress(b"220708EIN104 0 notatime 53.7 -7.5 4305 4269 191 1 1\n" * 3)
     body = problem(_upload(client, corrupt), 422)
     assert body["errors"][0]["loc"][:3] == ["body", "file", "timestamp"]
+    assert "parse" in problem(_upload(client, b"x;" * 1_000_000), 422)["detail"]  # one 2 MB line
     r = client.post(
         "/v1/track-store/XXXX",
         files={"file": ("t.csv", b"a,b\n1,2\n", "text/csv")},

@@ -186,6 +186,8 @@ def test_unparsable_timestamp_names_first_bad_row(
         pytest.param(b'{"icao24": "4ca1b2", "callsign": ', 422, "parse", id="broken-json"),
         pytest.param(b"hello,world\n1,2\n", 422, "missing required columns", id="other-csv"),
         pytest.param(HEADER.encode(), 422, "no valid track point", id="header-only"),
+        # one 2 MB line: refused before the delimiter is sniffed (~70 us per byte, minutes)
+        pytest.param(b"a" * 2_000_000, 422, "first line is longer", id="one-long-line"),
     ],
 )
 def test_refused_files_store_nothing(
