@@ -461,6 +461,7 @@ class ScaledClustering:
             "assignment": (
                 f"cluster of the nearest of <= {params.representatives} Ward sub-cluster medoids"
                 " per cluster by DTW, LB_Kim + LB_Keogh pruning"
+                + ("; beyond the cluster's radius: outlier" if params.radius_outliers else "")
             ),
             "exact_dtw_fraction": self.n_exact / pairs if pairs else None,
         }
