@@ -4,9 +4,36 @@ so a test that checks plans right after a change waits until none is pending."""
 from __future__ import annotations
 
 import time
+from datetime import UTC, datetime
 from typing import Any, Protocol
 
 PENDING = "pending:"  # how a plan_note starts while the plan is being flown
+
+# ESGG runway 03 and its five entry fixes, without a path library (the demo's, app/demo):
+# the airport the live-write and replica tests write flights to
+AIRPORT = {
+    "runways": [
+        {
+            "id": "03",
+            "threshold_lat_deg": 57.6547,
+            "threshold_lon_deg": 12.2707,
+            "heading_deg": 30.0,
+        }
+    ],
+    "feeder_fixes": [
+        {"name": name, "lat_deg": lat, "lon_deg": lon, "distance_to_threshold_nm": 40.0}
+        for name, lat, lon in [
+            ("ENTRY-SW", 57.3, 11.6),
+            ("ENTRY-NE", 58.2, 13.0),
+            ("ENTRY-S", 57.0, 12.3),
+            ("ENTRY-N", 58.3, 12.2),
+            ("ENTRY-W", 57.7, 11.3),
+        ]
+    ],
+}
+FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
+TYPES = ["A320", "B738", "E190", "A321"]
+T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)  # after the demo's own flights, in its forecast
 
 
 class _Client(Protocol):

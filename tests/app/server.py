@@ -12,7 +12,10 @@ import time
 from pathlib import Path
 
 import httpx
+from sqlalchemy import create_engine
 
+from app.store.db import make_sessionmaker
+from app.store.models import Job
 from tests.conftest import KEYS
 
 
@@ -93,3 +96,16 @@ class Server:
         if self.proc and self.proc.poll() is None:
             self.proc.send_signal(signal.SIGKILL)
             self.proc.wait(timeout=30)
+
+
+def job_row(url: str, job_id: str) -> Job:
+    """The ``jobs`` row ``job_id`` as the database at ``url`` holds it now (a server's own
+    connection is in another process)."""
+    engine = create_engine(url)
+    try:
+        with make_sessionmaker(engine)() as s:
+            job = s.get(Job, job_id)
+            assert job is not None
+            return job
+    finally:
+        engine.dispose()

@@ -18,9 +18,8 @@ from sqlalchemy import create_engine
 
 from app.jobs import recover_interrupted
 from app.store.db import make_sessionmaker
-from app.store.models import Job
 from tests.app.processes import cmdline, tree, wait_gone
-from tests.app.server import Server
+from tests.app.server import Server, job_row
 from tests.conftest import DATA
 
 PLANNER = {"Authorization": "Bearer planner-key"}
@@ -64,17 +63,6 @@ def _stop_like_docker(proc: subprocess.Popen[bytes]) -> str:
         return "SIGKILL"
 
 
-def _row(url: str, job_id: str) -> Job:
-    engine = create_engine(url)
-    try:
-        with make_sessionmaker(engine)() as s:
-            job = s.get(Job, job_id)
-            assert job is not None
-            return job
-    finally:
-        engine.dispose()
-
-
 def test_stopped_server_leaves_no_job_worker_and_hands_the_job_back(tmp_path: Path) -> None:
     url = f"sqlite:///{tmp_path / 'aman.db'}"
     env = {"AMAN_JOB_WORKERS": "1"}
@@ -106,7 +94,7 @@ def test_stopped_server_leaves_no_job_worker_and_hands_the_job_back(tmp_path: Pa
     assert left == set(), [cmdline(pid) for pid, _ in left]
     assert ended_by == "SIGTERM", f"the server ignored SIGTERM for {GRACE_S} s"
     assert stopped_s < GRACE_S
-    job = _row(url, job_id)
+    job = job_row(url, job_id)
     # handed back, the cut attempt not counted
     assert (job.status, job.owner, job.progress, job.attempts) == ("queued", None, 0.0, 0)
 
@@ -124,7 +112,7 @@ def test_stopped_server_leaves_no_job_worker_and_hands_the_job_back(tmp_path: Pa
         again.kill()
     left = wait_gone(procs, 5.0)
     assert left == set(), [cmdline(pid) for pid, _ in left]  # no orphan goes on computing
-    job = _row(url, job_id)
+    job = job_row(url, job_id)
     assert job.status == "running" and job.result is None  # nothing of it committed
     # the start after that finds its owner gone and queues it again (a library build is safe
     # to retry: nothing of the cut-off attempt was committed), it does not race it
@@ -133,6 +121,6 @@ def test_stopped_server_leaves_no_job_worker_and_hands_the_job_back(tmp_path: Pa
         assert recover_interrupted(make_sessionmaker(engine), stale_after_s=3600) == (1, 0)
     finally:
         engine.dispose()
-    job = _row(url, job_id)
+    job = job_row(url, job_id)
     assert (job.status, job.owner, job.attempts) == ("queued", None, 1)
     assert "interrupted" in (job.error or "")

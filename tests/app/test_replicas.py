@@ -26,7 +26,7 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from datetime import UTC, datetime, timedelta
+from datetime import timedelta
 from pathlib import Path
 from typing import Any
 
@@ -34,11 +34,10 @@ import httpx
 from sqlalchemy import create_engine, func, select
 
 from app.schemas.radar import PathLibraryIn
-from app.store.db import make_sessionmaker
-from app.store.models import Job, PathLibraryRow
+from app.store.models import PathLibraryRow
 from tests.app.processes import cmdline, tree, wait_gone
-from tests.app.schedules import settled_schedule
-from tests.app.server import Server
+from tests.app.schedules import AIRPORT, FIXES, T0, TYPES, settled_schedule
+from tests.app.server import Server, job_row
 from tests.conftest import DATA
 
 PLANNER = {"Authorization": "Bearer planner-key"}
@@ -52,30 +51,6 @@ BUILD = {
     "resample_points": 200,
     "dtw_window_fraction": 1.0,
 }
-# ESGG runway 03 and five entry fixes (as tests/app/test_write_path.py), no path library
-AIRPORT = {
-    "runways": [
-        {
-            "id": "03",
-            "threshold_lat_deg": 57.6547,
-            "threshold_lon_deg": 12.2707,
-            "heading_deg": 30.0,
-        }
-    ],
-    "feeder_fixes": [
-        {"name": name, "lat_deg": lat, "lon_deg": lon, "distance_to_threshold_nm": 40.0}
-        for name, lat, lon in [
-            ("ENTRY-SW", 57.3, 11.6),
-            ("ENTRY-NE", 58.2, 13.0),
-            ("ENTRY-S", 57.0, 12.3),
-            ("ENTRY-N", 58.3, 12.2),
-            ("ENTRY-W", 57.7, 11.3),
-        ]
-    ],
-}
-FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
-TYPES = ["A320", "B738", "E190", "A321"]
-T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)  # after the demo's own flights, in its forecast
 
 
 @contextmanager
@@ -114,17 +89,6 @@ def _job(server: Server, job_id: str) -> dict[str, Any]:
     assert r.status_code == 200, r.text
     body: dict[str, Any] = r.json()
     return body
-
-
-def _row(url: str, job_id: str) -> Job:
-    engine = create_engine(url)
-    try:
-        with make_sessionmaker(engine)() as s:
-            job = s.get(Job, job_id)
-            assert job is not None
-            return job
-    finally:
-        engine.dispose()
 
 
 def _libraries(url: str) -> int:
@@ -183,7 +147,7 @@ def _killed_mid_job(url: str, a: Server, b: Server, build: dict[str, Any]) -> No
     assert r.status_code == 202, r.text
     job_id = r.json()["job_id"]
     deadline = time.monotonic() + 30.0
-    while (job := _row(url, job_id)).status == "queued":
+    while (job := job_row(url, job_id)).status == "queued":
         assert time.monotonic() < deadline, "nobody claimed the job"
         time.sleep(0.05)
     runner, other = (a, b) if job.owner == _owner(a) else (b, a)
@@ -195,7 +159,7 @@ def _killed_mid_job(url: str, a: Server, b: Server, build: dict[str, Any]) -> No
     runner.proc.send_signal(signal.SIGKILL)
     runner.proc.wait(timeout=30)
     assert wait_gone(procs, 10.0) == set()  # its worker went with it
-    job = _row(url, job_id)
+    job = job_row(url, job_id)
     # not finished: still the runner's, or already queued again or taken by the other
     assert job.status in ("running", "queued") and job.result is None, "finished before the kill"
     assert (job.owner, job.attempts) in {(_owner(runner), 1), (None, 1), (_owner(other), 2)}
@@ -207,7 +171,7 @@ def _killed_mid_job(url: str, a: Server, b: Server, build: dict[str, Any]) -> No
         time.sleep(0.2)
     assert body["status"] == "succeeded", body
     assert (body["attempts"], body["error"]) == (2, None)
-    assert _row(url, job_id).owner == _owner(other)
+    assert job_row(url, job_id).owner == _owner(other)
     library_id = body["result"]["path_library_id"]
     r = httpx.get(f"{other.url}/v1/path-libraries/{library_id}", timeout=10)
     assert r.status_code == 200 and r.json()["paths"], r.text

@@ -14,7 +14,7 @@ import collections
 import threading
 from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
-from datetime import UTC, datetime, timedelta
+from datetime import datetime, timedelta
 from pathlib import Path
 from typing import Any
 
@@ -22,35 +22,11 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.main import create_app
-from tests.app.schedules import settled_schedule
+from tests.app.schedules import AIRPORT, FIXES, T0, TYPES, settled_schedule
 from tests.conftest import make_settings
 
 PLANNER = {"Authorization": "Bearer planner-key"}
 ADMIN = {"Authorization": "Bearer admin-key"}
-# ESGG runway 03 and its five entry fixes, without a path library (the demo's, app/demo)
-AIRPORT = {
-    "runways": [
-        {
-            "id": "03",
-            "threshold_lat_deg": 57.6547,
-            "threshold_lon_deg": 12.2707,
-            "heading_deg": 30.0,
-        }
-    ],
-    "feeder_fixes": [
-        {"name": name, "lat_deg": lat, "lon_deg": lon, "distance_to_threshold_nm": 40.0}
-        for name, lat, lon in [
-            ("ENTRY-SW", 57.3, 11.6),
-            ("ENTRY-NE", 58.2, 13.0),
-            ("ENTRY-S", 57.0, 12.3),
-            ("ENTRY-N", 58.3, 12.2),
-            ("ENTRY-W", 57.7, 11.3),
-        ]
-    ],
-}
-FIXES = ["ENTRY-SW", "ENTRY-NE", "ENTRY-S", "ENTRY-N", "ENTRY-W"]
-TYPES = ["A320", "B738", "E190", "A321"]
-T0 = datetime(2019, 4, 10, 8, 30, tzinfo=UTC)  # after the demo's own flights, in its forecast
 TOLERANCE_S = 1.0  # the demo airport's plan_tolerance_s
 
 
