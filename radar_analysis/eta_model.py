@@ -155,6 +155,20 @@ class TreeEnsemble:
     is_leaf: NDArray[np.bool_]
     value: FloatArray
 
+    def __post_init__(self) -> None:
+        # one dtype per array whatever the document stored (int16 features, int32 children):
+        # one compiled tree walk, and no conversion per prediction
+        for name, dtype in (
+            ("feature", np.intp),
+            ("threshold", np.float64),
+            ("missing_left", np.bool_),
+            ("left", np.intp),
+            ("right", np.intp),
+            ("is_leaf", np.bool_),
+            ("value", np.float64),
+        ):
+            object.__setattr__(self, name, np.ascontiguousarray(getattr(self, name), dtype=dtype))
+
     def predict(self, x: FloatArray) -> FloatArray:
         """Raw predictions for rows of ``x`` (n, n_features): scikit-learn's rule, a NaN goes
         to the side the split learnt, else ``x <= threshold`` goes left."""
@@ -163,15 +177,14 @@ class TreeEnsemble:
             return np.full(x.shape[0], self.baseline)
         if x.shape[1] <= int(self.feature.max()):
             raise ValueError(f"{x.shape[1]} features, the trees split on more")
-        # one dtype per argument: one compiled kernel whatever the document stored
         out = _walk_trees(
-            self.feature.astype(np.intp, copy=False),
-            self.threshold.astype(np.float64, copy=False),
-            self.missing_left.astype(np.bool_, copy=False),
-            self.left.astype(np.intp, copy=False),
-            self.right.astype(np.intp, copy=False),
-            self.is_leaf.astype(np.bool_, copy=False),
-            self.value.astype(np.float64, copy=False),
+            self.feature,
+            self.threshold,
+            self.missing_left,
+            self.left,
+            self.right,
+            self.is_leaf,
+            self.value,
             x,
         )
         return np.asarray(self.baseline + out, dtype=np.float64)
