@@ -14,7 +14,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
-from app import errors, openapi_links, startup
+from app import errors, openapi_links, startup, timing
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
@@ -101,6 +101,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         # process: out of the collector's way, a full collection no longer walks ~350,000
         # objects (a 0.3 s pause of every request in a burst of schedule writes).
         gc.freeze()
+        timing.install_gc_timer()  # the collector's pauses in each answer's Server-Timing
         log.info(  # "replica": the owner its jobs record (host:pid)
             '{"event": "startup", "database": "%s", "replica": "%s"}',
             state.engine.dialect.name,

@@ -18,6 +18,8 @@ from typing import Any
 import orjson
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from app import timing
+
 log = logging.getLogger("aman.access")
 _RID_OK = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
 
@@ -97,7 +99,8 @@ class ServiceMiddleware:
     2. refuses a body over the upload limit with a problem+json 413 before it is read into
        memory: a declared ``Content-Length`` over the limit at once, a chunked body as it
        streams, once it passes the limit;
-    3. adds the security headers (:func:`security_headers`) to every answer.
+    3. adds the security headers (:func:`security_headers`) to every answer, and
+       ``Server-Timing`` (where the request's time went: app/timing.py).
     """
 
     def __init__(self, app: ASGIApp, max_bytes: Callable[[], int]) -> None:
@@ -138,6 +141,7 @@ class ServiceMiddleware:
             await self.app(scope, receive, send)
             return
         t0 = time.perf_counter()
+        phases = timing.start()
         limit = self.max_bytes
         rid = ""
         declared: int | None = None
@@ -167,6 +171,7 @@ class ServiceMiddleware:
                 started = True
                 headers = security_headers(list(message.get("headers", ())))
                 headers.append(rid_header)
+                headers.append((b"server-timing", phases.header()))
                 message["headers"] = headers
             await send(message)
 

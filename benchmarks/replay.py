@@ -97,6 +97,9 @@ def main() -> None:
     ap.add_argument("--database-url")
     ap.add_argument("--out-dir", type=Path, default=ROOT / "var" / "replay-bench")
     ap.add_argument("--kill-server-at", help="ISO-8601 replay time to SIGKILL the server")
+    ap.add_argument("--port", type=int, help="of the server started (default: a free one)")
+    ap.add_argument("--from", dest="start", help="first scan, ISO-8601 UTC (default: the day's)")
+    ap.add_argument("--to", dest="end", help="last scan, ISO-8601 UTC (default: the day's)")
     ap.add_argument(
         "--freeze-horizon-s",
         type=float,
@@ -108,11 +111,9 @@ def main() -> None:
     for name in args.only or sorted(SETS):
         cfg = SETS[name]
         out = args.out_dir / name / "replay-report.html"
-        kill = None
-        if args.kill_server_at:
-            from app.commands.replay import _instant
+        from app.commands.replay import _instant
 
-            kill = _instant(args.kill_server_at)
+        kill = _instant(args.kill_server_at) if args.kill_server_at else None
         opts = ReplayOptions(
             tracks=cfg["tracks"],
             airport=cfg["airport"],
@@ -122,6 +123,9 @@ def main() -> None:
             database_url=args.database_url,
             data_dir=args.out_dir / name / "server",
             kill_server_at=kill,
+            port=args.port,
+            start=_instant(args.start) if args.start else None,
+            end=_instant(args.end) if args.end else None,
             freeze_horizon=args.freeze_horizon_s,
         )
         t0 = time.perf_counter()

@@ -64,6 +64,7 @@ class ReplayOptions:
     freeze_horizon: float | None = None
     kill_server_at: float | None = None
     runways: tuple[Runway, ...] = ()
+    port: int | None = None  # of the server the replay starts (None: a free one)
 
 
 def default_preset(tracks: Path, airport: str, preset: str | None) -> str | None:
@@ -122,10 +123,18 @@ class Client:
 
     def call(self, method: str, path: str, ok: Sequence[int] = (200, 201, 202), **kw: Any) -> Any:
         """One request; a status outside ``ok`` is a :class:`ReplayError` with the body."""
+        return self.call_timed(method, path, ok, **kw)[0]
+
+    def call_timed(
+        self, method: str, path: str, ok: Sequence[int] = (200, 201, 202), **kw: Any
+    ) -> tuple[Any, dict[str, dict[str, float]]]:
+        """:meth:`call`, and where the server says the time went (its ``Server-Timing``
+        header, app/timing.py: ``{phase: {"dur": ms, "cpu": ms}}``; empty without one)."""
         r = self.http.request(method, path, **kw)
         if r.status_code not in ok:
             raise ReplayError(f"{method} {path}: {r.status_code} {r.text[:2000]}")
-        return r.json() if r.content and "json" in r.headers.get("content-type", "") else None
+        body = r.json() if r.content and "json" in r.headers.get("content-type", "") else None
+        return body, parse_header(r.headers.get("server-timing", ""))
 
     def wait_job(self, job_id: str, timeout: float = 900.0) -> dict[str, Any]:
         """Poll a job until it ends; its result (ReplayError if it failed)."""
@@ -168,6 +177,29 @@ def training_file(tracks: Path, preset: str | None, keep: set[str]) -> bytes:
     return sub.to_csv(index=False, header=p is None or p.names is None, sep=sep).encode()
 
 
+def parse_header(value: str) -> dict[str, dict[str, float]]:
+    """``Server-Timing`` text -> ``{name: {"dur": ms, <desc key>: value, ...}}``: the
+    service's ``name;dur=<ms>;desc="cpu=<ms> rq=<ms>"`` entries (app/timing.py)."""
+    out: dict[str, dict[str, float]] = {}
+    for item in value.split(","):
+        fields = [f.strip() for f in item.split(";")]
+        if not fields[0]:
+            continue
+        pairs: list[str] = []
+        for f in fields[1:]:
+            k, _, v = f.partition("=")
+            pairs += v.strip('"').split() if k == "desc" else [f]
+        entry: dict[str, float] = {}
+        for pair in pairs:
+            k, _, v = pair.partition("=")
+            try:
+                entry[k] = float(v)
+            except ValueError:
+                continue
+        out[fields[0]] = entry
+    return out
+
+
 def report_json(f: ReplayFlight, i: int, aircraft_type: str) -> dict[str, Any]:
     """One position report of the surveillance contract (aviation units)."""
     gs = f.groundspeed[i]
@@ -208,7 +240,7 @@ class Replay:
             # than this run's first reports (they would be dropped as out of order)
             sqlite.unlink(missing_ok=True)
         db = o.database_url or f"sqlite:///{sqlite.resolve()}"
-        self.server = LocalServer(db, o.data_dir)
+        self.server = LocalServer(db, o.data_dir, port=o.port)
         self.server.start()
         self.log(f"server started on {self.server.url} ({db.split('://')[0]})")
         return Client(self.server.url, REPLAY_KEY)
@@ -461,7 +493,7 @@ class Replay:
             for fi, pi in zip(scan.flight, scan.point, strict=True):
                 rec.reported.setdefault(flights[fi].id, []).append((scan.t, int(pi)))
             t0 = time.perf_counter()
-            resp = c.call("POST", f"/v1/airports/{o.airport}/surveillance", json=body)
+            resp, server = c.call_timed("POST", f"/v1/airports/{o.airport}/surveillance", json=body)
             done = time.perf_counter()
             new_version = _version(resp)
             if new_version is None or new_version != version:
@@ -478,6 +510,7 @@ class Replay:
                     "lag": done - (wall0 + (k + 1) * step),
                     "rss": self.server.rss_bytes() if self.server is not None else None,
                     "response": _counts(resp),
+                    "server": server,
                 }
             )
             if k % 500 == 0:

@@ -36,10 +36,12 @@ class LocalServer:
     database and the port.
     """
 
-    def __init__(self, database_url: str, data_dir: Path, log: Path | None = None) -> None:
+    def __init__(
+        self, database_url: str, data_dir: Path, log: Path | None = None, port: int | None = None
+    ) -> None:
         self.database_url = database_url
         self.data_dir = data_dir
-        self.port = free_port()
+        self.port = port or free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.log = log or data_dir / "server.log"
         self.proc: subprocess.Popen[bytes] | None = None

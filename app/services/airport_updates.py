@@ -56,6 +56,7 @@ from app.schemas.schedule import AirportIn
 from app.services import pending_plans, schedule_store
 from app.services.live_schedule import compute_schedule
 from app.store.models import Airport, Flight, ScheduleVersion
+from app.timing import phase
 
 MAX_BATCH = 64  # changes coalesced into one version at most (bounds one batch's latency)
 OPTIMISTIC_TRIES = 3  # plans that another process's commit made stale before locking first
@@ -276,7 +277,8 @@ def apply_airport_update(state: AppState, change: Change) -> Outcome:
     committed; raises the change's own error (a refused change) or the batch's."""
     for _ in range(REHOMES):
         try:
-            return _apply_once(state, change)
+            with phase("update"):  # all of it (the phases below are parts of it)
+                return _apply_once(state, change)
         except _Rehome as exc:  # its flight is (now) elsewhere too: hold that airport as well
             change.airports = change.airports | exc.airports
     raise Conflict("the flight is being moved between airports concurrently; retry")
@@ -296,8 +298,9 @@ def _apply_once(state: AppState, change: Change) -> Outcome:
     codes = sorted(change.airports)
     hub.enqueue(ticket, codes)
     queues = [hub.queue(c) for c in codes]
-    for q in queues:
-        q.lock.acquire()
+    with phase("queue"):  # another change of the airport being applied in this process
+        for q in queues:
+            q.lock.acquire()
     try:
         if not ticket.done:
             _run(state, hub.take(codes, ticket), codes)
@@ -347,21 +350,27 @@ def _commit_batch(state: AppState, batch: list[_Ticket], codes: list[str]) -> No
         with state.sessions() as session:
             try:
                 if lock_first:
-                    _lock(session, codes)
+                    with phase("begin"):
+                        _lock(session, codes)
                 draft, results, errors = _plan(state, session, batch, codes)
                 if not lock_first:
-                    session.rollback()  # end the read transaction; the write one starts now
-                    _lock(session, codes)
-                    if not _current(session, draft):
-                        raise _Stale
-                stored = _write(session, state, draft)
-                session.commit()
+                    with phase("begin"):  # the database's write lock
+                        session.rollback()  # end the read transaction; the write one starts
+                        _lock(session, codes)
+                    with phase("check"):
+                        if not _current(session, draft):
+                            raise _Stale
+                with phase("write"):
+                    stored = _write(session, state, draft)
+                with phase("commit"):
+                    session.commit()
             except (_Stale, IntegrityError):
                 session.rollback()
                 if lock_first:
                     raise
                 continue
-        _committed(state, draft, stored)
+        with phase("after"):
+            _committed(state, draft, stored)
         for t in batch:
             t.versions = {
                 c: (stored[c][0] if c in stored else draft.airports[c].version)
@@ -378,14 +387,16 @@ def _plan(
     """Read the committed state, apply the changes (each alone may be refused), and compute
     the new version of every airport that changed."""
     callsigns = set().union(*(t.change.callsigns for t in batch))
-    draft = _load(state, session, codes, callsigns)
+    with phase("load"):
+        draft = _load(state, session, codes, callsigns)
     ctx = Context(session, state)
     results: dict[int, Any] = {}
     errors: dict[int, BaseException] = {}
     for t in batch:
         saved = _checkpoint(draft)
         try:
-            results[id(t)] = t.change.apply(ctx, draft)
+            with phase("apply"):
+                results[id(t)] = t.change.apply(ctx, draft)
         except Exception as exc:
             if not (_expected(exc) or isinstance(exc, _Rehome)):
                 raise
@@ -394,15 +405,16 @@ def _plan(
     for ad in draft.airports.values():
         if ad.changed and ad.config is not None:
             last = None if ad.version is None else (ad.version, ad.document or {})
-            ad.new = compute_schedule(
-                session,
-                state,
-                ad.icao,
-                ad.airport(),
-                sorted(ad.flights.items()),
-                last,
-                now=ad.now,
-            )
+            with phase("schedule"):
+                ad.new = compute_schedule(
+                    session,
+                    state,
+                    ad.icao,
+                    ad.airport(),
+                    sorted(ad.flights.items()),
+                    last,
+                    now=ad.now,
+                )
     return draft, results, errors
 
 

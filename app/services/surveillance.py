@@ -46,6 +46,7 @@ from app.services.airport_updates import Change, Context, Draft, apply_airport_u
 from app.services.encoding import iso, utc
 from app.services.surveillance_prediction import Prediction, Predictor
 from app.services.surveillance_tracks import LiveTrack, of_reports
+from app.timing import phase
 from planner.errors import UnknownAircraftError
 from planner.plan import field_elevation
 from planner.scheduling.separation import wake_category
@@ -252,7 +253,8 @@ def _apply(session: Session, state: AppState, draft: Draft, b: _Batch) -> _Outco
         gone.add(cs)
         out.removed.append(RemovedFlight(callsign=cs, reason=why))
     others = {cs: r.data for cs, r in rows.items() if cs not in live and r.airport_icao == code}
-    out.matched = _predict(session, state, b, live, others)
+    with phase("predict"):
+        out.matched = _predict(session, state, b, live, others)
     for cs in gone:
         draft.delete_flight(cs)
     for cs, data in live.items():
