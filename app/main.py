@@ -22,6 +22,7 @@ from app.middleware import ServiceMiddleware
 from app.routes import ROUTER_MODULES
 from app.services import fuel_advice, pending_plans
 from app.settings import Settings, get_settings
+from app.store import checkpoint
 from app.store.db import make_engine, make_sessionmaker
 
 log = logging.getLogger("aman")
@@ -62,7 +63,8 @@ def build_state(settings: Settings) -> AppState:
     :mod:`app.startup`), interrupted-job recovery and the job runner."""
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     url = settings.effective_database_url
-    engine = make_engine(url)
+    # the WAL is checkpointed by a thread of its own, not inside a request's commit
+    engine = make_engine(url, autocheckpoint=False)
     sessions = make_sessionmaker(engine)
     runner = JobRunner(
         url,
@@ -73,12 +75,14 @@ def build_state(settings: Settings) -> AppState:
         max_attempts=settings.job_max_attempts,
     )
     state = AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
+    checkpoint.start_checkpointer(engine, state.caches)
     try:
         startup.prepare_database(state, _router_modules())
         runner.recover()  # the jobs of replicas that died (this process's earlier self too)
         runner.start()
     except BaseException:
         runner.shutdown()
+        checkpoint.stop_checkpointer(state.caches)
         engine.dispose()
         raise
     return state
@@ -113,6 +117,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             pending_plans.stop(state)
             fuel_advice.stop_warm_up(state)
             state.jobs.shutdown()
+            checkpoint.stop_checkpointer(state.caches)
             state.engine.dispose()
             # what the stop logged (jobs handed back) is written now: the batching log
             # writer's atexit flush is not reached in a worker of `aman serve --workers N`

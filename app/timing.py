@@ -87,9 +87,10 @@ _local = threading.local()
 
 
 def _thread_times() -> tuple[float, float]:
-    """(CPU time, run-queue wait) of the calling thread so far [s]: Linux's
-    ``/proc/self/task/<tid>/schedstat`` (read through a descriptor kept per thread: 4 us, where
-    opening it each time is 100 us); elsewhere ``time.thread_time()`` and no wait."""
+    """(CPU time, run-queue wait) of the calling thread so far [s]: ``time.thread_time()``
+    and the wait of Linux's ``/proc/self/task/<tid>/schedstat`` (read through a descriptor
+    kept per thread: 4 us, where opening it each time is 100 us; its CPU time is only brought
+    up to date at a tick or a switch, too coarse for a phase); elsewhere no wait."""
     fd = getattr(_local, "fd", None)
     if fd is None:
         try:
@@ -99,8 +100,8 @@ def _thread_times() -> tuple[float, float]:
         _local.fd = fd
     if fd >= 0:
         try:
-            run, wait, _ = os.pread(fd, 64, 0).split()
-            return int(run) * 1e-9, int(wait) * 1e-9
+            wait = int(os.pread(fd, 64, 0).split()[1])
+            return time.thread_time(), wait * 1e-9
         except (OSError, ValueError):
             pass
     return time.thread_time(), 0.0

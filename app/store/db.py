@@ -30,8 +30,12 @@ MIGRATIONS_DIR = Path(__file__).resolve().parent.parent / "migrations"
 _PG_LOCK_KEY = 0x414D414E  # "AMAN"
 
 
-def make_engine(url: str) -> Engine:
-    """Create the engine for ``url`` with the pragmas/pool settings the service relies on."""
+def make_engine(url: str, *, autocheckpoint: bool = True) -> Engine:
+    """Create the engine for ``url`` with the pragmas/pool settings the service relies on.
+
+    ``autocheckpoint`` False (SQLite): its connections never checkpoint the WAL in a commit;
+    the caller runs app/store/checkpoint.py's thread instead (the service does).
+    """
     # A server connection can drop (restart, idle timeout): ping it on checkout. A SQLite
     # connection is a file handle that cannot, and the ping was a query per request.
     kwargs: dict[str, Any] = {"pool_pre_ping": not url.startswith("sqlite")}
@@ -53,6 +57,8 @@ def make_engine(url: str) -> Engine:
             cur.execute("PRAGMA synchronous=FULL")
             cur.execute("PRAGMA foreign_keys=ON")
             cur.execute("PRAGMA busy_timeout=30000")
+            if not autocheckpoint:
+                cur.execute("PRAGMA wal_autocheckpoint=0")
             cur.close()
 
     return engine
