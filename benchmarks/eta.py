@@ -14,8 +14,9 @@ end [s]). Data sets (tests/data/tracks, PROVENANCE.md):
 - ``EIDW``: the 22 point-merge arrivals of a July 2022 week that land without a go-around
   (held out).
 
-Then learning curves at 40 NM (learnt and flow median, training on a third, two thirds and all
-of each training set) rather than a tuned number, and the acceptance-4 targets at 40 NM
+Then learning curves at 40 and 20 NM (learnt, nominal and flow median, training on a quarter,
+half, three quarters and all of each training set, three random draws per share pooled) rather
+than a tuned number, and the acceptance-4 targets at 40 NM
 (median |error| <= 0.7x and rms <= 0.8x the flow median's, 80 % coverage in 72..88 %).
 ``--quick`` runs ESGG-day and EIDW with 3 folds, no wind, no curves.
 """
@@ -98,25 +99,43 @@ def _targets(name: str, t40: dict) -> None:  # type: ignore[type-arg]
     )
 
 
-def _curve(name: str, data: Dataset, k: int, wind: WindProvider | None, full: dict) -> None:  # type: ignore[type-arg]
-    print(f"\n### learning curve at 40 NM, {name}")
-    print(
-        "| training share | n train | learnt median abs [s] | flow median median abs [s] | "
-        "learnt rms [s] | flow median rms [s] |"
-    )
-    print("|---|---|---|---|---|---|")
+CURVE_SHARES: tuple[float, ...] = (0.25, 0.5, 0.75, 1.0)
+CURVE_SEEDS: tuple[int, ...] = (0, 1, 2)
+
+
+def _curve(name: str, data: Dataset, k: int, wind: WindProvider | None, full: list) -> None:  # type: ignore[type-arg]
+    """Learning curves: each fold's training set cut to a random share (three draws per share
+    below 1, their predictions pooled), the same test flights predicted."""
     n = len(data.prepared)
-    for share in (1 / 3, 2 / 3, 1.0):
+    by_share = {}
+    for share in CURVE_SHARES:
         if share < 1.0:
-            preds = evaluate(data, PARAMS, (40.0,), k=k, wind=wind, train_share=share)
-            t = table(preds, 40.0)
+            preds = [
+                p
+                for seed in CURVE_SEEDS
+                for p in evaluate(
+                    data, PARAMS, (40.0, 20.0), k=k, wind=wind, train_share=share, seed=seed
+                )
+            ]
         else:
-            t = full
-        fm, le = t["flow_median"], t["learnt"]
+            preds = full
+        by_share[share] = preds
+    for h in (40.0, 20.0):
+        print(f"\n### learning curve at {h:.0f} NM, {name} (median abs / rms [s])")
         print(
-            f"| {share:.2f} | ~{round(share * n * (k - 1) / k)} | {le.median_abs:.1f} | "
-            f"{fm.median_abs:.1f} | {le.rms:.1f} | {fm.rms:.1f} |"
+            "| training share | n train flights | n test | learnt | nominal | flow median | "
+            "learnt 80% coverage |"
         )
+        print("|---|---|---|---|---|---|---|")
+        for share, preds in by_share.items():
+            t = table(preds, h)
+            fm, nom, le = t["flow_median"], t["nominal"], t["learnt"]
+            draws = len(CURVE_SEEDS) if share < 1.0 else 1
+            print(
+                f"| {share:.2f} | ~{round(share * n * (k - 1) / k)} | {le.n // draws} x {draws} | "
+                f"{le.median_abs:.1f} / {le.rms:.1f} | {nom.median_abs:.1f} / {nom.rms:.1f} | "
+                f"{fm.median_abs:.1f} / {fm.rms:.1f} | {100 * le.coverage:.0f} % |"
+            )
 
 
 def main() -> None:
@@ -163,7 +182,7 @@ def main() -> None:
         )
         _targets(name, res[40.0])
         if not args.quick and name in ("ESGG-day", "EIDW"):
-            _curve(name, data, k, wind, res[40.0])
+            _curve(name, data, k, wind, preds)
     print(f"\neta_wall: {time.perf_counter() - t0:.1f} s (shared 2-core machine)")
 
 

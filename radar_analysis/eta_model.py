@@ -7,7 +7,9 @@ of :data:`FEATURES` and the target, the member's real time to the path's end. Th
 ``actual - conditioned nominal`` (:mod:`radar_analysis.time_to_go`), so that with few arrivals
 it corrects the physics-based nominal rather than replacing it. Traffic load is the number of
 other arrivals of the track set whose track ends at the same runway within 20 / 40 min of the
-sample's time (in service: the live schedule's other flights due there). The headwind is the
+sample's time among those already in contact then (inside the radius: in service, the live
+schedule's other flights due there; counting arrivals not yet in contact taught the model loads
+it never sees live, ESGG development airport: +10 s bias at 40 NM). The headwind is the
 mean component of a covering forecast against the path's direction over the remaining path,
 sampled where and when the nominal profile puts the flight (NaN without a forecast; the
 boosted trees route missing values to the side learnt in training).
@@ -87,10 +89,14 @@ class EtaParams:
     ``max_iter``, ``learning_rate``, ``max_leaf_nodes``, ``min_samples_leaf``,
     ``l2_regularization``; ``random_state`` for reproducibility.
 
-    ``min_samples_leaf`` is large (250, about a dozen flights' samples at 2 NM steps): the
+    ``min_samples_leaf`` is large (500, about two dozen flights' samples at 2 NM steps): the
     samples of one flight are strongly correlated, and a leaf that holds only one or two flights
     learns those flights, which made the 80 % interval far too narrow out of sample (ESGG,
-    development airport: 42 % coverage at 40 NM with 100, 61 % with 250).
+    development airport: 42 % coverage at 40 NM with 100, 61 % with 250, before calibration).
+    With ~70 training flights this leaves the trees one or two splits (``max_leaf_nodes`` 4 is
+    then not reached): on ESGG's 5 time-ordered folds the median |error| at 20 / 40 NM went from
+    14.8 / 26.9 s (250 samples, 8 leaves) to 13.9 / 23.7 s, the rms from 27.3 / 37.4 to
+    26.7 / 36.8 s; more leaves, iterations or a weaker l2 fitted the training day's noise.
 
     ``calibration_folds`` consecutive groups of flights for the interval's calibration (module
     doc; fewer than 2, or fewer than two flights per group, skips it) and ``coverage``, the
@@ -99,8 +105,8 @@ class EtaParams:
     step: float = 2.0 * NM
     max_iter: int = 100
     learning_rate: float = 0.05
-    max_leaf_nodes: int = 8
-    min_samples_leaf: int = 250
+    max_leaf_nodes: int = 4
+    min_samples_leaf: int = 500
     l2_regularization: float = 1.0
     random_state: int = 0
     calibration_folds: int = 3
@@ -563,18 +569,36 @@ def landing_times(prepared: PreparedTracks) -> dict[str, float]:
     return {k: float(prepared.time[i, -1]) for i, k in enumerate(prepared.ids)}
 
 
+def contact_times(prepared: PreparedTracks) -> dict[str, float]:
+    """Each arrival's first point inside the library's radius [POSIX s]: from then on the live
+    schedule knows it (surveillance creates inbound flights inside the radius)."""
+    return {k: float(prepared.time[i, 0]) for i, k in enumerate(prepared.ids)}
+
+
 def traffic_counts(
-    t: FloatArray, runway: str | None, own: str, arrivals: Mapping[str, tuple[str | None, float]]
+    t: FloatArray,
+    runway: str | None,
+    own: str,
+    arrivals: Mapping[str, tuple[str | None, float]],
+    contact: Mapping[str, float] | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Other arrivals (``{id: (runway, landing time)}``) at ``runway`` landing within 20 / 40 min
-    after each time ``t`` [s]."""
-    lt = np.array([v[1] for k, v in arrivals.items() if k != own and v[0] == runway])
+    after each time ``t`` [s]; with ``contact`` (``{id: first time in contact}``), only those
+    already in contact at ``t``, as the live schedule's flights are in service (an arrival
+    still outside the radius is not in the schedule yet)."""
+    keys = [k for k, v in arrivals.items() if k != own and v[0] == runway]
+    lt = np.array([arrivals[k][1] for k in keys])
     if lt.size == 0:
         z = np.zeros(np.size(t))
         return z, z.copy()
-    dt = lt[None, :] - np.atleast_1d(t)[:, None]
-    n20 = ((dt > 0) & (dt <= 1200.0)).sum(axis=1).astype(np.float64)
-    n40 = ((dt > 0) & (dt <= 2400.0)).sum(axis=1).astype(np.float64)
+    tt = np.atleast_1d(t)[:, None]
+    dt = lt[None, :] - tt
+    known = np.ones_like(dt, dtype=bool)
+    if contact is not None:
+        c0 = np.array([contact.get(k, -np.inf) for k in keys])
+        known = c0[None, :] <= tt
+    n20 = ((dt > 0) & (dt <= 1200.0) & known).sum(axis=1).astype(np.float64)
+    n40 = ((dt > 0) & (dt <= 2400.0) & known).sum(axis=1).astype(np.float64)
     return n20, n40
 
 
@@ -594,6 +618,7 @@ def training_samples(
     rw_of = dict(runway_of or {})
     path_of = {m: p for p in library.paths for m in p.member_ids}
     ends = landing_times(prepared)
+    contact = contact_times(prepared)
     arrivals = {
         k: (rw_of.get(k, path_of[k].runway if k in path_of else None), t) for k, t in ends.items()
     }
@@ -636,7 +661,7 @@ def training_samples(
             t_vr = np.maximum(t_now - 60.0, t[0])
             vr = (alt - np.interp(t_vr, t, f[m, :, 2])) / np.maximum(t_now - t_vr, 1.0)
             key = prepared.ids[idx[m]]
-            n20, n40 = traffic_counts(t_now, arrivals[key][0], key, arrivals)
+            n20, n40 = traffic_counts(t_now, arrivals[key][0], key, arrivals, contact)
             hw = headwind_along(library, path, dd, t_now, wind)
             x = np.column_stack(
                 [

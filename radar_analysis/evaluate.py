@@ -18,7 +18,10 @@ out):
 - ``learnt``: the learnt quantile model's P50 (:mod:`radar_analysis.eta_model`), with its
   P10..P90 interval.
 
-Matching is conditioned on the flight's landing runway as the runway in use. Errors are
+Matching is conditioned on the flight's landing runway as the runway in use. The learnt model's
+traffic-load feature is what the live schedule would know at that moment (:func:`traffic_load`):
+the other arrivals already in contact (inside the radius, not landed), each at its own predicted
+landing time from its track so far (the fold's library), never their real landing times. Errors are
 predicted minus actual [s]; per horizon the median |error|, rms, bias (mean), P90 |error| and the
 80 % interval's coverage, on the flights where the flow median has a vote.
 """
@@ -32,16 +35,22 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from planner.aerodromes import runway_end, runway_ends
+from planner.aerodromes import RunwayEnd, runway_end, runway_ends
 from planner.paths import PathLibrary
 from planner.units import NM
 from planner.wind import WindProvider
 from radar_analysis.build import BuildParams, fit_time_models, learn_per_runway
-from radar_analysis.errors import ClusteringError
+from radar_analysis.errors import ClusteringError, RadarAnalysisError
 from radar_analysis.fixes import FixTable
 from radar_analysis.io import TrackTable
 from radar_analysis.landing import select_arrivals
-from radar_analysis.predict import TrackPoints, final_leg, predict
+from radar_analysis.predict import (
+    TrackPoints,
+    TrafficLoad,
+    final_leg,
+    library_runways,
+    predict,
+)
 from radar_analysis.prepare import PreparedTracks, prepare_tracks
 from radar_analysis.segment import Track, airport_position, segment_flights
 
@@ -175,6 +184,44 @@ def _flow_median(
     return float(np.median(times)) if times else float("nan")
 
 
+def _cut(track: Track, t_now: float) -> TrackPoints | None:
+    """The track's points up to ``t_now`` [s] (None with fewer than two)."""
+    k = int(np.searchsorted(track.time, t_now, side="right"))
+    if k < 2:
+        return None
+    sl = slice(0, k)
+    return TrackPoints(track.time[sl], track.lat[sl], track.lon[sl], track.altitude[sl])
+
+
+def traffic_load(
+    data: Dataset, lib: PathLibrary, own: str, t_now: float, ends: Sequence[RunwayEnd]
+) -> TrafficLoad:
+    """The live schedule's view at ``t_now`` [s] for flight ``own``: every other arrival in
+    contact then (its first point inside the radius passed, not landed) at its predicted
+    landing time (conditioned nominal to the path's end plus the final leg, from its track so
+    far), counted per runway when due within 20 / 40 min (:class:`TrafficLoad`, as the service
+    builds it from its schedule's ETAs)."""
+    have = set(library_runways(lib))
+    counts: dict[str, list[int]] = {r: [0, 0] for r in have}
+    for j, fid in enumerate(data.prepared.ids):
+        if fid == own or not (data.prepared.time[j, 0] <= t_now < data.end_time[j]):
+            continue
+        rwy = data.runway_of[fid]
+        track = _cut(data.full[fid], t_now) if rwy in have else None
+        if track is None:
+            continue
+        try:
+            p = predict(lib, track, [rwy])
+        except RadarAnalysisError:
+            continue
+        best = p.match.candidates[[c.path_id for c in p.match.candidates].index(p.path_id)]
+        eta = t_now + best.time_to_go + final_leg(lib.path(p.path_id), ends)
+        for k, window in enumerate((1200.0, 2400.0)):
+            if t_now <= eta <= t_now + window:
+                counts[rwy][k] += 1
+    return TrafficLoad({r: (c[0], c[1]) for r, c in counts.items()})
+
+
 def folds(n: int, k: int) -> list[NDArray[np.intp]]:
     """``k`` blocks of consecutive indices 0..n-1 (time order)."""
     return [np.asarray(b, dtype=np.intp) for b in np.array_split(np.arange(n), k)]
@@ -230,7 +277,8 @@ def evaluate(
                     continue
                 sl = slice(0, kk + 1)
                 track = TrackPoints(t.time[sl], t.lat[sl], t.lon[sl], t.altitude[sl])
-                pred = predict(lib, track, [rwy])
+                load = traffic_load(data, lib, fid, float(t.time[kk]), list(ends.values()))
+                pred = predict(lib, track, [rwy], traffic_load=load, wind=wind)
                 path = lib.path(pred.path_id)
                 leg = final_leg(path, ends.values())
                 best = pred.match.candidates[

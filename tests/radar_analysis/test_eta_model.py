@@ -138,3 +138,17 @@ def test_weighted_quantile_counts_a_flight_once_however_many_samples() -> None:
     w = np.array([1 / 100] * 100 + [1.0, 1.0, 1.0])
     assert weighted_quantile(v, w, 0.5) == 2.0
     assert weighted_quantile(v, w, 0.8) == 10.0
+
+
+def test_traffic_counts_only_arrivals_already_in_contact() -> None:
+    from radar_analysis.eta_model import traffic_counts
+
+    # landing 10 min (a), 15 min (b, other runway) and 30 min (c) after t = 0; c enters the
+    # radius only at 600 s, a has been in contact since -300 s
+    arrivals = {"own": ("03", 900.0), "a": ("03", 600.0), "b": ("21", 900.0), "c": ("03", 1800.0)}
+    contact = {"own": -100.0, "a": -300.0, "b": -50.0, "c": 600.0}
+    n20, n40 = traffic_counts(np.array([0.0, 700.0]), "03", "own", arrivals, contact)
+    # at 0: a within 20 min; c not known yet. At 700: a has landed, c known and due in 18:20
+    assert list(n20) == [1.0, 1.0] and list(n40) == [1.0, 1.0]
+    all20, all40 = traffic_counts(np.array([0.0]), "03", "own", arrivals)
+    assert (all20[0], all40[0]) == (1.0, 2.0)
