@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 from datetime import datetime
+from functools import lru_cache
 
 from planner.units import from_posix
 
@@ -13,8 +14,13 @@ def key(*parts: object) -> str:
     return hashlib.sha1(repr(parts).encode(), usedforsecurity=False).hexdigest()
 
 
+@lru_cache(maxsize=1 << 16)
 def utc(t: float) -> str:
-    """ISO-8601 UTC of an instant [POSIX s], as documents store it."""
+    """ISO-8601 UTC of an instant [POSIX s], as documents store it.
+
+    Memoised (a pure function of the float): a live schedule writes every entry's times on
+    every version, and most of them are the previous version's instants again.
+    """
     return from_posix(t).isoformat()
 
 

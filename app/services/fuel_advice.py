@@ -15,6 +15,7 @@ from __future__ import annotations
 import logging
 import threading
 import time
+from functools import lru_cache
 from typing import Any
 
 from sqlalchemy import select
@@ -42,18 +43,39 @@ def advisory_fields(
     feeder_fix: str | None = None,
 ) -> dict[str, Any]:
     """``{"advisory": ..., "fuel_kg": ...}`` of one entry (both None if it cannot be priced:
-    a type openap does not know)."""
-    try:
-        a = advise(
-            aircraft_type,
-            max(float(delay_s), 0.0),
-            split_s,
-            ArrivalSetting(path_stretch_window=float(max_path_stretch_s)),
-        )
-    except PlannerError:
+    a type openap does not know).
+
+    A live schedule prices every entry of every version, and most delays are the previous
+    version's again while the scheduler's split drifts (the speed window shrinks as the
+    flight nears the gate): the advice of a (type, delay, window, fix) is computed once
+    (:func:`_advisory`, memoised) and only the split's own fuel, ``rule_fuel_kg``, each time
+    (planner.fuel.absorption.rule_fuel, the same expression as ``advise``'s).
+    """
+    delay = max(float(delay_s), 0.0)
+    window = float(max_path_stretch_s)
+    base = _advisory(aircraft_type, delay, window, feeder_fix)
+    if base is None:
         return {"advisory": None, "fuel_kg": None}
-    out = AdvisoryOut.from_domain(a, feeder_fix)
-    return {"advisory": out.model_dump(mode="json"), "fuel_kg": out.fuel_kg}
+    r_speed, r_stretch, r_hold = (float(x) for x in split_s)
+    rule = absorption.rule_fuel(
+        aircraft_type, (r_speed, r_stretch, r_hold), ArrivalSetting(path_stretch_window=window)
+    )
+    return {"advisory": {**base, "rule_fuel_kg": rule}, "fuel_kg": base["fuel_kg"]}
+
+
+@lru_cache(maxsize=1 << 14)
+def _advisory(
+    aircraft_type: str, delay_s: float, max_path_stretch_s: float, feeder_fix: str | None
+) -> dict[str, Any] | None:
+    """The advisory document of ``delay_s`` [s] (its ``rule_fuel_kg`` of a split of zeros:
+    :func:`advisory_fields` puts the split's), None for a type openap does not know. A pure
+    function of its arguments: a type's fuel curves are built once and never change. Shared
+    between callers: never change it in place."""
+    try:
+        a = advise(aircraft_type, delay_s, (0.0, 0.0, 0.0), ArrivalSetting(path_stretch_window=max_path_stretch_s))
+    except PlannerError:
+        return None
+    return AdvisoryOut.from_domain(a, feeder_fix).model_dump(mode="json")
 
 
 def loadable(types: list[str]) -> list[str]:

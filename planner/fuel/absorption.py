@@ -456,24 +456,40 @@ def advise(
     assert best is not None
     fuel, split = best
     parts = tuple(_part(mech, k, t) for k, t in split.items() if t > 0.0)
-    r_speed, r_stretch, r_hold = rule
-    d_win = cv["descent_mach"].window
-    rule_fuel = (
-        cv["descent_mach"].at(min(r_speed, d_win))
-        + cv["holding"].at(max(r_speed - d_win, 0.0) + r_hold)
-        + cv["path_stretch"].at(min(r_stretch, cv["path_stretch"].window))
-        + cv["holding"].at(max(r_stretch - cv["path_stretch"].window, 0.0))
-    )
     return Advice(
         delay=float(delay),
         parts=parts,
         fuel=float(fuel),
-        rule_fuel=float(rule_fuel),
+        rule_fuel=_rule_fuel(mech, rule),
         holding_fuel=cv["holding"].at(delay),
         windows={k: cv[k].window for k in KINDS},
         mass=mech.mass,
         horizon=s.horizon,
     )
+
+
+def rule_fuel(
+    aircraft_type: str, rule: tuple[float, float, float], setting: ArrivalSetting | None = None
+) -> float:
+    """Extra fuel [kg] of the scheduler's (speed, path stretch, holding) split ``rule`` [s]:
+    :attr:`Advice.rule_fuel` of :func:`advise`, which is the only part of an advice that
+    depends on the split (the rest depends on the delay alone)."""
+    return _rule_fuel(mechanisms(aircraft_type, setting or ArrivalSetting()), rule)
+
+
+def _rule_fuel(mech: _Mechanisms, rule: tuple[float, float, float]) -> float:
+    """The split's fuel: speed beyond the descent's Mach window and path stretch beyond its
+    window are held."""
+    cv = mech.curves
+    r_speed, r_stretch, r_hold = rule
+    d_win = cv["descent_mach"].window
+    fuel = (
+        cv["descent_mach"].at(min(r_speed, d_win))
+        + cv["holding"].at(max(r_speed - d_win, 0.0) + r_hold)
+        + cv["path_stretch"].at(min(r_stretch, cv["path_stretch"].window))
+        + cv["holding"].at(max(r_stretch - cv["path_stretch"].window, 0.0))
+    )
+    return float(fuel)
 
 
 def _part(mech: _Mechanisms, kind: str, t: float) -> Part:
@@ -497,4 +513,5 @@ __all__ = [
     "load",
     "mechanisms",
     "prepare",
+    "rule_fuel",
 ]
