@@ -72,7 +72,12 @@ def _advisory(
     function of its arguments: a type's fuel curves are built once and never change. Shared
     between callers: never change it in place."""
     try:
-        a = advise(aircraft_type, delay_s, (0.0, 0.0, 0.0), ArrivalSetting(path_stretch_window=max_path_stretch_s))
+        a = advise(
+            aircraft_type,
+            delay_s,
+            (0.0, 0.0, 0.0),
+            ArrivalSetting(path_stretch_window=max_path_stretch_s),
+        )
     except PlannerError:
         return None
     return AdvisoryOut.from_domain(a, feeder_fix).model_dump(mode="json")
