@@ -22,14 +22,39 @@ P0 = 101325.0  # ISA sea-level pressure [Pa]
 RHO0 = 1.225  # ISA sea-level density [kg/m^3]
 
 
+# openap.aero.atmos's tropopause and stratosphere constants (module-level there, not exported)
+_TROPOPAUSE = 11000.0  # [m]
+_T_STRAT = 216.65  # [K]
+_RHO_EXPONENT = 4.256848030018761  # -g0 / (beta R) - 1
+_STRAT_SCALE = 6341.552161  # density scale height above the tropopause [m]
+
+
+def isa(altitude: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """ISA static pressure [Pa] and temperature [K] at pressure altitude ``altitude`` [m].
+
+    openap.aero.atmos with ``dT = 0``: its operations, constants and order, so the results are
+    the same to the bit (tests/planner/test_atmosphere.py compares them), without its math
+    backend's dispatch and its ``np.clip`` of ``dT`` (~25 us on a Python scalar, most of a
+    conversion's cost), and with one pass for both. Hand written because it is a hot path:
+    a live prediction converts a few speeds per candidate path.
+    """
+    h = np.asarray(altitude, dtype=np.float64)
+    t0 = aero.T0
+    temp = np.maximum(t0 + aero.beta * h, _T_STRAT)
+    dh_strat = np.maximum(0.0, h - _TROPOPAUSE)
+    rho = aero.rho0 * np.power(temp / t0, _RHO_EXPONENT) * np.exp(-dh_strat / _STRAT_SCALE)
+    return np.asarray(rho * aero.R * temp, dtype=np.float64), np.asarray(temp, dtype=np.float64)
+
+
 def isa_pressure(altitude: ArrayLike) -> FloatArray:
-    """ISA static pressure [Pa] at pressure altitude ``altitude`` [m] (openap.aero)."""
-    return np.asarray(aero.pressure(np.asarray(altitude, dtype=np.float64)), dtype=np.float64)
+    """ISA static pressure [Pa] at pressure altitude ``altitude`` [m] (openap.aero's: :func:`isa`)."""
+    return isa(altitude)[0]
 
 
 def isa_temperature(altitude: ArrayLike) -> FloatArray:
-    """ISA static temperature [K] at pressure altitude ``altitude`` [m] (openap.aero)."""
-    return np.asarray(aero.temperature(np.asarray(altitude, dtype=np.float64)), dtype=np.float64)
+    """ISA static temperature [K] at pressure altitude ``altitude`` [m] (openap.aero's:
+    :func:`isa`)."""
+    return isa(altitude)[1]
 
 
 def _temperature(altitude: ArrayLike, temperature: ArrayLike | None) -> FloatArray:
@@ -81,8 +106,8 @@ def tas_to_cas(
     tas: ArrayLike, altitude: ArrayLike, temperature: ArrayLike | None = None
 ) -> FloatArray:
     """Calibrated airspeed [m/s] from ``tas`` [m/s] at ``altitude`` [m]; ``temperature`` [K]."""
-    p = isa_pressure(altitude)
-    rho = p / (R_AIR * _temperature(altitude, temperature))
+    p, t_isa = isa(altitude)
+    rho = p / (R_AIR * (t_isa if temperature is None else np.asarray(temperature, np.float64)))
     tas = np.asarray(tas, dtype=np.float64)
     qc = p * ((1.0 + rho * tas * tas / (7.0 * p)) ** 3.5 - 1.0)
     return np.asarray(np.sqrt(7.0 * P0 / RHO0 * ((qc / P0 + 1.0) ** (2.0 / 7.0) - 1.0)))

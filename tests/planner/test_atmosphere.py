@@ -8,7 +8,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 from openap import aero
 
-from planner.atmosphere import cas_to_tas, mach_to_tas, tas_to_cas, tas_to_mach
+from planner.atmosphere import (
+    cas_to_tas,
+    isa,
+    isa_pressure,
+    isa_temperature,
+    mach_to_tas,
+    tas_to_cas,
+    tas_to_mach,
+)
 
 
 def test_isa_matches_openap() -> None:
@@ -17,6 +25,20 @@ def test_isa_matches_openap() -> None:
     alt = np.array([0.0, 3000.0, 10000.0])
     assert cas_to_tas(cas, alt) == pytest.approx(aero.cas2tas(cas, alt), rel=1e-12)
     assert mach_to_tas(0.78, 11000.0) == pytest.approx(aero.mach2tas(0.78, 11000.0), rel=1e-12)
+
+
+@given(st.lists(st.floats(-1000.0, 30000.0), min_size=1, max_size=40))
+def test_isa_is_openaps_atmos_to_the_bit(altitudes: list[float]) -> None:
+    # the fast ISA (no backend dispatch) is openap.aero.atmos's arithmetic, not an approximation
+    h = np.array([*altitudes, 0.0, 11000.0, 20000.0])
+    p, t = isa(h)
+    p_ref, _, t_ref = aero.atmos(h)
+    assert np.array_equal(p, p_ref) and np.array_equal(t, t_ref)
+    for x in (altitudes[0], np.float64(altitudes[0]), np.array(altitudes[0])):
+        assert float(isa_pressure(x)) == float(aero.pressure(np.asarray(x, dtype=np.float64)))
+        assert float(isa_temperature(x)) == float(aero.temperature(np.asarray(x, dtype=np.float64)))
+    cas = np.full(h.size, 140.0)
+    assert np.array_equal(cas_to_tas(cas, h), cas_to_tas(cas, h, t_ref))
 
 
 def test_sea_level_isa_cas_equals_tas() -> None:
