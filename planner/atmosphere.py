@@ -47,7 +47,8 @@ def isa(altitude: ArrayLike) -> tuple[FloatArray, FloatArray]:
 
 
 def isa_pressure(altitude: ArrayLike) -> FloatArray:
-    """ISA static pressure [Pa] at pressure altitude ``altitude`` [m] (openap.aero's: :func:`isa`)."""
+    """ISA static pressure [Pa] at pressure altitude ``altitude`` [m] (openap.aero's:
+    :func:`isa`)."""
     return isa(altitude)[0]
 
 
