@@ -29,6 +29,8 @@ RUN pip install /wheels/*.whl && rm -rf /wheels \
     && useradd --system --uid 10001 --gid aman --home-dir /var/lib/aman --create-home aman
 USER 10001:10001
 WORKDIR /var/lib/aman
+# made here so that a named volume mounted on it starts owned by the service user, not root
+RUN mkdir -p /var/lib/aman/tracks
 EXPOSE 8000
 HEALTHCHECK --interval=15s --timeout=3s --start-period=30s --retries=3 \
     CMD ["python", "-c", "import urllib.request,sys; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=2).status == 200 else 1)"]

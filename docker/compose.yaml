@@ -18,9 +18,13 @@ x-app: &app
     AMAN_LOAD_DEMO: ${AMAN_LOAD_DEMO:-false}
     AMAN_MAX_UPLOAD_MB: ${AMAN_MAX_UPLOAD_MB:-100}
     AMAN_JOB_STALE_S: ${AMAN_JOB_STALE_S:-60}
+    # the day-partitioned track store is files, not rows: both replicas mount one volume
+    AMAN_TRACK_STORE_DIR: /var/lib/aman/tracks
     # only the proxy reaches the replicas: trust its X-Forwarded-* headers
     FORWARDED_ALLOW_IPS: "*"
   command: ["aman", "serve", "--host", "0.0.0.0"]
+  volumes:
+    - aman-tracks:/var/lib/aman/tracks
   expose:
     - "8000"
   restart: unless-stopped
@@ -69,3 +73,4 @@ services:
 
 volumes:
   aman-db:
+  aman-tracks:

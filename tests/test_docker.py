@@ -33,6 +33,14 @@ def test_compose_parses_and_paths_exist() -> None:
         assert "ports" not in app  # reached through the proxy only
     assert replicas[0]["environment"] == replicas[1]["environment"]
     assert replicas[0]["hostname"] != replicas[1]["hostname"]  # job owners tell them apart
+    # the track store is files: both replicas must see one directory, on a named volume
+    store_dir = replicas[0]["environment"]["AMAN_TRACK_STORE_DIR"]
+    for app in replicas:
+        mounts = dict(reversed(v.split(":")[:2]) for v in app["volumes"])
+        assert mounts[store_dir] in doc["volumes"]
+    assert replicas[0]["volumes"] == replicas[1]["volumes"]
+    dockerfile = (ROOT / "docker" / "Dockerfile").read_text()
+    assert f"mkdir -p {store_dir}" in dockerfile  # the volume starts owned by the service user
 
 
 def test_compose_proxy_balances_both_replicas() -> None:
