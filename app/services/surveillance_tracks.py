@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from sqlalchemy import delete, func, insert, select
+from sqlalchemy import bindparam, delete, func, insert, select
 from sqlalchemy.orm import Session
 
 from app.deps import AppState
@@ -64,14 +64,25 @@ def of_reports(reports: Reports, idx: NDArray[np.int64]) -> LiveTrack:
     )
 
 
+# The write path's statements, built once (building one costs more than SQLite's answer) and
+# run on the session's connection without the ORM (app/services/airport_updates.py does the
+# same): a surveillance batch runs the head query three times and stores and prunes once.
+_HEAD = select(func.max(LiveTrackPoint.id)).where(
+    LiveTrackPoint.airport_icao == bindparam("b_icao")
+)
+_INSERT_POINTS = insert(LiveTrackPoint.__table__)
+_PRUNE = delete(LiveTrackPoint.__table__).where(
+    LiveTrackPoint.airport_icao == bindparam("b_icao"),
+    LiveTrackPoint.time_s < bindparam("b_before"),
+    LiveTrackPoint.callsign.not_in(
+        select(Flight.callsign).where(Flight.airport_icao == bindparam("b_icao"))
+    ),
+)
+
+
 def _head(session: Session, icao: str) -> int:
     """The airport's newest point id (0 without any)."""
-    return int(
-        session.scalar(
-            select(func.max(LiveTrackPoint.id)).where(LiveTrackPoint.airport_icao == icao)
-        )
-        or 0
-    )
+    return int(session.connection().execute(_HEAD, {"b_icao": icao}).scalar() or 0)
 
 
 Pending = dict[str, tuple[Fix, ...]]
@@ -178,21 +189,12 @@ def store_points(
         }
         for i in idx.tolist()
     ]
-    session.execute(insert(LiveTrackPoint), rows)
+    session.connection().execute(_INSERT_POINTS, rows)
 
 
 def prune(session: Session, icao: str, before: float) -> None:
     """Delete the points older than ``before`` [POSIX s] of callsigns no longer scheduled."""
-    scheduled = select(Flight.callsign).where(Flight.airport_icao == icao)
-    session.execute(
-        delete(LiveTrackPoint)
-        .where(
-            LiveTrackPoint.airport_icao == icao,
-            LiveTrackPoint.time_s < before,
-            LiveTrackPoint.callsign.not_in(scheduled),
-        )
-        .execution_options(synchronize_session=False)
-    )
+    session.connection().execute(_PRUNE, {"b_icao": icao, "b_before": before})
 
 
 def head(session: Session, icao: str) -> int:
