@@ -15,6 +15,7 @@ library modules, converted here with :mod:`planner.units`.
 
 from __future__ import annotations
 
+import gc
 import io
 import time
 from collections.abc import Callable, Sequence
@@ -36,6 +37,9 @@ from replay.folds import crossfit_folds
 from replay.recording import Recording
 from replay.server import REPLAY_KEY, LocalServer
 from replay.truth import Landing, Runway, landing_runway, threshold_crossing
+
+GC_EVERY = 50  # batches between two collections of the driver's young objects
+GC_SLACK_S = 0.01  # ... when at least this long is left before the batch is due [s]
 
 
 class ReplayError(RuntimeError):
@@ -463,7 +467,24 @@ class Replay:
         )
 
     def stream(self, rec: Recording) -> None:
-        """Post every scan when it is due on the replay clock; read the schedule after it."""
+        """Post every scan when it is due on the replay clock; read the schedule after it.
+
+        The driver's own collector stays out of the batches it times: what it keeps (the
+        flights, every answer) only grows and is never cyclic garbage, yet a full collection
+        of it ran inside a timed request as it grew (50-135 ms, late in the day). So the
+        automatic collector is off while streaming; the young generations are collected in
+        the slack before a batch is due and their survivors frozen (never walked again).
+        """
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            self._stream(rec)
+        finally:
+            gc.enable()
+            gc.unfreeze()
+
+    def _stream(self, rec: Recording) -> None:
         o, c = self.opts, self.client
         assert c is not None
         self._libs = rec.libraries
@@ -480,16 +501,19 @@ class Replay:
                 killed = True
                 wall0 = time.perf_counter() - k * step
             self._switch_library(scan.t)
-            due = wall0 + k * step
-            now = time.perf_counter()
-            if now < due:
-                time.sleep(due - now)
             body = {
                 "reports": [
                     report_json(flights[fi], int(pi), o.aircraft_type)
                     for fi, pi in zip(scan.flight, scan.point, strict=True)
                 ]
             }
+            due = wall0 + k * step
+            if k % GC_EVERY == 0 and due - time.perf_counter() > GC_SLACK_S:
+                gc.collect(1)
+                gc.freeze()
+            now = time.perf_counter()
+            if now < due:
+                time.sleep(due - now)
             for fi, pi in zip(scan.flight, scan.point, strict=True):
                 rec.reported.setdefault(flights[fi].id, []).append((scan.t, int(pi)))
             t0 = time.perf_counter()
