@@ -353,14 +353,15 @@ def _predict(
     due = sorted((cs for cs in live if age(cs) >= REMATCH_S), key=age, reverse=True)
     due = due[: state.settings.surveillance_predictions_per_batch]
     etas = {cs: _eta(d) for cs, d in others.items()} | {cs: _eta(d) for cs, d in live.items()}
+    table = predictor.table(etas)
     n = 0
     for cs in due:
         data = live[cs]
-        p = predictor.predict(b.tracks[cs], predictor.load(etas, cs, b.feed))
+        p = predictor.predict(b.tracks[cs], table.load(cs, b.feed))
         n += 1
         if p is not None:
             _set_prediction(b.airport, data, p)
-            etas[cs] = _eta(data)
+            table.set(cs, *_eta(data))
     return n
 
 

@@ -73,6 +73,22 @@ def runway_ends_of(icao: str, airport: AirportIn) -> tuple[RunwayEnd, ...]:
     )
 
 
+def traffic_load(
+    etas: Mapping[str, tuple[str | None, float]], callsign: str, at: float
+) -> TrafficLoad:
+    """Other flights (``etas``: callsign -> (runway, ETA [POSIX s])) due per runway within
+    20 / 40 min of ``at`` (the reference of :class:`TrafficTable`)."""
+    by: dict[str, list[int]] = {}
+    for cs, (runway, eta) in etas.items():
+        if cs == callsign or runway is None:
+            continue
+        counts = by.setdefault(runway, [0, 0])
+        for k, horizon in enumerate(LOAD_WINDOWS_S):
+            if at <= eta <= at + horizon:
+                counts[k] += 1
+    return TrafficLoad({r: (c[0], c[1]) for r, c in by.items()})
+
+
 class Predictor:
     """The prediction of one airport's library, conditioned on its runways in use."""
 
@@ -92,16 +108,12 @@ class Predictor:
         self, etas: Mapping[str, tuple[str | None, float]], callsign: str, at: float
     ) -> TrafficLoad:
         """Other flights (``etas``: callsign -> (runway, ETA [POSIX s])) due per runway
-        within 20 / 40 min of ``at``."""
-        by: dict[str, list[int]] = {}
-        for cs, (runway, eta) in etas.items():
-            if cs == callsign or runway is None:
-                continue
-            counts = by.setdefault(runway, [0, 0])
-            for k, horizon in enumerate(LOAD_WINDOWS_S):
-                if at <= eta <= at + horizon:
-                    counts[k] += 1
-        return TrafficLoad({r: (c[0], c[1]) for r, c in by.items()})
+        within 20 / 40 min of ``at`` (:func:`traffic_load`)."""
+        return traffic_load(etas, callsign, at)
+
+    def table(self, etas: Mapping[str, tuple[str | None, float]]) -> TrafficTable:
+        """``etas`` as a :class:`TrafficTable` (:meth:`load` for many flights of a batch)."""
+        return TrafficTable(etas)
 
     def predict(self, track: LiveTrack, load: TrafficLoad | None) -> Prediction | None:
         """The flight's path and time to the threshold; None when the track is too short (a
@@ -137,3 +149,45 @@ class Predictor:
             return 0.0
         (d,) = distance_from(thr[0], thr[1], np.array([lat]), np.array([lon]))
         return float(d) if d > 0.5 * 1852.0 else 0.0
+
+
+class TrafficTable:
+    """The airport's flights' (runway, ETA [POSIX s]) as arrays: :meth:`Predictor.load` of
+    each flight a batch predicts, one numpy pass over the flights instead of a Python loop
+    (:func:`traffic_load` is the reference; tests/app/test_surveillance.py compares them)."""
+
+    def __init__(self, etas: Mapping[str, tuple[str | None, float]]) -> None:
+        self._row = {cs: i for i, cs in enumerate(etas)}
+        self._codes: dict[str, int] = {}
+        self._runway = np.array([self._code(r) for r, _ in etas.values()], dtype=np.int64)
+        self._eta = np.array([e for _, e in etas.values()], dtype=np.float64)
+
+    def _code(self, runway: str | None) -> int:
+        if runway is None:
+            return -1
+        return self._codes.setdefault(runway, len(self._codes))
+
+    def set(self, callsign: str, runway: str | None, eta: float) -> None:
+        """The flight's new (runway, ETA) (a flight not in the table is added)."""
+        i = self._row.get(callsign)
+        if i is None:
+            self._row[callsign] = i = self._eta.size
+            self._runway = np.append(self._runway, -1)
+            self._eta = np.append(self._eta, np.nan)
+        self._runway[i], self._eta[i] = self._code(runway), eta
+
+    def load(self, callsign: str, at: float) -> TrafficLoad:
+        """:meth:`Predictor.load` of ``callsign`` at ``at`` [POSIX s]."""
+        other = self._runway >= 0
+        i = self._row.get(callsign)
+        if i is not None:
+            other[i] = False
+        rw, eta = self._runway[other], self._eta[other]
+        counts = [(eta >= at) & (eta <= at + h) for h in LOAD_WINDOWS_S]
+        names = {c: r for r, c in self._codes.items()}
+        by: dict[str, tuple[int, int]] = {}
+        for code in np.unique(rw).tolist():
+            on = rw == code
+            n20, n40 = (int(np.count_nonzero(c & on)) for c in counts)
+            by[names[code]] = (n20, n40)
+        return TrafficLoad(by)

@@ -148,6 +148,11 @@ def _newest(session: Session, icao: str, times: Mapping[str, float]) -> dict[str
     return {cs: LiveTrack(*(a[-1:] for a in t._cols())) for cs, t in _group(rows).items()}
 
 
+# built once, run on the session's connection (Core executemany: the ORM's bulk-insert path
+# cost more than the statement for a batch of 200 reports)
+_INSERT_POINTS = insert(LiveTrackPoint.__table__)
+
+
 def store_points(
     session: Session,
     icao: str,
@@ -159,26 +164,40 @@ def store_points(
     """Insert the reports ``idx`` (``icao24``/``aircraft_type`` per report of the batch)."""
     if idx.size == 0:
         return
+    sel = idx.tolist()
 
-    def opt(x: float) -> float | None:
-        return None if np.isnan(x) else float(x)
+    def col(a: FloatArray) -> list[float]:
+        return [float(x) for x in a[idx].tolist()]
+
+    def opt(a: FloatArray) -> list[float | None]:
+        return [None if x != x else float(x) for x in a[idx].tolist()]  # NaN -> NULL
 
     rows = [
         {
             "airport_icao": icao,
-            "callsign": str(reports.callsign[i]),
+            "callsign": cs,
             "icao24": icao24[i],
-            "time_s": float(reports.time[i]),
-            "lat_deg": float(reports.lat[i]),
-            "lon_deg": float(reports.lon[i]),
-            "altitude_m": float(reports.altitude[i]),
-            "groundspeed_m_s": opt(reports.groundspeed[i]),
-            "track_deg": opt(reports.track[i]),
+            "time_s": t,
+            "lat_deg": lat,
+            "lon_deg": lon,
+            "altitude_m": alt,
+            "groundspeed_m_s": gs,
+            "track_deg": trk,
             "aircraft_type": aircraft_type[i],
         }
-        for i in idx.tolist()
+        for i, cs, t, lat, lon, alt, gs, trk in zip(
+            sel,
+            [str(c) for c in reports.callsign[idx].tolist()],
+            col(reports.time),
+            col(reports.lat),
+            col(reports.lon),
+            col(reports.altitude),
+            opt(reports.groundspeed),
+            opt(reports.track),
+            strict=True,
+        )
     ]
-    session.execute(insert(LiveTrackPoint), rows)
+    session.connection().execute(_INSERT_POINTS, rows)
 
 
 def prune(session: Session, icao: str, before: float) -> None:
