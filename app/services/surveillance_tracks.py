@@ -150,7 +150,7 @@ def _newest(session: Session, icao: str, times: Mapping[str, float]) -> dict[str
 
 # built once, run on the session's connection (Core executemany: the ORM's bulk-insert path
 # cost more than the statement for a batch of 200 reports)
-_INSERT_POINTS = insert(LiveTrackPoint.__table__)
+_INSERT_POINTS = insert(LiveTrackPoint)
 
 
 def store_points(

@@ -119,16 +119,36 @@ _TOL = 1e-7
 class _Lane:
     """Scheduled flights on one runway, sorted by touchdown time (gate order is the same)."""
 
-    def __init__(self) -> None:
+    def __init__(self, capacity: int) -> None:
         self.r: list[float] = []
         self.g: list[float] = []
         self.k: list[int] = []
+        # the same in arrays, for the vectorised candidate tests (shifted in place on insert:
+        # converting the lists for every flight placed cost more)
+        self._arr = np.empty((3, max(capacity, 1)))
 
     def insert(self, r: float, g: float, k: int) -> None:
         pos = bisect.bisect_right(self.r, r)
+        m = len(self.r)
         self.r.insert(pos, r)
         self.g.insert(pos, g)
         self.k.insert(pos, k)
+        arr = self._arr
+        arr[:, pos + 1 : m + 1] = arr[:, pos:m]
+        arr[:, pos] = (r, g, k)
+
+    def arrays(self) -> tuple[IntArray, FloatArray, FloatArray]:
+        """(k, r, g) of the lane's flights as arrays (views: valid until the next insert)."""
+        m = len(self.r)
+        return self._arr[2, :m].astype(np.int64), self._arr[0, :m], self._arr[1, :m]
+
+
+def _lane(lanes: dict[int, _Lane], runway: int, capacity: int) -> _Lane:
+    """The runway's lane (a new one of ``capacity`` flights the first time)."""
+    lane = lanes.get(runway)
+    if lane is None:
+        lane = lanes[runway] = _Lane(capacity)
+    return lane
 
 
 def _fit(
@@ -189,13 +209,38 @@ def _clear_of_wake(
     by touchdown time). In a dense lane most candidates fall there, and testing each with
     _fit made one schedule of n flights cost O(n^3).
     """
+    return [float(x) for x in cands[_clear_mask(cands, lane_r, ks, j, sr)]]
+
+
+def _clear_mask(
+    cands: FloatArray, lane_r: FloatArray, ks: IntArray, j: int, sr: FloatArray
+) -> NDArrayBool:
+    """Per candidate (any order): :func:`_clear_of_wake` keeps it."""
     n = lane_r.size
     pos = np.searchsorted(lane_r, cands, side="right")  # leaders of r: lane[:pos]
     lead_end = np.maximum.accumulate(lane_r + sr[ks, j])
     fol_start = np.minimum.accumulate((lane_r - sr[j, ks])[::-1])[::-1]
     bad = (pos > 0) & (cands < lead_end[np.maximum(pos - 1, 0)])
     bad |= (pos < n) & (fol_start[np.minimum(pos, n - 1)] < cands)
-    return [float(x) for x in cands[~bad]]
+    return np.asarray(~bad, dtype=np.bool_)
+
+
+def _candidates(
+    lane: _Lane, j: int, base: float, sr: FloatArray, sg: FloatArray, final_min: float
+) -> list[float]:
+    """Touchdown times [s] to try for flight ``j``, ascending: ``base`` and every time at
+    which it would follow a flight of the lane at the runway or gate separation, that no wake
+    separation rules out (:func:`_clear_of_wake`).
+
+    Tested unsorted and only the kept ones sorted; a time may come twice (``_fit`` answers
+    the same for both, so the first that fits is the same as in the deduplicated list).
+    """
+    if not lane.k:
+        return [base]
+    ks, lr, lg = lane.arrays()
+    c = np.concatenate([[base], lr + sr[ks, j], lg + sg[ks, j] + final_min])
+    c = c[c >= base]
+    return list(np.sort(c[_clear_mask(c, lr, ks, j, sr)]).tolist())
 
 
 def schedule_blocking(arrivals: Arrivals) -> BlockingSchedule:
@@ -243,22 +288,15 @@ def schedule_blocking(arrivals: Arrivals) -> BlockingSchedule:
         g = a.frozen_gate[j]
         g = a.frozen_runway[j] - (a.eta_runway[j] - a.eta_gate[j]) if np.isnan(g) else g
         sta_r[j], sta_g[j] = a.frozen_runway[j], g
-        lanes.setdefault(int(a.runway[j]), _Lane()).insert(float(sta_r[j]), float(g), int(j))
+        _lane(lanes, int(a.runway[j]), n).insert(float(sta_r[j]), float(g), int(j))
     free = np.flatnonzero(~frozen)
     free = free[np.lexsort((free, a.eta_feeder[free]))]
     base_all = np.maximum(a.eta_runway, a.runway_earliest)
     for jj in free.tolist():
         j = int(jj)
-        lane = lanes.setdefault(int(a.runway[j]), _Lane())
+        lane = _lane(lanes, int(a.runway[j]), n)
         base = float(base_all[j])
-        cands = [base]
-        if lane.k:
-            ks = np.asarray(lane.k)
-            lr = np.asarray(lane.r)
-            after_r = lr + sr[ks, j]
-            after_g = np.asarray(lane.g) + sg[ks, j] + a.final_min[j]
-            c = np.concatenate([after_r, after_g])
-            cands = _clear_of_wake(np.concatenate([[base], np.unique(c[c > base])]), lr, ks, j, sr)
+        cands = _candidates(lane, j, base, sr, sg, float(a.final_min[j]))
         smax_in = (float(sr_in[j]), float(sg_in[j]))
         smax_out = (float(sr_out[j]), float(sg_out[j]))
         placed = False

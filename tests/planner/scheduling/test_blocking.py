@@ -218,3 +218,34 @@ def test_wake_prefilter_keeps_exactly_what_fit_does_not_refuse_at_the_threshold(
         return lead or follow
 
     assert _clear_of_wake(cands, lane_r, ks, j, sr) == [float(r) for r in cands if not refused(r)]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 30))
+def test_candidates_are_the_sorted_unique_clear_times(seed, n):
+    """blocking._candidates (tested unsorted, only the kept ones sorted) tries the same times
+    in the same order as sorting and deduplicating every candidate first, then dropping
+    those a wake separation rules out (the scheduler before): repeats aside, which _fit
+    answers alike."""
+    from planner.scheduling.blocking import _candidates, _clear_of_wake, _Lane
+
+    rng = np.random.default_rng(seed)
+    j = n
+    sr = rng.choice([60.0, 90.0, 120.0, 180.0], size=(n + 1, n + 1))
+    sg = rng.choice([0.0, 45.0, 75.0], size=(n + 1, n + 1))
+    lane = _Lane(n + 1)
+    for k in rng.permutation(n).tolist():  # inserted out of order, as the scheduler does
+        r = float(rng.choice([rng.uniform(0, 900), 300.0]))  # some touchdowns shared
+        lane.insert(r, r - float(rng.uniform(200, 400)), k)
+    assert lane.r == sorted(lane.r)
+    base = float(rng.choice([rng.uniform(0, 900), *(lane.r[:1] or [0.0])]))
+    final_min = float(rng.uniform(150, 300))
+    got = _candidates(lane, j, base, sr, sg, final_min)
+    if not lane.k:
+        assert got == [base]
+        return
+    ks, lr, lg = np.asarray(lane.k), np.asarray(lane.r), np.asarray(lane.g)
+    c = np.concatenate([lr + sr[ks, j], lg + sg[ks, j] + final_min])
+    ref = _clear_of_wake(np.concatenate([[base], np.unique(c[c > base])]), lr, ks, j, sr)
+    assert list(dict.fromkeys(got)) == ref
+    assert got == sorted(got)
