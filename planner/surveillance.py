@@ -333,6 +333,7 @@ def flight_states(
     center: tuple[float, float],
     thresholds: FloatArray,
     limits: SurveillanceLimits | None = None,
+    distances: Sequence[FloatArray] | None = None,
 ) -> list[FlightState]:
     """What each flight's recent track says about it (all flights at once).
 
@@ -355,6 +356,9 @@ def flight_states(
         center: airport reference (lat, lon) [deg].
         thresholds: (k, 3) runway thresholds: lat [deg], lon [deg], elevation [m].
         limits: thresholds (defaults: :class:`SurveillanceLimits`).
+        distances: per track, :func:`distance_from` ``center`` of each of its points [m], if
+            the caller keeps them (a live track gains a point per report: the older ones'
+            distances need not be computed again); computed here when None.
     """
     lim = limits or SurveillanceLimits()
     if not tracks:
@@ -366,7 +370,12 @@ def flight_states(
     lon = np.concatenate([t.lon for t in tracks])
     alt = np.concatenate([t.altitude for t in tracks])
     time = np.concatenate([t.time for t in tracks])
-    dist = distance_from(center[0], center[1], lat, lon)
+    if distances is None:
+        dist = distance_from(center[0], center[1], lat, lon)
+    else:
+        dist = np.concatenate([np.asarray(d, dtype=np.float64) for d in distances])
+        if dist.shape != lat.shape:
+            raise ValueError("one distance per track point is needed")
     landed = _landed(lat[end], lon[end], alt[end], dist[end], tracks, thresholds, lim)
     d_min = np.minimum.reduceat(dist, start)
     d_max = np.maximum.reduceat(dist, start)

@@ -230,11 +230,16 @@ def _apply(session: Session, state: AppState, draft: Draft, b: _Batch) -> _Outco
     live: dict[str, dict[str, Any]] = {}  # created or updated: callsign -> new record
     mine = [cs for cs in b.groups if cs not in rows or rows[cs].airport_icao == code]
     # (a flight of another airport: its reports are stored, the flight is left alone)
+    # each point's distance from the airport, kept with the cached tracks: a batch computes
+    # only its new points'
+    mine_tracks = [b.tracks[cs].with_distances(center) for cs in mine]
+    b.tracks.update(zip(mine, mine_tracks, strict=True))
     states = flight_states(
-        [b.tracks[cs] for cs in mine],
+        mine_tracks,
         [cs in rows for cs in mine],
         center=center,
         thresholds=thresholds,
+        distances=[t.distance for t in mine_tracks if t.distance is not None],
     )
     gone: set[str] = set()
     for cs, st in zip(mine, states, strict=True):

@@ -10,7 +10,7 @@ cache is current and the batch reads nothing back; otherwise the recent points a
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -20,7 +20,7 @@ from sqlalchemy.orm import Session
 
 from app.deps import AppState
 from app.store.models import Flight, LiveTrackPoint
-from planner.surveillance import Fix, Reports, Track
+from planner.surveillance import Fix, Reports, Track, distance_from
 
 FloatArray = NDArray[np.float64]
 HISTORY_S = 1200.0  # the track kept for matching and the state tests [s of feed time]
@@ -31,7 +31,12 @@ _CACHE = "surveillance.tracks"
 
 @dataclass(frozen=True)
 class LiveTrack(Track):
-    """A flight's recent accepted reports (planner.surveillance.Track) as the batch keeps it."""
+    """A flight's recent accepted reports (planner.surveillance.Track) as the batch keeps it,
+    with each point's distance from the airport reference ``center`` [m] once computed
+    (:meth:`with_distances`; NaN for the points appended since)."""
+
+    distance: FloatArray | None = None
+    center: tuple[float, float] | None = None
 
     def last_fix(self) -> Fix:
         """The newest report."""
@@ -46,10 +51,37 @@ class LiveTrack(Track):
         """This track followed by ``other`` (later), trimmed to the last ``history`` [s]."""
         cols = [np.concatenate([a, b]) for a, b in zip(self._cols(), other._cols(), strict=True)]
         k = int(np.searchsorted(cols[0], cols[0][-1] - history, side="left"))
-        return LiveTrack(*(c[k:] for c in cols))
+        if self.distance is None:
+            return _of_columns([c[k:] for c in cols])
+        more = (
+            other.distance
+            if other.distance is not None and other.center == self.center
+            else np.full(other.time.size, np.nan)
+        )
+        dist = np.concatenate([self.distance, more])
+        return replace(_of_columns([c[k:] for c in cols]), distance=dist[k:], center=self.center)
+
+    def with_distances(self, center: tuple[float, float]) -> LiveTrack:
+        """The track with every point's distance from ``center`` [m] (planner.surveillance.
+        distance_from, point by point: only the points without one are computed)."""
+        if self.center != center or self.distance is None:
+            d = distance_from(center[0], center[1], self.lat, self.lon)
+            return replace(self, distance=d, center=center)
+        todo = np.isnan(self.distance)
+        if not todo.any():
+            return self
+        d = self.distance.copy()
+        d[todo] = distance_from(center[0], center[1], self.lat[todo], self.lon[todo])
+        return replace(self, distance=d)
 
     def _cols(self) -> tuple[FloatArray, ...]:
         return (self.time, self.lat, self.lon, self.altitude, self.groundspeed, self.track)
+
+
+def _of_columns(cols: list[FloatArray]) -> LiveTrack:
+    """A track of (time, lat, lon, altitude, groundspeed, track) columns."""
+    time, lat, lon, altitude, groundspeed, track = cols
+    return LiveTrack(time, lat, lon, altitude, groundspeed, track)
 
 
 def of_reports(reports: Reports, idx: NDArray[np.int64]) -> LiveTrack:
@@ -131,7 +163,7 @@ def _group(rows: Iterable[Any]) -> dict[str, LiveTrack]:
     vals = np.array([r[1:] for r in data], dtype=np.float64)  # None -> NaN
     cuts = np.flatnonzero(cs[1:] != cs[:-1]) + 1
     for chunk, block in zip(np.split(np.arange(cs.size), cuts), np.split(vals, cuts), strict=True):
-        out[str(cs[chunk[0]])] = LiveTrack(*(block[:, j].copy() for j in range(6)))
+        out[str(cs[chunk[0]])] = _of_columns([block[:, j].copy() for j in range(6)])
     return out
 
 
@@ -145,7 +177,7 @@ def _newest(session: Session, icao: str, times: Mapping[str, float]) -> dict[str
         )
         .order_by(LiveTrackPoint.callsign, LiveTrackPoint.time_s)
     ).all()
-    return {cs: LiveTrack(*(a[-1:] for a in t._cols())) for cs, t in _group(rows).items()}
+    return {cs: _of_columns([a[-1:] for a in t._cols()]) for cs, t in _group(rows).items()}
 
 
 # built once, run on the session's connection (Core executemany: the ORM's bulk-insert path
