@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from openap import aero
 
+from weather import kernel
 from weather.errors import OutsideGridError
 from weather.grid import (
     Bracket,
@@ -255,7 +256,37 @@ class WindField:
         variables: tuple[int, ...],
         bounds: Bounds,
     ) -> tuple[list[FloatArray], FloatArray, NDArray[np.bool_]]:
-        """Interpolated ``variables`` (broadcast shape), the altitudes and the inside mask."""
+        """Interpolated ``variables`` (broadcast shape), the altitudes and the inside mask:
+        the compiled kernel (:mod:`weather.kernel`); a point out of bounds under
+        ``bounds="raise"`` is named by :meth:`_evaluate_reference`."""
+        arrays = np.broadcast_arrays(
+            *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
+        )
+        shape = arrays[0].shape
+        la, lo, al, ti = (np.ascontiguousarray(a).ravel() for a in arrays)
+        qy, qx = self.grid.axis_coordinates(la, lo)
+        ay, ax = self.grid.axes
+        out, inside_h, below_top = kernel.evaluate(
+            self.times, self.time_tolerance, ay, ax, self.level_altitude, self.values,
+            self.height, variables, ti, np.ascontiguousarray(qy, dtype=np.float64),
+            np.ascontiguousarray(qx, dtype=np.float64), al,
+        )  # fmt: skip
+        inside = inside_h & below_top
+        if bounds == "raise" and not inside.all():
+            return self._evaluate_reference(la, lo, al, ti, variables, bounds)  # raises
+        return [r.reshape(shape) for r in out], al.reshape(shape), inside.reshape(shape)
+
+    def _evaluate_reference(
+        self,
+        lat: ArrayLike,
+        lon: ArrayLike,
+        altitude: ArrayLike,
+        time: ArrayLike,
+        variables: tuple[int, ...],
+        bounds: Bounds,
+    ) -> tuple[list[FloatArray], FloatArray, NDArray[np.bool_]]:
+        """:meth:`_evaluate` in numpy expressions over the points (the reference the kernel
+        is tested against, and what names the first point out of bounds)."""
         arrays = np.broadcast_arrays(
             *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
         )

@@ -113,12 +113,21 @@ class LatLonGrid:
         """Number of (y, x) nodes, including the wrap column of a periodic grid."""
         return (self.lat.shape[0], self.lon.shape[0])
 
+    @property
+    def axes(self) -> tuple[FloatArray, FloatArray]:
+        """The (y, x) axes: latitude, longitude [deg]."""
+        return self.lat, self.lon
+
+    def axis_coordinates(self, lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The points on the (y, x) axes: latitude, and the longitude [deg] in the grid's
+        convention (any of -180..180, 0..360 or unwrapped mapped onto [lon0, lon0 + 360))."""
+        lon0 = self.lon[0]
+        q = lon0 + np.mod(lon - lon0, 360.0)
+        return lat, np.where(q > lon0 + 360.0 - LON_EPS, q - 360.0, q)
+
     def locate(self, lat: FloatArray, lon: FloatArray) -> tuple[Bracket, Bracket]:
         """Bracket the points' latitude [deg] and longitude [deg, any 360 convention]."""
-        lon0 = self.lon[0]
-        # Map any longitude convention (-180..180, 0..360, unwrapped) onto [lon0, lon0 + 360).
-        q = lon0 + np.mod(lon - lon0, 360.0)
-        q = np.where(q > lon0 + 360.0 - LON_EPS, q - 360.0, q)
+        _, q = self.axis_coordinates(lat, lon)
         lat_step, lon_step = self._steps
         return bracket(self.lat, lat, step=lat_step), bracket(self.lon, q, step=lon_step)
 
@@ -159,6 +168,16 @@ class ProjectedGrid:
         """Projected coordinates (x, y) [m] of points given in lat/lon [deg]."""
         x, y = self._transformer.transform(lon, lat)
         return np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+
+    @property
+    def axes(self) -> tuple[FloatArray, FloatArray]:
+        """The (y, x) axes [m]."""
+        return self.y, self.x
+
+    def axis_coordinates(self, lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The points on the (y, x) axes: projected coordinates [m]."""
+        x, y = self.project(lat, lon)
+        return y, x
 
     def locate(self, lat: FloatArray, lon: FloatArray) -> tuple[Bracket, Bracket]:
         """Bracket the points on the projected y and x axes."""
