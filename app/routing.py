@@ -30,17 +30,19 @@ the hooks used (``APIRoute.get_route_handler``, ``Request._json``) are the ones 
 
 from __future__ import annotations
 
+import inspect
 import json
 import re
 from collections.abc import Callable, Coroutine
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, get_type_hints
 
 import numpy as np
 import orjson
 from fastapi import params
 from fastapi.exceptions import RequestValidationError
 from fastapi.routing import APIRoute
+from fastapi.security.base import SecurityBase
 from starlette.concurrency import run_in_threadpool
 from starlette.requests import Request
 from starlette.responses import Response
@@ -242,12 +244,93 @@ class AmanRoute(APIRoute):
                 else:
                     decoded = await run_in_threadpool(decode_and_validate, body, validate)
                 if decoded is not None:
+                    if decoded.error is None and lean is not None:
+                        return await lean(request, decoded.value)
                     request._json = decoded.value
                     if decoded.error is not None:
                         request.scope.setdefault("state", {})[DEFERRED_BODY_ERROR] = decoded.error
             return await handler(request)
 
+        lean = _lean_handler(self)
         return off_loop
+
+
+LeanHandler = Callable[[Request, Any], Coroutine[Any, Any, Response]]
+
+
+def _lean_handler(route: APIRoute) -> LeanHandler | None:
+    """For an operation of the simplest shape — a JSON body, maybe the ``Request``, and
+    dependencies that take only the ``Request`` and security schemes (``HTTPBearer``) and are
+    plain ``async def`` — that answers a ``Response`` itself: a handler that calls the
+    dependencies and the endpoint directly with a body validated already, or None.
+
+    What FastAPI's request handler does for such an operation, without its general dependency
+    solving (a third of the CPU of a 100-point wind query, issue 11, profiled). Only for a
+    body accepted off the loop: any refused body goes through FastAPI's handler, which reports
+    it as ever; the dependencies' exceptions (401, 403) propagate as they do from FastAPI's.
+    The operation stays FastAPI's for everything else (OpenAPI, dependency overrides are not
+    used by this app).
+    """
+    d = route.dependant
+    if (
+        d.path_params or d.query_params or d.header_params or d.cookie_params
+        or len(d.body_params) != 1 or route._embed_body_fields
+        or d.response_param_name or d.background_tasks_param_name
+        or d.security_scopes_param_name or d.websocket_param_name
+        or d.http_connection_param_name or d.call is None
+    ):  # fmt: skip
+        return None
+    try:
+        returns = get_type_hints(d.call).get("return")
+    except (NameError, TypeError):
+        return None
+    if not (isinstance(returns, type) and issubclass(returns, Response)):
+        return None
+    deps: list[tuple[str, Callable[..., Any], str | None, list[tuple[str, Any]]]] = []
+    for sub in d.dependencies:
+        if not _plain_async(sub) or sub.name is None or sub.call is None:
+            return None
+        schemes: list[tuple[str, Any]] = []
+        for s in sub.dependencies:
+            if not isinstance(s.call, SecurityBase) or s.dependencies or s.name is None:
+                return None
+            schemes.append((s.name, s.call))
+        deps.append((sub.name, sub.call, sub.request_param_name, schemes))
+    endpoint = d.call
+    body_name = d.body_params[0].name
+    request_name = d.request_param_name
+    is_async = inspect.iscoroutinefunction(endpoint)
+
+    async def lean(request: Request, body: Any) -> Response:
+        values: dict[str, Any] = {}
+        for name, call, req_name, schemes in deps:
+            kwargs = {n: await scheme(request) for n, scheme in schemes}
+            if req_name is not None:
+                kwargs[req_name] = request
+            values[name] = await call(**kwargs)
+        values[body_name] = body
+        if request_name is not None:
+            values[request_name] = request
+        if is_async:
+            response: Response = await endpoint(**values)
+        else:
+            response = await run_in_threadpool(endpoint, **values)
+        return response
+
+    return lean
+
+
+def _plain_async(d: Any) -> bool:
+    """Whether the dependency ``d`` is an ``async def`` taking at most the request and
+    security schemes (nothing else FastAPI would have to parse or clean up after)."""
+    return bool(
+        inspect.iscoroutinefunction(d.call)
+        and not (d.path_params or d.query_params or d.header_params or d.cookie_params)
+        and not d.body_params
+        and not (d.response_param_name or d.background_tasks_param_name)
+        and not (d.security_scopes_param_name or d.websocket_param_name)
+        and not d.http_connection_param_name
+    )
 
 
 async def _read(request: Request, limit: int) -> bytes:
