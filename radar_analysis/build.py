@@ -22,7 +22,7 @@ from planner.paths import ApproachPath, PathLibrary
 from planner.units import NM
 from planner.wind import WindProvider
 from radar_analysis.dtw import ProgressCallback
-from radar_analysis.errors import ClusteringError, NoArrivalsError
+from radar_analysis.errors import ClusteringError, NoArrivalsError, RadarAnalysisError
 from radar_analysis.estimator import PathLearner
 from radar_analysis.eta_model import (
     VERSION as ETA_VERSION,
@@ -32,6 +32,7 @@ from radar_analysis.eta_model import (
     fit_eta_model,
     residual_quantiles,
     training_samples,
+    weighted_quantile,
 )
 from radar_analysis.extract import ExtractionParams
 from radar_analysis.fixes import FixTable, openap_fixes
@@ -246,7 +247,13 @@ def fit_time_models(
     clustering["time_model"] = tm.to_dict()
     lib = replace(library, clustering=clustering)
     samples = training_samples(lib, prepared, runway_of, wind, params.eta.step, tm)
-    clustering["time_model"]["residual_quantiles"] = list(residual_quantiles(samples))
+    oos = cross_fitted_ratios(library, prepared, runway_of, params)
+    if oos is not None:
+        clustering["time_model"]["residual_quantiles"] = list(oos[0])
+        clustering["time_model"]["residual_quantiles_report"] = oos[1]
+    else:
+        clustering["time_model"]["residual_quantiles"] = list(residual_quantiles(samples))
+        clustering["time_model"]["residual_quantiles_report"] = {"method": "in-sample"}
     if params.learn_eta_model:
         model = fit_eta_model(lib, samples, params.eta)
         if model is not None:
@@ -254,6 +261,102 @@ def fit_time_models(
         else:
             clustering["eta_model_note"] = f"too few samples ({len(samples)}) to learn"
     return replace(library, clustering=clustering)
+
+
+def cross_fitted_ratios(
+    library: PathLibrary,
+    prepared: PreparedTracks,
+    runway_of: dict[str, str],
+    params: BuildParams,
+    cuts: int = 10,
+) -> tuple[tuple[float, float], dict[str, Any]] | None:
+    """The conditioned nominal's 80 % interval as ratios (low, high) of actual over predicted
+    time to go, out of sample (split conformal, Vovk et al. 2005; Lei et al. 2018, JASA 113,
+    "Distribution-free predictive inference for regression"): the arrivals are split into
+    ``params.eta.calibration_folds`` consecutive groups by landing time; each group's flights
+    are cut at ``cuts`` points from 10 % to 90 % along their tracks and predicted (matched, the
+    conditioned nominal to the path's end; :func:`radar_analysis.predict.predict`) by paths and
+    a time model learnt from the other groups only. Each flight weighs the same, and the
+    quantiles are taken at the finite-sample levels of split conformal prediction counted in
+    flights. None with too few arrivals (fewer than ``2 x min_cluster_size`` per group), more
+    than ``params.eta.cross_fit_max_flights``, or no held-out flight predicted.
+
+    In-sample residuals are those of flights the paths' medians were learnt from, and with few
+    flights they are much too small (ESGG, development airport, ~18 training flights: the
+    in-sample interval covered 60 % at 40 NM and 43 % at 20 NM out of sample). Fixes are not
+    snapped to in the groups' libraries (the waypoints' names do not change a time)."""
+    from radar_analysis.predict import TrackPoints, library_runways, predict
+
+    k = params.eta.calibration_folds
+    n = len(prepared)
+    if k < 2 or n < 2 * k * params.min_cluster_size or n > params.eta.cross_fit_max_flights:
+        return None
+    order = np.argsort(prepared.time[:, -1], kind="stable")
+    groups = np.array_split(order, k)
+    center = {
+        "airport_lat": library.clustering.get("airport_lat", prepared.projection.lat0),
+        "airport_lon": library.clustering.get("airport_lon", prepared.projection.lon0),
+    }
+    ratios: list[float] = []
+    weights: list[float] = []
+    n_flights = 0
+    for j, held in enumerate(groups):
+        train = np.sort(np.concatenate([g for i, g in enumerate(groups) if i != j]))
+        sub = prepared.subset(train.astype(np.intp))
+        rw = {key: runway_of[key] for key in sub.ids}
+        try:
+            lib_j, _, _ = learn_per_runway(sub, rw, library.airport_icao, params, None)
+        except ClusteringError:
+            continue
+        tm = (
+            fit_time_model(sub, lib_j.paths, params.time_model)
+            if params.learn_time_model
+            else params.time_model
+        )
+        lib_j = replace(
+            lib_j, clustering={**lib_j.clustering, **center, "time_model": tm.to_dict()}
+        )
+        have = set(library_runways(lib_j))
+        n_pts = prepared.time.shape[1]
+        at = np.unique(np.linspace(0.1 * (n_pts - 1), 0.9 * (n_pts - 1), cuts).astype(np.intp))
+        for i in held:
+            key = prepared.ids[int(i)]
+            if runway_of[key] not in have:
+                continue
+            f = prepared.features[int(i)]
+            lat, lon = prepared.projection.to_latlon(f[:, 0], f[:, 1])
+            t = prepared.time[int(i)]
+            r = []
+            for c in at:
+                sl = slice(0, int(c) + 1)
+                try:
+                    p = predict(
+                        lib_j, TrackPoints(t[sl], lat[sl], lon[sl], f[sl, 2]), [runway_of[key]]
+                    )
+                except RadarAnalysisError:
+                    continue
+                best = next(x for x in p.match.candidates if x.path_id == p.path_id)
+                if best.time_to_go > 1.0:
+                    r.append((t[-1] - t[int(c)]) / best.time_to_go)
+            if r:
+                n_flights += 1
+                ratios.extend(r)
+                weights.extend([1.0 / len(r)] * len(r))
+    if n_flights < 2:
+        return None
+    v, w = np.asarray(ratios), np.asarray(weights)
+    alpha = (1.0 - params.eta.coverage) / 2.0
+    # split conformal's finite-sample levels, counted in flights
+    lo = weighted_quantile(v, w, max(0.0, alpha - (1.0 - alpha) / n_flights))
+    hi = weighted_quantile(v, w, min(1.0, (1.0 - alpha) * (n_flights + 1) / n_flights))
+    return (lo, hi), {
+        "method": "split conformal, time-ordered groups of flights, each predicted by a "
+        "library learnt without it",
+        "folds": k,
+        "n_flights": n_flights,
+        "n_points": int(v.size),
+        "target_coverage": params.eta.coverage,
+    }
 
 
 def build_path_library(

@@ -100,7 +100,11 @@ class EtaParams:
 
     ``calibration_folds`` consecutive groups of flights for the interval's calibration (module
     doc; fewer than 2, or fewer than two flights per group, skips it) and ``coverage``, the
-    interval's target share."""
+    interval's target share. The conditioned nominal's own interval (a library without a learnt
+    model) is calibrated on the same groups, each predicted by a library learnt without it, up
+    to ``cross_fit_max_flights`` arrivals (:func:`radar_analysis.build.cross_fitted_ratios`;
+    above, the paths' statistics hardly depend on any one group and the in-sample residuals
+    stand)."""
 
     step: float = 2.0 * NM
     max_iter: int = 100
@@ -111,6 +115,7 @@ class EtaParams:
     random_state: int = 0
     calibration_folds: int = 3
     coverage: float = 0.8
+    cross_fit_max_flights: int = 400
 
 
 @numba.njit(cache=True, nogil=True)

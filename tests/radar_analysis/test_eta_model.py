@@ -152,3 +152,24 @@ def test_traffic_counts_only_arrivals_already_in_contact() -> None:
     assert list(n20) == [1.0, 1.0] and list(n40) == [1.0, 1.0]
     all20, all40 = traffic_counts(np.array([0.0]), "03", "own", arrivals)
     assert (all20[0], all40[0]) == (1.0, 2.0)
+
+
+def test_nominal_interval_is_calibrated_out_of_sample(esgg_day) -> None:  # type: ignore[no-untyped-def]
+    from radar_analysis.eta_model import residual_quantiles, training_samples
+    from radar_analysis.evaluate import _learn
+
+    data, params = esgg_day
+    # 30 flights: too few samples for the learnt model, the conditioned nominal's interval
+    # serves, and it comes from groups of flights each predicted by a library without them
+    lib = _learn(data, np.arange(30), params, None, None)
+    assert "eta_model" not in lib.clustering
+    tm = lib.clustering["time_model"]
+    report = tm["residual_quantiles_report"]
+    assert report["method"].startswith("split conformal") and report["n_flights"] >= 25
+    lo, hi = tm["residual_quantiles"]
+    assert lo < 1.0 < hi
+    sub = data.prepared.subset(np.arange(30))
+    rw = {k: data.runway_of[k] for k in sub.ids}
+    in_lo, in_hi = residual_quantiles(training_samples(lib, sub, rw))
+    # out of sample the flows' medians no longer include the flight itself: a wider interval
+    assert hi - lo > in_hi - in_lo
