@@ -102,8 +102,8 @@ def of_reports(reports: Reports, idx: NDArray[np.int64]) -> LiveTrack:
 _HEAD = select(func.max(LiveTrackPoint.id)).where(
     LiveTrackPoint.airport_icao == bindparam("b_icao")
 )
-_INSERT_POINTS = insert(LiveTrackPoint.__table__)
-_PRUNE = delete(LiveTrackPoint.__table__).where(
+_INSERT_POINTS = insert(LiveTrackPoint)
+_PRUNE = delete(LiveTrackPoint).where(
     LiveTrackPoint.airport_icao == bindparam("b_icao"),
     LiveTrackPoint.time_s < bindparam("b_before"),
     LiveTrackPoint.callsign.not_in(
