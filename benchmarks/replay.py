@@ -87,6 +87,19 @@ def _print(name: str, r: dict[str, Any]) -> None:
     print(f"{name}.batch_budget: {_f(c['budget_s'], 1000)} ms")
     print(f"{name}.batch_p99_over_budget: {b['p99'] / c['budget_s']:.2f} ratio")
     print(f"{name}.late_batches: {b['late']} of {b['n']}")
+    for cause, n in c.get("late_causes", {}).items():
+        print(f"{name}.late_cause.{cause}: {n} batches")
+    for ph, t in c.get("phases", {}).items():
+        extra = (
+            f" (cpu p50 {_f(t['cpu_p50_ms'])}, run-queue p99 {_f(t['rq_p99_ms'])}, "
+            f"blocked p99 {_f(t['blocked_p99_ms'])})"
+            if "cpu_p50_ms" in t
+            else ""
+        )
+        print(
+            f"{name}.phase.{ph}: p50 {_f(t['p50_ms'])} p99 {_f(t['p99_ms'])} "
+            f"max {_f(t['max_ms'])} ms{extra}"
+        )
     print(f"{name}.server_rss_max: {_f(c['rss_mb_max'])} MB")
 
 

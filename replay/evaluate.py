@@ -26,7 +26,9 @@ from replay.metrics import (
     error_stats,
     first_inside,
     hourly_counts,
+    late_causes,
     order_agreement,
+    phase_timing,
     separation_violations,
     sta_changes,
 )
@@ -314,6 +316,7 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
     elapsed = b["elapsed"].to_numpy() if len(b) else np.zeros(0)
     timing = batch_timing(elapsed, elapsed, np.full(elapsed.size, rec.period / rec.speed))
     rss = b["rss"].dropna().to_numpy(dtype=float) if len(b) and "rss" in b else np.zeros(0)
+    servers = [x.get("server") or {} for x in rec.batches]
     flights = []
     for f in rec.flights:
         ld = rec.landings[f.id]
@@ -390,6 +393,9 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
             "reports": int(b["n_reports"].sum()) if len(b) else 0,
             "schedule_read_p50_s": float(np.median(b["read_s"])) if len(b) else None,
             "driver_lag_max_s": float(b["lag"].max()) if len(b) else None,
+            # where the service says each batch's time went (its Server-Timing, app/timing.py)
+            "phases": phase_timing(servers),
+            "late_causes": late_causes(elapsed, servers, rec.period / rec.speed),
         },
         "resume": rec.resume,
         "invariants": invariants,

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -220,6 +221,72 @@ def batch_timing(elapsed: FloatArray, done: FloatArray, next_due: FloatArray) ->
     late = int(np.sum(np.asarray(done) > np.asarray(next_due)))
     p50, p99 = np.percentile(e, [50, 99])
     return Timing(int(e.size), float(p50), float(p99), float(e.max()), late)
+
+
+# The live write path's phases as the service's Server-Timing names them (app/timing.py), in
+# order; "update" is all of them, "predict" a part of "apply".
+WRITE_PHASES = ("queue", "load", "apply", "schedule", "begin", "check", "write", "commit", "after")
+
+
+def phase_timing(servers: Sequence[Mapping[str, Mapping[str, float]]]) -> dict[str, Any]:
+    """Per phase of the batches' Server-Timing (``{phase: {"dur", "cpu", "rq"}}`` [ms] per
+    batch): p50 / p99 / max of its wall time, p50 of its CPU time, p99 of its run-queue wait
+    (runnable, waiting for a core) and of the rest (blocked: the disk, a lock, the GIL) [ms];
+    batches without the phase are left out of its figures."""
+    out: dict[str, Any] = {}
+    names: list[str] = []
+    for s in servers:
+        names += [k for k in s if k not in names]
+    for name in names:
+        rows = [s[name] for s in servers if name in s]
+        dur = np.array([r.get("dur", np.nan) for r in rows], dtype=np.float64)
+        cpu = np.array([r.get("cpu", np.nan) for r in rows], dtype=np.float64)
+        rq = np.array([r.get("rq", 0.0) for r in rows], dtype=np.float64)
+        entry = {
+            "n": int(dur.size),
+            "p50_ms": _json_float(float(np.nanmedian(dur))),
+            "p99_ms": _json_float(float(np.nanpercentile(dur, 99))),
+            "max_ms": _json_float(float(np.nanmax(dur))),
+        }
+        if not np.all(np.isnan(cpu)):
+            entry["cpu_p50_ms"] = _json_float(float(np.nanmedian(cpu)))
+            entry["rq_p99_ms"] = _json_float(float(np.nanpercentile(rq, 99)))
+            entry["blocked_p99_ms"] = _json_float(float(np.nanpercentile(dur - cpu - rq, 99)))
+        out[name] = entry
+    return out
+
+
+def late_causes(
+    elapsed: FloatArray, servers: Sequence[Mapping[str, Mapping[str, float]]], budget: float
+) -> dict[str, int]:
+    """Why each late batch (``elapsed`` [s] over ``budget`` [s]) was late: the first part of
+    its time, in this order, that alone taken away would have brought it under budget -
+    ``gc`` (the service's collector; its pause is also CPU time of the phase it fell in),
+    ``commit_io`` (the commit's time neither on a CPU nor waiting for one: the WAL's sync),
+    ``run_queue`` (the write path's wait for a core: other processes on the machine),
+    ``blocked`` (the other phases' time off a CPU: a lock, the GIL), ``outside`` (the request
+    outside the write path, and the driver's HTTP round trip), ``cpu`` (the write path's own
+    CPU time); ``several`` when no single part would. Counts per cause, largest first."""
+    counts: dict[str, int] = {}
+    for e, s in zip(np.asarray(elapsed, dtype=np.float64) * 1000.0, servers, strict=True):
+        if e <= budget * 1000.0:
+            continue
+        if "update" not in s:
+            counts["unknown"] = counts.get("unknown", 0) + 1
+            continue
+        ph = {k: s[k] for k in WRITE_PHASES if k in s}
+        blocked = {k: v["dur"] - v.get("cpu", 0.0) - v.get("rq", 0.0) for k, v in ph.items()}
+        parts = {
+            "gc": s.get("gc", {}).get("dur", 0.0),
+            "commit_io": blocked.get("commit", 0.0),
+            "run_queue": sum(v.get("rq", 0.0) for v in ph.values()),
+            "blocked": sum(v for k, v in blocked.items() if k != "commit"),
+            "outside": e - s["update"]["dur"],
+            "cpu": sum(v.get("cpu", 0.0) for v in ph.values()),
+        }
+        cause = next((k for k, v in parts.items() if e - v <= budget * 1000.0), "several")
+        counts[cause] = counts.get(cause, 0) + 1
+    return dict(sorted(counts.items(), key=lambda kv: -kv[1]))
 
 
 @dataclass(frozen=True)

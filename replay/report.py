@@ -300,6 +300,7 @@ def write_report(
                 ]
             ],
         ),
+        *_phases(comp),
         "<h2>Time–distance diagram</h2>",
         f"<img src='data:image/png;base64,{figs['time_distance']}' alt='time-distance diagram'>",
         "<h2>Flights</h2>",
@@ -346,3 +347,45 @@ def _clean(v: Any) -> Any:
     if isinstance(v, float) and not math.isfinite(v):
         return None
     return v
+
+
+def _phases(comp: Mapping[str, Any]) -> list[str]:
+    """Where the batches' time went on the service (its Server-Timing) and why the late ones
+    were late; nothing for a recording without them."""
+    phases = comp.get("phases") or {}
+    if not phases:
+        return []
+    rows = [
+        [
+            name,
+            t["n"],
+            _fmt(t["p50_ms"], "{:.1f}"),
+            _fmt(t["p99_ms"], "{:.1f}"),
+            _fmt(t["max_ms"], "{:.1f}"),
+            _fmt(t.get("cpu_p50_ms"), "{:.1f}"),
+            _fmt(t.get("rq_p99_ms"), "{:.1f}"),
+            _fmt(t.get("blocked_p99_ms"), "{:.1f}"),
+        ]
+        for name, t in phases.items()
+    ]
+    causes = ", ".join(f"{k} {v}" for k, v in (comp.get("late_causes") or {}).items()) or "none"
+    return [
+        "<h3>Per batch on the service (Server-Timing)</h3>",
+        _table(
+            [
+                "phase",
+                "batches",
+                "p50 [ms]",
+                "p99 [ms]",
+                "max [ms]",
+                "CPU p50 [ms]",
+                "run-queue p99 [ms]",
+                "blocked p99 [ms]",
+            ],
+            rows,
+        ),
+        "<p>app: the request in the service; update: its write path, whose phases follow. "
+        "Run-queue: runnable, waiting for a core (other processes); blocked: neither (the "
+        "disk, a lock). Late batches by the part that alone made them late: "
+        f"{html.escape(causes)}.</p>",
+    ]

@@ -88,6 +88,12 @@ def _recording(move_frozen: bool = False) -> Recording:
                 "lag": -0.01,
                 "rss": 2**27,
                 "response": {},
+                "server": {  # the service's Server-Timing [ms] (app/timing.py)
+                    "app": {"dur": 45.0, "cpu": 30.0},
+                    "gc": {"dur": 0.0, "n": 0.0},
+                    "commit": {"dur": 5.0, "cpu": 1.0, "rq": 0.0},
+                    "update": {"dur": 40.0, "cpu": 29.0, "rq": 2.0},
+                },
             }
         )
     for f in flights:
@@ -115,10 +121,14 @@ def test_figures_by_hand(tmp_path):
     assert r["sequence"]["tau"] == 1.0 and r["sequence"]["swaps"] == 0
     assert r["invariants"]["hold"]
     assert r["compute"]["batch"]["late"] == 0 and math.isclose(r["compute"]["budget_s"], 5 / 60)
+    commit = r["compute"]["phases"]["commit"]
+    assert commit["n"] == len(rec.batches) and commit["blocked_p99_ms"] == 4.0
+    assert r["compute"]["late_causes"] == {}
     assert r["throughput"]["actual"]["03"] and sum(r["throughput"]["actual"]["03"].values()) == 3
     json_path = write_report(r, time_distance_tracks(rec, r), tmp_path / "replay-report.html")
     page = (tmp_path / "replay-report.html").read_text()
     assert page.count("data:image/png;base64,") == 3 and "ABC1" in page
+    assert "Per batch on the service (Server-Timing)" in page
     data = json.loads(json_path.read_text())
     assert data["eta"]["20 NM"]["aman"]["median_abs"] == r["eta"]["20 NM"]["aman"]["median_abs"]
 

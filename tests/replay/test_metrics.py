@@ -15,7 +15,9 @@ from replay.metrics import (
     error_stats,
     first_inside,
     hourly_counts,
+    late_causes,
     order_agreement,
+    phase_timing,
     separation_violations,
     sta_changes,
 )
@@ -133,3 +135,48 @@ def test_delay_comparison_pairs_common_flights():
     assert d.n == 3
     assert math.isclose(d.mean_asked, 60.0) and math.isclose(d.mean_extra, 160 / 3)
     assert d.spearman_rho == 1.0
+
+
+def _server(commit_io: float, rq: float = 0.0, gc: float = 0.0, cpu: float = 10.0) -> dict:
+    """A batch's Server-Timing [ms]: ``cpu`` in apply, ``rq`` waiting for a core in apply, the
+    commit blocked ``commit_io``; the write path is all of the request but 2 ms."""
+    apply = {"dur": cpu + rq, "cpu": cpu, "rq": rq}
+    commit = {"dur": 1.0 + commit_io, "cpu": 1.0, "rq": 0.0}
+    update = apply["dur"] + commit["dur"]
+    return {
+        "app": {"dur": update + 2.0, "cpu": cpu + 2.0},
+        "gc": {"dur": gc, "n": 1.0 if gc else 0.0},
+        "apply": apply,
+        "commit": commit,
+        "update": {"dur": update, "cpu": cpu + 1.0, "rq": rq},
+    }
+
+
+def test_phase_timing_by_hand():
+    servers = [_server(commit_io=float(k)) for k in range(101)]  # commit 1 .. 101 ms
+    t = phase_timing(servers)
+    assert t["commit"]["n"] == 101 and t["commit"]["max_ms"] == 101.0
+    assert t["commit"]["p50_ms"] == 51.0 and t["commit"]["cpu_p50_ms"] == 1.0
+    assert math.isclose(t["commit"]["blocked_p99_ms"], 99.0)
+    assert t["apply"]["blocked_p99_ms"] == 0.0 and t["apply"]["rq_p99_ms"] == 0.0
+    assert "cpu_p50_ms" not in t["gc"]  # the collector's entry has no CPU time
+    assert phase_timing([]) == {}
+
+
+def test_late_causes_name_the_part_that_alone_made_a_batch_late():
+    budget = 0.080
+    servers = [
+        _server(commit_io=10.0),  # 25 ms in all (+ 2 ms outside): on time
+        _server(commit_io=90.0),  # the WAL's sync
+        _server(commit_io=0.0, rq=90.0),  # waiting for a core
+        _server(commit_io=0.0, gc=75.0),  # the collector (its pause inside apply's CPU time)
+        _server(commit_io=70.0, rq=70.0),  # neither alone would have kept it on time
+    ]
+    servers[3]["apply"]["cpu"] = 85.0
+    servers[3]["apply"]["dur"] = 85.0
+    servers[3]["update"]["dur"] = 87.0
+    servers[3]["app"]["dur"] = 89.0
+    elapsed = [(s["app"]["dur"] + 1.0) / 1000.0 for s in servers]  # 1 ms of HTTP round trip
+    causes = late_causes(np.array(elapsed), servers, budget)
+    assert causes == {"commit_io": 1, "run_queue": 1, "gc": 1, "several": 1}
+    assert sum(causes.values()) == sum(e > budget for e in elapsed) == 4
