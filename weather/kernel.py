@@ -181,3 +181,32 @@ def evaluate(
 
 
 _NO_HEIGHT = np.empty(0)
+
+
+@_jit
+def series_at_times(
+    table: FloatArray, times: FloatArray, time_tolerance: float, point: Any, qt: FloatArray
+) -> tuple[FloatArray, bool]:
+    """Values of ``table`` (variable, valid time, point) at K (point, time) pairs, linear in
+    time between the two valid times around each (``(1 - f) a + f b``, as the field does):
+    ``point`` [index] and ``qt`` [POSIX s] have K values. Returns the values (variable, K)
+    and whether every time lay within the forecast's (else the values are incomplete)."""
+    nv, nt = table.shape[0], table.shape[1]
+    k = qt.shape[0]
+    out = np.empty((nv, k))
+    for j in range(k):
+        q = qt[j]
+        p = point[j]
+        if nt == 1:
+            if not abs(q - times[0]) <= time_tolerance:
+                return out, False
+            for v in range(nv):
+                out[v, j] = table[v, 0, p]
+            continue
+        if not (q >= times[0] and q <= times[nt - 1]):
+            return out, False
+        i = _cell(times, q)
+        f = (q - times[i]) / (times[i + 1] - times[i])
+        for v in range(nv):
+            out[v, j] = (1.0 - f) * table[v, i, p] + f * table[v, i + 1, p]
+    return out, True

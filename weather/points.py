@@ -18,11 +18,13 @@ error naming it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from weather.grid import FloatArray, bracket
+from weather import kernel
+from weather.grid import FloatArray, IntArray, bracket
 
 if TYPE_CHECKING:
     from weather.field import WindField, WindSample
@@ -43,6 +45,9 @@ class PointSeries:
     altitude: FloatArray
     table: FloatArray
     complete: bool
+    _point_index: dict[tuple[int, ...], IntArray] = dataclass_field(
+        default_factory=dict, init=False, compare=False, repr=False
+    )
 
     @classmethod
     def build(
@@ -66,6 +71,35 @@ class PointSeries:
 
     def sample(self, time: FloatArray) -> WindSample:
         """Wind and temperature at the points at ``time`` [POSIX s].
+
+        ``time`` has the points' shape or one they broadcast to (e.g. several speed schedules
+        flown over the same points: a schedule axis where the points have length 1); the
+        answer has that shape. In one compiled loop (:func:`weather.kernel.series_at_times`;
+        :meth:`_sample_reference` is the numpy formulation, equal to it).
+        """
+        from weather.field import WindSample
+
+        t = np.asarray(time, dtype=np.float64)
+        shape = np.broadcast_shapes(self.lat.shape, t.shape)
+        t = np.ascontiguousarray(np.broadcast_to(t, shape)).reshape(-1)
+        f = self.field
+        point = self._point_index.get(shape)
+        if point is None:
+            m = self.table.shape[2]
+            point = np.ascontiguousarray(
+                np.broadcast_to(np.arange(m).reshape(self.lat.shape), shape)
+            ).reshape(-1)
+            self._point_index[shape] = point
+        vals, inside = kernel.series_at_times(self.table, f.times, f.time_tolerance, point, t)
+        if not self.complete or not inside:
+            # out of bounds somewhere: the field's own query answers or names the point
+            return f.sample(self.lat, self.lon, self.altitude, t.reshape(shape))
+        return WindSample(
+            u=vals[0].reshape(shape), v=vals[1].reshape(shape), temperature=vals[2].reshape(shape)
+        )
+
+    def _sample_reference(self, time: FloatArray) -> WindSample:
+        """:meth:`sample` in numpy expressions (the reference the kernel is tested against).
 
         ``time`` has the points' shape or one they broadcast to (e.g. several speed schedules
         flown over the same points: a schedule axis where the points have length 1); the

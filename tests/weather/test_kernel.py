@@ -113,3 +113,40 @@ def test_kernel_refusals_are_the_references(name: str) -> None:
     with pytest.raises(weather.OutsideGridError) as ref:
         f._evaluate_reference(lat, lon, alt, t, (0, 1), "raise")
     assert got.value.loc == ref.value.loc and got.value.extra == ref.value.extra
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    name=st.sampled_from(["esgg", "gfs", "gfs_two_times", "uv"]),
+    seed=st.integers(0, 2**32 - 1),
+    shape=st.sampled_from([(1,), (37,), (3, 1, 50), (2, 1, 2500)]),
+    schedules=st.integers(1, 3),
+)
+def test_point_series_kernel_equals_the_numpy_reference(
+    name: str, seed: int, shape: tuple[int, ...], schedules: int
+) -> None:
+    # PointSeries.sample (kernel.series_at_times) and its numpy formulation: the same numbers,
+    # also for times broadcast over a schedule axis and over the regular-axis arithmetic's size
+    f = FIELDS[name]
+    rng = np.random.default_rng(seed)
+    lat, lon, alt, _ = _points(f, rng, int(np.prod(shape)), 0.0)
+    alt *= 0.8  # below the top of every column
+    series = f.at_points(lat.reshape(shape), lon.reshape(shape), alt.reshape(shape))
+    t_shape = (*shape[:-2], schedules, shape[-1]) if len(shape) == 3 else shape
+    pad = f.time_tolerance
+    t = rng.uniform(f.times[0] - pad, f.times[-1] + pad, t_shape)
+    got, ref = series.sample(t), series._sample_reference(t)
+    for a, b in ((got.u, ref.u), (got.v, ref.v), (got.temperature, ref.temperature)):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("name", ["esgg", "gfs"])
+def test_point_series_kernel_outside_the_time_range_is_the_fields_answer(name: str) -> None:
+    f = FIELDS[name]
+    lat, lon, alt, _ = _points(f, np.random.default_rng(2), 5, 0.0)
+    t = np.full(5, f.times[-1] + f.time_tolerance + 7200.0)
+    with pytest.raises(weather.OutsideGridError) as got:
+        f.at_points(lat, lon, alt).sample(t)
+    with pytest.raises(weather.OutsideGridError) as ref:
+        f.at_points(lat, lon, alt)._sample_reference(t)
+    assert got.value.loc == ref.value.loc
