@@ -176,19 +176,24 @@ def decode_and_validate(body: bytes, validate: Callable[[Any], Any] | None) -> _
     raised (they are reported once authentication has passed).
 
     The nesting is checked after the model accepted the document: a typed field refuses a
-    nested value at once, and a document over a list limit is refused without scanning it.
+    nested value at once, and a document over a list limit is refused without scanning it;
+    a document of a model's simple form (``validate_fast``) has that form's depth, declared
+    as the model's ``FAST_FORM_DEPTH``, and needs no scan when that is within the limit.
     """
     try:
         doc = orjson.loads(body)
     except orjson.JSONDecodeError as exc:
         return _Decoded(_REFUSED, _decode_error(body, exc))
     value = doc
+    depth_known = False
     if validate is not None:
         try:
             value = validate(doc)
         except (RequestValidationError, AppError) as exc:
             return _Decoded(_REFUSED, exc)
-    if nested_deeper_than(body):
+        if isinstance(value, _Shallow):
+            value, depth_known = value.value, True
+    if not depth_known and nested_deeper_than(body):
         deep = too_deep(doc) or []  # where, walking the document (only for the message)
         msg = f"the document is nested deeper than {MAX_JSON_DEPTH} levels"
         loc = ("body", *deep)
@@ -348,12 +353,23 @@ async def _read(request: Request, limit: int) -> bytes:
     return body
 
 
+@dataclass
+class _Shallow:
+    """A body validated in its model's simple form, nested no deeper than the limit."""
+
+    value: Any
+
+
 def _validator(field: Any) -> Callable[[Any], Any]:
-    fast: Callable[[Any], Any] | None = getattr(field.field_info.annotation, "validate_fast", None)
+    model = field.field_info.annotation
+    fast: Callable[[Any], Any] | None = getattr(model, "validate_fast", None)
+    # the simple form's nesting (validate_fast checks every value's type): within the limit,
+    # a document it accepts needs no scan of its bytes
+    shallow = int(getattr(model, "FAST_FORM_DEPTH", MAX_JSON_DEPTH + 1)) <= MAX_JSON_DEPTH
 
     def validate(doc: Any) -> Any:
         if fast is not None and (value := fast(doc)) is not None:
-            return value
+            return _Shallow(value) if shallow else value
         value, errors = field.validate(doc, {}, loc=("body",))
         if errors:
             raise RequestValidationError(errors)

@@ -91,6 +91,8 @@ class WindQuery(BaseModel):
     points: Annotated[list[WindPoint], MaxItems(MAX_WIND_POINTS, "points")] = Field(min_length=1)
 
     MAX_BODY_BYTES: ClassVar[int] = WIND_QUERY_BODY_BYTES
+    # what validate_fast accepts: {"points": [{...numbers and strings...}]}, 3 levels deep
+    FAST_FORM_DEPTH: ClassVar[int] = 3
 
     model_config = {
         "json_schema_extra": {

@@ -116,3 +116,23 @@ def test_the_byte_level_nesting_check_agrees_with_the_walk(doc: Any, limit: int,
     else:
         body = json.dumps(doc, indent=2 if form == "indented" else None).encode()
     assert nested_deeper_than(body, limit) == (too_deep(doc, limit) is not None)
+
+
+_ANY = _NUMBER | _DOC
+_ODD_POINT = st.fixed_dictionaries(
+    {"lat_deg": _ANY, "lon_deg": _ANY, "altitude_ft": _ANY, "time": _TIME | _DOC}
+)
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.lists(_ODD_POINT | _DOC, max_size=4), st.one_of(st.none(), _DOC))
+def test_what_the_fast_path_accepts_is_of_its_declared_depth(points: Any, grib_id: Any) -> None:
+    # app/routing.py skips the nesting scan of a body the fast path accepted
+    doc = {"grib_id": grib_id, "points": points}
+    if WindQuery.validate_fast(doc) is not None:
+        assert too_deep(doc, WindQuery.FAST_FORM_DEPTH) is None
+    deep = {
+        "grib_id": "x",
+        "points": [{"lat_deg": 1, "lon_deg": 2, "altitude_ft": 3, "time": [[]]}],
+    }
+    assert WindQuery.validate_fast(deep) is None
