@@ -46,6 +46,7 @@ from app.services.airport_updates import Change, Context, Draft, apply_airport_u
 from app.services.encoding import iso, utc
 from app.services.surveillance_prediction import Prediction, Predictor
 from app.services.surveillance_tracks import LiveTrack, of_reports
+from app.timing import phase
 from planner.errors import UnknownAircraftError
 from planner.plan import field_elevation
 from planner.scheduling.separation import wake_category
@@ -230,11 +231,16 @@ def _apply(session: Session, state: AppState, draft: Draft, b: _Batch) -> _Outco
     live: dict[str, dict[str, Any]] = {}  # created or updated: callsign -> new record
     mine = [cs for cs in b.groups if cs not in rows or rows[cs].airport_icao == code]
     # (a flight of another airport: its reports are stored, the flight is left alone)
+    # each point's distance from the airport, kept with the cached tracks: a batch computes
+    # only its new points'
+    mine_tracks = [b.tracks[cs].with_distances(center) for cs in mine]
+    b.tracks.update(zip(mine, mine_tracks, strict=True))
     states = flight_states(
-        [b.tracks[cs] for cs in mine],
+        mine_tracks,
         [cs in rows for cs in mine],
         center=center,
         thresholds=thresholds,
+        distances=[t.distance for t in mine_tracks if t.distance is not None],
     )
     gone: set[str] = set()
     for cs, st in zip(mine, states, strict=True):
@@ -252,7 +258,8 @@ def _apply(session: Session, state: AppState, draft: Draft, b: _Batch) -> _Outco
         gone.add(cs)
         out.removed.append(RemovedFlight(callsign=cs, reason=why))
     others = {cs: r.data for cs, r in rows.items() if cs not in live and r.airport_icao == code}
-    out.matched = _predict(session, state, b, live, others)
+    with phase("predict"):
+        out.matched = _predict(session, state, b, live, others)
     for cs in gone:
         draft.delete_flight(cs)
     for cs, data in live.items():
@@ -353,14 +360,15 @@ def _predict(
     due = sorted((cs for cs in live if age(cs) >= REMATCH_S), key=age, reverse=True)
     due = due[: state.settings.surveillance_predictions_per_batch]
     etas = {cs: _eta(d) for cs, d in others.items()} | {cs: _eta(d) for cs, d in live.items()}
+    table = predictor.table(etas)
     n = 0
     for cs in due:
         data = live[cs]
-        p = predictor.predict(b.tracks[cs], predictor.load(etas, cs, b.feed))
+        p = predictor.predict(b.tracks[cs], table.load(cs, b.feed))
         n += 1
         if p is not None:
             _set_prediction(b.airport, data, p)
-            etas[cs] = _eta(data)
+            table.set(cs, *_eta(data))
     return n
 
 
