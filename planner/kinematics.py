@@ -253,38 +253,45 @@ def _broadcast(a: FloatArray, shape: tuple[int, ...]) -> FloatArray:
     return a if a.shape == shape else np.broadcast_to(a, shape)
 
 
-def fly(
+@dataclass(frozen=True)
+class _Flown:
+    """The pass loop's state after its last pass (see :func:`fly`)."""
+
+    shape: tuple[int, ...]
+    time: FloatArray
+    cas: FloatArray
+    alt: FloatArray
+    lat: FloatArray
+    lon: FloatArray
+    course: FloatArray
+    seg_air: FloatArray
+    seg_ground: FloatArray
+    cos_gamma: FloatArray
+    u: FloatArray
+    v: FloatArray
+    temp: FloatArray
+    tas: FloatArray
+    gs: FloatArray
+    heading: FloatArray
+    dgs_dvh: FloatArray
+    inv: FloatArray
+
+
+def _integrate(
     path: SampledPath,
     altitude: FloatArray,
     cas: FloatArray,
     entry_time: float,
     wind: WindProvider,
     *,
-    speed_scaled: NDArray[np.bool_] | FloatArray | None = None,
-    time_guess: FloatArray | None = None,
-    passes: int = 2,
-    geometry: FlightGeometry | None = None,
-    winds: PointWinds | None = None,
-    impact: FloatArray | None = None,
-) -> Trajectory:
-    """Fly ``path`` at the commanded ``cas`` [m/s] and ``altitude`` [m] (one per sample).
-
-    ``cas`` may carry leading dimensions (several speed schedules flown at once, e.g. the
-    nominal, fastest and slowest). ``entry_time`` [POSIX s] is the time at the first sample.
-    The wind is looked up at each sample's time; those times depend on the winds, so the
-    integration is repeated ``passes`` times starting from ``time_guess`` [POSIX s] (or the
-    still-air times) - the wind changes over hours, so two passes leave errors of milliseconds.
-
-    ``speed_scaled`` (bool-like, per sample) marks the samples whose speed scales with the SAP;
-    the result's ``d_time_d_speed_scale`` [s] is the time's sensitivity to a relative change of
-    those speeds, the sum over legs of ``-LegTime / GndSpd * dGndSpd`` of Ma eq. 4 (per unit
-    relative airspeed change), accumulated along the path.
-
-    ``geometry`` (:func:`flight_geometry` of this path and altitude) and ``winds``
-    (:func:`planner.wind.winds_at` of ``wind`` at its samples) save recomputing them when the
-    same path is flown several times; ``impact`` (:func:`planner.atmosphere.impact_factor` of
-    ``cas`` at the geometry's pressures) when the same speed schedule is.
-    """
+    time_guess: FloatArray | None,
+    passes: int,
+    geometry: FlightGeometry | None,
+    winds: PointWinds | None,
+    impact: FloatArray | None,
+) -> _Flown:
+    """:func:`fly`'s passes: the winds at the sample times, the airspeeds, ground speeds and
+    the times they give, ``passes`` times."""
     if passes < 1:
         raise ValueError("passes must be >= 1")
     geo = geometry if geometry is not None else flight_geometry(path, altitude)
@@ -326,6 +333,73 @@ def fly(
         # aircraft covers seg_air metres at the ground speed measured at h.
         dt = seg_air * 0.5 * (inv[..., 1:] + inv[..., :-1])
         time = entry_time + np.concatenate((np.zeros((*shape[:-1], 1)), np.cumsum(dt, -1)), -1)
+
+    return _Flown(shape, time, cas, alt, lat, lon, course, seg_air, seg_ground, cos_gamma,
+                  u, v, temp, tas, gs, heading, dgs_dvh, inv)  # fmt: skip
+
+
+def flight_times(
+    path: SampledPath,
+    altitude: FloatArray,
+    cas: FloatArray,
+    entry_time: float,
+    wind: WindProvider,
+    *,
+    time_guess: FloatArray | None = None,
+    passes: int = 2,
+    geometry: FlightGeometry | None = None,
+    winds: PointWinds | None = None,
+    impact: FloatArray | None = None,
+) -> FloatArray:
+    """The sample times [POSIX s] of :func:`fly` (same arguments), without the rest of the
+    trajectory (for ETA windows: several paths and schedules of which only times are read)."""
+    return _integrate(
+        path, altitude, cas, entry_time, wind, time_guess=time_guess, passes=passes,
+        geometry=geometry, winds=winds, impact=impact,
+    ).time  # fmt: skip
+
+
+def fly(
+    path: SampledPath,
+    altitude: FloatArray,
+    cas: FloatArray,
+    entry_time: float,
+    wind: WindProvider,
+    *,
+    speed_scaled: NDArray[np.bool_] | FloatArray | None = None,
+    time_guess: FloatArray | None = None,
+    passes: int = 2,
+    geometry: FlightGeometry | None = None,
+    winds: PointWinds | None = None,
+    impact: FloatArray | None = None,
+) -> Trajectory:
+    """Fly ``path`` at the commanded ``cas`` [m/s] and ``altitude`` [m] (one per sample).
+
+    ``cas`` may carry leading dimensions (several speed schedules flown at once, e.g. the
+    nominal, fastest and slowest). ``entry_time`` [POSIX s] is the time at the first sample.
+    The wind is looked up at each sample's time; those times depend on the winds, so the
+    integration is repeated ``passes`` times starting from ``time_guess`` [POSIX s] (or the
+    still-air times) - the wind changes over hours, so two passes leave errors of milliseconds.
+
+    ``speed_scaled`` (bool-like, per sample) marks the samples whose speed scales with the SAP;
+    the result's ``d_time_d_speed_scale`` [s] is the time's sensitivity to a relative change of
+    those speeds, the sum over legs of ``-LegTime / GndSpd * dGndSpd`` of Ma eq. 4 (per unit
+    relative airspeed change), accumulated along the path.
+
+    ``geometry`` (:func:`flight_geometry` of this path and altitude) and ``winds``
+    (:func:`planner.wind.winds_at` of ``wind`` at its samples) save recomputing them when the
+    same path is flown several times; ``impact`` (:func:`planner.atmosphere.impact_factor` of
+    ``cas`` at the geometry's pressures) when the same speed schedule is.
+    """
+    f = _integrate(
+        path, altitude, cas, entry_time, wind, time_guess=time_guess, passes=passes,
+        geometry=geometry, winds=winds, impact=impact,
+    )  # fmt: skip
+    shape, time, cas, alt, lat, lon = f.shape, f.time, f.cas, f.alt, f.lat, f.lon
+    course, seg_air, seg_ground, cos_gamma = f.course, f.seg_air, f.seg_ground, f.cos_gamma
+    u, v, temp, tas, gs, heading, dgs_dvh, inv = (
+        f.u, f.v, f.temp, f.tas, f.gs, f.heading, f.dgs_dvh, f.inv
+    )  # fmt: skip
 
     # Ma eq. 4: dETA = -sum LegTime/GndSpd * dGndSpd; here dGndSpd = dGS/dV_h * V_h per unit
     # relative change of the airspeed on the scaled samples.

@@ -42,6 +42,7 @@ from planner.kinematics import (
     SampledPath,
     Trajectory,
     flight_geometry,
+    flight_times,
     fly,
     sample_path,
     stack_paths,
@@ -352,7 +353,8 @@ def _window(
     # effect (a minute or two on a TMA path), over which a forecast's wind changes by a few
     # cm/s: < 0.2 s on the window. The chosen path's SAP iteration re-reads the winds at its
     # own times, so the plan's ETA carries no such error.
-    traj = fly(
+    # only the times are read: the rest of a trajectory is not assembled
+    time = flight_times(
         prepared.sampled,
         prepared.altitude,
         cas,
@@ -361,7 +363,7 @@ def _window(
         passes=passes,
         geometry=_geometry((prepared,)),
     )
-    return _window_from_times(prepared, entry, traj.time), traj.time
+    return _window_from_times(prepared, entry, time), time
 
 
 def _window_from_times(prepared: PreparedPath, entry: float, t: FloatArray) -> EtaWindow:
@@ -437,10 +439,12 @@ def _windows(
     key = tuple(prepared)
     stacked, cas, alt = _stacked(key)
     geometry = _geometry(key)
-    traj = fly(stacked, alt, cas, entry, wind, passes=1, geometry=geometry, impact=_impact(key))
+    time = flight_times(
+        stacked, alt, cas, entry, wind, passes=1, geometry=geometry, impact=_impact(key)
+    )
     out = []
     for k, pp in enumerate(prepared):
-        t = traj.time[k, :, : pp.sampled.lat.size]
+        t = time[k, :, : pp.sampled.lat.size]
         out.append((_window_from_times(pp, entry, t), t))
     return out
 

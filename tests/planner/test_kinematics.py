@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from pyproj import Geod
 
 from planner.errors import PathGeometryError
-from planner.kinematics import fly, radii_of_curvature, sample_path, stack_paths
+from planner.kinematics import flight_times, fly, radii_of_curvature, sample_path, stack_paths
 from planner.units import KT
 from planner.wind import CALM, SteadyWind
 
@@ -127,3 +127,16 @@ def test_stacked_paths_match_single_paths() -> None:
         one = fly(p, np.full(p.lat.size, 2000.0), cas[k, :, : p.lat.size], 100.0, wind)
         assert both.time[k, :, : p.lat.size] == pytest.approx(one.time, abs=1e-9)
         assert both.time[k, :, -1] == pytest.approx(one.time[:, -1], abs=1e-9)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.floats(-40.0, 40.0), st.floats(-40.0, 40.0), st.integers(1, 3))
+def test_flight_times_are_the_trajectory_s_times(u: float, v: float, passes: int) -> None:
+    # flight_times (the ETA windows') computes exactly the times fly's trajectory carries
+    lat, lon = _north_path()
+    sp = sample_path(lat, lon)
+    alt = np.linspace(3000.0, 1000.0, sp.lat.size)
+    cas = np.stack([np.full(sp.lat.shape, 120.0), np.full(sp.lat.shape, 160.0)])
+    wind = SteadyWind(u, v)
+    times = flight_times(sp, alt, cas, 1.5e9, wind, passes=passes)
+    np.testing.assert_array_equal(times, fly(sp, alt, cas, 1.5e9, wind, passes=passes).time)
