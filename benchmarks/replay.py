@@ -90,12 +90,10 @@ def _print(name: str, r: dict[str, Any]) -> None:
     for cause, n in c.get("late_causes", {}).items():
         print(f"{name}.late_cause.{cause}: {n} batches")
     for ph, t in c.get("phases", {}).items():
-        extra = (
-            f" (cpu p50 {_f(t['cpu_p50_ms'])}, run-queue p99 {_f(t['rq_p99_ms'])}, "
-            f"blocked p99 {_f(t['blocked_p99_ms'])})"
-            if "cpu_p50_ms" in t
-            else ""
-        )
+        extra = f" (cpu p50 {_f(t['cpu_p50_ms'])}" if "cpu_p50_ms" in t else ""
+        if "rq_p99_ms" in t:
+            extra += f", run-queue p99 {_f(t['rq_p99_ms'])}, blocked p99 {_f(t['blocked_p99_ms'])}"
+        extra += ")" if extra else ""
         print(
             f"{name}.phase.{ph}: p50 {_f(t['p50_ms'])} p99 {_f(t['p99_ms'])} "
             f"max {_f(t['max_ms'])} ms{extra}"

@@ -230,9 +230,10 @@ WRITE_PHASES = ("queue", "load", "apply", "schedule", "begin", "check", "write",
 
 def phase_timing(servers: Sequence[Mapping[str, Mapping[str, float]]]) -> dict[str, Any]:
     """Per phase of the batches' Server-Timing (``{phase: {"dur", "cpu", "rq"}}`` [ms] per
-    batch): p50 / p99 / max of its wall time, p50 of its CPU time, p99 of its run-queue wait
-    (runnable, waiting for a core) and of the rest (blocked: the disk, a lock, the GIL) [ms];
-    batches without the phase are left out of its figures."""
+    batch): p50 / p99 / max of its wall time, p50 of its CPU time, and for a phase of one
+    thread (with a run-queue wait) p99 of that wait (runnable, waiting for a core) and of the
+    rest (blocked: the disk, a lock, the GIL) [ms]; batches without the phase are left out
+    of its figures."""
     out: dict[str, Any] = {}
     names: list[str] = []
     for s in servers:
@@ -250,6 +251,8 @@ def phase_timing(servers: Sequence[Mapping[str, Mapping[str, float]]]) -> dict[s
         }
         if not np.all(np.isnan(cpu)):
             entry["cpu_p50_ms"] = _json_float(float(np.nanmedian(cpu)))
+        if not np.all(np.isnan(cpu)) and any("rq" in r for r in rows):
+            # ("app" has the whole process's CPU time and no wait: nothing to split)
             entry["rq_p99_ms"] = _json_float(float(np.nanpercentile(rq, 99)))
             entry["blocked_p99_ms"] = _json_float(float(np.nanpercentile(dur - cpu - rq, 99)))
         out[name] = entry

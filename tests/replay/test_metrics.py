@@ -160,6 +160,7 @@ def test_phase_timing_by_hand():
     assert math.isclose(t["commit"]["blocked_p99_ms"], 99.0)
     assert t["apply"]["blocked_p99_ms"] == 0.0 and t["apply"]["rq_p99_ms"] == 0.0
     assert "cpu_p50_ms" not in t["gc"]  # the collector's entry has no CPU time
+    assert t["app"]["cpu_p50_ms"] == 12.0 and "rq_p99_ms" not in t["app"]  # the process's
     assert phase_timing([]) == {}
 
 
