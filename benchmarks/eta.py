@@ -141,6 +141,11 @@ def _curve(name: str, data: Dataset, k: int, wind: WindProvider | None, full: li
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="ESGG-day and EIDW, 3 folds, no curves")
+    ap.add_argument(
+        "--only",
+        choices=("ESGG-day", "ESGG-day+wind", "ESGG-osn", "EIDW"),
+        help="run one data set only (its table and targets; with ESGG-day or EIDW its curves)",
+    )
     args = ap.parse_args()
     k = 3 if args.quick else 5
     t0 = time.perf_counter()
@@ -163,6 +168,8 @@ def main() -> None:
             False,
         )
     )
+    if args.only:
+        sets = [s for s in sets if s[0] == args.only]
     wind_field: WindProvider | None = None
     for name, tab, icao, with_wind in sets:
         data = arrivals(tab, icao, PARAMS)

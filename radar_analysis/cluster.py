@@ -18,7 +18,14 @@ Rousseeuw's "reasonable structure"). Splitting a real flow in two gives two halv
 silhouettes, so the rule stops at the true flows (acceptance test 4); a merged pair of flows
 still passes, so it keeps going to the finest partition that is well separated. Merging flows
 costs an AMAN more (the medoid misrepresents one of them) than splitting one (matching picks
-either half). If no k passes, the k with the best mean silhouette is used.
+either half). A k also passes only if the tracks it makes outliers (Ward clusters below
+``min_cluster_size``) are at most ``max_outlier_fraction`` (10 %) of them: the silhouettes are
+of path clusters only, so a fine cut that breaks a small flow into pieces below the minimum
+size passes on the clusters left, while the whole flow becomes outliers and the library loses
+its path (ESGG OpenSky runway-03 set: with 28 tracks, k = 12 kept 15 of them in three
+clusters, the 4 arrivals of the 70-NM north-eastern flow and 9 others as outliers; its flights
+were then matched to a southern path and put ~20 NM short along it). If no k passes, the k
+with the best mean silhouette among those within the outlier limit (else among all) is used.
 """
 
 from __future__ import annotations
@@ -141,18 +148,26 @@ def _cut_levels(z: FloatArray, ks: range) -> dict[int, IntArray]:
     return out
 
 
+def n_outliers(labels: IntArray, min_cluster_size: int) -> int:
+    """Number of tracks in clusters of ``labels`` with fewer than ``min_cluster_size`` members."""
+    counts = np.bincount(np.asarray(labels, dtype=np.intp))
+    return int(counts[counts < min_cluster_size].sum())
+
+
 def cluster_tracks(
     condensed: FloatArray,
     n_clusters: int | None = None,
     k_range: tuple[int, int] = (2, 12),
     min_cluster_size: int = 3,
     min_cluster_silhouette: float = 0.5,
+    max_outlier_fraction: float = 0.1,
 ) -> Clustering:
     """Cluster N tracks from their condensed DTW matrix with Ward linkage.
 
     ``n_clusters`` fixes the number of Ward clusters, else silhouettes choose it in ``k_range``
-    (inclusive; rule in the module doc). Ward clusters with fewer than ``min_cluster_size``
-    members are outliers (label -1); the others are renumbered 0.. by decreasing size.
+    (inclusive; rule in the module doc, with ``max_outlier_fraction`` the share of tracks a
+    chosen k may make outliers). Ward clusters with fewer than ``min_cluster_size`` members are
+    outliers (label -1); the others are renumbered 0.. by decreasing size.
     """
     z = ward_linkage(condensed)
     square = squareform(condensed, checks=False)
@@ -164,8 +179,14 @@ def cluster_tracks(
             raise ClusteringError(f"too few tracks ({n}) to choose a number of clusters")
         partitions = _cut_levels(z, range(lo, hi + 1))
         scores, worst = _silhouettes_for_all_k(square, partitions, min_cluster_size)
-        passing = [k for k, w in worst.items() if w >= min_cluster_silhouette]
-        valid = {k: v for k, v in scores.items() if np.isfinite(v)}
+        few = {
+            k: n_outliers(lab, min_cluster_size) <= max_outlier_fraction * n
+            for k, lab in partitions.items()
+        }
+        passing = [k for k, w in worst.items() if w >= min_cluster_silhouette and few[k]]
+        valid = {k: v for k, v in scores.items() if np.isfinite(v) and few[k]} or {
+            k: v for k, v in scores.items() if np.isfinite(v)
+        }
         k_best = max(passing) if passing else max(valid, key=lambda k: valid[k]) if valid else lo
     else:
         if not 1 <= n_clusters <= n:

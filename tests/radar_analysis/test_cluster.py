@@ -76,3 +76,22 @@ def test_cut_levels_equal_fcluster(seed: int) -> None:
         # The same partition (label numbers may differ): scipy's maxclust is the reference.
         assert adjusted_rand_score(want, lab) == 1.0
         assert np.unique(lab).size == k
+
+
+def test_a_small_loose_flow_is_not_cut_into_outliers() -> None:
+    """Two tight flows of 10 and a loose one of 4 (points of the plane, Euclidean, where Ward is
+    exact): every cut past k = 3 breaks the loose flow into pieces below ``min_cluster_size``
+    while the tight ones keep high silhouettes, so without the outlier limit the finest passing
+    k makes the whole small flow outliers (its path lost)."""
+    rng = np.random.default_rng(4)
+    a = rng.normal((0.0, 0.0), 0.1, (10, 2))
+    b = rng.normal((20.0, 0.0), 0.1, (10, 2))
+    c = np.array([(10.0, 20.0), (16.0, 20.0), (10.0, 26.0), (16.0, 26.0)])
+    d = pdist(np.vstack([a, b, c]))
+    truth = np.repeat([0, 1, 2], [10, 10, 4])
+    clus = cluster_tracks(d, k_range=(2, 6), min_cluster_size=3)
+    assert clus.n_clusters == 3
+    assert adjusted_rand_score(truth, clus.labels) == 1.0
+    blind = cluster_tracks(d, k_range=(2, 6), min_cluster_size=3, max_outlier_fraction=1.0)
+    assert (blind.labels[20:] == -1).all()  # the rule without the limit (module doc)
+    assert (blind.labels[:20] >= 0).all()
