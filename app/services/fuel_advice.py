@@ -63,7 +63,7 @@ def advisory_fields(
     return {"advisory": {**base, "rule_fuel_kg": rule}, "fuel_kg": base["fuel_kg"]}
 
 
-@lru_cache(maxsize=1 << 14)
+@lru_cache(maxsize=4096)  # a few minutes of a busy airport's delays (~2 kB each)
 def _advisory(
     aircraft_type: str, delay_s: float, max_path_stretch_s: float, feeder_fix: str | None
 ) -> dict[str, Any] | None:
