@@ -14,7 +14,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
-from app import errors, openapi_links, startup
+from app import errors, openapi_links, startup, timing
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
@@ -22,6 +22,7 @@ from app.middleware import ServiceMiddleware
 from app.routes import ROUTER_MODULES
 from app.services import fuel_advice, pending_plans
 from app.settings import Settings, get_settings
+from app.store import checkpoint
 from app.store.db import make_engine, make_sessionmaker
 
 log = logging.getLogger("aman")
@@ -62,7 +63,8 @@ def build_state(settings: Settings) -> AppState:
     :mod:`app.startup`), interrupted-job recovery and the job runner."""
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     url = settings.effective_database_url
-    engine = make_engine(url)
+    # the WAL is checkpointed by a thread of its own, not inside a request's commit
+    engine = make_engine(url, autocheckpoint=False)
     sessions = make_sessionmaker(engine)
     runner = JobRunner(
         url,
@@ -73,12 +75,14 @@ def build_state(settings: Settings) -> AppState:
         max_attempts=settings.job_max_attempts,
     )
     state = AppState(settings=settings, engine=engine, sessions=sessions, jobs=runner)
+    checkpoint.start_checkpointer(engine, state.caches)
     try:
         startup.prepare_database(state, _router_modules())
         runner.recover()  # the jobs of replicas that died (this process's earlier self too)
         runner.start()
     except BaseException:
         runner.shutdown()
+        checkpoint.stop_checkpointer(state.caches)
         engine.dispose()
         raise
     return state
@@ -101,6 +105,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         # process: out of the collector's way, a full collection no longer walks ~350,000
         # objects (a 0.3 s pause of every request in a burst of schedule writes).
         gc.freeze()
+        timing.install_gc_timer()  # the collector's pauses in each answer's Server-Timing
         log.info(  # "replica": the owner its jobs record (host:pid)
             '{"event": "startup", "database": "%s", "replica": "%s"}',
             state.engine.dialect.name,
@@ -112,6 +117,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             pending_plans.stop(state)
             fuel_advice.stop_warm_up(state)
             state.jobs.shutdown()
+            checkpoint.stop_checkpointer(state.caches)
             state.engine.dispose()
             # what the stop logged (jobs handed back) is written now: the batching log
             # writer's atexit flush is not reached in a worker of `aman serve --workers N`

@@ -15,6 +15,7 @@ library modules, converted here with :mod:`planner.units`.
 
 from __future__ import annotations
 
+import gc
 import io
 import time
 from collections.abc import Callable, Sequence
@@ -36,6 +37,9 @@ from replay.folds import crossfit_folds
 from replay.recording import Recording
 from replay.server import REPLAY_KEY, LocalServer
 from replay.truth import Landing, Runway, landing_runway, threshold_crossing
+
+GC_EVERY = 50  # batches between two collections of the driver's young objects
+GC_SLACK_S = 0.01  # ... when at least this long is left before the batch is due [s]
 
 
 class ReplayError(RuntimeError):
@@ -64,6 +68,7 @@ class ReplayOptions:
     freeze_horizon: float | None = None
     kill_server_at: float | None = None
     runways: tuple[Runway, ...] = ()
+    port: int | None = None  # of the server the replay starts (None: a free one)
 
 
 def default_preset(tracks: Path, airport: str, preset: str | None) -> str | None:
@@ -122,10 +127,18 @@ class Client:
 
     def call(self, method: str, path: str, ok: Sequence[int] = (200, 201, 202), **kw: Any) -> Any:
         """One request; a status outside ``ok`` is a :class:`ReplayError` with the body."""
+        return self.call_timed(method, path, ok, **kw)[0]
+
+    def call_timed(
+        self, method: str, path: str, ok: Sequence[int] = (200, 201, 202), **kw: Any
+    ) -> tuple[Any, dict[str, dict[str, float]]]:
+        """:meth:`call`, and where the server says the time went (its ``Server-Timing``
+        header, app/timing.py: ``{phase: {"dur": ms, "cpu": ms}}``; empty without one)."""
         r = self.http.request(method, path, **kw)
         if r.status_code not in ok:
             raise ReplayError(f"{method} {path}: {r.status_code} {r.text[:2000]}")
-        return r.json() if r.content and "json" in r.headers.get("content-type", "") else None
+        body = r.json() if r.content and "json" in r.headers.get("content-type", "") else None
+        return body, parse_header(r.headers.get("server-timing", ""))
 
     def wait_job(self, job_id: str, timeout: float = 900.0) -> dict[str, Any]:
         """Poll a job until it ends; its result (ReplayError if it failed)."""
@@ -168,6 +181,29 @@ def training_file(tracks: Path, preset: str | None, keep: set[str]) -> bytes:
     return sub.to_csv(index=False, header=p is None or p.names is None, sep=sep).encode()
 
 
+def parse_header(value: str) -> dict[str, dict[str, float]]:
+    """``Server-Timing`` text -> ``{name: {"dur": ms, <desc key>: value, ...}}``: the
+    service's ``name;dur=<ms>;desc="cpu=<ms> rq=<ms>"`` entries (app/timing.py)."""
+    out: dict[str, dict[str, float]] = {}
+    for item in value.split(","):
+        fields = [f.strip() for f in item.split(";")]
+        if not fields[0]:
+            continue
+        pairs: list[str] = []
+        for f in fields[1:]:
+            k, _, v = f.partition("=")
+            pairs += v.strip('"').split() if k == "desc" else [f]
+        entry: dict[str, float] = {}
+        for pair in pairs:
+            k, _, v = pair.partition("=")
+            try:
+                entry[k] = float(v)
+            except ValueError:
+                continue
+        out[fields[0]] = entry
+    return out
+
+
 def report_json(f: ReplayFlight, i: int, aircraft_type: str) -> dict[str, Any]:
     """One position report of the surveillance contract (aviation units)."""
     gs = f.groundspeed[i]
@@ -208,7 +244,7 @@ class Replay:
             # than this run's first reports (they would be dropped as out of order)
             sqlite.unlink(missing_ok=True)
         db = o.database_url or f"sqlite:///{sqlite.resolve()}"
-        self.server = LocalServer(db, o.data_dir)
+        self.server = LocalServer(db, o.data_dir, port=o.port)
         self.server.start()
         self.log(f"server started on {self.server.url} ({db.split('://')[0]})")
         return Client(self.server.url, REPLAY_KEY)
@@ -431,7 +467,24 @@ class Replay:
         )
 
     def stream(self, rec: Recording) -> None:
-        """Post every scan when it is due on the replay clock; read the schedule after it."""
+        """Post every scan when it is due on the replay clock; read the schedule after it.
+
+        The driver's own collector stays out of the batches it times: what it keeps (the
+        flights, every answer) only grows and is never cyclic garbage, yet a full collection
+        of it ran inside a timed request as it grew (50-135 ms, late in the day). So the
+        automatic collector is off while streaming; the young generations are collected in
+        the slack before a batch is due and their survivors frozen (never walked again).
+        """
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            self._stream(rec)
+        finally:
+            gc.enable()
+            gc.unfreeze()
+
+    def _stream(self, rec: Recording) -> None:
         o, c = self.opts, self.client
         assert c is not None
         self._libs = rec.libraries
@@ -448,20 +501,23 @@ class Replay:
                 killed = True
                 wall0 = time.perf_counter() - k * step
             self._switch_library(scan.t)
-            due = wall0 + k * step
-            now = time.perf_counter()
-            if now < due:
-                time.sleep(due - now)
             body = {
                 "reports": [
                     report_json(flights[fi], int(pi), o.aircraft_type)
                     for fi, pi in zip(scan.flight, scan.point, strict=True)
                 ]
             }
+            due = wall0 + k * step
+            if k % GC_EVERY == 0 and due - time.perf_counter() > GC_SLACK_S:
+                gc.collect(1)
+                gc.freeze()
+            now = time.perf_counter()
+            if now < due:
+                time.sleep(due - now)
             for fi, pi in zip(scan.flight, scan.point, strict=True):
                 rec.reported.setdefault(flights[fi].id, []).append((scan.t, int(pi)))
             t0 = time.perf_counter()
-            resp = c.call("POST", f"/v1/airports/{o.airport}/surveillance", json=body)
+            resp, server = c.call_timed("POST", f"/v1/airports/{o.airport}/surveillance", json=body)
             done = time.perf_counter()
             new_version = _version(resp)
             if new_version is None or new_version != version:
@@ -478,6 +534,7 @@ class Replay:
                     "lag": done - (wall0 + (k + 1) * step),
                     "rss": self.server.rss_bytes() if self.server is not None else None,
                     "response": _counts(resp),
+                    "server": server,
                 }
             )
             if k % 500 == 0:
