@@ -14,7 +14,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
-from app import errors, openapi_links, startup, timing
+from app import errors, idle_gc, openapi_links, startup, timing
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
@@ -106,6 +106,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         # objects (a 0.3 s pause of every request in a burst of schedule writes).
         gc.freeze()
         timing.install_gc_timer()  # the collector's pauses in each answer's Server-Timing
+        collector = idle_gc.IdleCollector()  # full collections between requests, not in one
+        collector.start()
         log.info(  # "replica": the owner its jobs record (host:pid)
             '{"event": "startup", "database": "%s", "replica": "%s"}',
             state.engine.dialect.name,
@@ -114,6 +116,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         try:
             yield
         finally:
+            collector.stop()
             pending_plans.stop(state)
             fuel_advice.stop_warm_up(state)
             state.jobs.shutdown()

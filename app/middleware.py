@@ -18,7 +18,7 @@ from typing import Any
 import orjson
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app import timing
+from app import idle_gc, timing
 
 log = logging.getLogger("aman.access")
 _RID_OK = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
@@ -142,6 +142,7 @@ class ServiceMiddleware:
             return
         t0 = time.perf_counter()
         phases = timing.start()
+        idle_gc.REQUESTS.begin()
         limit = self.max_bytes
         rid = ""
         declared: int | None = None
@@ -198,6 +199,7 @@ class ServiceMiddleware:
             if not started:
                 await self._reject(scope, _send)
         finally:
+            idle_gc.REQUESTS.end()
             _log_request(
                 {
                     "event": "request",
