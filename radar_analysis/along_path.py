@@ -61,6 +61,36 @@ def project_distance_to_go(
     return _project(px, py, wx, wy, dtg, search_fraction, extend)
 
 
+def project_point_distance_to_go(
+    px: float,
+    py: float,
+    wx: FloatArray,
+    wy: FloatArray,
+    dtg: FloatArray,
+    extend: tuple[bool, bool] = (True, True),
+) -> float:
+    """:func:`project_distance_to_go` of a single point (x, y) [m] without the segment
+    window (``search_fraction=None``): the same arithmetic on the segments alone, so the
+    same float (tests/radar_analysis/test_along_path.py), without the (M, L, S) machinery
+    that costs ten times the projection for one point (a live match projects one per path).
+    """
+    abx, aby = np.diff(wx), np.diff(wy)
+    seg2 = np.maximum(abx**2 + aby**2, 1e-9)
+    dx = px - wx[:-1]
+    dy = py - wy[:-1]
+    lo = np.zeros(abx.size)
+    hi = np.ones(abx.size)
+    if extend[0]:
+        lo[0] = -np.inf
+    if extend[1]:
+        hi[-1] = np.inf
+    t = np.clip((dx * abx + dy * aby) / seg2, lo, hi)
+    dx -= t * abx
+    dy -= t * aby
+    k = int(np.argmin(dx * dx + dy * dy))
+    return float(dtg[k] - t[k] * (dtg[k] - dtg[k + 1]))
+
+
 def _project(
     px: FloatArray,
     py: FloatArray,

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from planner.atmosphere import tas_to_cas
 from planner.paths import ApproachPath, PathLibrary
 from planner.units import NM
-from radar_analysis.along_path import project_distance_to_go
+from radar_analysis.along_path import project_point_distance_to_go
 from radar_analysis.dtw import open_end_distance
 from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError
 from radar_analysis.prepare import LocalProjection, arc_length, resample_along
@@ -134,16 +134,15 @@ def _project_end(ref: _Reference, point: FloatArray, j: int, half_width: int) ->
     """
     last = ref.xyz.shape[0] - 1
     lo, hi = max(0, j - half_width), min(last, j + half_width)
-    d = project_distance_to_go(
-        point[:1, None],
-        point[1:, None],
+    d = project_point_distance_to_go(
+        float(point[0]),
+        float(point[1]),
         ref.xyz[lo : hi + 1, 0],
         ref.xyz[lo : hi + 1, 1],
         ref.dtg[lo : hi + 1],
-        search_fraction=None,
         extend=(lo == 0, hi == last),
     )
-    return max(float(d[0, 0]), 0.0)
+    return max(d, 0.0)
 
 
 def _join(ref: _Reference, point: FloatArray, dtg: float, beyond: float) -> float:
