@@ -22,6 +22,7 @@ from app import timing
 
 log = logging.getLogger("aman.access")
 _RID_OK = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
+_READS = frozenset({"GET", "HEAD", "OPTIONS"})
 
 # Pages (Swagger UI, ReDoc, the timeline) load everything from this service (app/routes/pages.py):
 # scripts only from files of 'self', never inline. Styles may be inline: Swagger UI sets style
@@ -100,7 +101,8 @@ class ServiceMiddleware:
        memory: a declared ``Content-Length`` over the limit at once, a chunked body as it
        streams, once it passes the limit;
     3. adds the security headers (:func:`security_headers`) to every answer, and
-       ``Server-Timing`` (where the request's time went: app/timing.py).
+       ``Server-Timing`` to a write that timed phases (where the request's time went:
+       app/timing.py).
     """
 
     def __init__(self, app: ASGIApp, max_bytes: Callable[[], int]) -> None:
@@ -141,7 +143,8 @@ class ServiceMiddleware:
             await self.app(scope, receive, send)
             return
         t0 = time.perf_counter()
-        phases = timing.start()
+        # only writes have phases (the live write path); a read pays nothing for timing
+        phases = None if scope["method"] in _READS else timing.start()
         limit = self.max_bytes
         rid = ""
         declared: int | None = None
@@ -171,7 +174,8 @@ class ServiceMiddleware:
                 started = True
                 headers = security_headers(list(message.get("headers", ())))
                 headers.append(rid_header)
-                headers.append((b"server-timing", phases.header()))
+                if phases is not None and phases.entries:
+                    headers.append((b"server-timing", phases.header()))
                 message["headers"] = headers
             await send(message)
 

@@ -1,4 +1,4 @@
-"""Where a request's time goes (app/timing.py): every answer's ``Server-Timing`` header, with
+"""Where a request's time goes (app/timing.py): the ``Server-Timing`` header of a write, with
 the live write path's phases on a surveillance batch (what benchmarks/replay.py records per
 batch to tell a late batch's cause). Structure and consistency only: no speed is asserted."""
 
@@ -26,13 +26,19 @@ def demo(tmp_path: Path) -> Iterator[TestClient]:
         yield c
 
 
-def test_a_cheap_answer_carries_the_request_and_the_collector_only(demo: TestClient) -> None:
+def test_an_answer_without_phases_carries_no_timing(demo: TestClient) -> None:
+    # reads are never timed, and a write that timed no phase (a wind query) carries nothing:
+    # the header would cost every cheap request ~10 us for nothing to read in it
     r = demo.get("/healthz")
     assert r.status_code == 200
-    timing = parse_header(r.headers["server-timing"])
-    assert list(timing) == ["app", "gc"]
-    assert timing["app"]["dur"] >= 0 and timing["app"]["cpu"] >= 0
-    assert timing["gc"]["dur"] >= 0 and timing["gc"]["n"] >= 0
+    assert "server-timing" not in r.headers
+    w = demo.post(
+        "/v1/weather/wind",
+        json={"points": [{"lat_deg": 57.7, "lon_deg": 12.3, "altitude_ft": 10000.0}]},
+        headers=PLANNER,
+    )
+    assert w.status_code in (200, 422), w.text
+    assert "server-timing" not in w.headers
 
 
 def test_a_surveillance_batch_names_every_phase_of_the_write_path(demo: TestClient) -> None:
