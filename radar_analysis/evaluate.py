@@ -47,7 +47,7 @@ from radar_analysis.landing import select_arrivals
 from radar_analysis.predict import (
     TrackPoints,
     TrafficLoad,
-    final_leg,
+    added_final_leg,
     library_runways,
     predict,
 )
@@ -198,9 +198,9 @@ def traffic_load(
 ) -> TrafficLoad:
     """The live schedule's view at ``t_now`` [s] for flight ``own``: every other arrival in
     contact then (its first point inside the radius passed, not landed) at its predicted
-    landing time (conditioned nominal to the path's end plus the final leg, from its track so
-    far), counted per runway when due within 20 / 40 min (:class:`TrafficLoad`, as the service
-    builds it from its schedule's ETAs)."""
+    landing time (conditioned nominal to the path's end plus the final leg predict adds, from
+    its track so far), counted per runway when due within 20 / 40 min (:class:`TrafficLoad`,
+    as the service builds it from its schedule's ETAs)."""
     have = set(library_runways(lib))
     counts: dict[str, list[int]] = {r: [0, 0] for r in have}
     for j, fid in enumerate(data.prepared.ids):
@@ -215,7 +215,7 @@ def traffic_load(
         except RadarAnalysisError:
             continue
         best = p.match.candidates[[c.path_id for c in p.match.candidates].index(p.path_id)]
-        eta = t_now + best.time_to_go + final_leg(lib.path(p.path_id), ends)
+        eta = t_now + best.time_to_go + added_final_leg(lib, lib.path(p.path_id), best, ends)
         for k, window in enumerate((1200.0, 2400.0)):
             if t_now <= eta <= t_now + window:
                 counts[rwy][k] += 1
@@ -280,10 +280,10 @@ def evaluate(
                 load = traffic_load(data, lib, fid, float(t.time[kk]), list(ends.values()))
                 pred = predict(lib, track, [rwy], traffic_load=load, wind=wind)
                 path = lib.path(pred.path_id)
-                leg = final_leg(path, ends.values())
                 best = pred.match.candidates[
                     [c.path_id for c in pred.match.candidates].index(pred.path_id)
                 ]
+                leg = added_final_leg(lib, path, best, ends.values())
                 out.append(
                     FlightPrediction(
                         flight_id=fid,

@@ -193,6 +193,22 @@ def final_leg(path: ApproachPath, ends: Iterable[RunwayEnd], speed_factor: float
     return float(d) / max(last.groundspeed.median * speed_factor, 30.0)
 
 
+def added_final_leg(
+    library: PathLibrary,
+    path: ApproachPath,
+    candidate: MatchCandidate,
+    ends: Iterable[RunwayEnd],
+    time_model: TimeToGoModel | None = None,
+) -> float:
+    """The final leg [s] that :func:`predict` adds to ``candidate``'s time to the end of
+    ``path``: :func:`final_leg` at the flight's own speed still left there
+    (:func:`end_speed_factor`; ``time_model`` default: the library's). Whoever takes the leg
+    back off a prediction (the evaluation, radar_analysis.evaluate) takes this one."""
+    tm = time_model or _time_model(library)
+    factor = end_speed_factor(candidate.speed_ratio, candidate.distance_to_go, tm)
+    return final_leg(path, ends, factor)
+
+
 def end_speed_factor(speed_ratio: float, distance_to_go: float, model: TimeToGoModel) -> float:
     """The flight's speed over the flow's still left at the path's end: its ratio now decays
     over ``model.speed_decay`` as in the conditioned nominal (Ma eq. 3, module
@@ -274,7 +290,7 @@ def predict(
     cands: list[Candidate] = []
     tm = time_model or _time_model(library)
     for c, p, path, ttg in zip(m.candidates, probs, paths, times, strict=True):
-        leg = final_leg(path, ends, end_speed_factor(c.speed_ratio, c.distance_to_go, tm))
+        leg = added_final_leg(library, path, c, ends, tm)
         if leg > 0.0:
             ttg = TimeToGo(p10=ttg.p10 + leg, p50=ttg.p50 + leg, p90=ttg.p90 + leg)
         cands.append(

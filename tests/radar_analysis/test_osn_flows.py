@@ -19,12 +19,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from planner.aerodromes import runway_end
+from planner.aerodromes import runway_end, runway_ends
 from planner.units import NM
 from radar_analysis.build import BuildParams
-from radar_analysis.evaluate import Dataset, _learn, _time_within, arrivals
+from radar_analysis.evaluate import Dataset, _learn, _time_within, arrivals, evaluate
 from radar_analysis.io import read_tracks
-from radar_analysis.predict import TrackPoints, final_leg, predict
+from radar_analysis.predict import NOMINAL, TrackPoints, added_final_leg, final_leg, predict
 from radar_analysis.presets import PRESETS
 
 DATA = Path(__file__).parents[1] / "data" / "tracks"
@@ -75,7 +75,23 @@ def test_the_north_eastern_flow_keeps_its_path_and_time(osn: tuple[Dataset, set[
     assert pred.path_id == own
     best = pred.match.candidates[[c.path_id for c in pred.match.candidates].index(own)]
     assert abs(best.time_to_go - actual) < 90.0
-    # The 80 % interval's P50 is the same time plus the rest of the final to the threshold.
-    assert pred.time_to_go.p50 - best.time_to_go == pytest.approx(
-        final_leg(lib.path(own), [end]), abs=15.0
-    )
+    # The 80 % interval's P50 is the same time plus the rest of the final to the threshold,
+    # flown at the flight's own speed still left at the path's end: the leg the evaluation
+    # takes back off (radar_analysis.evaluate), to the millisecond.
+    assert pred.method == NOMINAL
+    leg = added_final_leg(lib, lib.path(own), best, runway_ends("ESGG"))
+    assert pred.time_to_go.p50 - best.time_to_go == pytest.approx(leg, abs=1e-3)
+    assert leg == pytest.approx(final_leg(lib.path(own), [end]), abs=15.0)
+
+
+def test_without_a_learnt_model_the_evaluations_learnt_column_is_the_nominal(
+    osn: tuple[Dataset, set[str]],
+) -> None:
+    # The evaluation takes back off the final leg predict added (at the flight's own speed):
+    # with no learnt model to add anything else, what is left is the conditioned nominal.
+    data, _ = osn
+    preds = evaluate(data, PARAMS, (20.0,), k=3)
+    assert len(preds) >= 30
+    for p in preds:
+        assert p.learnt == pytest.approx(p.nominal, abs=1e-6), p.flight_id
+        assert p.learnt_p10 <= p.learnt <= p.learnt_p90
