@@ -26,11 +26,7 @@ from radar_analysis.errors import EmptyLibraryError, RadarAnalysisError
 from radar_analysis.prepare import LocalProjection, arc_length, resample_along
 from radar_analysis.time_to_go import (
     TimeToGoModel,
-    conditioned_time,
-    nominal_groundspeed,
     nominal_time,
-    path_altitude,
-    speed_ratio,
 )
 
 FloatArray = NDArray[np.float64]
@@ -73,6 +69,10 @@ class _Reference:
     dtg: FloatArray  # (m,) distance to go [m]
     spacing: float  # [m]
     rmax: float  # farthest point from the plane's centre [m]
+    # the path's waypoints' distance to go [m] and median altitude [m], increasing distance
+    # (path_altitude's interpolation table), made once per path rather than at every match
+    wdtg_up: FloatArray
+    walt_up: FloatArray
 
 
 def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Reference:
@@ -81,7 +81,16 @@ def _reference(path: ApproachPath, proj: LocalProjection, n_points: int) -> _Ref
     rx, ry, (ralt,), length = resample_along(x, y, (alt,), n_points)
     dtg = length - arc_length(rx, ry)
     rmax = float(np.hypot(rx, ry).max())
-    return _Reference(path, np.column_stack([rx, ry, ralt]), dtg, length / (n_points - 1), rmax)
+    wdtg = np.array([w.distance_to_go for w in path.waypoints])
+    return _Reference(
+        path,
+        np.column_stack([rx, ry, ralt]),
+        dtg,
+        length / (n_points - 1),
+        rmax,
+        np.ascontiguousarray(wdtg[::-1]),
+        np.ascontiguousarray(alt[::-1]),
+    )
 
 
 #: Densified paths by the identity of the path (kept alive here, so an id is never reused
@@ -166,49 +175,6 @@ def _join(ref: _Reference, point: FloatArray, dtg: float, beyond: float) -> floa
     return float(np.min(np.hypot(*(xy - point[None, :]).T) + ref.dtg))
 
 
-def _state(
-    path: ApproachPath,
-    dtg: float,
-    qx: FloatArray,
-    qy: FloatArray,
-    altitude: FloatArray,
-    time: FloatArray | None,
-    groundspeed: FloatArray | None,
-    model: TimeToGoModel,
-) -> tuple[float, float]:
-    """Speed ratio (flight over flow) and altitude excess [m] of the flight at ``dtg`` [m].
-
-    The ratio is of calibrated airspeeds (ground speeds taken as true airspeeds): over the
-    track's last ``model.speed_window`` seconds (its own positions and times, so a derived
-    ground speed's noise does not enter), else from the last ground speed, else 1.
-    """
-    profile = path.speed_profile
-    h_path = path_altitude(path, np.array(dtg))
-    dh = float(altitude[-1] - h_path)
-    if profile is None:
-        return 1.0, dh
-    if time is not None and time.size == qx.size:
-        j0 = int(np.searchsorted(time, time[-1] - model.speed_window, side="left"))
-        j0 = min(j0, qx.size - 2)
-        flown = float(arc_length(qx[j0:], qy[j0:])[-1])
-        rho = speed_ratio(
-            profile,
-            np.array(dtg),
-            np.array(flown),
-            np.array(time[-1] - time[j0]),
-            model.ratio_limits,
-            np.array(altitude[-1]),
-            h_path,
-        )
-        return float(rho), dh
-    if groundspeed is not None and groundspeed.size and np.isfinite(groundspeed[-1]):
-        v = nominal_groundspeed(profile, np.array(dtg))
-        # Calibrated airspeeds (ISA), as in speed_ratio: the altitude's share of the deficit.
-        cas = tas_to_cas(np.array([groundspeed[-1], v]), np.array([altitude[-1], h_path]))
-        return float(np.clip(cas[0] / max(float(cas[1]), 1.0), *model.ratio_limits)), dh
-    return 1.0, dh
-
-
 def _model(library: PathLibrary, model: TimeToGoModel | None) -> TimeToGoModel:
     """The given model, else the library's learnt one (``clustering["time_model"]``), else the
     default."""
@@ -251,52 +217,47 @@ def match_track(
     proj = LocalProjection(*center)
     qx, qy = proj.to_xy(lat, lon)
     r = np.hypot(qx, qy)
-    cands: list[MatchCandidate] = []
-    for path, ref in zip(library.paths, _references(library, center, n_points), strict=True):
+    refs = _references(library, center, n_points)
+    dists = np.empty(len(refs))
+    dtgs = np.empty(len(refs))
+    # the resampled query by (first point kept, number of points): paths of similar extent
+    # and density share it
+    queries: dict[tuple[int, int], FloatArray] = {}
+    for i, ref in enumerate(refs):
         rmax = ref.rmax + 2.0 * NM
         outside = np.flatnonzero(r > rmax)
         first = int(outside[-1]) + 1 if outside.size else 0
         if qx.size - first < 2:
             first = qx.size - 2
-        sx, sy, sa = qx[first:], qy[first:], altitude[first:]
+        sx, sy = qx[first:], qy[first:]
         qlen = float(arc_length(sx, sy)[-1])
         n_q = int(np.clip(round(qlen / max(ref.spacing, 1.0)) + 1, 2, 4 * n_points))
-        rx, ry, (ra,), _ = resample_along(sx, sy, (sa,), n_q)
-        m = open_end_distance(np.column_stack([rx, ry, ra]), ref.xyz)
+        q = queries.get((first, n_q))
+        if q is None:
+            rx, ry, (ra,), _ = resample_along(sx, sy, (altitude[first:],), n_q)
+            q = queries[(first, n_q)] = np.column_stack([rx, ry, ra])
+        m = open_end_distance(q, ref.xyz)
         last = np.array([sx[-1], sy[-1]])
         dtg = _project_end(ref, last, m.end_index, max(3, n_points // 10))
         dtg = _join(ref, last, dtg, off_path)
         # Never closer along the path than in a straight line to its end: where the open-end
         # DTW ends too far on (a track turning onto final across the path's last turn), the
         # projection near its end index put flights 6 NM out at the path's end (ESGG day).
-        dtg = max(dtg, float(np.hypot(*(last - ref.xyz[-1, :2]))))
-        nominal = nominal_time_to_go(path, dtg)
-        rho, dh = _state(path, dtg, qx, qy, altitude, time, groundspeed, tm)
-        conditioned = (
-            nominal
-            if path.speed_profile is None
-            else float(
-                conditioned_time(
-                    path.speed_profile,
-                    np.array(dtg),
-                    np.array(rho),
-                    np.array(dh),
-                    tm.speed_decay,
-                    tm.altitude_time,
-                )[0]
-            )
+        dtgs[i] = max(dtg, float(np.hypot(*(last - ref.xyz[-1, :2]))))
+        dists[i] = m.distance / np.sqrt(n_q)
+    nominal, conditioned, rho, dh = _states(refs, dtgs, qx, qy, altitude, time, groundspeed, tm)
+    cands = [
+        MatchCandidate(
+            path_id=ref.path.id,
+            distance=float(dists[i]),
+            distance_to_go=float(dtgs[i]),
+            nominal_time_to_go=float(nominal[i]),
+            time_to_go=float(conditioned[i]),
+            speed_ratio=float(rho[i]),
+            altitude_excess=float(dh[i]),
         )
-        cands.append(
-            MatchCandidate(
-                path_id=path.id,
-                distance=m.distance / np.sqrt(n_q),
-                distance_to_go=dtg,
-                nominal_time_to_go=nominal,
-                time_to_go=conditioned,
-                speed_ratio=rho,
-                altitude_excess=dh,
-            )
-        )
+        for i, ref in enumerate(refs)
+    ]
     cands.sort(key=lambda c: c.distance)
     best = cands[0]
     return MatchResult(
@@ -309,3 +270,90 @@ def match_track(
         speed_ratio=best.speed_ratio,
         altitude_excess=best.altitude_excess,
     )
+
+
+#: Fractions along the speed window's stretch and the conditioned time's legs (as in
+#: radar_analysis.time_to_go.speed_ratio and conditioned_time, n_legs = 64).
+_U_WINDOW = np.linspace(0.0, 1.0, 9)
+_U_LEGS = np.linspace(0.0, 1.0, 65)
+_U_SUM = _U_LEGS[:-1] + _U_LEGS[1:]
+
+
+def _states(
+    refs: list[_Reference],
+    dtg: FloatArray,
+    qx: FloatArray,
+    qy: FloatArray,
+    altitude: FloatArray,
+    time: FloatArray | None,
+    groundspeed: FloatArray | None,
+    model: TimeToGoModel,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Nominal and conditioned time to go [s], speed ratio and altitude excess [m] of the
+    flight at ``dtg`` [m] on each reference's path, all candidates at once.
+
+    The same computation as, per candidate, :func:`nominal_time_to_go`,
+    :func:`radar_analysis.time_to_go.speed_ratio` and ``conditioned_time`` (the per-candidate
+    reference: radar_analysis.match_reference): the ratio is of calibrated airspeeds (ground
+    speeds taken as true airspeeds) over the track's last ``model.speed_window`` seconds (its
+    own positions and times, so a derived ground speed's noise does not enter), else from the
+    last ground speed, else 1. Batched because a live feed predicts every flight every few
+    seconds: one call per quantity instead of one per candidate and scalar.
+    """
+    k = len(refs)
+    h_path = np.array([np.interp(dtg[i], r.wdtg_up, r.walt_up) for i, r in enumerate(refs)])
+    dh = altitude[-1] - h_path
+    rho = np.ones(k)
+    nominal = np.empty(k)
+    conditioned = np.empty(k)
+    prof = [i for i, r in enumerate(refs) if r.path.speed_profile is not None]
+    for i, r in enumerate(refs):
+        if r.path.speed_profile is None:
+            nominal[i] = conditioned[i] = nominal_time_to_go(r.path, float(dtg[i]))
+    if not prof:
+        return nominal, conditioned, rho, dh
+    profiles = [refs[i].path.speed_profile for i in prof]
+    d = dtg[prof]
+    hp = h_path[prof]
+    if time is not None and time.size == qx.size:
+        j0 = int(np.searchsorted(time, time[-1] - model.speed_window, side="left"))
+        j0 = min(j0, qx.size - 2)
+        flown = float(arc_length(qx[j0:], qy[j0:])[-1])
+        elapsed = float(time[-1] - time[j0])
+        s = d[:, None] + flown * _U_WINDOW
+        gs = np.stack(
+            [
+                np.interp(s[j], p.distance_to_go[::-1], p.groundspeed[::-1])
+                for j, p in enumerate(profiles)
+                if p is not None
+            ]
+        )
+        t_nom = flown * np.trapezoid(1.0 / np.maximum(gs, 1.0), _U_WINDOW, axis=-1)
+        ok = (elapsed > 1.0) & (t_nom > 0.0)
+        v_flight = tas_to_cas(flown / (elapsed if elapsed > 1.0 else 1.0), altitude[-1])
+        v_flow = tas_to_cas(flown / np.where(ok, t_nom, 1.0), hp)
+        ratio = np.where(ok, v_flight / np.maximum(v_flow, 1e-9), 1.0)
+        rho[prof] = np.clip(ratio, *model.ratio_limits)
+    elif groundspeed is not None and groundspeed.size and np.isfinite(groundspeed[-1]):
+        v = np.array(
+            [
+                np.interp(d[j], p.distance_to_go[::-1], p.groundspeed[::-1])
+                for j, p in enumerate(profiles)
+                if p is not None
+            ]
+        )
+        # Calibrated airspeeds (ISA), as in speed_ratio: the altitude's share of the deficit.
+        v_flight = tas_to_cas(groundspeed[-1], altitude[-1])
+        rho[prof] = np.clip(v_flight / np.maximum(tas_to_cas(v, hp), 1.0), *model.ratio_limits)
+    # The conditioned nominal (radar_analysis.time_to_go module doc) over 64 equal legs; its
+    # first column is the nominal time to go from the flight.
+    t_legs = np.stack(
+        [nominal_time(p, d[j] * (1.0 - _U_LEGS)) for j, p in enumerate(profiles) if p is not None]
+    )
+    nominal[prof] = t_legs[:, 0]
+    leg = t_legs[:, :-1] - t_legs[:, 1:]
+    if model.speed_decay > 0.0:
+        s_mid = d[:, None] * 0.5 * _U_SUM
+        leg = leg / (1.0 + (rho[prof][:, None] - 1.0) * np.exp(-s_mid / model.speed_decay))
+    conditioned[prof] = np.maximum(leg.sum(axis=1) + model.altitude_time * dh[prof], 0.0)
+    return nominal, conditioned, rho, dh
