@@ -9,6 +9,8 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator, Sequence
 from datetime import UTC, datetime, timedelta
+from itertools import chain
+from operator import itemgetter
 from typing import Annotated, Any, ClassVar, Literal, overload
 
 import numpy as np
@@ -139,20 +141,21 @@ class WindQuery(BaseModel):
                 grib_id = _RESOURCE_ID.validate_python(grib_id)
             except ValidationError:
                 return None
-        if any(type(p) is not dict or len(p) != 4 for p in points):
+        # map / zip / set over the points: loops in C (a Python loop per point and key was
+        # a fifth of a 100-point query's CPU, issue 11)
+        if set(map(type, points)) != {dict} or set(map(len, points)) != {4}:
             return None
         try:
-            columns = [[p[k] for p in points] for k in _POINT_NUMBERS]
-            times = [p["time"] for p in points]
+            *columns, times = zip(*map(_POINT_KEYS, points), strict=True)
         except KeyError:
             return None
-        if not {type(x) for c in columns for x in c} <= {float, int}:
+        if not set(map(type, chain(*columns))) <= {float, int}:
             return None
-        if {type(x) for x in times} != {str} or not _INSTANTS.fullmatch("\n".join(times) + "\n"):
+        if set(map(type, times)) != {str} or not _plain_instants(times):
             return None
         table = np.array(columns, dtype=np.float64)
         lo, hi = _POINT_BOUNDS
-        if not (np.all(table >= lo[:, None]) and np.all(table <= hi[:, None])):
+        if not ((table >= lo[:, None]).all() and (table <= hi[:, None]).all()):
             return None
         try:  # numpy refuses days, hours, minutes and seconds out of range
             us = np.array([x[:-1] for x in times], dtype="datetime64[us]").astype(np.int64)
@@ -207,6 +210,7 @@ _QUERY_KEYS = frozenset(WindQuery.model_fields)
 _EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
 _EXACT_US = 2**53  # microseconds [POSIX] a double holds exactly (1685 to 2255)
 _POINT_NUMBERS = ("lat_deg", "lon_deg", "altitude_ft")
+_POINT_KEYS = itemgetter(*_POINT_NUMBERS, "time")  # a point's values, in this order
 assert set(WindPoint.model_fields) == {*_POINT_NUMBERS, "time"}
 _RESOURCE_ID: TypeAdapter[str] = TypeAdapter(ResourceId)
 # the bounds of the number fields (from their Field constraints, not repeated here)
@@ -217,6 +221,23 @@ _POINT_BOUNDS = tuple(
 )  # fmt: skip
 assert _POINT_BOUNDS[0].shape == _POINT_BOUNDS[1].shape == (3,)
 _INSTANTS = re.compile(r"(?:[1-9]\d{3}-\d\d-\d\dT\d\d:\d\d:\d\d(?:\.\d{1,6})?Z\n)+")
+_DIGITS_TO_0 = bytes.maketrans(b"123456789", b"000000000")
+_WHOLE_SECONDS = b"0000-00-00T00:00:00Z\n"  # an instant of whole seconds, its digits zeroed
+
+
+def _plain_instants(times: Sequence[str]) -> bool:
+    """Whether every string of ``times`` is an instant ``YYYY-MM-DDTHH:MM:SS[.ffffff]Z``
+    (a year 1000-9999; the fields' ranges are numpy's to check).
+
+    The usual case, whole seconds, by a byte translation compared to a template (a quarter
+    of the regular expression's time, issue 11); any other, the regular expression.
+    """
+    text = "\n".join(times) + "\n"
+    if text.isascii() and set(map(len, times)) == {len(_WHOLE_SECONDS) - 1}:
+        raw = text.encode("ascii")
+        if raw.translate(_DIGITS_TO_0) == _WHOLE_SECONDS * len(times):
+            return b"0" not in raw[:: len(_WHOLE_SECONDS)]  # the years' first digits
+    return _INSTANTS.fullmatch(text) is not None
 
 
 class WindValue(BaseModel):
