@@ -14,7 +14,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
 
-from app import errors, openapi_links, startup, timing
+from app import dispatch, errors, openapi_links, startup, timing
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
@@ -150,6 +150,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return int((settings or get_settings()).max_upload_mb * 1024 * 1024)
 
     app.add_middleware(ServiceMiddleware, max_bytes=max_bytes)
+    dispatch.install(app)  # hot operations found without walking every router
     return app
 
 
