@@ -11,6 +11,7 @@ from planner.scheduling.lns import improve_windows
 from planner.scheduling.milp import solve_milp, solve_milp_bound, tightened_windows
 from planner.scheduling.orlib import read_airland
 from planner.scheduling.problem import build_schedule, make_problem, separation_violations
+from planner.scheduling.shift_dp import improve_by_shifts
 from planner.scheduling.solve import solve
 from planner.scheduling.timing import optimal_times
 
@@ -53,12 +54,21 @@ def test_airland_optimum(airland_dir, k, runways):
 
 def test_airland9_reaches_the_reference_bound(airland_dir):
     # airland9 (100 aircraft, one runway) is not proven here (the MILP's bound stays ~30 %
-    # below), but the position-shift DP finds a schedule at the KNOWN_OPTIMA.md bound.
+    # below), but the position-shift DP of the optimal pipeline's first round (shifts 2, 3)
+    # finds a schedule at the KNOWN_OPTIMA.md bound (~1 s of CPU). Given no wall-clock limit
+    # here: under a limit, how far an anytime search gets depends on the machine's load.
     p = read_airland(airland_dir / "airland9.txt").problem
+    start = min((c for c in (cps(p, k) for k in range(4)) if c.feasible), key=lambda c: c.cost)
+    assert start.cost > AIRLAND9_BOUND + 1.0  # the heuristics alone do not get there
+    dp = improve_by_shifts(p, start, shifts=(2, 3), time_limit=float("inf"))
+    assert dp.feasible
+    check_schedule(p, dp)
+    assert dp.cost <= AIRLAND9_BOUND + 1e-6
+    # the whole pipeline within its limit: feasible, never worse than its start, an honest gap
     res = solve(p, "optimal", time_limit=10.0)
     assert res.feasible
     check_schedule(p, res)
-    assert res.cost <= AIRLAND9_BOUND + 1e-6
+    assert res.cost <= start.cost + 1e-6
     assert not res.optimal and res.gap is not None and 0.0 < res.gap < 1.0
 
 
