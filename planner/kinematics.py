@@ -183,14 +183,19 @@ class Trajectory:
 
 
 def _wind_triangle(
-    vh: FloatArray, course: FloatArray, u: FloatArray, v: FloatArray
+    vh: FloatArray,
+    course: FloatArray,
+    u: FloatArray,
+    v: FloatArray,
+    sin_cos: tuple[FloatArray, FloatArray] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Ground speed [m/s], heading [rad] and dGS/dV_h [-] holding ``course`` [rad].
 
     ``vh`` [m/s] horizontal airspeed; ``u``, ``v`` [m/s] wind. ``GS = w_a + sqrt(V_h^2 - w_x^2)``
     with ``w_a``/``w_x`` the along/cross-track wind (Ma Fig. 1; Grevtsov's ``V_g``).
+    ``sin_cos``: the sine and cosine of ``course``, when known already.
     """
-    sc, cc = np.sin(course), np.cos(course)
+    sc, cc = sin_cos if sin_cos is not None else (np.sin(course), np.cos(course))
     w_along = u * sc + v * cc
     w_cross = u * cc - v * sc  # towards the right of the course
     root = np.sqrt(np.maximum(vh * vh - w_cross * w_cross, 1.0))
@@ -208,7 +213,8 @@ class FlightGeometry:
     shape (a leading path axis when several paths are flown at once); ``seg_air`` [m] the
     segment lengths at altitude (``R + h`` in Ma eqs. 9-10), ``seg_ground`` [m] along the
     ground, ``cos_gamma`` [-] per sample from the altitude profile, ``pressure`` [Pa] and
-    ``isa_temperature`` [K] the ISA at each sample's (pressure) altitude.
+    ``isa_temperature`` [K] the ISA at each sample's (pressure) altitude; ``course_sin``,
+    ``course_cos`` [-] the course's sine and cosine (once per geometry, not per flight).
     """
 
     lat: FloatArray
@@ -220,6 +226,8 @@ class FlightGeometry:
     cos_gamma: FloatArray
     pressure: FloatArray
     isa_temperature: FloatArray
+    course_sin: FloatArray
+    course_cos: FloatArray
 
 
 def flight_geometry(path: SampledPath, altitude: FloatArray) -> FlightGeometry:
@@ -243,6 +251,8 @@ def flight_geometry(path: SampledPath, altitude: FloatArray) -> FlightGeometry:
         cos_gamma=cos_gamma,
         pressure=isa_pressure(alt),
         isa_temperature=isa_temperature(alt),
+        course_sin=np.broadcast_to(np.sin(path.course), shape),
+        course_cos=np.broadcast_to(np.cos(path.course), shape),
     )
 
 
@@ -318,10 +328,11 @@ def _integrate(
     else:
         time = _broadcast(np.asarray(time_guess, dtype=np.float64), shape)
 
+    sin_cos = (_broadcast(geo.course_sin, shape), _broadcast(geo.course_cos, shape))
     for _ in range(passes):
         u, v, temp = winds(time)
         tas = tas_from_impact(impact, temp)
-        gs, heading, dgs_dvh = _wind_triangle(tas * cos_gamma, course, u, v)
+        gs, heading, dgs_dvh = _wind_triangle(tas * cos_gamma, course, u, v, sin_cos)
         if np.any(gs <= 1.0):
             i = int(np.argmin(gs.reshape(-1)) % shape[-1])
             raise PathGeometryError(

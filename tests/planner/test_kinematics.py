@@ -140,3 +140,14 @@ def test_flight_times_are_the_trajectory_s_times(u: float, v: float, passes: int
     wind = SteadyWind(u, v)
     times = flight_times(sp, alt, cas, 1.5e9, wind, passes=passes)
     np.testing.assert_array_equal(times, fly(sp, alt, cas, 1.5e9, wind, passes=passes).time)
+
+
+def test_wind_triangle_with_the_course_sine_and_cosine_given_is_the_same() -> None:
+    from planner.kinematics import _wind_triangle
+
+    rng = np.random.default_rng(11)
+    vh, course = rng.uniform(80.0, 250.0, 50), rng.uniform(-np.pi, np.pi, 50)
+    u, v = rng.uniform(-40.0, 40.0, (2, 50))
+    given = _wind_triangle(vh, course, u, v, (np.sin(course), np.cos(course)))
+    for a, b in zip(_wind_triangle(vh, course, u, v), given, strict=True):
+        assert np.array_equal(a, b)
