@@ -21,10 +21,16 @@ import operator
 from typing import Any
 
 from fastapi import FastAPI
-from fastapi.routing import _apply_router_form_limits, _IncludedRouter, _update_scope
-from fastapi.telemetry._api import _route_selected
 from starlette.routing import BaseRoute, Host, Match, Mount
 from starlette.types import Receive, Scope, Send
+
+try:  # private: the router loop's own helpers, as of FastAPI 0.168 (tests/app/test_dispatch.py)
+    from fastapi.routing import _apply_router_form_limits, _IncludedRouter, _update_scope
+    from fastapi.telemetry._api import _route_selected
+except ImportError:  # another FastAPI, whose loop differs: keep its walk (install does nothing)
+    HELPERS = False
+else:
+    HELPERS = True
 
 
 def _exact_operations(app: FastAPI) -> set[tuple[str, str]]:
@@ -42,10 +48,12 @@ def _exact_operations(app: FastAPI) -> set[tuple[str, str]]:
 
 def install(app: FastAPI) -> None:
     """Route requests for parameterless operation paths to their route directly (see the
-    module's docstring). Nothing is done for a router wrapped in its own middleware."""
+    module's docstring). Nothing is done for a router wrapped in its own middleware, nor on
+    a FastAPI without the loop helpers this calls."""
     router = app.router
     walk = router.middleware_stack
-    if walk != router.app:  # a body limit or middleware of the router's own: keep the walk
+    # a body limit or middleware of the router's own, or another FastAPI: keep the walk
+    if not HELPERS or walk != router.app:
         return
     snapshot: list[BaseRoute] = []
     first: dict[tuple[str, str], BaseRoute] = {}

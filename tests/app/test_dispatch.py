@@ -59,3 +59,11 @@ def test_a_route_added_ahead_is_taken(app_client: tuple[TestClient, object]) -> 
     app.router.routes.insert(0, ahead)  # type: ignore[attr-defined]
     r = client.post("/v1/weather/wind", json={})
     assert (r.status_code, r.text) == (200, "ahead")
+
+
+def test_the_pinned_fastapi_has_the_loop_helpers() -> None:
+    # On another FastAPI the helpers may be gone: the app then keeps the walk (slower, same
+    # answers). This fails so that the upgrade is noticed, and dispatch re-checked against it.
+    from app import dispatch
+
+    assert dispatch.HELPERS
