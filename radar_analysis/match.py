@@ -223,6 +223,9 @@ def match_track(
     # the resampled query by (first point kept, number of points): paths of similar extent
     # and density share it
     queries: dict[tuple[int, int], FloatArray] = {}
+    # the track from its first point kept: (length [m], its points without repeated
+    # positions, their arc length) as resample_along takes them, once per first point
+    parts: dict[int, tuple[float, FloatArray, FloatArray, FloatArray, FloatArray]] = {}
     for i, ref in enumerate(refs):
         rmax = ref.rmax + 2.0 * NM
         outside = np.flatnonzero(r > rmax)
@@ -230,12 +233,26 @@ def match_track(
         if qx.size - first < 2:
             first = qx.size - 2
         sx, sy = qx[first:], qy[first:]
-        qlen = float(arc_length(sx, sy)[-1])
-        n_q = int(np.clip(round(qlen / max(ref.spacing, 1.0)) + 1, 2, 4 * n_points))
+        part = parts.get(first)
+        if part is None:
+            keep = np.concatenate(([True], np.hypot(np.diff(sx), np.diff(sy)) > 0.0))
+            kx, ky = sx[keep], sy[keep]
+            part = parts[first] = (
+                float(arc_length(sx, sy)[-1]),
+                kx,
+                ky,
+                altitude[first:][keep],
+                arc_length(kx, ky),
+            )
+        qlen, kx, ky, ka, ks = part
+        n_q = min(max(round(qlen / max(ref.spacing, 1.0)) + 1, 2), 4 * n_points)
         q = queries.get((first, n_q))
         if q is None:
-            rx, ry, (ra,), _ = resample_along(sx, sy, (altitude[first:],), n_q)
-            q = queries[(first, n_q)] = np.column_stack([rx, ry, ra])
+            # resample_along's resampling, from the cached arc length
+            grid = np.linspace(0.0, ks[-1], n_q)
+            q = queries[(first, n_q)] = np.column_stack(
+                [np.interp(grid, ks, kx), np.interp(grid, ks, ky), np.interp(grid, ks, ka)]
+            )
         m = open_end_distance(q, ref.xyz)
         last = np.array([sx[-1], sy[-1]])
         dtg = _project_end(ref, last, m.end_index, max(3, n_points // 10))
