@@ -74,21 +74,31 @@ def project_point_distance_to_go(
     same float (tests/radar_analysis/test_along_path.py), without the (M, L, S) machinery
     that costs ten times the projection for one point (a live match projects one per path).
     """
-    abx, aby = np.diff(wx), np.diff(wy)
-    seg2 = np.maximum(abx**2 + aby**2, 1e-9)
+    abx, aby, seg2, lo, hi = _segments(wx, wy, extend)
     dx = px - wx[:-1]
     dy = py - wy[:-1]
+    t = np.clip((dx * abx + dy * aby) / seg2, lo, hi)
+    dx -= t * abx
+    dy -= t * aby
+    k = int(np.argmin(dx * dx + dy * dy))
+    return float(dtg[k] - t[k] * (dtg[k] - dtg[k + 1]))
+
+
+def _segments(
+    wx: FloatArray, wy: FloatArray, extend: tuple[bool, bool]
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The path's segment vectors (x, y) [m], their squared lengths [m^2] (floored) and the
+    bounds of the projection parameter per segment: [0, 1], opened before the first segment
+    and after the last where ``extend`` says."""
+    abx, aby = np.diff(wx), np.diff(wy)
+    seg2 = np.maximum(abx**2 + aby**2, 1e-9)
     lo = np.zeros(abx.size)
     hi = np.ones(abx.size)
     if extend[0]:
         lo[0] = -np.inf
     if extend[1]:
         hi[-1] = np.inf
-    t = np.clip((dx * abx + dy * aby) / seg2, lo, hi)
-    dx -= t * abx
-    dy -= t * aby
-    k = int(np.argmin(dx * dx + dy * dy))
-    return float(dtg[k] - t[k] * (dtg[k] - dtg[k + 1]))
+    return abx, aby, seg2, lo, hi
 
 
 def _project(
@@ -101,16 +111,9 @@ def _project(
     extend: tuple[bool, bool],
 ) -> FloatArray:
     """:func:`project_distance_to_go` of one chunk of rows."""
-    abx, aby = np.diff(wx), np.diff(wy)
-    seg2 = np.maximum(abx**2 + aby**2, 1e-9)
+    abx, aby, seg2, lo, hi = _segments(wx, wy, extend)
     dx = px[..., None] - wx[:-1]  # (M, L, S) from each segment's start
     dy = py[..., None] - wy[:-1]
-    lo = np.zeros(abx.size)
-    hi = np.ones(abx.size)
-    if extend[0]:
-        lo[0] = -np.inf
-    if extend[1]:
-        hi[-1] = np.inf
     t = np.clip((dx * abx + dy * aby) / seg2, lo, hi)
     dx -= t * abx
     dy -= t * aby

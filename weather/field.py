@@ -259,11 +259,7 @@ class WindField:
         """Interpolated ``variables`` (broadcast shape), the altitudes and the inside mask:
         the compiled kernel (:mod:`weather.kernel`); a point out of bounds under
         ``bounds="raise"`` is named by :meth:`_evaluate_reference`."""
-        arrays = np.broadcast_arrays(
-            *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
-        )
-        shape = arrays[0].shape
-        la, lo, al, ti = (np.ascontiguousarray(a).ravel() for a in arrays)
+        shape, (la, lo, al, ti) = _flat_points(lat, lon, altitude, time)
         qy, qx = self.grid.axis_coordinates(la, lo)
         ay, ax = self.grid.axes
         out, inside_h, below_top = kernel.evaluate(
@@ -287,11 +283,7 @@ class WindField:
     ) -> tuple[list[FloatArray], FloatArray, NDArray[np.bool_]]:
         """:meth:`_evaluate` in numpy expressions over the points (the reference the kernel
         is tested against, and what names the first point out of bounds)."""
-        arrays = np.broadcast_arrays(
-            *(np.asarray(a, dtype=np.float64) for a in (lat, lon, altitude, time))
-        )
-        shape = arrays[0].shape
-        la, lo, al, ti = (np.ascontiguousarray(a).ravel() for a in arrays)
+        shape, (la, lo, al, ti) = _flat_points(lat, lon, altitude, time)
         st = self._stencil(la, lo, ti)
         if bounds == "raise" and not np.all(st.inside):
             self._raise_outside(la, lo, ti, st)
@@ -429,3 +421,10 @@ def _isa_temperature(altitude: FloatArray, inside: NDArray[np.bool_]) -> FloatAr
     """ISA temperature [K] at ``altitude`` [m] (openap aero), NaN where not ``inside``."""
     temp = np.asarray(aero.temperature(altitude), dtype=np.float64)
     return np.where(inside, temp, np.nan)
+
+
+def _flat_points(*coords: ArrayLike) -> tuple[tuple[int, ...], list[FloatArray]]:
+    """The broadcast shape of ``coords`` and each of them broadcast to it, as a contiguous
+    flat float64 array."""
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in coords))
+    return arrays[0].shape, [np.ascontiguousarray(a).ravel() for a in arrays]
