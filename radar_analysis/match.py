@@ -175,7 +175,7 @@ def _join(ref: _Reference, point: FloatArray, dtg: float, beyond: float) -> floa
     return float(np.min(np.hypot(*(xy - point[None, :]).T) + ref.dtg))
 
 
-def _model(library: PathLibrary, model: TimeToGoModel | None) -> TimeToGoModel:
+def time_model_of(library: PathLibrary, model: TimeToGoModel | None = None) -> TimeToGoModel:
     """The given model, else the library's learnt one (``clustering["time_model"]``), else the
     default."""
     if model is not None:
@@ -213,7 +213,7 @@ def match_track(
         raise EmptyLibraryError("the path library has no paths", loc=("path_library_id",))
     if lat.size < 2:
         raise RadarAnalysisError("a track to match needs at least two points", loc=("points",))
-    tm = _model(library, model)
+    tm = time_model_of(library, model)
     proj = LocalProjection(*center)
     qx, qy = proj.to_xy(lat, lon)
     r = np.hypot(qx, qy)

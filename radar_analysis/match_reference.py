@@ -18,10 +18,10 @@ from radar_analysis.match import (
     MatchCandidate,
     MatchResult,
     _join,
-    _model,
     _project_end,
     _references,
     nominal_time_to_go,
+    time_model_of,
 )
 from radar_analysis.prepare import LocalProjection, arc_length, resample_along
 from radar_analysis.time_to_go import (
@@ -105,7 +105,7 @@ def match_track_reference(
         raise EmptyLibraryError("the path library has no paths", loc=("path_library_id",))
     if lat.size < 2:
         raise RadarAnalysisError("a track to match needs at least two points", loc=("points",))
-    tm = _model(library, model)
+    tm = time_model_of(library, model)
     proj = LocalProjection(*center)
     qx, qy = proj.to_xy(lat, lon)
     r = np.hypot(qx, qy)

@@ -36,7 +36,7 @@ from planner.paths import ApproachPath, PathLibrary
 from planner.units import NM
 from planner.wind import WindProvider
 from radar_analysis.errors import RadarAnalysisError
-from radar_analysis.match import MatchCandidate, MatchResult, match_track
+from radar_analysis.match import MatchCandidate, MatchResult, match_track, time_model_of
 from radar_analysis.segment import airport_position
 from radar_analysis.time_to_go import TimeToGoModel
 
@@ -204,7 +204,7 @@ def added_final_leg(
     ``path``: :func:`final_leg` at the flight's own speed still left there
     (:func:`end_speed_factor`; ``time_model`` default: the library's). Whoever takes the leg
     back off a prediction (the evaluation, radar_analysis.evaluate) takes this one."""
-    tm = time_model or _time_model(library)
+    tm = time_model_of(library, time_model)
     factor = end_speed_factor(candidate.speed_ratio, candidate.distance_to_go, tm)
     return final_leg(path, ends, factor)
 
@@ -288,7 +288,7 @@ def predict(
     else:
         times = [_nominal_interval(library, c.time_to_go) for c in m.candidates]
     cands: list[Candidate] = []
-    tm = time_model or _time_model(library)
+    tm = time_model_of(library, time_model)
     for c, p, path, ttg in zip(m.candidates, probs, paths, times, strict=True):
         leg = added_final_leg(library, path, c, ends, tm)
         if leg > 0.0:
@@ -317,12 +317,6 @@ def predict(
         runways_considered=considered,
         match=m,
     )
-
-
-def _time_model(library: PathLibrary) -> TimeToGoModel:
-    """The library's learnt conditioned-nominal model, else the default."""
-    stored = library.clustering.get("time_model")
-    return TimeToGoModel.from_dict(stored) if isinstance(stored, dict) else TimeToGoModel()
 
 
 def _center(library: PathLibrary) -> tuple[float, float]:
