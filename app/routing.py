@@ -171,15 +171,24 @@ def nested_deeper_than(body: bytes, limit: int = MAX_JSON_DEPTH) -> bool:
     return bool(depth.max(initial=0) > limit)
 
 
-def decode_and_validate(body: bytes, validate: Callable[[Any], Any] | None) -> _Decoded:
+def decode_and_validate(
+    body: bytes,
+    validate: Callable[[Any], Any] | None,
+    from_bytes: Callable[[bytes], Any] | None = None,
+) -> _Decoded:
     """Decode ``body`` (orjson) and validate it with ``validate``; errors are returned, not
-    raised (they are reported once authentication has passed).
+    raised (they are reported once authentication has passed). A model's
+    ``validate_json_fast(body)`` (``from_bytes``) is tried first: an instance for a body of
+    its plain form, read without decoding into Python objects, of that form's depth (no
+    nesting scan), or None to decode and validate as below.
 
     The nesting is checked after the model accepted the document: a typed field refuses a
     nested value at once, and a document over a list limit is refused without scanning it;
     a document of a model's simple form (``validate_fast``) has that form's depth, declared
     as the model's ``FAST_FORM_DEPTH``, and needs no scan when that is within the limit.
     """
+    if from_bytes is not None and (plain := from_bytes(body)) is not None:
+        return _Decoded(plain)
     try:
         doc = orjson.loads(body)
     except orjson.JSONDecodeError as exc:
@@ -236,6 +245,11 @@ class AmanRoute(APIRoute):
         if field is None or isinstance(field.field_info, params.Form):
             return handler
         validate = None if self._embed_body_fields else _validator(field)
+        from_bytes = (
+            None
+            if self._embed_body_fields
+            else getattr(field.field_info.annotation, "validate_json_fast", None)
+        )
         limit = int(getattr(field.field_info.annotation, "MAX_BODY_BYTES", DEFAULT_BODY_BYTES))
 
         async def off_loop(request: Request) -> Response:
@@ -245,9 +259,11 @@ class AmanRoute(APIRoute):
             if _is_json(request.headers.get("content-type")):
                 body = await _read(request, limit)
                 if len(body) <= INLINE_BODY_BYTES:
-                    decoded = decode_and_validate(body, validate) if body else None
+                    decoded = decode_and_validate(body, validate, from_bytes) if body else None
                 else:
-                    decoded = await run_in_threadpool(decode_and_validate, body, validate)
+                    decoded = await run_in_threadpool(
+                        decode_and_validate, body, validate, from_bytes
+                    )
                 if decoded is not None:
                     if decoded.error is None and lean is not None:
                         return await lean(request, decoded.value)

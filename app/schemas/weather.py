@@ -20,6 +20,7 @@ from pydantic import AwareDatetime, BaseModel, Field, TypeAdapter, ValidationErr
 
 from app.schemas.ids import ResourceId
 from app.schemas.limits import MAX_WIND_POINTS, WIND_QUERY_BODY_BYTES, MaxItems
+from app.schemas.wind_json import json_rows, read_wind_query
 from planner.units import FT, from_posix, ms_to_kt, wind_from_uv
 from weather import FieldMetadata, WindSample
 from weather.metadata import VerticalCoordinate
@@ -166,6 +167,27 @@ class WindQuery(BaseModel):
         points = ColumnarPoints(table, us)  # a Sequence[WindPoint] standing in for the list
         return cls.model_construct(grib_id=grib_id, points=points)  # type: ignore[arg-type]
 
+    @classmethod
+    def validate_json_fast(cls, body: bytes) -> WindQuery | None:
+        """The query of the JSON body ``body`` read into columns in one compiled pass, when
+        the document is of the plain form (:mod:`app.schemas.wind_json`; the form
+        :meth:`validate_fast` takes, written plainly); None otherwise, for the general path.
+
+        Accepts what :meth:`validate_fast` and pydantic accept with the same values; skips
+        building a Python object per value (issue 11).
+        """
+        read = read_wind_query(body, _POINT_BOUNDS[0], _POINT_BOUNDS[1], MAX_WIND_POINTS)
+        if read is None:
+            return None
+        table, us, grib_id = read
+        if grib_id is not None:
+            try:
+                grib_id = _RESOURCE_ID.validate_python(grib_id)
+            except ValidationError:
+                return None
+        points = ColumnarPoints(table, us)
+        return cls.model_construct(grib_id=grib_id, points=points)  # type: ignore[arg-type]
+
     def to_domain(self) -> tuple[NDArray[np.float64], ...]:
         """Arrays lat [deg], lon [deg], altitude [m], time [POSIX s] of the points."""
         if isinstance(self.points, ColumnarPoints):
@@ -266,24 +288,19 @@ class WindOut(BaseModel):
         Serialised directly: validating and dumping 10,000s of response models through
         pydantic costs far more than the interpolation; the schema above still documents it.
         orjson writes the numbers of all rows at once (floats in their shortest round-trip
-        form, as ``json.dumps`` does; missing values in the file, a GRIB bitmap, as null),
-        which are then set into one template of the rows' objects: a tenth of building a dict
-        per row.
+        form, as ``json.dumps`` does; missing values in the file, a GRIB bitmap, and any
+        other non-finite value as null), and the rows' keys are set between them in one
+        compiled pass (:func:`app.schemas.wind_json.json_rows`).
         """
         u, v = ms_to_kt(s.u), ms_to_kt(s.v)
         speed, direction = wind_from_uv(u, v)
-        table = np.column_stack([u, v, speed, direction, s.temperature]).astype(np.float64)
-        table[~np.isfinite(table)] = np.nan  # written as null
-        numbers = orjson.dumps(table.ravel(), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
-        rows = (
-            b",".join([_WIND_ROW] * table.shape[0]) % tuple(numbers.split(b",")) if numbers else b""
-        )
+        table = np.stack([u, v, speed, direction, s.temperature], axis=1)
+        rows = json_rows(table.astype(np.float64, copy=False), _WIND_KEYS)
         head = orjson.dumps({"grib_id": grib_id, "vertical_coordinate": vertical})[:-1]
         return head + b',"points":[' + rows + b"]}"
 
 
 _WIND_KEYS = ("u_kt", "v_kt", "speed_kt", "direction_from_deg", "temperature_k")
-_WIND_ROW = ("{" + ",".join(f'"{k}":%s' for k in _WIND_KEYS) + "}").encode()
 
 
 def meta_to_json(m: FieldMetadata) -> dict[str, Any]:
