@@ -59,6 +59,11 @@ def _exact_operations(app: FastAPI) -> set[tuple[str, str]]:
     return found
 
 
+def _same(routes: list[BaseRoute], learnt: list[BaseRoute]) -> bool:
+    """Whether ``routes`` are still the routes ``learnt`` (the same objects in order)."""
+    return len(routes) == len(learnt) and all(map(operator.is_, routes, learnt))
+
+
 def _probe(method: str, path: str) -> dict[str, Any]:
     return {"type": "http", "method": method, "path": path, "root_path": "", "headers": [],
             "query_string": b""}  # fmt: skip
@@ -76,15 +81,14 @@ def install(app: FastAPI) -> None:
     snapshot: list[BaseRoute] = []
     first: dict[tuple[str, str], BaseRoute] = {}
     # (method, path) of an operation of an included router: that router, the operation's
-    # route and its context in the inclusion (what the included router's walk selects)
-    inner: dict[tuple[str, str], tuple[Any, APIRoute, Any]] = {}
-    included: list[tuple[list[BaseRoute], list[BaseRoute]]] = []  # (routes, as learnt)
+    # route, its context in the inclusion (what the included router's walk selects) and the
+    # included router's routes as learnt
+    inner: dict[tuple[str, str], tuple[Any, APIRoute, Any, list[BaseRoute]]] = {}
 
     def learn() -> None:
         snapshot[:] = router.routes
         first.clear()
         inner.clear()
-        included.clear()
         if any(isinstance(r, Host) for r in snapshot):  # a match by header: keep the walk
             return
         for method, path in _exact_operations(app):
@@ -101,25 +105,26 @@ def install(app: FastAPI) -> None:
             match == Match.FULL and isinstance(leaf, APIRoute) and ctx is not None
             and ctx.original_route is leaf
         ):  # fmt: skip
-            inner[method, path] = (route, leaf, ctx)
-            routes = route.original_router.routes
-            if not any(r is routes for r, _ in included):
-                included.append((routes, list(routes)))
+            inner[method, path] = (route, leaf, ctx, list(route.original_router.routes))
 
     def learnt() -> bool:
-        routes = router.routes
-        return (
-            len(routes) == len(snapshot) and all(map(operator.is_, routes, snapshot))
-            and all(len(r) == len(s) and all(map(operator.is_, r, s)) for r, s in included)
-        )  # fmt: skip
+        return _same(router.routes, snapshot)
 
     async def handle_inner(
-        scope: Scope, receive: Receive, send: Send, inc: Any, leaf: APIRoute, ctx: Any
+        scope: Scope,
+        receive: Receive,
+        send: Send,
+        inc: Any,
+        leaf: APIRoute,
+        ctx: Any,
+        learnt_routes: list[BaseRoute],
     ) -> bool:
         """What the included router's ``handle`` and its walk do for a request of ``leaf``,
         without the walk over the router's other routes (it would select ``leaf``: checked
         again here by ``leaf.matches``); False (the scope as it was) if ``leaf`` does not
-        match after all."""
+        match after all or the included router's routes changed since."""
+        if not _same(inc.original_router.routes, learnt_routes):
+            return False
         _apply_router_form_limits(scope, inc.include_context.form_limits)
         fastapi_scope = _get_fastapi_scope(scope)
         before = fastapi_scope.get(_FASTAPI_INCLUDED_ROUTER_KEY, _SCOPE_MISSING)

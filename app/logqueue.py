@@ -69,6 +69,11 @@ class BatchingHandler(logging.Handler):
         except Exception:
             self.handleError(record)
 
+    def append_line(self, line: str) -> None:
+        """Queue ``line`` as it is: what :meth:`emit` queues for a record of that message
+        without arguments or exception, when the formatter is the plain one."""
+        self._lines.append(line)
+
     def flush(self) -> None:
         """Write every queued line (in the caller's thread)."""
         lines = self._lines
@@ -93,6 +98,25 @@ class BatchingHandler(logging.Handler):
             self._thread.join(timeout=5)
         self.flush()
         super().close()
+
+
+def sole_batching_handler(logger: logging.Logger, level: int) -> BatchingHandler | None:
+    """The :class:`BatchingHandler` with the plain formatter that a record of ``logger`` at
+    ``level`` (enabled) would reach alone, no filter on its way; else None (another handler,
+    a filter: a test's capture, a configuration of the operator's)."""
+    found = None
+    c: logging.Logger | None = logger
+    while c is not None:
+        if c.filters or c.disabled:
+            return None
+        for h in c.handlers:
+            if found is not None or type(h) is not BatchingHandler or not h._plain:
+                return None
+            if h.filters or level < h.level:
+                return None
+            found = h
+        c = c.parent if c.propagate else None
+    return found
 
 
 def start_queue_logging(level: str, fmt: str = "%(message)s") -> None:

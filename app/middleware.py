@@ -19,6 +19,7 @@ import orjson
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import idle_gc, timing
+from app.logqueue import sole_batching_handler
 
 log = logging.getLogger("aman.access")
 _RID_OK = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
@@ -58,10 +59,16 @@ def new_request_id() -> str:
 
 def _log_request(line: dict[str, Any]) -> None:
     """One access-log line as JSON, built without the caller lookup of ``Logger.info`` (the
-    access log names no source line)."""
+    access log names no source line), and handed straight to the batching handler when that
+    is all a record would reach (:func:`app.logqueue.sole_batching_handler`: the line it
+    would write, without building the record)."""
     if log.isEnabledFor(logging.INFO):
         msg = orjson.dumps(line).decode()
-        log.handle(log.makeRecord(log.name, logging.INFO, __file__, 0, msg, (), None))
+        handler = sole_batching_handler(log, logging.INFO)
+        if handler is not None:
+            handler.append_line(msg)
+        else:
+            log.handle(log.makeRecord(log.name, logging.INFO, __file__, 0, msg, (), None))
 
 
 def security_headers(headers: list[tuple[bytes, bytes]]) -> list[tuple[bytes, bytes]]:

@@ -242,7 +242,16 @@ class AmanRoute(APIRoute):
         in a worker thread."""
         handler = super().get_route_handler()
         field = self.body_field
-        if field is None or isinstance(field.field_info, params.Form):
+        if field is None:
+            lean_no_body = _lean_handler(self)
+            if lean_no_body is None:
+                return handler
+
+            async def without_body(request: Request) -> Response:
+                return await lean_no_body(request, None)
+
+            return without_body
+        if isinstance(field.field_info, params.Form):
             return handler
         validate = None if self._embed_body_fields else _validator(field)
         from_bytes = (
@@ -280,10 +289,11 @@ LeanHandler = Callable[[Request, Any], Coroutine[Any, Any, Response]]
 
 
 def _lean_handler(route: APIRoute) -> LeanHandler | None:
-    """For an operation of the simplest shape — a JSON body, maybe the ``Request``, and
-    dependencies that take only the ``Request`` and security schemes (``HTTPBearer``) and are
-    plain ``async def`` — that answers a ``Response`` itself: a handler that calls the
-    dependencies and the endpoint directly with a body validated already, or None.
+    """For an operation of the simplest shape — a JSON body or none, maybe the ``Request``,
+    and dependencies that take only the ``Request`` and security schemes (``HTTPBearer``) and
+    are plain ``async def`` — that answers a ``Response`` itself: a handler that calls the
+    dependencies and the endpoint directly with a body validated already (None without a
+    body), or None.
 
     What FastAPI's request handler does for such an operation, without its general dependency
     solving (a third of the CPU of a 100-point wind query, issue 11, profiled). Only for a
@@ -295,7 +305,7 @@ def _lean_handler(route: APIRoute) -> LeanHandler | None:
     d = route.dependant
     if (
         d.path_params or d.query_params or d.header_params or d.cookie_params
-        or len(d.body_params) != 1 or route._embed_body_fields
+        or len(d.body_params) > 1 or route._embed_body_fields
         or d.response_param_name or d.background_tasks_param_name
         or d.security_scopes_param_name or d.websocket_param_name
         or d.http_connection_param_name or d.call is None
@@ -318,7 +328,7 @@ def _lean_handler(route: APIRoute) -> LeanHandler | None:
             schemes.append((s.name, s.call))
         deps.append((sub.name, sub.call, sub.request_param_name, schemes))
     endpoint = d.call
-    body_name = d.body_params[0].name
+    body_name = d.body_params[0].name if d.body_params else None
     request_name = d.request_param_name
     is_async = inspect.iscoroutinefunction(endpoint)
 
@@ -329,7 +339,8 @@ def _lean_handler(route: APIRoute) -> LeanHandler | None:
             if req_name is not None:
                 kwargs[req_name] = request
             values[name] = await call(**kwargs)
-        values[body_name] = body
+        if body_name is not None:
+            values[body_name] = body
         if request_name is not None:
             values[request_name] = request
         if is_async:
