@@ -32,7 +32,7 @@ import hashlib
 import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -270,6 +270,8 @@ class WindField:
         inside = inside_h & below_top
         if bounds == "raise" and not inside.all():
             return self._evaluate_reference(la, lo, al, ti, variables, bounds)  # raises
+        if len(shape) == 1:  # the shape they have
+            return list(out), al, inside
         return [r.reshape(shape) for r in out], al.reshape(shape), inside.reshape(shape)
 
     def _evaluate_reference(
@@ -426,5 +428,17 @@ def _isa_temperature(altitude: FloatArray, inside: NDArray[np.bool_]) -> FloatAr
 def _flat_points(*coords: ArrayLike) -> tuple[tuple[int, ...], list[FloatArray]]:
     """The broadcast shape of ``coords`` and each of them broadcast to it, as a contiguous
     flat float64 array."""
+    first = coords[0]
+    if type(first) is np.ndarray and first.ndim == 1:
+        shape = first.shape
+        if all(_flat_float(a, shape) for a in coords):  # a query's arrays: as they are
+            return shape, cast(list[FloatArray], list(coords))
     arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in coords))
     return arrays[0].shape, [np.ascontiguousarray(a).ravel() for a in arrays]
+
+
+def _flat_float(a: object, shape: tuple[int, ...]) -> bool:
+    return (
+        type(a) is np.ndarray and a.shape == shape and a.dtype == np.float64
+        and a.flags.c_contiguous
+    )  # fmt: skip

@@ -185,12 +185,15 @@ class WindQuery(BaseModel):
                 grib_id = _RESOURCE_ID.validate_python(grib_id)
             except ValidationError:
                 return None
-        points = ColumnarPoints(table, us)
+        points = ColumnarPoints(table[:3], us, (table[0], table[1], table[3], table[4]))
         return cls.model_construct(grib_id=grib_id, points=points)  # type: ignore[arg-type]
 
     def to_domain(self) -> tuple[NDArray[np.float64], ...]:
-        """Arrays lat [deg], lon [deg], altitude [m], time [POSIX s] of the points."""
+        """Arrays lat [deg], lon [deg], altitude [m], time [POSIX s] of the points (the
+        query's own: read, not written, by their users)."""
         if isinstance(self.points, ColumnarPoints):
+            if self.points.domain is not None:
+                return self.points.domain
             table, us = self.points.table, self.points.microseconds
             return table[0].copy(), table[1].copy(), table[2] * FT, us / 1e6
         # one pass over the points, one array (4, N): a third of four list comprehensions
@@ -204,11 +207,18 @@ class WindQuery(BaseModel):
 class ColumnarPoints(Sequence[WindPoint]):
     """The points of a query validated column-wise (:meth:`WindQuery.validate_fast`): lat,
     lon [deg] and altitude [ft] rows of ``table`` (3, N), the instants in POSIX
-    ``microseconds``; a point model is built only if one is asked for."""
+    ``microseconds``; a point model is built only if one is asked for. ``domain``: the
+    arrays of :meth:`WindQuery.to_domain`, when they were computed with the columns."""
 
-    def __init__(self, table: NDArray[np.float64], microseconds: NDArray[np.int64]) -> None:
+    def __init__(
+        self,
+        table: NDArray[np.float64],
+        microseconds: NDArray[np.int64],
+        domain: tuple[NDArray[np.float64], ...] | None = None,
+    ) -> None:
         self.table = table
         self.microseconds = microseconds
+        self.domain = domain
 
     def __len__(self) -> int:
         return int(self.microseconds.shape[0])
@@ -294,8 +304,8 @@ class WindOut(BaseModel):
         """
         u, v = ms_to_kt(s.u), ms_to_kt(s.v)
         speed, direction = wind_from_uv(u, v)
-        table = np.stack([u, v, speed, direction, s.temperature], axis=1)
-        rows = json_rows(table.astype(np.float64, copy=False), _WIND_KEYS)
+        columns = np.array([u, v, speed, direction, s.temperature], dtype=np.float64)
+        rows = json_rows(columns.T, _WIND_KEYS)
         head = orjson.dumps({"grib_id": grib_id, "vertical_coordinate": vertical})[:-1]
         return head + b',"points":[' + rows + b"]}"
 

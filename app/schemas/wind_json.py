@@ -41,14 +41,17 @@ import numpy as np
 import orjson
 from numpy.typing import NDArray
 
+from planner.units import FT
+
 # field codes of a point's keys, and of the query's
 _LAT, _LON, _ALT, _TIME = 0, 1, 2, 3
 _GRIB_ID, _POINTS = 4, 5
 _KEYS = [b"lat_deg", b"lon_deg", b"altitude_ft", b"time", b"grib_id", b"points"]
-_KEY_BYTES = np.zeros((len(_KEYS), 12), dtype=np.uint8)
-_KEY_LEN = np.array([len(k) for k in _KEYS], dtype=np.int64)
-for _i, _k in enumerate(_KEYS):
-    _KEY_BYTES[_i, : len(_k)] = np.frombuffer(_k, dtype=np.uint8)
+_KEY_WORDS = np.array(
+    [[len(k), int.from_bytes(k[:7], "big"), int.from_bytes(k[7:14], "big")] for k in _KEYS],
+    dtype=np.int64,
+)  # what _key compares: every key is shorter than 15 bytes
+assert max(map(len, _KEYS)) < 15
 _POW10 = np.array([10.0**k for k in range(23)])  # exact doubles up to 1e22
 _MAX_MANTISSA = 2**53
 _US_PER_DAY = 86_400_000_000
@@ -84,20 +87,35 @@ def _string(buf: Any, i: int) -> int:
 
 
 @_jit
-def _key(buf: Any, start: int, end: int, key_bytes: Any, key_len: Any) -> int:
-    """The code of the key between ``start`` and ``end`` (without quotes), or -1."""
-    n = end - start
-    for k in range(key_len.shape[0]):
-        if key_len[k] != n:
-            continue
-        same = True
-        for j in range(n):
-            if buf[start + j] != key_bytes[k, j]:
-                same = False
-                break
-        if same:
-            return k
-    return -1
+def _key(buf: Any, i: int, keys: Any) -> tuple[int, int]:
+    """The end of the string at ``i`` (as :func:`_string`) and which of ``keys`` it is (-1:
+    none). ``keys`` (k, 3): each key's length and its first 14 bytes as two integers of 7."""
+    n = buf.shape[0]
+    if i >= n or buf[i] != 34:
+        return -1, -1
+    i += 1
+    start = i
+    w0 = 0
+    w1 = 0
+    while i < n:
+        c = buf[i]
+        if c == 34:
+            break
+        if c < 32 or c > 126 or c == 92:
+            return -1, -1
+        j = i - start
+        if j < 7:
+            w0 = w0 * 256 + c
+        elif j < 14:
+            w1 = w1 * 256 + c
+        i += 1
+    if i >= n:
+        return -1, -1
+    length = i - start
+    for k in range(keys.shape[0]):
+        if keys[k, 0] == length and keys[k, 1] == w0 and keys[k, 2] == w1:
+            return i + 1, k
+    return i + 1, -1
 
 
 @_jit
@@ -242,7 +260,7 @@ def _null(buf: Any, i: int) -> bool:
 
 @_jit
 def _point(
-    buf: Any, i: int, p: int, table: Any, us: Any, lo: Any, hi: Any, kb: Any, kl: Any, pw: Any
+    buf: Any, i: int, p: int, table: Any, us: Any, lo: Any, hi: Any, keys: Any, pw: Any
 ) -> int:
     """Read the point object at ``i`` into column ``p``; its end, or -1."""
     n = buf.shape[0]
@@ -251,11 +269,8 @@ def _point(
     i = _ws(buf, i + 1)
     seen = 0
     while True:
-        end = _string(buf, i)
-        if end < 0:
-            return -1
-        k = _key(buf, i + 1, end - 1, kb, kl)
-        if k < 0 or k > _TIME or (seen >> k) & 1:
+        end, k = _key(buf, i, keys)
+        if end < 0 or k < 0 or k > _TIME or (seen >> k) & 1:
             return -1
         seen |= 1 << k
         i = _ws(buf, end)
@@ -284,12 +299,13 @@ def _point(
 
 @_jit
 def _scan(
-    buf: Any, cap: int, lo: Any, hi: Any, max_points: int, kb: Any, kl: Any, pw: Any
+    buf: Any, cap: int, lo: Any, hi: Any, max_points: int, ft: float, keys: Any, pw: Any
 ) -> tuple[int, Any, Any, int, int]:
-    """(points read or -1, table (3, cap), microseconds (cap,), grib_id's start and end in
-    ``buf`` (-1, -1: absent or null))."""
+    """(points read or -1, table (5, cap): lat, lon [deg], altitude [ft], altitude [m] (times
+    ``ft``), time [POSIX s]; microseconds (cap,); grib_id's start and end in ``buf`` (-1, -1:
+    absent or null))."""
     n = buf.shape[0]
-    table = np.empty((3, cap))
+    table = np.empty((5, cap))
     us = np.empty(cap, dtype=np.int64)
     gid0, gid1 = -1, -1
     count = -1
@@ -299,11 +315,8 @@ def _scan(
     i = _ws(buf, i + 1)
     seen = 0
     while True:
-        end = _string(buf, i)
-        if end < 0:
-            return -1, table, us, gid0, gid1
-        k = _key(buf, i + 1, end - 1, kb, kl)
-        if k < _GRIB_ID or (seen >> k) & 1:
+        end, k = _key(buf, i, keys)
+        if end < 0 or k < _GRIB_ID or (seen >> k) & 1:
             return -1, table, us, gid0, gid1
         seen |= 1 << k
         i = _ws(buf, end)
@@ -327,7 +340,7 @@ def _scan(
             while True:
                 if count >= cap or count >= max_points:
                     return -1, table, us, gid0, gid1
-                i = _point(buf, i, count, table, us, lo, hi, kb, kl, pw)
+                i = _point(buf, i, count, table, us, lo, hi, keys, pw)
                 if i < 0:
                     return -1, table, us, gid0, gid1
                 count += 1
@@ -350,6 +363,9 @@ def _scan(
         i = _ws(buf, i + 1)
     if _ws(buf, i + 1) != n or count < 1:  # nothing after the document; some point
         return -1, table, us, gid0, gid1
+    for p in range(count):  # the domain's units: altitude [m], time [POSIX s]
+        table[3, p] = table[2, p] * ft
+        table[4, p] = us[p] / 1e6
     return count, table, us, gid0, gid1
 
 
@@ -357,14 +373,15 @@ def read_wind_query(
     body: bytes, lo: NDArray[np.float64], hi: NDArray[np.float64], max_points: int
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], str | None] | None:
     """The plain form's columns of the JSON document ``body`` (see the module's docstring):
-    lat, lon [deg] and altitude [ft] rows (3, N) within the bounds ``lo``, ``hi`` (3,), the
+    lat, lon [deg], altitude [ft] rows within the bounds ``lo``, ``hi`` (3,) and the altitude
+    [m] and time [POSIX s] (``alt_ft * FT``, ``us / 1e6``: numpy's arithmetic) (5, N), the
     instants [POSIX us] and the ``grib_id`` (None: absent or null); or None (another form,
     for the general path)."""
     cap = body.count(b"{") - 1  # at most that many points
     if cap < 1:
         return None
     buf = np.frombuffer(body, dtype=np.uint8)
-    n, table, us, g0, g1 = _scan(buf, cap, lo, hi, max_points, _KEY_BYTES, _KEY_LEN, _POW10)
+    n, table, us, g0, g1 = _scan(buf, cap, lo, hi, max_points, FT, _KEY_WORDS, _POW10)
     if n < 1:
         return None
     grib_id = body[g0:g1].decode("ascii") if g0 >= 0 else None
@@ -425,7 +442,8 @@ def json_rows(table: NDArray[np.float64], keys: tuple[str, ...]) -> bytes:
     """
     if table.shape[0] == 0:
         return b""
-    numbers = orjson.dumps(table.ravel(), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
+    flat = table.ravel()  # row by row (a copy of a transposed table)
+    numbers = orjson.dumps(flat, option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
     prefixes = _PREFIXES.get(keys)
     if prefixes is None:
         prefixes = _PREFIXES.setdefault(keys, _prefix_table(keys))
