@@ -105,9 +105,6 @@ class WindField:
     _points_lock: threading.Lock = field(
         default_factory=threading.Lock, init=False, compare=False, repr=False
     )
-    _kernel_values: list[FloatArray] = field(
-        default_factory=list, init=False, compare=False, repr=False
-    )
 
     def __post_init__(self) -> None:
         """Check dims, axis order, dtypes and the vertical coordinate."""
@@ -156,7 +153,7 @@ class WindField:
     @property
     def nbytes(self) -> int:
         """Memory held by the field's arrays [bytes] (for a size-bounded cache)."""
-        n = 2 * self.values.nbytes + self.times.nbytes + self.level_altitude.nbytes  # + kernel's
+        n = self.values.nbytes + self.times.nbytes + self.level_altitude.nbytes
         if self.height is not None:
             n += self.height.nbytes
         if isinstance(self.grid, LatLonGrid):
@@ -250,14 +247,6 @@ class WindField:
 
     # ---- internals -----------------------------------------------------------------------
 
-    def _node_major(self) -> FloatArray:
-        """``values`` as (level, time, y, x, var), C-contiguous: the kernel's layout
-        (:func:`weather.kernel.evaluate`), made once (the same numbers, twice the memory)."""
-        held = self._kernel_values
-        if not held:
-            held.append(np.ascontiguousarray(np.moveaxis(self.values, 0, -1)))
-        return held[0]
-
     def _evaluate(
         self,
         lat: ArrayLike,
@@ -274,7 +263,7 @@ class WindField:
         qy, qx = self.grid.axis_coordinates(la, lo)
         ay, ax = self.grid.axes
         out, inside_h, below_top = kernel.evaluate(
-            self.times, self.time_tolerance, ay, ax, self.level_altitude, self._node_major(),
+            self.times, self.time_tolerance, ay, ax, self.level_altitude, self.values,
             self.height, variables, ti, np.ascontiguousarray(qy, dtype=np.float64),
             np.ascontiguousarray(qx, dtype=np.float64), al,
         )  # fmt: skip

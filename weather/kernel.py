@@ -53,16 +53,6 @@ def _gather(flat: FloatArray, base: int, off: Any, w: Any, nc: int) -> float:
 
 
 @_jit
-def _gather_var(flat: FloatArray, nv: int, var: int, base: int, off: Any, w: Any, nc: int) -> float:
-    """:func:`_gather` of variable ``var`` of ``flat`` holding ``nv`` variables per node
-    (node-major): ``flat[(base + off[c]) * nv + var]``."""
-    s = 0.0
-    for c in range(nc):
-        s += w[c] * flat[(base + off[c]) * nv + var]
-    return s
-
-
-@_jit
 def sample_points(
     times: FloatArray,
     time_tolerance: float,
@@ -77,8 +67,7 @@ def sample_points(
     qx: FloatArray,
     alt: FloatArray,
 ) -> tuple[FloatArray, Any, Any]:
-    """Interpolate ``values`` (level * time * y * x * var, flattened: the variables of a node
-    side by side) at N points.
+    """Interpolate ``values`` (var, level * time * y * x, flattened) at N points.
 
     ``qt`` [POSIX s], ``qy``, ``qx`` (the grid's axis coordinates of the points) and ``alt``
     [m] have N values; ``height`` is the flattened geopotential height of every node [m]
@@ -91,7 +80,6 @@ def sample_points(
     n = qt.shape[0]
     nl, nt, ny, nx = level_altitude.shape[0], times.shape[0], axis_y.shape[0], axis_x.shape[0]
     block = nt * ny * nx
-    nv = values.shape[0] // (nl * block)
     geo = height.shape[0] > 0
     out = np.empty((len(variables), n))
     inside = np.empty(n, dtype=np.bool_)
@@ -157,10 +145,10 @@ def sample_points(
         below_top[p] = a <= top
         ok = inside[p] and below_top[p]
         for j in range(len(variables)):
-            k = variables[j]
+            flat = values[variables[j]]
             if ok:
-                v0 = _gather_var(values, nv, k, base + lo * block, off, w, nc)
-                v1 = _gather_var(values, nv, k, base + (lo + 1) * block, off, w, nc)
+                v0 = _gather(flat, base + lo * block, off, w, nc)
+                v1 = _gather(flat, base + (lo + 1) * block, off, w, nc)
                 out[j, p] = (1.0 - fz) * v0 + fz * v1
             else:
                 out[j, p] = np.nan
@@ -181,16 +169,11 @@ def evaluate(
     qx: FloatArray,
     alt: FloatArray,
 ) -> tuple[FloatArray, Any, Any]:
-    """:func:`sample_points` on the field's arrays: ``values`` (level, time, y, x, var),
-    C-contiguous (the variables of a node in one cache line, where a block per variable
-    made a gather from memory three times over: issue 11, a 100-point query's
-    interpolation took 150 us of cache misses for 25 us of arithmetic), and ``height``
-    (level, time, y, x) or None; the query arrays contiguous."""
-    flat = values.reshape(-1)
+    """:func:`sample_points` on the field's arrays as they are held: ``values`` (var, level,
+    time, y, x) and ``height`` (level, time, y, x) or None; the query arrays contiguous."""
+    flat = values.reshape(values.shape[0], -1)
     h = _NO_HEIGHT if height is None else height.reshape(-1)
-    var = _VARIABLES.get(variables)
-    if var is None:
-        var = _VARIABLES.setdefault(variables, np.array(variables, dtype=np.int64))
+    var = np.array(variables, dtype=np.int64)
     out = sample_points(
         times, time_tolerance, axis_y, axis_x, level_altitude, flat, h, var, qt, qy, qx, alt
     )
@@ -198,7 +181,6 @@ def evaluate(
 
 
 _NO_HEIGHT = np.empty(0)
-_VARIABLES: dict[tuple[int, ...], Any] = {}  # the variables' index arrays, once
 
 
 @_jit

@@ -105,8 +105,7 @@ def test_isa_temperature_when_the_file_has_none() -> None:
 
 
 def test_nbytes_counts_the_arrays() -> None:
-    # the values twice: as loaded and in the kernel's node-major layout
-    assert 2 * ESGG.values.nbytes < ESGG.nbytes < 2 * ESGG.values.nbytes + 10_000
+    assert ESGG.values.nbytes < ESGG.nbytes < ESGG.values.nbytes + 10_000
 
 
 def test_construction_validates() -> None:
