@@ -48,6 +48,8 @@ _PAGE_CSP = (_CSP, PAGE_CSP.encode())
 _API_CSP = (_CSP, API_CSP.encode())
 _NO_STORE = (_CACHE, b"no-store")
 _OURS = frozenset(h[0] for h in _ALWAYS) | {_CSP, _CACHE}
+_JSON = (b"content-type", b"application/json")
+_FOR_JSON = (*_ALWAYS, _API_CSP, _NO_STORE)
 
 
 def new_request_id() -> str:
@@ -76,6 +78,9 @@ def security_headers(headers: list[tuple[bytes, bytes]]) -> list[tuple[bytes, by
     ``no-referrer``, no framing, a content security policy (:data:`PAGE_CSP` for HTML pages,
     :data:`API_CSP` otherwise) and ``Cache-Control: no-store`` (API answers are live data and
     may carry what a shared cache must not keep; static assets and pages set theirs)."""
+    if len(headers) == 2 and headers[1] == _JSON and headers[0][0] == b"content-length":
+        headers.extend(_FOR_JSON)  # the usual answer (Response of JSON): what the loop adds
+        return headers
     own = set()
     html = False
     for k, v in headers:

@@ -181,10 +181,15 @@ class WindQuery(BaseModel):
             return None
         table, us, grib_id = read
         if grib_id is not None:
-            try:
-                grib_id = _RESOURCE_ID.validate_python(grib_id)
-            except ValidationError:
-                return None
+            valid = _VALID_IDS.get(grib_id)
+            if valid is None:
+                try:
+                    valid = _RESOURCE_ID.validate_python(grib_id)
+                except ValidationError:
+                    return None
+                if len(_VALID_IDS) < 1024:  # the ids queried (a few forecasts), bounded
+                    _VALID_IDS[grib_id] = valid
+            grib_id = valid
         points = ColumnarPoints(table[:3], us, (table[0], table[1], table[3], table[4]))
         return cls.model_construct(grib_id=grib_id, points=points)  # type: ignore[arg-type]
 
@@ -245,6 +250,7 @@ _POINT_NUMBERS = ("lat_deg", "lon_deg", "altitude_ft")
 _POINT_KEYS = itemgetter(*_POINT_NUMBERS, "time")  # a point's values, in this order
 assert set(WindPoint.model_fields) == {*_POINT_NUMBERS, "time"}
 _RESOURCE_ID: TypeAdapter[str] = TypeAdapter(ResourceId)
+_VALID_IDS: dict[str, str] = {}  # ids validated by _RESOURCE_ID, as validated
 # the bounds of the number fields (from their Field constraints, not repeated here)
 _POINT_BOUNDS = tuple(
     np.array([getattr(m, key) for k in _POINT_NUMBERS for m in WindPoint.model_fields[k].metadata
@@ -305,9 +311,8 @@ class WindOut(BaseModel):
         u, v = ms_to_kt(s.u), ms_to_kt(s.v)
         speed, direction = wind_from_uv(u, v)
         columns = np.array([u, v, speed, direction, s.temperature], dtype=np.float64)
-        rows = json_rows(columns.T, _WIND_KEYS)
         head = orjson.dumps({"grib_id": grib_id, "vertical_coordinate": vertical})[:-1]
-        return head + b',"points":[' + rows + b"]}"
+        return json_rows(columns.T, _WIND_KEYS, head + b',"points":[', b"]}")
 
 
 _WIND_KEYS = ("u_kt", "v_kt", "speed_kt", "direction_from_deg", "temperature_k")

@@ -391,19 +391,19 @@ def read_wind_query(
 
 
 @_jit
-def _rows(numbers: Any, ncols: int, prefixes: Any, prefix_len: Any) -> Any:
-    """The objects of the rows of ``numbers`` (JSON numbers, comma-separated, ``ncols`` per
-    row): ``prefixes[c]`` (``{"key":`` for the first column, ``,"key":`` for the others)
-    before the c-th number of a row, ``}`` after its last, rows separated by commas."""
+def _rows(
+    numbers: Any, rows: int, ncols: int, prefixes: Any, prefix_len: Any, head: Any, tail: Any
+) -> Any:
+    """``head``, the objects of the ``rows`` rows of ``numbers`` (JSON numbers,
+    comma-separated, ``ncols`` per row), then ``tail``: ``prefixes[c]`` (``{"key":`` for the
+    first column, ``,"key":`` for the others) before the c-th number of a row, ``}`` after
+    its last, rows separated by commas."""
     n = numbers.shape[0]
-    values = 1
-    for i in range(n):
-        if numbers[i] == 44:
-            values += 1
-    rows = values // ncols
-    size = n - (values - 1) + rows * (prefix_len.sum() + 1) + (rows - 1)
-    out = np.empty(size, dtype=np.uint8)
-    o = 0
+    values = rows * ncols
+    size = head.shape[0] + n - (values - 1) + rows * (prefix_len.sum() + 1) + (rows - 1)
+    out = np.empty(size + tail.shape[0], dtype=np.uint8)
+    out[: head.shape[0]] = head
+    o = head.shape[0]
     i = 0
     for r in range(rows):
         if r > 0:
@@ -420,6 +420,7 @@ def _rows(numbers: Any, ncols: int, prefixes: Any, prefix_len: Any) -> Any:
             i += 1  # the comma
         out[o] = 125  # }
         o += 1
+    out[o:] = tail
     return out
 
 
@@ -431,24 +432,31 @@ def _prefix_table(keys: tuple[str, ...]) -> tuple[NDArray[np.uint8], NDArray[np.
     return table, np.array([len(p) for p in parts], dtype=np.int64)
 
 
-def json_rows(table: NDArray[np.float64], keys: tuple[str, ...]) -> bytes:
-    """The rows of ``table`` (N, len(keys)) as JSON objects of ``keys``, comma-separated:
-    ``{"k0":v,"k1":v,...},{...}``, the numbers as orjson writes them (the shortest repr that
-    round-trips, as ``json.dumps``; NaN and infinities as null).
+def json_rows(
+    table: NDArray[np.float64], keys: tuple[str, ...], head: bytes = b"", tail: bytes = b""
+) -> bytes:
+    """``head``, the rows of ``table`` (N, len(keys)) as JSON objects of ``keys``,
+    comma-separated (``{"k0":v,"k1":v,...},{...}``), then ``tail``; the numbers as orjson
+    writes them (the shortest repr that round-trips, as ``json.dumps``; NaN and infinities
+    as null).
 
     orjson formats the numbers of all rows in one call; the keys are set between them here,
     in one compiled pass (a template filled with ``bytes %`` took as long as the rest of the
     answer, issue 11).
     """
     if table.shape[0] == 0:
-        return b""
+        return head + tail
     flat = table.ravel()  # row by row (a copy of a transposed table)
     numbers = orjson.dumps(flat, option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
     prefixes = _PREFIXES.get(keys)
     if prefixes is None:
         prefixes = _PREFIXES.setdefault(keys, _prefix_table(keys))
-    out = _rows(np.frombuffer(numbers, dtype=np.uint8), len(keys), *prefixes)
-    return bytes(out)
+    out = _rows(
+        np.frombuffer(numbers, dtype=np.uint8), table.shape[0], len(keys), *prefixes,
+        np.frombuffer(head, dtype=np.uint8), np.frombuffer(tail, dtype=np.uint8),
+    )  # fmt: skip
+    body: bytes = out.tobytes()
+    return body
 
 
 _PREFIXES: dict[tuple[str, ...], tuple[NDArray[np.uint8], NDArray[np.int64]]] = {}

@@ -1,6 +1,7 @@
-"""The access-log line handed straight to the batching handler (app/middleware.py) is what the
-logging machinery would have written, and only taken so when nothing else would see the
-record (app/logqueue.py)."""
+"""The middleware's shortcuts (app/middleware.py) give what the general paths give: the
+access-log line handed straight to the batching handler is what the logging machinery would
+have written, and only taken so when nothing else would see the record (app/logqueue.py); the
+security headers of the usual JSON answer are those the general loop adds."""
 
 from __future__ import annotations
 
@@ -82,3 +83,12 @@ def test_anything_else_on_the_way_takes_the_record(logger: logging.Logger) -> No
     h2, _ = _batching()
     logger.parent.addHandler(h2)  # type: ignore[union-attr]
     assert sole_batching_handler(logger, logging.INFO) is None  # two handlers
+
+
+def test_the_usual_json_answer_gets_the_general_loop_s_headers() -> None:
+    usual = [(b"content-length", b"12"), (b"content-type", b"application/json")]
+    fast = middleware.security_headers(list(usual))
+    general = middleware.security_headers([*usual, (b"x-other", b"1")])  # not the usual form
+    general.remove((b"x-other", b"1"))
+    assert fast == general
+    assert (b"content-security-policy", middleware.API_CSP.encode()) in fast
