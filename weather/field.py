@@ -41,6 +41,7 @@ from openap import aero
 from weather import kernel
 from weather.errors import OutsideGridError
 from weather.grid import (
+    LON_EPS,
     Bracket,
     FloatArray,
     HorizontalGrid,
@@ -260,12 +261,16 @@ class WindField:
         the compiled kernel (:mod:`weather.kernel`); a point out of bounds under
         ``bounds="raise"`` is named by :meth:`_evaluate_reference`."""
         shape, (la, lo, al, ti) = _flat_points(lat, lon, altitude, time)
-        qy, qx = self.grid.axis_coordinates(la, lo)
+        if isinstance(self.grid, LatLonGrid):  # the longitudes brought onto it in the kernel
+            qy, qx, lon0 = la, lo, float(self.grid.lon[0])
+        else:
+            qy, qx = self.grid.axis_coordinates(la, lo)
+            qy, qx = np.ascontiguousarray(qy, np.float64), np.ascontiguousarray(qx, np.float64)
+            lon0 = np.nan
         ay, ax = self.grid.axes
         out, inside_h, below_top = kernel.evaluate(
             self.times, self.time_tolerance, ay, ax, self.level_altitude, self.values,
-            self.height, variables, ti, np.ascontiguousarray(qy, dtype=np.float64),
-            np.ascontiguousarray(qx, dtype=np.float64), al,
+            self.height, variables, ti, qy, qx, al, lon0, LON_EPS,
         )  # fmt: skip
         inside = inside_h & below_top
         if bounds == "raise" and not inside.all():

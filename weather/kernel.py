@@ -66,12 +66,17 @@ def sample_points(
     qy: FloatArray,
     qx: FloatArray,
     alt: FloatArray,
+    lon0: float,
+    lon_eps: float,
 ) -> tuple[FloatArray, Any, Any]:
     """Interpolate ``values`` (var, level * time * y * x, flattened) at N points.
 
     ``qt`` [POSIX s], ``qy``, ``qx`` (the grid's axis coordinates of the points) and ``alt``
     [m] have N values; ``height`` is the flattened geopotential height of every node [m]
-    (level * time * y * x) or empty for the ISA pressure-altitude vertical.
+    (level * time * y * x) or empty for the ISA pressure-altitude vertical. With a finite
+    ``lon0`` (a lat/lon grid's west edge [deg]) ``qx`` are longitudes in any 360 deg
+    convention, brought onto the grid's here as :meth:`weather.grid.LatLonGrid.axis_coordinates`
+    does (the same arithmetic, ``lon_eps`` its ``LON_EPS``; one pass fewer over the points).
 
     Returns the values of ``variables`` (len(variables), N), whether each point lies within the
     grid and the time range, and whether it lies below the top of its column; where either is
@@ -86,7 +91,14 @@ def sample_points(
     below_top = np.empty(n, dtype=np.bool_)
     off = np.empty(8, dtype=np.int64)
     w = np.empty(8)
+    wrap = np.isfinite(lon0)
+    east = lon0 + 360.0 - lon_eps
     for p in range(n):
+        x = qx[p]
+        if wrap:
+            x = lon0 + (x - lon0) % 360.0  # Python's float modulo is numpy's np.mod
+            if x > east:
+                x = x - 360.0
         # time: a one-node axis answers within the tolerance, frac 0
         if nt == 1:
             it, ft = 0, 0.0
@@ -97,14 +109,14 @@ def sample_points(
             in_t = qt[p] >= times[0] and qt[p] <= times[nt - 1]
         iy = _cell(axis_y, qy[p])
         fy = (qy[p] - axis_y[iy]) / (axis_y[iy + 1] - axis_y[iy])
-        ix = _cell(axis_x, qx[p])
-        fx = (qx[p] - axis_x[ix]) / (axis_x[ix + 1] - axis_x[ix])
+        ix = _cell(axis_x, x)
+        fx = (x - axis_x[ix]) / (axis_x[ix + 1] - axis_x[ix])
         inside[p] = (
             in_t
             and qy[p] >= axis_y[0]
             and qy[p] <= axis_y[ny - 1]
-            and qx[p] >= axis_x[0]
-            and qx[p] <= axis_x[nx - 1]
+            and x >= axis_x[0]
+            and x <= axis_x[nx - 1]
         )
         base = (it * ny + iy) * nx + ix
         wy0, wy1, wx0, wx1 = 1.0 - fy, fy, 1.0 - fx, fx
@@ -168,19 +180,27 @@ def evaluate(
     qy: FloatArray,
     qx: FloatArray,
     alt: FloatArray,
+    lon0: float = np.nan,
+    lon_eps: float = 0.0,
 ) -> tuple[FloatArray, Any, Any]:
     """:func:`sample_points` on the field's arrays as they are held: ``values`` (var, level,
-    time, y, x) and ``height`` (level, time, y, x) or None; the query arrays contiguous."""
+    time, y, x) and ``height`` (level, time, y, x) or None; the query arrays contiguous;
+    ``lon0``, ``lon_eps``: ``qx`` longitudes to bring onto a lat/lon grid (NaN: ``qx`` are
+    the grid's x already)."""
     flat = values.reshape(values.shape[0], -1)
     h = _NO_HEIGHT if height is None else height.reshape(-1)
-    var = np.array(variables, dtype=np.int64)
+    var = _VARIABLES.get(variables)
+    if var is None:
+        var = _VARIABLES.setdefault(variables, np.array(variables, dtype=np.int64))
     out = sample_points(
-        times, time_tolerance, axis_y, axis_x, level_altitude, flat, h, var, qt, qy, qx, alt
-    )
+        times, time_tolerance, axis_y, axis_x, level_altitude, flat, h, var, qt, qy, qx, alt,
+        float(lon0), float(lon_eps),
+    )  # fmt: skip
     return out
 
 
 _NO_HEIGHT = np.empty(0)
+_VARIABLES: dict[tuple[int, ...], Any] = {}  # the variables' index arrays, made once
 
 
 @_jit

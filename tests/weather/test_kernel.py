@@ -150,3 +150,15 @@ def test_point_series_kernel_outside_the_time_range_is_the_fields_answer(name: s
     with pytest.raises(weather.OutsideGridError) as ref:
         f.at_points(lat, lon, alt)._sample_reference(t)
     assert got.value.loc == ref.value.loc
+
+
+@pytest.mark.parametrize("name", sorted(FIELDS))
+def test_the_kernel_brings_longitudes_of_any_convention_onto_the_grid(name: str) -> None:
+    # the kernel's own wrap of lat/lon grids (LatLonGrid.axis_coordinates' arithmetic)
+    f = FIELDS[name]
+    lat, lon, alt, t = _points(f, np.random.default_rng(11), 200, 0.05)
+    for shift in (-360.0, 0.0, 360.0):
+        _assert_same(f, (lat, lon + shift, alt, t), (0, 1))
+    west = float(f.grid.axes[1][0])
+    edge = np.full(lat.shape, west - 1e-10)  # within LON_EPS of the west edge: on it
+    _assert_same(f, (lat, edge, alt, t), (0, 1))
