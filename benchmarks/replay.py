@@ -89,6 +89,12 @@ def _print(name: str, r: dict[str, Any]) -> None:
     print(f"{name}.late_batches: {b['late']} of {b['n']}")
     for cause, n in c.get("late_causes", {}).items():
         print(f"{name}.late_cause.{cause}: {n} batches")
+    if d := c.get("disk_probe"):
+        print(
+            f"{name}.disk_probe: {d['n']} syncs, p50 {_f(d['p50_ms'])} p99 {_f(d['p99_ms'])} "
+            f"max {_f(d['max_ms'])} ms, {d['stalls']} stalls, {d['over_budget']} over budget"
+        )
+        print(f"{name}.late_with_disk_stall: {c['late_with_disk_stall']} batches")
     for ph, t in c.get("phases", {}).items():
         extra = f" (cpu p50 {_f(t['cpu_p50_ms'])}" if "cpu_p50_ms" in t else ""
         if "rq_p99_ms" in t:

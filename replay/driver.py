@@ -32,6 +32,7 @@ from planner.units import FT, KT, NM, from_posix, to_posix
 from radar_analysis.io import read_tracks
 from radar_analysis.presets import PRESETS
 from radar_analysis.segment import segment_flights
+from replay.disk_probe import DiskProbe
 from replay.feed import ReplayFlight, Scan, replay_flights, scans
 from replay.folds import crossfit_folds
 from replay.recording import Recording
@@ -475,6 +476,10 @@ class Replay:
         automatic collector is off while streaming; the young generations are collected in
         the slack before a batch is due and their survivors frozen (never walked again).
         """
+        # the disk timed apart from the server that this replay started (replay/disk_probe.py)
+        disk = DiskProbe(self.opts.data_dir) if self.server is not None else None
+        if disk is not None:
+            disk.start()
         gc.collect()
         gc.freeze()
         gc.disable()
@@ -483,6 +488,8 @@ class Replay:
         finally:
             gc.enable()
             gc.unfreeze()
+            if disk is not None:
+                rec.disk = disk.stop()
 
     def _stream(self, rec: Recording) -> None:
         o, c = self.opts, self.client
@@ -528,6 +535,7 @@ class Replay:
                 {
                     "t": scan.t,
                     "n_reports": len(body["reports"]),
+                    "sent": t0,  # monotonic [s]: beside the disk probe's syncs
                     "elapsed": done - t0,
                     "read_s": read,
                     # behind the replay clock (the driver's own reading included)

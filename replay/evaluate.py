@@ -17,6 +17,7 @@ import pandas as pd
 
 from planner.scheduling.separation import SeparationRules, runway_separation, wake_category
 from planner.units import KT, NM
+from replay import disk_probe
 from replay.feed import ReplayFlight
 from replay.metrics import (
     DISTANCE_HORIZONS,
@@ -396,6 +397,7 @@ def evaluate(rec: Recording, config: Mapping[str, Any] | None = None) -> dict[st
             # where the service says each batch's time went (its Server-Timing, app/timing.py)
             "phases": phase_timing(servers),
             "late_causes": late_causes(elapsed, servers, rec.period / rec.speed),
+            **_disk(rec, b, elapsed),
         },
         "resume": rec.resume,
         "invariants": invariants,
@@ -416,6 +418,18 @@ def _deceleration_shift(rec: Recording, final_speed: float = 140.0 * KT) -> floa
         if ld.extrapolated > 0 and gs > final_speed:
             shifts.append(ld.extrapolated / (0.5 * (gs + final_speed)) - ld.extrapolated / gs)
     return float(np.median(shifts)) if shifts else None
+
+
+def _disk(rec: Recording, b: pd.DataFrame, elapsed: np.ndarray[Any, Any]) -> dict[str, Any]:
+    """The disk probe's syncs while streaming, and the late batches during which one of them
+    stalled (replay/disk_probe.py); nothing without a probe (a replay of a server it did not
+    start, or a recording made before the probe)."""
+    disk = getattr(rec, "disk", None) or {}
+    if not disk or "sent" not in b:
+        return {}
+    budget = rec.period / rec.speed
+    stalled = disk_probe.stalled_batches(disk, b["sent"].tolist(), elapsed.tolist(), budget)
+    return {"disk_probe": disk_probe.summary(disk, budget), "late_with_disk_stall": len(stalled)}
 
 
 def _hours(counts: dict[str, dict[int, int]]) -> dict[str, dict[str, int]]:

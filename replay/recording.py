@@ -16,7 +16,9 @@ class Recording:
 
     ``answers``: one row per flight per schedule read (scan time ``t``, the entry's times as
     POSIX s); ``batches``: one row per surveillance batch (timing, counts, server memory);
-    ``reported``: per flight, the (scan time, point index) pairs it was reported with.
+    ``reported``: per flight, the (scan time, point index) pairs it was reported with;
+    ``disk``: the disk probe's syncs while streaming (replay/disk_probe.py; empty when the
+    replay did not start the server).
     """
 
     flights: list[ReplayFlight]
@@ -31,6 +33,7 @@ class Recording:
     versions: list[dict[str, Any]] = field(default_factory=list)
     flow_median: list[dict[str, Any]] = field(default_factory=list)
     resume: list[dict[str, Any]] = field(default_factory=list)
+    disk: dict[str, Any] = field(default_factory=dict)
     setup: dict[str, Any] = field(default_factory=dict)
     speed: float = 60.0
     period: float = 5.0

@@ -21,6 +21,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from planner.units import NM, from_posix
+from replay import disk_probe
 
 STAT_ROWS = (
     ("n", "n", "{:.0f}"),
@@ -388,4 +389,21 @@ def _phases(comp: Mapping[str, Any]) -> list[str]:
         "Run-queue: runnable, waiting for a core (other processes); blocked: neither (the "
         "disk, a lock). Late batches by the part that alone made them late: "
         f"{html.escape(causes)}.</p>",
+        *_disk(comp),
+    ]
+
+
+def _disk(comp: Mapping[str, Any]) -> list[str]:
+    """The disk probe's line (replay/disk_probe.py), when the replay ran one."""
+    d = comp.get("disk_probe")
+    if not d or not d.get("n"):
+        return []
+    return [
+        f"<p>The disk, timed apart from the service (a 4 KiB synced overwrite every "
+        f"{1000 * disk_probe.INTERVAL_S:.0f} ms on the same filesystem): {d['n']} syncs, p50 "
+        f"{_fmt(d['p50_ms'], '{:.1f}')} ms, p99 {_fmt(d['p99_ms'], '{:.1f}')} ms, max "
+        f"{_fmt(d['max_ms'], '{:.1f}')} ms; {d['stalls']} stalled over "
+        f"{1000 * disk_probe.STALL_S:.0f} ms, {d['over_budget']} over the batch budget on "
+        f"their own. Late batches during a stall of the probe: "
+        f"{comp.get('late_with_disk_stall', 0)}.</p>"
     ]

@@ -47,6 +47,10 @@ def _common(results: dict) -> None:
     assert at20["aman"]["median_abs"] < 600  # a sane ETA, not a unit or epoch mistake
     assert results["compute"]["batch"]["n"] == results["n_batches"] > 100
     assert results["compute"]["batch"]["p99"] is not None
+    # the disk was timed beside the server this replay started (replay/disk_probe.py)
+    probe = results["compute"]["disk_probe"]
+    assert probe["n"] > 10 and 0 < probe["p50_ms"] <= probe["max_ms"]
+    assert 0 <= results["compute"]["late_with_disk_stall"] <= results["compute"]["batch"]["late"]
     assert results["cross_fitting"]["libraries"]  # learnt here, without the replayed fold
 
 
