@@ -436,7 +436,10 @@ def _flat_points(*coords: ArrayLike) -> tuple[tuple[int, ...], list[FloatArray]]
     first = coords[0]
     if type(first) is np.ndarray and first.ndim == 1:
         shape = first.shape
-        if all(_flat_float(a, shape) for a in coords):  # a query's arrays: as they are
+        for a in coords:
+            if not _flat_float(a, shape):
+                break
+        else:  # a query's arrays: as they are
             return shape, cast(list[FloatArray], list(coords))
     arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in coords))
     return arrays[0].shape, [np.ascontiguousarray(a).ravel() for a in arrays]

@@ -55,6 +55,7 @@ assert max(map(len, _KEYS)) < 15
 _POW10 = np.array([10.0**k for k in range(23)])  # exact doubles up to 1e22
 _MAX_MANTISSA = 2**53
 _US_PER_DAY = 86_400_000_000
+_SHORTEST_POINT = len(b'{"lat_deg":0,"lon_deg":0,"altitude_ft":0,"time":"2019-04-10T00:00:00Z"}')
 _EXACT_US = 2**53  # microseconds [POSIX] a double holds exactly (1685 to 2255)
 
 _jit = numba.njit(cache=True, nogil=True)
@@ -377,9 +378,9 @@ def read_wind_query(
     [m] and time [POSIX s] (``alt_ft * FT``, ``us / 1e6``: numpy's arithmetic) (5, N), the
     instants [POSIX us] and the ``grib_id`` (None: absent or null); or None (another form,
     for the general path)."""
-    cap = body.count(b"{") - 1  # at most that many points
-    if cap < 1:
-        return None
+    # at most that many points: the shortest point of the plain form has 71 bytes,
+    # {"lat_deg":0,"lon_deg":0,"altitude_ft":0,"time":"2019-04-10T00:00:00Z"}
+    cap = len(body) // _SHORTEST_POINT + 1
     buf = np.frombuffer(body, dtype=np.uint8)
     n, table, us, g0, g1 = _scan(buf, cap, lo, hi, max_points, FT, _KEY_WORDS, _POW10)
     if n < 1:

@@ -153,3 +153,13 @@ def test_the_plain_body_is_read_and_other_forms_are_left_to_the_general_path() -
     ):
         assert WindQuery.validate_json_fast(other) is None
     assert WindQuery.validate_json_fast(body.replace(b'"demo-esgg-era5"', b"null")) is not None
+
+
+def test_the_shortest_points_fit_the_columns_made_for_them() -> None:
+    # the columns are made for len(body) // 71 + 1 points: the shortest point is 71 bytes
+    point = b'{"lat_deg":0,"lon_deg":0,"altitude_ft":0,"time":"2019-04-10T00:00:00Z"}'
+    for n in (1, 2, 50):
+        body = b'{"points":[' + b",".join([point] * n) + b"]}"
+        fast = WindQuery.validate_json_fast(body)
+        assert fast is not None and len(fast.points) == n
+        _same(fast, WindQuery.model_validate(orjson.loads(body)))
