@@ -13,6 +13,7 @@ from typing import Any
 
 from fastapi import FastAPI
 from fastapi.routing import APIRoute
+from fastapi.telemetry import TelemetryConfig
 
 from app import dispatch, errors, idle_gc, openapi_links, startup, timing
 from app.deps import AppState
@@ -52,6 +53,25 @@ TAGS = [
 def _operation_id(route: APIRoute) -> str:
     # Stable ids: the handler's name, which is unique across the app (checked in tests).
     return route.name
+
+
+# FastAPI's native OpenTelemetry, every signal off (the setting ``telemetry`` turns them on)
+TELEMETRY_OFF: TelemetryConfig = {"tracing": False, "metrics": False, "logs": False}
+
+
+def _enable_native_telemetry(app: FastAPI) -> None:
+    """Turn FastAPI's native telemetry on for every signal (``AMAN_TELEMETRY=true``).
+
+    FastAPI takes its telemetry configuration when the application is built, and the
+    application is built at import, before settings are read (they are read at start); it
+    reads that configuration again on each request, so the setting updates it in place
+    (FastAPI 0.168's ``_telemetry``; tests/app/test_health.py checks it still exists).
+    """
+    config = getattr(app, "_telemetry", None)
+    if not isinstance(config, dict):
+        log.warning('{"event": "telemetry", "detail": "this FastAPI has no native telemetry"}')
+        return
+    config.update(tracing=True, metrics=True, logs=True)
 
 
 def _router_modules() -> list[str]:
@@ -95,6 +115,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         s = settings or get_settings()
         start_queue_logging(s.log_level)
+        if s.telemetry:
+            _enable_native_telemetry(app)
         state = build_state(s)
         app.state.aman = state
         fuel_advice.start_warm_up(state)  # fuel curves off the write path
@@ -138,6 +160,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         docs_url=None,
         redoc_url=None,
         generate_unique_id_function=_operation_id,
+        telemetry=TelemetryConfig(**TELEMETRY_OFF),  # AMAN_TELEMETRY turns it on at start
         responses=errors.responses(500),
     )
     errors.install(app)

@@ -81,6 +81,13 @@ class Settings(BaseSettings):
         "allow).",
     )
     log_level: str = Field(default="INFO")
+    telemetry: bool = Field(
+        default=False,
+        description="FastAPI's native OpenTelemetry (request spans, metrics, logs) through the "
+        "global providers that an OpenTelemetry SDK configured in the process sets. Off by "
+        "default: without such a provider it records nothing, yet checks for one on every "
+        "request (11 us, a twentieth of a /healthz answer).",
+    )
     weather_cache_mb: float = Field(default=512.0, gt=0, description="Decoded-field cache [MB].")
     surveillance_predictions_per_batch: int = Field(
         default=16,

@@ -25,3 +25,16 @@ def test_readyz_not_ready_when_database_gone(client: TestClient) -> None:
     state.engine = create_engine("postgresql+psycopg://nobody@127.0.0.1:1/none")
     r = client.get("/readyz")
     assert r.status_code == 503 and r.json()["status"] == "not ready"
+
+
+def test_native_telemetry_off_unless_the_setting_turns_it_on(tmp_path) -> None:
+    from app.main import create_app
+    from tests.conftest import make_settings
+
+    for on in (False, True):
+        app = create_app(make_settings(tmp_path / str(on), telemetry=on))
+        with TestClient(app) as c:
+            assert c.get("/healthz").status_code == 200
+            # FastAPI's own configuration, which it reads on every request (app/main.py)
+            config = app._telemetry  # type: ignore[attr-defined]
+            assert [config[k] for k in ("tracing", "metrics", "logs")] == [on] * 3
