@@ -49,6 +49,12 @@ def _fuzz_app() -> object:
     # Build the process state as the lifespan would (schemathesis' ASGI transport does not run
     # the lifespan), with the demo bundle so ids such as "demo-esgg" exist.
     app.state.aman = build_state(s)
+    # Jobs are accepted and queued but not run: what is tested here is the answers. A build
+    # the fuzzer submits would otherwise run in this process's job thread for up to two
+    # minutes each, beside the rest of the suite (seen: ~250 s of CPU on a 2-core machine);
+    # the builds themselves are tested in tests/app/test_path_libraries.py and
+    # tests/radar_analysis/.
+    app.state.aman.jobs.shutdown()
     demo.load(app.state.aman.sessions, _router_modules())
     return app
 
