@@ -11,6 +11,8 @@ Bounded for the suite's time budget (about a minute in all): a few examples per 
 from __future__ import annotations
 
 import tempfile
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +44,11 @@ HEAVY = [
 LEAKS = ("np.float64", "np.int64", "Traceback", "Memory allocation", "sqlalchemy", "pydantic")
 
 
+@asynccontextmanager
+async def _no_lifespan(_app: object) -> AsyncIterator[None]:
+    yield
+
+
 def _fuzz_app() -> object:
     tmp = Path(tempfile.mkdtemp(prefix="aman-fuzz-"))
     s = make_settings(tmp, load_demo=True, max_upload_mb=2)
@@ -50,11 +57,13 @@ def _fuzz_app() -> object:
     # the lifespan), with the demo bundle so ids such as "demo-esgg" exist.
     app.state.aman = build_state(s)
     # Jobs are accepted and queued but not run: what is tested here is the answers. A build
-    # the fuzzer submits would otherwise run in this process's job thread for up to two
-    # minutes each, beside the rest of the suite (seen: ~250 s of CPU on a 2-core machine);
+    # the fuzzer submits would otherwise run in a job thread for up to two minutes each,
+    # beside the rest of the suite (seen: seven at once, ~250 s of CPU on a 2-core machine);
     # the builds themselves are tested in tests/app/test_path_libraries.py and
-    # tests/radar_analysis/.
+    # tests/radar_analysis/. So the runner built above claims nothing, and the lifespan,
+    # which schemathesis' ASGI transport may run, builds no other state (it is built here).
     app.state.aman.jobs.shutdown()
+    app.router.lifespan_context = _no_lifespan
     demo.load(app.state.aman.sessions, _router_modules())
     return app
 
