@@ -275,6 +275,12 @@ def match_track(
         )
         for i, ref in enumerate(refs)
     ]
+    return result_of(cands)
+
+
+def result_of(cands: list[MatchCandidate]) -> MatchResult:
+    """The match of the candidates: the nearest one's (smallest DTW distance) figures, with
+    every candidate, nearest first."""
     cands.sort(key=lambda c: c.distance)
     best = cands[0]
     return MatchResult(

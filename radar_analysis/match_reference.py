@@ -21,6 +21,7 @@ from radar_analysis.match import (
     _project_end,
     _references,
     nominal_time_to_go,
+    result_of,
     time_model_of,
 )
 from radar_analysis.prepare import LocalProjection, arc_length, resample_along
@@ -155,15 +156,4 @@ def match_track_reference(
                 altitude_excess=dh,
             )
         )
-    cands.sort(key=lambda c: c.distance)
-    best = cands[0]
-    return MatchResult(
-        path_id=best.path_id,
-        distance=best.distance,
-        distance_to_go=best.distance_to_go,
-        nominal_time_to_go=best.nominal_time_to_go,
-        candidates=tuple(cands),
-        time_to_go=best.time_to_go,
-        speed_ratio=best.speed_ratio,
-        altitude_excess=best.altitude_excess,
-    )
+    return result_of(cands)
