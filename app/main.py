@@ -15,7 +15,7 @@ from fastapi import FastAPI
 from fastapi.routing import APIRoute
 from fastapi.telemetry import TelemetryConfig
 
-from app import dispatch, errors, idle_gc, openapi_links, startup, timing
+from app import dispatch, errors, express, idle_gc, openapi_links, startup, timing
 from app.deps import AppState
 from app.jobs import JobRunner, exit_with_parent
 from app.logqueue import start_queue_logging
@@ -165,8 +165,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     errors.install(app)
     openapi_links.install(app)
+    modules: list[Any] = []
     for name in _router_modules():
         module: Any = importlib.import_module(f"app.routes.{name}")
+        modules.append(module)
         if hasattr(module, "register"):  # routes of the application's own router (probes)
             module.register(app.router)
         else:
@@ -175,7 +177,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def max_bytes() -> int:
         return int((settings or get_settings()).max_upload_mb * 1024 * 1024)
 
-    app.add_middleware(ServiceMiddleware, max_bytes=max_bytes)
+    app.add_middleware(ServiceMiddleware, max_bytes=max_bytes, express=express.lanes(modules))
     dispatch.install(app)  # hot operations found without walking every router
     return app
 

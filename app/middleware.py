@@ -19,6 +19,7 @@ import orjson
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import idle_gc, timing
+from app.express import Express, admitted, read_body, replay
 from app.logqueue import sole_batching_handler
 
 log = logging.getLogger("aman.access")
@@ -114,12 +115,20 @@ class ServiceMiddleware:
        streams, once it passes the limit;
     3. adds the security headers (:func:`security_headers`) to every answer, and
        ``Server-Timing`` to a write that timed phases (where the request's time went:
-       app/timing.py).
+       app/timing.py);
+    4. answers an operation's plain case on its express lane (:mod:`app.express`) when it
+       has one, else hands the request (its body replayed if it was read) to the app.
     """
 
-    def __init__(self, app: ASGIApp, max_bytes: Callable[[], int]) -> None:
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_bytes: Callable[[], int],
+        express: dict[tuple[str, str], Express] | None = None,
+    ) -> None:
         self.app = app
         self._max_bytes = max_bytes
+        self.express = express or {}
 
     @property
     def max_bytes(self) -> int:
@@ -150,22 +159,64 @@ class ServiceMiddleware:
         )
         await send({"type": "http.response.body", "body": body})
 
+    async def _express(
+        self,
+        scope: Scope,
+        receive: Receive,
+        send: Send,
+        lane: Express,
+        declared: int,
+        authorization: bytes | None,
+        content_type: bytes,
+    ) -> tuple[bool, Receive]:
+        """Answer on ``lane`` (True), or False and the ``receive`` the app reads the request
+        from (the messages read here first)."""
+        state = getattr(getattr(scope.get("app"), "state", None), "aman", None)
+        if (
+            state is None or not state.settings.express_lanes or scope.get("root_path")
+            or declared > lane.max_body_bytes
+            or content_type.split(b";", 1)[0].strip().lower() != b"application/json"
+            or not admitted(authorization, lane.role, state.settings)
+        ):  # fmt: skip
+            return False, receive
+        body, messages = await read_body(receive, declared)
+        answer = None
+        if body is not None:
+            try:
+                answer = lane.answer(state, body)
+            except Exception:  # the general path answers it, and reports what went wrong
+                answer = None
+        if answer is None:
+            return False, replay(messages, receive)
+        headers = [(b"content-length", str(len(answer)).encode()), _JSON]
+        await send({"type": "http.response.start", "status": 200, "headers": headers})
+        await send({"type": "http.response.body", "body": answer})
+        return True, receive
+
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
         t0 = time.perf_counter()
-        # only writes have phases (the live write path); a read pays nothing for timing
-        phases = None if scope["method"] in _READS else timing.start()
+        lane = self.express.get((scope["method"], scope["path"])) if self.express else None
+        # only writes have phases (the live write path); a read, or a computation of an
+        # express lane (which times no phases), pays nothing for timing
+        phases = None if scope["method"] in _READS or lane is not None else timing.start()
         idle_gc.REQUESTS.begin()
         limit = self.max_bytes
         rid = ""
         declared: int | None = None
         chunked = False
+        authorization: bytes | None = None
+        content_type = b""
         for k, v in scope.get("headers", ()):
             k = k.lower()
             if k == b"x-request-id":
                 rid = v.decode("latin-1")
+            elif lane is not None and k == b"authorization":
+                authorization = v
+            elif lane is not None and k == b"content-type":
+                content_type = v
             elif k == b"content-length":
                 try:
                     declared = int(v)
@@ -209,8 +260,13 @@ class ServiceMiddleware:
         try:
             if declared is not None and declared > limit:
                 await self._reject(scope, _send)
-            else:
-                await self.app(scope, _receive if counted else receive, _send)
+                return
+            if lane is not None and declared is not None and not chunked:
+                answered, receive = await self._express(scope, receive, _send, lane, declared,
+                                                        authorization, content_type)  # fmt: skip
+                if answered:
+                    return
+            await self.app(scope, _receive if counted else receive, _send)
         except _BodyTooLarge:
             if not started:
                 await self._reject(scope, _send)

@@ -81,6 +81,12 @@ class Settings(BaseSettings):
         "allow).",
     )
     log_level: str = Field(default="INFO")
+    express_lanes: bool = Field(
+        default=True,
+        description="Answer the plain case of the hottest operations (100-point wind queries) "
+        "ahead of the framework's request handling (app/express.py): the same answers, a "
+        "fraction of the CPU. false: every request takes the general path.",
+    )
     telemetry: bool = Field(
         default=False,
         description="FastAPI's native OpenTelemetry (request spans, metrics, logs) through the "

@@ -22,8 +22,9 @@ import weather
 from app.auth import PlannerDep, ReaderDep, ViewerDep
 from app.deps import AppState, SessionDep, StateDep, app_state
 from app.errors import responses
+from app.express import Express
 from app.routing import AmanRoute
-from app.schemas.weather import GribList, GribOut, WindOut, WindQuery
+from app.schemas.weather import GribList, GribOut, WindOut, WindQuery, read_plain_query
 from app.services.weather_store import (
     StoredForecast,
     cached_ref,
@@ -37,6 +38,7 @@ from app.services.weather_store import (
     store_grib,
     wind_field,
 )
+from app.settings import Role
 from app.store.blobs import delete_blob_if_unused, sha256_of
 from app.store.models import GribFile
 from app.store.repo import commit_or_existing, get_or_404
@@ -150,6 +152,30 @@ def _wind_answer(body: WindQuery, row: StoredForecast, field: weather.WindField)
     return Response(
         WindOut.json_bytes(row.id, field.vertical, sample), media_type="application/json"
     )
+
+
+def express_wind(state: AppState, body: bytes) -> bytes | None:
+    """The 200 answer of :func:`query_wind` to a query of the plain form naming a forecast at
+    hand, or None (:mod:`app.express`): what the route answers on the loop, without the
+    framework's request handling."""
+    plain = read_plain_query(body)
+    if plain is None:
+        return None
+    grib_id, table, _ = plain
+    if grib_id is None or table.shape[1] > INLINE_WIND_POINTS:
+        return None
+    ref = fresh_ref(state, grib_id)
+    field = field_cache(state).get(ref.sha256) if ref is not None else None
+    if ref is None or field is None:
+        return None
+    try:  # the columns WindQuery.to_domain gives for this body
+        sample = field.sample(table[0], table[1], table[3], table[4])
+    except weather.OutsideGridError:
+        return None  # the route names the point and field
+    return WindOut.json_bytes(ref.id, field.vertical, sample)
+
+
+EXPRESS = [Express("POST", "/v1/weather/wind", Role.viewer, WindQuery.MAX_BODY_BYTES, express_wind)]
 
 
 def load_demo(session: Session, demo_dir: Path) -> None:

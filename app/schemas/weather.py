@@ -176,20 +176,10 @@ class WindQuery(BaseModel):
         Accepts what :meth:`validate_fast` and pydantic accept with the same values; skips
         building a Python object per value (issue 11).
         """
-        read = read_wind_query(body, _POINT_BOUNDS[0], _POINT_BOUNDS[1], MAX_WIND_POINTS)
-        if read is None:
+        plain = read_plain_query(body)
+        if plain is None:
             return None
-        table, us, grib_id = read
-        if grib_id is not None:
-            valid = _VALID_IDS.get(grib_id)
-            if valid is None:
-                try:
-                    valid = _RESOURCE_ID.validate_python(grib_id)
-                except ValidationError:
-                    return None
-                if len(_VALID_IDS) < 1024:  # the ids queried (a few forecasts), bounded
-                    _VALID_IDS[grib_id] = valid
-            grib_id = valid
+        grib_id, table, us = plain
         points = ColumnarPoints(table[:3], us, (table[0], table[1], table[3], table[4]))
         return cls.model_construct(grib_id=grib_id, points=points)  # type: ignore[arg-type]
 
@@ -207,6 +197,30 @@ class WindQuery(BaseModel):
             dtype=np.float64,
         ).T
         return table[0].copy(), table[1].copy(), table[2] * FT, table[3].copy()
+
+
+def read_plain_query(
+    body: bytes,
+) -> tuple[str | None, NDArray[np.float64], NDArray[np.int64]] | None:
+    """The ``grib_id`` (validated; None: absent or null), the columns (5, N) — lat, lon
+    [deg], altitude [ft], altitude [m], time [POSIX s] — and the instants [POSIX us] of a
+    wind query's JSON body of the plain form (:mod:`app.schemas.wind_json`), or None (another
+    form, or an id the schema refuses: for the general path to name)."""
+    read = read_wind_query(body, _POINT_BOUNDS[0], _POINT_BOUNDS[1], MAX_WIND_POINTS)
+    if read is None:
+        return None
+    table, us, grib_id = read
+    if grib_id is not None:
+        valid = _VALID_IDS.get(grib_id)
+        if valid is None:
+            try:
+                valid = _RESOURCE_ID.validate_python(grib_id)
+            except ValidationError:
+                return None
+            if len(_VALID_IDS) < 1024:  # the ids queried (a few forecasts), bounded
+                _VALID_IDS[grib_id] = valid
+        grib_id = valid
+    return grib_id, table, us
 
 
 class ColumnarPoints(Sequence[WindPoint]):
