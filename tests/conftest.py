@@ -19,6 +19,13 @@ DATA = Path(__file__).resolve().parent / "data"
 KEYS = {"planner-key": Role.planner, "viewer-key": Role.viewer, "admin-key": Role.admin}
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The tests marked ``slow`` first, the rest in their order. pytest-xdist hands the tests
+    out in this order as workers become free: a test of a minute handed out last would run
+    alone at the end while the other worker idles."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 def make_settings(tmp_path: Path, **overrides: object) -> Settings:
     """Settings for a test app on a SQLite file in ``tmp_path``."""
     values: dict[str, object] = {

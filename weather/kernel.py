@@ -193,10 +193,25 @@ def evaluate(
     if var is None:
         var = _VARIABLES.setdefault(variables, np.array(variables, dtype=np.int64))
     out = sample_points(
-        times, time_tolerance, axis_y, axis_x, level_altitude, flat, h, var, qt, qy, qx, alt,
+        *map(frozen, (times,)), time_tolerance,
+        *map(frozen, (axis_y, axis_x, level_altitude, flat, h, var, qt, qy, qx, alt)),
         float(lon0), float(lon_eps),
     )  # fmt: skip
     return out
+
+
+def frozen(a: Any) -> Any:
+    """``a`` as a read-only C-contiguous array (a read-only view, or ``a`` itself when it is
+    one). numba compiles a kernel once per array type, and read-only (a file's buffers, views
+    of bytes) and writeable, or C and strided, are different types: what its callers hand the
+    kernels is made one type, so that each compiles once (five times before, 14 s of a cold
+    start's compiling, issue 11)."""
+    if not a.flags.c_contiguous:
+        a = np.ascontiguousarray(a)
+    if a.flags.writeable:
+        a = a.view()
+        a.flags.writeable = False
+    return a
 
 
 _NO_HEIGHT = np.empty(0)

@@ -16,8 +16,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
 from planner.units import NM
 
@@ -68,6 +66,11 @@ def render(
     """
     if fmt not in ("svg", "png"):
         raise ValueError(f"unsupported format {fmt!r}")
+    # imported here: matplotlib is a tenth of the service's start-up imports, and only this
+    # drawing needs it
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(10, 6), dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()

@@ -12,10 +12,14 @@ import time
 from pathlib import Path
 
 import httpx
+import pytest
 
 from app.cli import DEMO_KEY, build_parser
 from app.main import create_app
 from tests.app.server import free_port
+
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
 
 
 def _serve(cwd: Path, extra_env: dict[str, str]) -> tuple[subprocess.Popen[bytes], str]:

@@ -16,6 +16,9 @@ from sqlalchemy import create_engine, text
 from tests.app.server import Server
 from tests.conftest import DATA
 
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 ADMIN = {"Authorization": "Bearer admin-key"}
 PLANNER = {"Authorization": "Bearer planner-key"}
 AIRPORT = {

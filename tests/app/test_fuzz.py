@@ -16,6 +16,7 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Any
 
+import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
 from schemathesis.generation.stateful.state_machine import APIStateMachine
@@ -49,26 +50,39 @@ async def _no_lifespan(_app: object) -> AsyncIterator[None]:
     yield
 
 
-def _fuzz_app() -> object:
+def _fuzz_app() -> Any:
+    """The app, without its state: collecting this module (in every pytest-xdist worker) must
+    not build it; :func:`fuzz_state` does, once, before the first test here runs."""
     tmp = Path(tempfile.mkdtemp(prefix="aman-fuzz-"))
-    s = make_settings(tmp, load_demo=True, max_upload_mb=2)
-    app = create_app(s)
-    # Build the process state as the lifespan would (schemathesis' ASGI transport does not run
-    # the lifespan), with the demo bundle so ids such as "demo-esgg" exist.
-    app.state.aman = build_state(s)
-    # Jobs are accepted and queued but not run: what is tested here is the answers. A build
-    # the fuzzer submits would otherwise run in a job thread for up to two minutes each,
-    # beside the rest of the suite (seen: seven at once, ~250 s of CPU on a 2-core machine);
-    # the builds themselves are tested in tests/app/test_path_libraries.py and
-    # tests/radar_analysis/. So the runner built above claims nothing, and the lifespan,
-    # which schemathesis' ASGI transport may run, builds no other state (it is built here).
-    app.state.aman.jobs.shutdown()
+    app = create_app(make_settings(tmp, load_demo=True, max_upload_mb=2))
+    # The lifespan, which schemathesis' ASGI transport may run, builds no state: it is built
+    # by fuzz_state.
     app.router.lifespan_context = _no_lifespan
-    demo.load(app.state.aman.sessions, _router_modules())
     return app
 
 
 APP = _fuzz_app()
+
+
+@pytest.fixture(scope="module", autouse=True)
+def fuzz_state() -> None:
+    """Build the process state as the lifespan would (schemathesis' ASGI transport does not
+    run the lifespan), with the demo bundle so ids such as "demo-esgg" exist; once."""
+    if getattr(APP.state, "aman", None) is not None:
+        return
+    s = make_settings(Path(tempfile.mkdtemp(prefix="aman-fuzz-")), load_demo=True,
+                      max_upload_mb=2)  # fmt: skip
+    state = build_state(s)
+    # Jobs are accepted and queued but not run: what is tested here is the answers. A build
+    # the fuzzer submits would otherwise run in a job thread for up to two minutes each,
+    # beside the rest of the suite (seen: seven at once, ~250 s of CPU on a 2-core machine);
+    # the builds themselves are tested in tests/app/test_path_libraries.py and
+    # tests/radar_analysis/. So the runner built here claims nothing.
+    state.jobs.shutdown()
+    demo.load(state.sessions, _router_modules())
+    APP.state.aman = state
+
+
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
 # The computing operations without schemathesis' coverage phase (its boundary cases, e.g. a
 # library of 200 paths of 1,000 waypoints, cost seconds each): their examples and fuzzing.

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+import pytest
 from sqlalchemy import create_engine
 
 from app.jobs import recover_interrupted
@@ -21,6 +22,9 @@ from app.store.db import make_sessionmaker
 from tests.app.processes import cmdline, tree, wait_gone
 from tests.app.server import Server, job_row
 from tests.conftest import DATA
+
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
 
 PLANNER = {"Authorization": "Bearer planner-key"}
 ESGG = DATA / "tracks" / "ESGG_190410_actual_trajectories_with_IDs.csv"

@@ -31,6 +31,9 @@ from tests.app.schedules import settled_schedule
 from tests.app.server import Server
 from tests.conftest import make_settings
 
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 DEMO = Path(__file__).resolve().parents[2] / "app" / "demo"
 LIBRARY = library_from_dict(json.loads((DEMO / "radar" / "esgg_path_library.json").read_text()))
 FLIGHTS = json.loads((DEMO / "schedule" / "esgg.json").read_text())["flights"]

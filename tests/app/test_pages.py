@@ -21,6 +21,9 @@ from app.routes.pages import ASSETS, VENDOR_FILES
 from tests.app.browser import open_page, screenshot
 from tests.app.server import Server
 
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 PAGES = ["/docs", "/redoc", "/timeline/ESGG"]
 URL = re.compile(r"""https?://[^\s"'`)<>\\]+""", re.IGNORECASE)
 # XML namespace names are identifiers, never fetched (createElementNS, xmlns)

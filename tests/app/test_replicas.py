@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+import pytest
 from sqlalchemy import create_engine, func, select
 
 from app.schemas.radar import PathLibraryIn
@@ -39,6 +40,9 @@ from tests.app.processes import cmdline, tree, wait_gone
 from tests.app.schedules import AIRPORT, FIXES, T0, TYPES, settled_schedule
 from tests.app.server import Server, job_row
 from tests.conftest import DATA
+
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
 
 PLANNER = {"Authorization": "Bearer planner-key"}
 ADMIN = {"Authorization": "Bearer admin-key"}

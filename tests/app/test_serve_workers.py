@@ -17,6 +17,9 @@ import pytest
 from tests.app.processes import cmdline, tree, wait_gone
 from tests.app.server import Server, free_port
 
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 PLANNER = {"Authorization": "Bearer planner-key"}
 
 

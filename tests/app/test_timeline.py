@@ -19,6 +19,9 @@ from playwright.sync_api import Browser
 from tests.app.browser import FULL_HD, LAPTOP, Watched, open_page, screenshot
 from tests.app.server import Server
 
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 ICAO = "ESTL"  # a test airport: runway and fixes near Gothenburg, not AIP data
 PLANNER = {"Authorization": "Bearer planner-key"}
 ADMIN = {"Authorization": "Bearer admin-key"}

@@ -25,6 +25,9 @@ from app.main import create_app
 from tests.app.schedules import AIRPORT, FIXES, T0, TYPES, settled_schedule
 from tests.conftest import make_settings
 
+# real servers in processes of their own: among the first tests handed out (tests/conftest.py)
+pytestmark = pytest.mark.slow
+
 PLANNER = {"Authorization": "Bearer planner-key"}
 ADMIN = {"Authorization": "Bearer admin-key"}
 TOLERANCE_S = 1.0  # the demo airport's plan_tolerance_s
