@@ -192,10 +192,10 @@ def evaluate(
     var = _VARIABLES.get(variables)
     if var is None:
         var = _VARIABLES.setdefault(variables, np.array(variables, dtype=np.int64))
+    f = frozen
     out = sample_points(
-        *map(frozen, (times,)), time_tolerance,
-        *map(frozen, (axis_y, axis_x, level_altitude, flat, h, var, qt, qy, qx, alt)),
-        float(lon0), float(lon_eps),
+        f(times), time_tolerance, f(axis_y), f(axis_x), f(level_altitude), f(flat), f(h),
+        f(var), f(qt), f(qy), f(qx), f(alt), float(lon0), float(lon_eps),
     )  # fmt: skip
     return out
 

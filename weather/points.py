@@ -90,10 +90,10 @@ class PointSeries:
                 np.broadcast_to(np.arange(m).reshape(self.lat.shape), shape)
             ).reshape(-1)
             self._point_index[shape] = point
+        z = kernel.frozen
         vals, inside = kernel.series_at_times(
-            *map(kernel.frozen, (self.table, f.times)), f.time_tolerance,
-            *map(kernel.frozen, (point, t)),
-        )  # fmt: skip
+            z(self.table), z(f.times), f.time_tolerance, z(point), z(t)
+        )
         if not self.complete or not inside:
             # out of bounds somewhere: the field's own query answers or names the point
             return f.sample(self.lat, self.lon, self.altitude, t.reshape(shape))
