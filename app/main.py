@@ -117,6 +117,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         start_queue_logging(s.log_level)
         if s.telemetry:
             _enable_native_telemetry(app)
+        startup.warm_up_kernels()  # before answering: never compiled on the event loop
         state = build_state(s)
         app.state.aman = state
         fuel_advice.start_warm_up(state)  # fuel curves off the write path

@@ -25,6 +25,7 @@ from sqlalchemy.exc import OperationalError
 
 from app import demo
 from app.deps import AppState
+from app.schemas import weather as weather_schemas
 from app.services import demo_traffic
 from app.store.db import upgrade
 
@@ -107,3 +108,17 @@ def prepare_database(state: AppState, module_names: list[str]) -> list[str]:
             # the lock, so that it is fed once, by the process that loaded the demo
             demo_traffic.feed(state, demo.DEMO_DIR)
         return loaded
+
+
+def warm_up_kernels() -> float:
+    """Compile, or load from numba's cache, the compiled kernels of the operations answered on
+    the event loop (the wind query's reading, writing and interpolation,
+    :func:`app.schemas.weather.warm_up`), before the service answers: compiled on a first
+    query, they held the event loop for 15-20 s on a machine without numba's cache (a fresh
+    install, a new image), every other request waiting. Once per process (numba keeps what it
+    compiled); returns the seconds it took."""
+    t0 = time.perf_counter()
+    weather_schemas.warm_up()
+    wall = time.perf_counter() - t0
+    log.info('{"event": "kernels_ready", "wall_s": %.2f}', wall)
+    return wall

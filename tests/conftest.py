@@ -14,9 +14,18 @@ from sqlalchemy import create_engine, text
 
 from app.main import create_app
 from app.settings import Role, Settings
+from app.startup import warm_up_kernels
 
 DATA = Path(__file__).resolve().parent / "data"
 KEYS = {"planner-key": Role.planner, "viewer-key": Role.viewer, "admin-key": Role.admin}
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """The compiled kernels made once, here, before pytest-xdist starts its workers (this is
+    the controller, or a run without workers): without numba's cache (a fresh clone) each
+    worker and each server a test starts would otherwise compile them at once."""
+    if not hasattr(session.config, "workerinput"):
+        warm_up_kernels()
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:

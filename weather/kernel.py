@@ -245,3 +245,16 @@ def series_at_times(
         for v in range(nv):
             out[v, j] = (1.0 - f) * table[v, i, p] + f * table[v, i + 1, p]
     return out, True
+
+
+def warm_up() -> None:
+    """Compile the kernels for the array types :func:`evaluate` and
+    :class:`weather.points.PointSeries` hand them (every array :func:`frozen`, so one type
+    each), or load them from numba's cache: a first query must not compile (seconds, on the
+    event loop for a small one, app/routes/weather.py)."""
+    axis = np.array([0.0, 1.0])
+    q = np.array([0.5])
+    values = np.zeros((3, 2, 2, 2, 2))
+    evaluate(axis, 0.0, axis, axis, axis, values, None, (0, 1, 2), q, q, q, q, np.nan, 0.0)
+    z = frozen
+    series_at_times(z(np.zeros((3, 2, 1))), z(axis), 0.0, z(np.zeros(1, np.int64)), z(q))

@@ -175,7 +175,11 @@ def express_wind(state: AppState, body: bytes) -> bytes | None:
     return WindOut.json_bytes(ref.id, field.vertical, sample)
 
 
-EXPRESS = [Express("POST", "/v1/weather/wind", Role.viewer, WindQuery.MAX_BODY_BYTES, express_wind)]
+# Bodies the express lane reads and scans on the event loop [bytes]: a query of up to
+# INLINE_WIND_POINTS points written plainly (~100 bytes a point), a fraction of a millisecond
+# to scan; a larger body goes the general path, decoded in the thread pool.
+EXPRESS_WIND_BODY_BYTES = 32 * 1024
+EXPRESS = [Express("POST", "/v1/weather/wind", Role.viewer, EXPRESS_WIND_BODY_BYTES, express_wind)]
 
 
 def load_demo(session: Session, demo_dir: Path) -> None:

@@ -22,7 +22,7 @@ from app.schemas.ids import ResourceId
 from app.schemas.limits import MAX_WIND_POINTS, WIND_QUERY_BODY_BYTES, MaxItems
 from app.schemas.wind_json import json_rows, read_wind_query
 from planner.units import FT, from_posix, ms_to_kt, wind_from_uv
-from weather import FieldMetadata, WindSample
+from weather import FieldMetadata, WindSample, kernel
 from weather.metadata import VerticalCoordinate
 
 # Geopotential/pressure altitude of a query point. Wider than a flight level range: the global
@@ -373,3 +373,15 @@ def grib_out(
         notes=meta["notes"],
         created_at=created_at,
     )
+
+
+def warm_up() -> None:
+    """Compile the wind query's compiled reading and writing and the wind kernels, or load them
+    from numba's cache (:func:`weather.kernel.warm_up`): a process's first query would
+    otherwise compile them on the event loop (15-20 s on a 2-core machine without a cache)."""
+    point = b'{"lat_deg":0,"lon_deg":0,"altitude_ft":0,"time":"2019-04-10T00:00:00Z"}'
+    if read_plain_query(b'{"grib_id":"warm-up","points":[' + point + b"]}") is None:
+        raise AssertionError("the plain form's reading refused its own example")
+    one = np.zeros(1)
+    WindOut.json_bytes("warm-up", "pressure", WindSample(u=one, v=one, temperature=one))
+    kernel.warm_up()

@@ -22,8 +22,10 @@ from hypothesis import strategies as st
 from starlette.types import Receive, Scope, Send
 
 from app.express import Express, admitted
+from app.express import lanes as express_lanes
 from app.main import create_app
 from app.middleware import ServiceMiddleware
+from app.routes import weather as weather_routes
 from app.routes.weather import express_wind
 from app.settings import Role
 from tests.conftest import make_settings
@@ -167,6 +169,20 @@ def test_the_lane_answers_the_plain_case_and_declines_the_rest(
         {"grib_id": grib_id, "points": plain["points"] * 257},  # beyond what runs on the loop
     ):
         assert express_wind(state, json.dumps(doc).encode()) is None
+
+
+def test_the_lane_reads_no_more_than_its_loop_budget(wind_client: tuple[TestClient, str]) -> None:
+    """A large query is decoded off the event loop by the general path, not scanned on it."""
+    client, grib_id = wind_client
+    lane = express_lanes([weather_routes])[("POST", "/v1/weather/wind")]
+    assert lane.max_body_bytes == weather_routes.EXPRESS_WIND_BODY_BYTES <= 64 * 1024
+    point = _point(57.66, 12.28, 10000, "2019-04-10T08:30:00Z")
+    n = weather_routes.INLINE_WIND_POINTS
+    body = json.dumps({"grib_id": grib_id, "points": [point] * n}).encode()
+    assert len(body) <= lane.max_body_bytes  # a query the route answers on the loop fits
+    big = json.dumps({"grib_id": grib_id, "points": [point] * 2000}).encode()
+    assert len(big) > lane.max_body_bytes
+    _same(*_both(client, big, VIEWER))
 
 
 @pytest.mark.parametrize(
