@@ -22,12 +22,17 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     AMAN_HOST=0.0.0.0 \
     AMAN_PORT=8000 \
     AMAN_WORKERS=2 \
-    AMAN_LOAD_DEMO=false
+    AMAN_LOAD_DEMO=false \
+    NUMBA_CACHE_DIR=/opt/aman/numba-cache
 COPY --from=build /wheels /wheels
 RUN pip install /wheels/*.whl && rm -rf /wheels \
     && groupadd --system --gid 10001 aman \
-    && useradd --system --uid 10001 --gid aman --home-dir /var/lib/aman --create-home aman
+    && useradd --system --uid 10001 --gid aman --home-dir /var/lib/aman --create-home aman \
+    && mkdir -p /opt/aman/numba-cache && chown aman:aman /opt/aman/numba-cache
 USER 10001:10001
+# the compiled kernels made once, in the image, by the service user (numba uses a cache only
+# where it may write): a container's start loads them instead of compiling them
+RUN python -c "from app.startup import warm_up_kernels; warm_up_kernels()"
 WORKDIR /var/lib/aman
 # made here so that a named volume mounted on it starts owned by the service user, not root
 RUN mkdir -p /var/lib/aman/tracks
