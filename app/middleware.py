@@ -213,9 +213,10 @@ class ServiceMiddleware:
             k = k.lower()
             if k == b"x-request-id":
                 rid = v.decode("latin-1")
-            elif lane is not None and k == b"authorization":
+            # the first of a repeated header, as the route reads it (Starlette's headers.get)
+            elif lane is not None and k == b"authorization" and authorization is None:
                 authorization = v
-            elif lane is not None and k == b"content-type":
+            elif lane is not None and k == b"content-type" and not content_type:
                 content_type = v
             elif k == b"content-length":
                 try:

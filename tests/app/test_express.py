@@ -49,7 +49,7 @@ def wind_client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Test
         yield c, str(r.json()["id"])
 
 
-def _both(client: TestClient, body: bytes, headers: dict[str, str]) -> tuple[Any, Any]:
+def _both(client: TestClient, body: bytes, headers: Any) -> tuple[Any, Any]:
     settings_ = client.app.state.aman.settings  # type: ignore[attr-defined]
     answers = []
     for on in (True, False):
@@ -133,6 +133,23 @@ def _with(**fields: bytes) -> bytes:
         (PLAIN, {**VIEWER, "Authorization": "BEARER viewer-key"}),
         (PLAIN, {**VIEWER, "Content-Type": "text/plain"}),
         (PLAIN, {**VIEWER, "Content-Type": "application/json; charset=utf-8"}),
+        # a repeated header: the first is the one read, on either path
+        (
+            PLAIN,
+            [
+                ("Authorization", "Bearer wrong"),
+                ("Authorization", "Bearer viewer-key"),
+                ("Content-Type", "application/json"),
+            ],
+        ),
+        (
+            PLAIN,
+            [
+                ("Authorization", "Bearer viewer-key"),
+                ("Authorization", "Bearer wrong"),
+                ("Content-Type", "application/json"),
+            ],
+        ),
         (b'{"grib_id": "no-such-file", "points": [P]}', VIEWER),
         (b'{"grib_id": "%s", "points": []}', VIEWER),
         (b'{"grib_id": "%s", "points": [P], "extra": 1}', VIEWER),
@@ -146,7 +163,7 @@ def _with(**fields: bytes) -> bytes:
     ],
 )
 def test_every_other_case_is_answered_as_the_general_path_answers_it(
-    wind_client: tuple[TestClient, str], body: bytes, headers: dict[str, str]
+    wind_client: tuple[TestClient, str], body: bytes, headers: Any
 ) -> None:
     client, grib_id = wind_client
     doc = body.replace(b"P", P).replace(b"%s", grib_id.encode())
