@@ -43,7 +43,8 @@ class Principal:
     key_id: str  # a short non-secret fingerprint, safe to log
 
 
-def _lookup(presented: str, keys: dict[str, Role]) -> Role | None:
+def role_of_key(presented: str, keys: dict[str, Role]) -> Role | None:
+    """The role of the presented key, or None; every key compared, in constant time."""
     found: Role | None = None
     p = presented.encode()
     # Compare against every key so the time taken does not depend on which one matched.
@@ -57,12 +58,17 @@ def authenticate(credentials: HTTPAuthorizationCredentials | None, settings: Set
     """Resolve the bearer credentials to a principal, or raise 401."""
     if credentials is None or credentials.scheme.lower() != "bearer" or not credentials.credentials:
         raise Unauthorized("missing bearer key: send 'Authorization: Bearer <key>'")
-    role = _lookup(credentials.credentials, settings.keys())
+    role = role_of_key(credentials.credentials, settings.keys())
     if role is None:
         raise Unauthorized("unknown API key")
 
     key_id = hashlib.sha256(credentials.credentials.encode()).hexdigest()[:8]
     return Principal(role=role, key_id=key_id)
+
+
+def has_role(have: Role, need: Role) -> bool:
+    """Whether a key of role ``have`` may call an operation that needs ``need``."""
+    return ROLE_RANK[have] >= ROLE_RANK[need]
 
 
 def _settings(request: Request) -> Settings:
@@ -80,7 +86,7 @@ def require_role(role: Role) -> Callable[..., Awaitable[Principal]]:
     ) -> Principal:
         settings = _settings(request)
         principal = authenticate(credentials, settings)
-        if ROLE_RANK[principal.role] < ROLE_RANK[role]:
+        if not has_role(principal.role, role):
             raise Forbidden(f"this operation needs the '{role.value}' role")
         request.state.principal = principal
         return principal

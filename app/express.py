@@ -22,14 +22,14 @@ Middleware" describes.
 
 from __future__ import annotations
 
-import hmac
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 from starlette.types import Message, Receive
 
-from app.settings import ROLE_RANK, Role, Settings
+from app.auth import has_role, role_of_key
+from app.settings import Role, Settings
 
 
 @dataclass(frozen=True)
@@ -56,20 +56,18 @@ def lanes(modules: list[Any]) -> dict[tuple[str, str], Express]:
 
 
 def admitted(authorization: bytes | None, role: Role, settings: Settings) -> bool:
-    """Whether the ``Authorization`` header value presents a known key of ``role`` or above
-    (what :func:`app.auth.require_role` admits; every key compared, in constant time). Any
-    other header — none, another scheme, odd spacing — is not admitted here: the general path
-    answers it (a 401 or 403, or its own reading of the header)."""
+    """Whether the ``Authorization`` header value presents a known key of ``role`` or above,
+    as :func:`app.auth.require_role` decides it (the header read as Starlette reads it,
+    Latin-1; :func:`app.auth.role_of_key`, :func:`app.auth.has_role`). Any other header —
+    none, another scheme, odd spacing — is not admitted here: the general path answers it (a
+    401 or 403, or its own reading of the header)."""
     if authorization is None or authorization[:7] not in (b"Bearer ", b"bearer "):
         return False
-    presented = authorization[7:]
-    if not presented or b" " in presented:
+    presented = authorization[7:].decode("latin-1")
+    if not presented or " " in presented:
         return False
-    found: Role | None = None
-    for key, key_role in settings.api_keys.items():
-        if hmac.compare_digest(presented, key.encode()):
-            found = key_role
-    return found is not None and ROLE_RANK[found] >= ROLE_RANK[role]
+    found = role_of_key(presented, settings.keys())
+    return found is not None and has_role(found, role)
 
 
 async def read_body(receive: Receive, declared: int) -> tuple[bytes | None, list[Message]]:

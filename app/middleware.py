@@ -21,6 +21,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from app import idle_gc, timing
 from app.express import Express, admitted, read_body, replay
 from app.logqueue import sole_batching_handler
+from app.routing import is_json
 
 log = logging.getLogger("aman.access")
 _RID_OK = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
@@ -175,7 +176,7 @@ class ServiceMiddleware:
         if (
             state is None or not state.settings.express_lanes or scope.get("root_path")
             or declared > lane.max_body_bytes
-            or content_type.split(b";", 1)[0].strip().lower() != b"application/json"
+            or not is_json(content_type.decode("latin-1"))
             or not admitted(authorization, lane.role, state.settings)
         ):  # fmt: skip
             return False, receive

@@ -211,7 +211,8 @@ def decode_and_validate(
     return _Decoded(value)
 
 
-def _is_json(content_type: str | None) -> bool:
+def is_json(content_type: str | None) -> bool:
+    """Whether the media type is JSON (``application/json`` or ``application/*+json``)."""
     if not content_type:
         return False
     media = content_type.split(";", 1)[0].strip().lower()
@@ -265,7 +266,7 @@ class AmanRoute(APIRoute):
             declared = request.headers.get("content-length", "")
             if declared.isdigit() and int(declared) > limit:
                 raise ContentTooLarge(limit)
-            if _is_json(request.headers.get("content-type")):
+            if is_json(request.headers.get("content-type")):
                 body = await _read(request, limit)
                 if len(body) <= INLINE_BODY_BYTES:
                     decoded = decode_and_validate(body, validate, from_bytes) if body else None

@@ -120,11 +120,18 @@ async def query_wind(body: WindQuery, request: Request, _: ViewerDep) -> Respons
     if body.grib_id is not None and len(body.points) <= INLINE_WIND_POINTS:
         # a small query on a forecast at hand (no I/O): answered on the loop, a fraction of
         # a millisecond, less than the hop to the thread pool and back
-        ref = fresh_ref(state, body.grib_id)
-        field = field_cache(state).get(ref.sha256) if ref is not None else None
-        if ref is not None and field is not None:
-            return _wind_answer(body, ref, field)
+        at_hand = _at_hand(state, body.grib_id)
+        if at_hand is not None:
+            return _wind_answer(body, *at_hand)
     return await run_in_threadpool(_query_wind, body, state)
+
+
+def _at_hand(state: AppState, grib_id: str) -> tuple[StoredForecast, weather.WindField] | None:
+    """Forecast ``grib_id`` and its decoded field when both are in this process's caches (no
+    I/O), else None."""
+    ref = fresh_ref(state, grib_id)
+    field = field_cache(state).get(ref.sha256) if ref is not None else None
+    return (ref, field) if ref is not None and field is not None else None
 
 
 # Queries of up to this many points on a cached forecast are answered on the event loop.
@@ -164,10 +171,10 @@ def express_wind(state: AppState, body: bytes) -> bytes | None:
     grib_id, table, _ = plain
     if grib_id is None or table.shape[1] > INLINE_WIND_POINTS:
         return None
-    ref = fresh_ref(state, grib_id)
-    field = field_cache(state).get(ref.sha256) if ref is not None else None
-    if ref is None or field is None:
+    at_hand = _at_hand(state, grib_id)
+    if at_hand is None:
         return None
+    ref, field = at_hand
     try:  # the columns WindQuery.to_domain gives for this body
         sample = field.sample(table[0], table[1], table[3], table[4])
     except weather.OutsideGridError:

@@ -381,7 +381,7 @@ def warm_up() -> None:
     otherwise compile them on the event loop (15-20 s on a 2-core machine without a cache)."""
     point = b'{"lat_deg":0,"lon_deg":0,"altitude_ft":0,"time":"2019-04-10T00:00:00Z"}'
     if read_plain_query(b'{"grib_id":"warm-up","points":[' + point + b"]}") is None:
-        raise AssertionError("the plain form's reading refused its own example")
+        raise RuntimeError("the plain form's reading refused its own example")
     one = np.zeros(1)
     WindOut.json_bytes("warm-up", "pressure", WindSample(u=one, v=one, temperature=one))
     kernel.warm_up()
