@@ -50,11 +50,14 @@ async def _no_lifespan(_app: object) -> AsyncIterator[None]:
     yield
 
 
+SETTINGS = make_settings(Path(tempfile.mkdtemp(prefix="aman-fuzz-")), load_demo=True,
+                         max_upload_mb=2)  # fmt: skip
+
+
 def _fuzz_app() -> Any:
     """The app, without its state: collecting this module (in every pytest-xdist worker) must
     not build it; :func:`fuzz_state` does, once, before the first test here runs."""
-    tmp = Path(tempfile.mkdtemp(prefix="aman-fuzz-"))
-    app = create_app(make_settings(tmp, load_demo=True, max_upload_mb=2))
+    app = create_app(SETTINGS)
     # The lifespan, which schemathesis' ASGI transport may run, builds no state: it is built
     # by fuzz_state.
     app.router.lifespan_context = _no_lifespan
@@ -70,9 +73,7 @@ def fuzz_state() -> None:
     run the lifespan), with the demo bundle so ids such as "demo-esgg" exist; once."""
     if getattr(APP.state, "aman", None) is not None:
         return
-    s = make_settings(Path(tempfile.mkdtemp(prefix="aman-fuzz-")), load_demo=True,
-                      max_upload_mb=2)  # fmt: skip
-    state = build_state(s)
+    state = build_state(SETTINGS)
     # Jobs are accepted and queued but not run: what is tested here is the answers. A build
     # the fuzzer submits would otherwise run in a job thread for up to two minutes each,
     # beside the rest of the suite (seen: seven at once, ~250 s of CPU on a 2-core machine);
